@@ -1,0 +1,171 @@
+"""The grounded planning task: facts are integers, states are bit masks.
+
+A state is a Python ``int`` whose bit ``i`` says fact ``i`` holds. Applying an
+operator is two mask operations; derived facts are recomputed from the axioms
+after every step.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+def mask_of(facts) -> int:  # type: ignore[no-untyped-def]
+    """The bit mask with the bits of ``facts`` set."""
+    m = 0
+    for f in facts:
+        m |= 1 << f
+    return m
+
+
+def facts_of(mask: int) -> list[int]:
+    """The fact ids set in ``mask``, ascending."""
+    out = []
+    i = 0
+    while mask:
+        low = mask & -mask
+        i = low.bit_length() - 1
+        out.append(i)
+        mask ^= low
+    return out
+
+
+@dataclass(frozen=True)
+class CondEffect:
+    """Effect ``add``/``delete`` applied when ``pre`` holds and ``neg`` does not (in the old state)."""
+
+    pre: tuple[int, ...]
+    neg: tuple[int, ...]
+    add: tuple[int, ...]
+    delete: tuple[int, ...]
+    pre_mask: int = field(init=False, repr=False, compare=False)
+    neg_mask: int = field(init=False, repr=False, compare=False)
+    add_mask: int = field(init=False, repr=False, compare=False)
+    del_mask: int = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "pre_mask", mask_of(self.pre))
+        object.__setattr__(self, "neg_mask", mask_of(self.neg))
+        object.__setattr__(self, "add_mask", mask_of(self.add))
+        object.__setattr__(self, "del_mask", mask_of(self.delete))
+
+
+@dataclass(frozen=True)
+class Operator:
+    """A ground action: ``name`` and ``args`` as in the plan, preconditions and effects as fact ids."""
+
+    name: str
+    args: tuple[str, ...]
+    pre: tuple[int, ...]
+    neg: tuple[int, ...]
+    add: tuple[int, ...]
+    delete: tuple[int, ...]
+    cond: tuple[CondEffect, ...] = ()
+    cost: float = 1.0
+    pre_mask: int = field(init=False, repr=False, compare=False)
+    neg_mask: int = field(init=False, repr=False, compare=False)
+    add_mask: int = field(init=False, repr=False, compare=False)
+    del_mask: int = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "pre_mask", mask_of(self.pre))
+        object.__setattr__(self, "neg_mask", mask_of(self.neg))
+        object.__setattr__(self, "add_mask", mask_of(self.add))
+        object.__setattr__(self, "del_mask", mask_of(self.delete))
+
+    def applicable(self, state: int) -> bool:
+        return state & self.pre_mask == self.pre_mask and not state & self.neg_mask
+
+    def apply_basic(self, state: int) -> int:
+        """The successor's basic facts (derived facts still to be recomputed). Add wins over delete."""
+        add, delete = self.add_mask, self.del_mask
+        for c in self.cond:
+            if state & c.pre_mask == c.pre_mask and not state & c.neg_mask:
+                add |= c.add_mask
+                delete |= c.del_mask
+        return (state & ~delete) | add
+
+    def __str__(self) -> str:
+        return "(" + " ".join((self.name,) + self.args) + ")"
+
+
+@dataclass(frozen=True)
+class AxiomRule:
+    """``head`` holds when every fact of ``pre`` holds and none of ``neg``."""
+
+    head: int
+    pre: tuple[int, ...]
+    neg: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class GroundTask:
+    """A grounded task. ``strata`` lists the axiom rules by stratum, lowest first."""
+
+    facts: tuple[str, ...]
+    init: int
+    goal_pos: tuple[int, ...]
+    goal_neg: tuple[int, ...]
+    operators: tuple[Operator, ...]
+    strata: tuple[tuple[AxiomRule, ...], ...] = ()
+    goal_pos_mask: int = field(init=False, repr=False, compare=False)
+    goal_neg_mask: int = field(init=False, repr=False, compare=False)
+    derived_mask: int = field(init=False, repr=False, compare=False)
+    _triggers: tuple = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "goal_pos_mask", mask_of(self.goal_pos))
+        object.__setattr__(self, "goal_neg_mask", mask_of(self.goal_neg))
+        derived = {r.head for stratum in self.strata for r in stratum}
+        object.__setattr__(self, "derived_mask", mask_of(derived))
+        triggers = []
+        for stratum in self.strata:
+            heads = {r.head for r in stratum}
+            by_fact: dict[int, list[tuple[int, int, int]]] = {}
+            rules = []
+            for r in stratum:
+                entry = (mask_of(r.pre), mask_of(r.neg), 1 << r.head)
+                rules.append(entry)
+                for f in r.pre:
+                    if f in heads:
+                        by_fact.setdefault(f, []).append(entry)
+            triggers.append((tuple(rules), by_fact))
+        object.__setattr__(self, "_triggers", tuple(triggers))
+
+    @property
+    def has_axioms(self) -> bool:
+        return bool(self.strata)
+
+    @property
+    def unit_cost(self) -> bool:
+        return all(o.cost == 1 for o in self.operators)
+
+    def is_goal(self, state: int) -> bool:
+        return state & self.goal_pos_mask == self.goal_pos_mask and not state & self.goal_neg_mask
+
+    def derive(self, state: int) -> int:
+        """``state`` with its derived facts recomputed from its basic facts, stratum by stratum."""
+        if not self.strata:
+            return state
+        state &= ~self.derived_mask
+        for rules, by_fact in self._triggers:
+            new = []
+            for pre, neg, head in rules:
+                if state & pre == pre and not state & neg and not state & head:
+                    state |= head
+                    new.append(head)
+            while new and by_fact:
+                head = new.pop()
+                for pre, neg, h2 in by_fact.get(head.bit_length() - 1, ()):
+                    if not state & h2 and state & pre == pre and not state & neg:
+                        state |= h2
+                        new.append(h2)
+        return state
+
+    def successor(self, state: int, op: Operator) -> int:
+        return self.derive(op.apply_basic(state))
+
+    def initial_state(self) -> int:
+        return self.derive(self.init)
+
+    def fact_names(self, state: int) -> list[str]:
+        return [self.facts[i] for i in facts_of(state)]

@@ -1,0 +1,1 @@
+"""tamp: task and motion planning with PDDL and streams."""

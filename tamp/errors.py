@@ -1,0 +1,74 @@
+"""The one error root of tamp, and source locations.
+
+Every error a user can provoke is a :class:`TampError`. Errors about text the
+user wrote carry a :class:`SourceLocation`; :meth:`TampError.format` renders
+them as ``file:line:col: message`` followed by the offending source line.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class SourceLocation:
+    """A position in a source text (1-based line and column)."""
+
+    file: str
+    line: int
+    column: int
+    source_line: str = ""
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.column}"
+
+
+class TampError(Exception):
+    """Root of every error raised by tamp on bad input or bad user code."""
+
+    exit_code = 3
+
+    def __init__(
+        self,
+        message: str,
+        location: SourceLocation | None = None,
+        found: str | None = None,
+        expected: str | None = None,
+    ) -> None:
+        super().__init__(message)
+        self.message = message
+        self.location = location
+        self.found = found
+        self.expected = expected
+
+    def format(self) -> str:
+        """The full, human-readable message: location, text found, what was expected."""
+        head = f"{self.location}: " if self.location else ""
+        parts = [f"{head}error: {self.message}"]
+        if self.found is not None:
+            parts.append(f"  found: {self.found}")
+        if self.expected is not None:
+            parts.append(f"  expected: {self.expected}")
+        if self.location and self.location.source_line:
+            line = self.location.source_line.rstrip("\n").expandtabs(1)
+            parts.append(f"  | {line}")
+            parts.append("  | " + " " * (self.location.column - 1) + "^")
+        return "\n".join(parts)
+
+    def __str__(self) -> str:
+        return self.format()
+
+
+class PDDLError(TampError):
+    """A syntax or semantic error in a PDDL domain, problem or stream file."""
+
+
+class UnsupportedFeatureError(PDDLError):
+    """A PDDL requirement or construct that tamp does not support."""
+
+
+class ProblemDefinitionError(TampError):
+    """An error in a problem.py definition (init, goal, streams)."""
+
+
+class StreamError(TampError):
+    """A user stream misbehaved: raised, wrong arity, unhashable output, ..."""

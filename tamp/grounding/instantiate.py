@@ -1,0 +1,228 @@
+"""Ground a normalized task into a :class:`~tamp.planners.task.GroundTask`.
+
+Only what relaxed reachability finds is instantiated; static facts are
+checked at grounding time and compiled away; conditional effects and axiom
+rules are kept as they are.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+from tamp.errors import PDDLError
+from tamp.grounding.normalize import GOAL_PREDICATE, Lit, NormalTask
+from tamp.grounding.reachability import Reachability, Rule
+from tamp.planners.task import AxiomRule, CondEffect, GroundTask, Operator
+
+
+@dataclass(frozen=True)
+class Grounding:
+    """The grounded task, the goal atoms no action can reach, and grounding statistics."""
+
+    task: GroundTask
+    unreachable_goals: tuple[str, ...]
+    reachable_atoms: int
+    time: float
+
+
+def atom_name(pred: str, args: tuple[str, ...]) -> str:
+    return "(" + " ".join((pred,) + args) + ")"
+
+
+def stratify(task: NormalTask) -> dict[str, int]:
+    """Strata of the derived predicates; raises if negation is not stratified."""
+    derived = task.derived_predicates
+    level = {p: 0 for p in derived}
+    limit = len(derived) + 1
+    changed = True
+    while changed:
+        changed = False
+        for ax in task.axioms:
+            head = ax.head.predicate
+            for lit in ax.body:
+                if lit.predicate in derived:
+                    need = level[lit.predicate] + (1 if lit.negated else 0)
+                    if level[head] < need:
+                        level[head] = need
+                        changed = True
+                        if need > limit:
+                            shown = head if not head.startswith(("aux@", GOAL_PREDICATE)) else lit.predicate
+                            raise PDDLError(f"derived predicates are not stratified: '{shown}' depends on its own negation")
+    return level
+
+
+def ground(task: NormalTask) -> Grounding:
+    """Instantiate the reachable part of ``task``."""
+    start = time.perf_counter()
+    variable_preds = task.fluent_predicates | task.derived_predicates
+    init = set(task.init)
+    for tpred, objs in task.objects_by_type.items():
+        init.update((tpred, o) for o in objs)
+
+    def is_fluent(lit: Lit) -> bool:
+        return lit.predicate in variable_preds
+
+    def split(lits: tuple[Lit, ...]) -> tuple[tuple[Lit, ...], tuple[Lit, ...]]:
+        body = tuple(l for l in lits if not l.negated and l.predicate != "=")
+        constraints = tuple(l for l in lits if l.predicate == "=" or (l.negated and not is_fluent(l)))
+        return body, constraints
+
+    rules = []
+    complex_effects: dict[int, list[int]] = {}
+    for ai, a in enumerate(task.actions):
+        body, cons = split(a.precondition)
+        simple = [e for e in a.effects if not e.params and not e.condition]
+        heads = tuple(e.atom for e in simple if not e.delete)
+        rules.append(Rule(("a", ai), a.variables, body, cons, heads))
+        for ei, e in enumerate(a.effects):
+            if e.params or e.condition:
+                complex_effects.setdefault(ai, []).append(ei)
+                ebody, econs = split(e.condition)
+                rules.append(Rule(("e", ai, ei), a.variables + e.params, body + ebody, cons + econs,
+                                  () if e.delete else (e.atom,)))
+    for xi, ax in enumerate(task.axioms):
+        body, cons = split(ax.body)
+        rules.append(Rule(("x", xi), ax.variables, body, cons, (ax.head,)))
+
+    reach = Reachability(rules, init, lambda atom: atom in init)
+    reach.run()
+
+    atoms = sorted((p,) + args for p in variable_preds for args in reach.atoms.get(p, ()))
+    fact_id = {a: i for i, a in enumerate(atoms)}
+
+    def ground_lit(lit: Lit, b: dict[str, str]) -> tuple[str, ...]:
+        return (lit.predicate,) + tuple(b.get(x, x) for x in lit.args)
+
+    def ids(lits: tuple[Lit, ...], b: dict[str, str]) -> tuple[list[int], list[int]]:
+        pos, neg = [], []
+        for l in lits:
+            if l.predicate == "=" or not is_fluent(l):
+                continue
+            atom = ground_lit(l, b)
+            fid = fact_id.get(atom)
+            if l.negated:
+                if fid is not None:
+                    neg.append(fid)
+            elif fid is None:
+                raise AssertionError(f"unreachable precondition {atom} in a reachable instance")
+            else:
+                pos.append(fid)
+        return sorted(set(pos)), sorted(set(neg))
+
+    operators = []
+    seen_ops = set()
+    for ai, a in enumerate(task.actions):
+        nvars = len(a.variables)
+        effect_bindings: dict[tuple[str, ...], list[tuple[int, tuple[str, ...]]]] = {}
+        for ei in complex_effects.get(ai, ()):
+            for values in reach.fired[("e", ai, ei)]:
+                effect_bindings.setdefault(values[:nvars], []).append((ei, values))
+        for values in sorted(reach.fired[("a", ai)]):
+            b = dict(zip(a.variables, values))
+            pre, neg = ids(a.precondition, b)
+            add, delete = set(), set()
+            conds = []
+            for e in a.effects:
+                if e.params or e.condition:
+                    continue
+                fid = fact_id.get(ground_lit(e.atom, b))
+                if fid is not None:
+                    (delete if e.delete else add).add(fid)
+            for ei, evalues in sorted(effect_bindings.get(values, ())):
+                e = a.effects[ei]
+                eb = dict(zip(a.variables + e.params, evalues))
+                fid = fact_id.get(ground_lit(e.atom, eb))
+                if fid is None:
+                    continue
+                cpre, cneg = ids(e.condition, eb)
+                cpre = [f for f in cpre if f not in pre]
+                if not cpre and not cneg:
+                    (delete if e.delete else add).add(fid)
+                else:
+                    conds.append(CondEffect(tuple(cpre), tuple(cneg), () if e.delete else (fid,),
+                                            (fid,) if e.delete else ()))
+            cost = action_cost(a.costs, b, task) if task.metric else 1.0
+            args = tuple(b[p] for p in a.params)
+            op = Operator(a.name, args, tuple(pre), tuple(neg), tuple(sorted(add)),
+                          tuple(sorted(delete)), merge_conditional(conds), cost)
+            key = (op.name, op.args, op.pre, op.neg, op.add, op.delete, op.cond)
+            if key not in seen_ops:
+                seen_ops.add(key)
+                operators.append(op)
+
+    levels = stratify(task)
+    nstrata = max(levels.values(), default=-1) + 1
+    strata: list[list[AxiomRule]] = [[] for _ in range(nstrata)]
+    seen_rules = set()
+    for xi, ax in enumerate(task.axioms):
+        for values in sorted(reach.fired[("x", xi)]):
+            b = dict(zip(ax.variables, values))
+            head = fact_id[ground_lit(ax.head, b)]
+            pre, neg = ids(ax.body, b)
+            rule = AxiomRule(head, tuple(pre), tuple(neg))
+            if rule not in seen_rules:
+                seen_rules.add(rule)
+                strata[levels[ax.head.predicate]].append(rule)
+
+    goal_pos, goal_neg, unreachable = [], [], []
+    for lit in task.goal:
+        atom = (lit.predicate,) + lit.args
+        if lit.predicate == "=":
+            if (lit.args[0] == lit.args[1]) == lit.negated:
+                unreachable.append(atom_name("=", lit.args) if not lit.negated else f"(not {atom_name('=', lit.args)})")
+            continue
+        if not is_fluent(lit):
+            if (atom in init) == lit.negated:
+                unreachable.append(atom_name(lit.predicate, lit.args) if not lit.negated
+                                   else f"(not {atom_name(lit.predicate, lit.args)})")
+            continue
+        fid = fact_id.get(atom)
+        if lit.negated:
+            if fid is not None:
+                goal_neg.append(fid)
+        elif fid is None:
+            unreachable.append(atom_name(lit.predicate, lit.args))
+        else:
+            goal_pos.append(fid)
+
+    init_mask = 0
+    for atom in task.init:
+        fid = fact_id.get(atom)
+        if fid is not None and atom[0] in task.fluent_predicates:
+            init_mask |= 1 << fid
+    ground_task = GroundTask(
+        facts=tuple(atom_name(a[0], a[1:]) for a in atoms),
+        init=init_mask,
+        goal_pos=tuple(sorted(set(goal_pos))),
+        goal_neg=tuple(sorted(set(goal_neg))),
+        operators=tuple(operators),
+        strata=tuple(tuple(s) for s in strata if s),
+    )
+    total = sum(len(v) for v in reach.atoms.values())
+    return Grounding(ground_task, tuple(unreachable), total, time.perf_counter() - start)
+
+
+def merge_conditional(conds: list[CondEffect]) -> tuple[CondEffect, ...]:
+    """Join conditional effects that share a condition."""
+    merged: dict[tuple, tuple[set[int], set[int]]] = {}
+    for c in conds:
+        add, delete = merged.setdefault((c.pre, c.neg), (set(), set()))
+        add.update(c.add)
+        delete.update(c.delete)
+    return tuple(CondEffect(pre, neg, tuple(sorted(a)), tuple(sorted(d)))
+                 for (pre, neg), (a, d) in sorted(merged.items()))
+
+
+def action_cost(costs: tuple, b: dict[str, str], task: NormalTask) -> float:
+    total = 0.0
+    for c in costs:
+        if isinstance(c, float):
+            total += c
+        else:
+            key = (c.predicate,) + tuple(b.get(x, x) for x in c.args)
+            value = task.function_values.get(key)
+            if value is None:
+                raise PDDLError(f"no value for {atom_name(key[0], key[1:])} in :init, but a reachable action uses it",
+                                c.loc, expected=f"(= {atom_name(key[0], key[1:])} NUMBER) in :init")
+            total += value
+    return total

@@ -1,0 +1,305 @@
+"""Normalize a lifted domain and problem into conjunctive rules.
+
+Conditions are put in negation normal form; ``forall`` becomes the negation
+of a fresh derived predicate (``forall x: phi`` is ``not exists x: not phi``);
+disjunctions are split (several actions, effects or rules), and ``exists``
+turns into extra variables. Types become static unary literals. The result
+has only conjunctions of literals, ready for grounding.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from itertools import count, product
+
+from tamp.errors import PDDLError
+from tamp.pddl.formulas import (
+    And, AndEffect, Atom, Effect, Exists, ForAll, ForAllEffect, Formula, Imply, Increase, Literal,
+    Not, Or, Truth, TypedVar, When, free_variables,
+)
+from tamp.pddl.model import Domain, Problem
+
+#: Disjunctive normal forms larger than this get auxiliary derived predicates.
+MAX_DNF = 32
+TYPE_PREFIX = "type@"
+AUX_PREFIX = "aux@"
+GOAL_PREDICATE = "goal@"
+
+
+@dataclass(frozen=True)
+class Lit:
+    """A literal in a normalized conjunction; ``predicate == '='`` is (in)equality."""
+
+    predicate: str
+    args: tuple[str, ...]
+    negated: bool = False
+
+
+@dataclass(frozen=True)
+class NormEffect:
+    params: tuple[str, ...]          # forall variables (beyond the action's)
+    condition: tuple[Lit, ...]
+    atom: Lit                        # positive atom; ``delete`` says which way
+    delete: bool
+
+
+@dataclass(frozen=True)
+class NormAction:
+    name: str
+    params: tuple[str, ...]          # the action's own parameters, shown in plans
+    variables: tuple[str, ...]       # params + variables from existential preconditions
+    precondition: tuple[Lit, ...]
+    effects: tuple[NormEffect, ...]
+    costs: tuple[float | Atom, ...]
+
+
+@dataclass(frozen=True)
+class NormAxiom:
+    head: Lit
+    variables: tuple[str, ...]
+    body: tuple[Lit, ...]
+
+
+@dataclass(frozen=True)
+class NormalTask:
+    actions: tuple[NormAction, ...]
+    axioms: tuple[NormAxiom, ...]
+    goal: tuple[Lit, ...]
+    objects_by_type: dict[str, tuple[str, ...]]
+    init: frozenset[tuple[str, ...]]
+    function_values: dict[tuple[str, ...], float]
+    fluent_predicates: frozenset[str]
+    derived_predicates: frozenset[str]
+    metric: bool
+
+
+def type_literal(types: tuple[str, ...], var: str) -> Lit | None:
+    """The static literal stating that ``var`` has one of ``types``."""
+    if len(types) == 1:
+        return Lit(TYPE_PREFIX + types[0], (var,))
+    return Lit(TYPE_PREFIX + "|".join(sorted(types)), (var,))
+
+
+class Normalizer:
+    def __init__(self, domain: Domain, problem: Problem) -> None:
+        self.domain = domain
+        self.problem = problem
+        self.axioms: list[NormAxiom] = []
+        self.fresh = count()
+        self.type_unions: set[tuple[str, ...]] = set()
+        self.var_types: dict[str, tuple[str, ...]] = {}
+
+    # -- formulas ---------------------------------------------------------
+    def nnf(self, f: Formula, negate: bool = False) -> Formula:
+        if isinstance(f, Atom):
+            return Not(f) if negate else f
+        if isinstance(f, Truth):
+            return Or(()) if negate else And(())
+        if isinstance(f, Not):
+            return self.nnf(f.part, not negate)
+        if isinstance(f, And):
+            parts = tuple(self.nnf(p, negate) for p in f.parts)
+            return Or(parts) if negate else And(parts)
+        if isinstance(f, Or):
+            parts = tuple(self.nnf(p, negate) for p in f.parts)
+            return And(parts) if negate else Or(parts)
+        if isinstance(f, Imply):
+            return self.nnf(Or((Not(f.antecedent), f.consequent)), negate)
+        if isinstance(f, Exists):
+            body = self.nnf(f.body, negate)
+            return ForAll(f.params, body) if negate else Exists(f.params, body)
+        if isinstance(f, ForAll):
+            body = self.nnf(f.body, negate)
+            return Exists(f.params, body) if negate else ForAll(f.params, body)
+        raise TypeError(f)
+
+    def rename(self, params: tuple[TypedVar, ...]) -> tuple[dict[str, str], tuple[TypedVar, ...]]:
+        mapping = {}
+        fresh = []
+        for p in params:
+            new = f"{p.name}@{next(self.fresh)}"
+            mapping[p.name] = new
+            fresh.append(TypedVar(new, p.types))
+        return mapping, tuple(fresh)
+
+    def dnf(self, f: Formula, bound: dict[str, str]) -> list[tuple[tuple[TypedVar, ...], tuple[Lit, ...]]]:
+        """Disjuncts of an NNF formula: (extra variables, literals)."""
+        if isinstance(f, Atom):
+            return [((), (Lit(f.predicate, tuple(bound.get(a, a) for a in f.args)),))]
+        if isinstance(f, Not):
+            a = f.part
+            assert isinstance(a, Atom)
+            return [((), (Lit(a.predicate, tuple(bound.get(x, x) for x in a.args), True),))]
+        if isinstance(f, Or):
+            out = []
+            for p in f.parts:
+                out.extend(self.dnf(p, bound))
+            return out
+        if isinstance(f, Exists):
+            mapping, fresh = self.rename(f.params)
+            inner = self.dnf(f.body, {**bound, **mapping})
+            types = tuple(type_literal(v.types, v.name) for v in fresh)
+            return [(fresh + vs, types + lits) for vs, lits in inner]
+        if isinstance(f, ForAll):
+            # forall x: phi  ==  not aux(free), with aux(free) :- exists x: not phi
+            free = sorted(bound.get(v, v) for v in free_variables(f))
+            renamed = substitute(f, bound)
+            assert isinstance(renamed, ForAll)
+            name = AUX_PREFIX + str(next(self.fresh))
+            self.add_axiom(name, tuple(free), Exists(renamed.params, Not(renamed.body)))
+            return [((), (Lit(name, tuple(free), True),))]
+        if isinstance(f, And):
+            parts = [self.dnf(p, bound) for p in f.parts]
+            size = 1
+            for p in parts:
+                size *= len(p)
+            if size > MAX_DNF:
+                parts = [p if len(p) == 1 else [self.aux_for(sub, bound)] for p, sub in zip(parts, f.parts)]
+            out = []
+            for combo in product(*parts):
+                vs = tuple(v for c in combo for v in c[0])
+                lits = tuple(l for c in combo for l in c[1])
+                out.append((vs, lits))
+            return out
+        raise TypeError(f)
+
+    def aux_for(self, f: Formula, bound: dict[str, str]) -> tuple[tuple[TypedVar, ...], tuple[Lit, ...]]:
+        """A fresh derived predicate equivalent to ``f``, to keep DNFs small."""
+        free = sorted(bound.get(v, v) for v in free_variables(f))
+        name = AUX_PREFIX + str(next(self.fresh))
+        self.add_axiom(name, tuple(free), substitute(f, bound))
+        return ((), (Lit(name, tuple(free)),))
+
+    def add_axiom(self, name: str, head_vars: tuple[str, ...], body: Formula) -> None:
+        """Add rules ``name(head_vars) :- body`` (body in NNF, free variables = head_vars)."""
+        types = tuple(type_literal(self.var_types.get(v, ("object",)), v) for v in head_vars)
+        for extra, lits in self.dnf(self.nnf(body), {}):
+            for v in extra:
+                self.var_types[v.name] = v.types
+            self.axioms.append(NormAxiom(Lit(name, head_vars), head_vars + tuple(v.name for v in extra),
+                                         types + lits))
+
+    def conjunctions(self, f: Formula, params: tuple[TypedVar, ...]) -> list[tuple[tuple[TypedVar, ...], tuple[Lit, ...]]]:
+        for p in params:
+            self.var_types[p.name] = p.types
+        out = self.dnf(self.nnf(f), {})
+        for extra, _ in out:
+            for v in extra:
+                self.var_types[v.name] = v.types
+        return out
+
+    # -- effects ----------------------------------------------------------
+    def effects(self, e: Effect, params: tuple[TypedVar, ...], cond: tuple[Lit, ...],
+                out: list[NormEffect], costs: list[float | Atom], conditional: bool) -> None:
+        if isinstance(e, AndEffect):
+            for p in e.parts:
+                self.effects(p, params, cond, out, costs, conditional)
+        elif isinstance(e, Literal):
+            out.append(NormEffect(tuple(p.name for p in params), cond,
+                                  Lit(e.atom.predicate, e.atom.args), e.negated))
+        elif isinstance(e, When):
+            for extra, lits in self.conjunctions(e.condition, params):
+                self.effects(e.effect, params + extra, cond + lits, out, costs, True)
+        elif isinstance(e, ForAllEffect):
+            mapping, fresh = self.rename(e.params)
+            for v in fresh:
+                self.var_types[v.name] = v.types
+            types = tuple(type_literal(v.types, v.name) for v in fresh)
+            self.effects(rename_effect(e.effect, mapping), params + fresh, cond + types, out, costs, conditional)
+        elif isinstance(e, Increase):
+            if conditional:
+                raise PDDLError("conditional action costs are not supported", None,
+                                found=str(e.amount), expected="(increase (total-cost) ...) outside when/forall")
+            costs.append(e.amount)
+        else:
+            raise TypeError(e)
+
+    # -- the whole task ---------------------------------------------------
+    def run(self) -> NormalTask:
+        d, p = self.domain, self.problem
+        actions = []
+        for a in d.actions:
+            effs: list[NormEffect] = []
+            costs: list[float | Atom] = []
+            for v in a.params:
+                self.var_types[v.name] = v.types
+            self.effects(a.effect, (), (), effs, costs, False)
+            ptypes = tuple(type_literal(v.types, v.name) for v in a.params)
+            for extra, lits in self.conjunctions(a.precondition, a.params):
+                variables = tuple(v.name for v in a.params) + tuple(v.name for v in extra)
+                actions.append(NormAction(a.name, tuple(v.name for v in a.params), variables,
+                                          ptypes + lits, tuple(effs), tuple(costs)))
+        for ax in d.axioms:
+            for v in ax.params:
+                self.var_types[v.name] = v.types
+            mapping = {v.name: v.name for v in ax.params}
+            head_vars = tuple(mapping[v.name] for v in ax.params)
+            self.add_axiom(ax.head, head_vars, ax.body)
+        goal_conj = self.conjunctions(p.goal, ())
+        if len(goal_conj) == 1 and not goal_conj[0][0]:
+            goal = goal_conj[0][1]
+        else:
+            self.add_axiom(GOAL_PREDICATE, (), p.goal)
+            goal = (Lit(GOAL_PREDICATE, ()),)
+        used = {l.predicate for a in actions for l in a.precondition}
+        used |= {l.predicate for a in actions for e in a.effects for l in e.condition}
+        used |= {l.predicate for ax in self.axioms for l in ax.body}
+        objects_by_type = self.objects_by_type({u for u in used if u.startswith(TYPE_PREFIX)})
+        fluents = frozenset(e.atom.predicate for a in actions for e in a.effects)
+        derived = frozenset(ax.head.predicate for ax in self.axioms)
+        init = frozenset((a.predicate,) + a.args for a in p.init)
+        return NormalTask(tuple(actions), tuple(self.axioms), goal, objects_by_type, init,
+                          dict(p.function_values), fluents, derived, p.metric)
+
+    def objects_by_type(self, used: set[str]) -> dict[str, tuple[str, ...]]:
+        by_type: dict[str, list[str]] = {}
+        for obj, t in self.problem.objects.items():
+            for anc in self.domain.types.ancestors(t):
+                by_type.setdefault(anc, []).append(obj)
+        result = {TYPE_PREFIX + t: tuple(objs) for t, objs in by_type.items()}
+        for name in used:
+            if name not in result:
+                members = name[len(TYPE_PREFIX):].split("|")
+                result[name] = tuple(dict.fromkeys(o for m in members for o in by_type.get(m, ())))
+        return result
+
+
+def substitute(f: Formula, bound: dict[str, str]) -> Formula:
+    """``f`` with free variables renamed by ``bound``."""
+    if not bound:
+        return f
+    if isinstance(f, Atom):
+        return Atom(f.predicate, tuple(bound.get(a, a) for a in f.args), f.loc)
+    if isinstance(f, Truth):
+        return f
+    if isinstance(f, Not):
+        return Not(substitute(f.part, bound))
+    if isinstance(f, (And, Or)):
+        return type(f)(tuple(substitute(p, bound) for p in f.parts))
+    if isinstance(f, Imply):
+        return Imply(substitute(f.antecedent, bound), substitute(f.consequent, bound))
+    if isinstance(f, (Exists, ForAll)):
+        inner = {k: v for k, v in bound.items() if k not in {p.name for p in f.params}}
+        return type(f)(f.params, substitute(f.body, inner))
+    raise TypeError(f)
+
+
+def rename_effect(e: Effect, mapping: dict[str, str]) -> Effect:
+    if isinstance(e, AndEffect):
+        return AndEffect(tuple(rename_effect(p, mapping) for p in e.parts))
+    if isinstance(e, Literal):
+        return Literal(Atom(e.atom.predicate, tuple(mapping.get(a, a) for a in e.atom.args)), e.negated)
+    if isinstance(e, When):
+        return When(substitute(e.condition, mapping), rename_effect(e.effect, mapping))
+    if isinstance(e, ForAllEffect):
+        inner = {k: v for k, v in mapping.items() if k not in {p.name for p in e.params}}
+        return ForAllEffect(e.params, rename_effect(e.effect, inner))
+    if isinstance(e, Increase):
+        if isinstance(e.amount, Atom):
+            return Increase(Atom(e.amount.predicate, tuple(mapping.get(a, a) for a in e.amount.args)))
+        return e
+    raise TypeError(e)
+
+
+def normalize(domain: Domain, problem: Problem) -> NormalTask:
+    """Normalize ``domain`` and ``problem`` into conjunctive actions, effects and rules."""
+    return Normalizer(domain, problem).run()

@@ -1,0 +1,142 @@
+"""Lifted conditions and effects of PDDL, as frozen dataclasses.
+
+Terms are strings: variables start with ``?``; everything else is a constant
+or object name (lower case). Source locations are kept for error messages but
+take no part in equality or hashing.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Union
+
+from tamp.errors import SourceLocation
+
+
+@dataclass(frozen=True)
+class TypedVar:
+    """A parameter ``?x - type``; ``types`` has several names for ``(either ...)``."""
+
+    name: str
+    types: tuple[str, ...] = ("object",)
+
+
+@dataclass(frozen=True)
+class Atom:
+    """An atomic formula ``(pred t1 ... tn)``; ``=`` is equality."""
+
+    predicate: str
+    args: tuple[str, ...]
+    loc: SourceLocation | None = field(default=None, compare=False, repr=False)
+
+    def __str__(self) -> str:
+        return "(" + " ".join((self.predicate,) + self.args) + ")"
+
+
+@dataclass(frozen=True)
+class Truth:
+    """The empty conjunction."""
+
+
+@dataclass(frozen=True)
+class Not:
+    part: "Formula"
+
+
+@dataclass(frozen=True)
+class And:
+    parts: tuple["Formula", ...]
+
+
+@dataclass(frozen=True)
+class Or:
+    parts: tuple["Formula", ...]
+
+
+@dataclass(frozen=True)
+class Imply:
+    antecedent: "Formula"
+    consequent: "Formula"
+
+
+@dataclass(frozen=True)
+class Exists:
+    params: tuple[TypedVar, ...]
+    body: "Formula"
+
+
+@dataclass(frozen=True)
+class ForAll:
+    params: tuple[TypedVar, ...]
+    body: "Formula"
+
+
+Formula = Union[Atom, Truth, Not, And, Or, Imply, Exists, ForAll]
+
+
+@dataclass(frozen=True)
+class Literal:
+    """An add (``negated=False``) or delete effect of one atom."""
+
+    atom: Atom
+    negated: bool = False
+
+
+@dataclass(frozen=True)
+class Increase:
+    """``(increase (total-cost) X)``: X is a number or a function term."""
+
+    amount: float | Atom
+
+
+@dataclass(frozen=True)
+class AndEffect:
+    parts: tuple["Effect", ...]
+
+
+@dataclass(frozen=True)
+class When:
+    condition: Formula
+    effect: "Effect"
+
+
+@dataclass(frozen=True)
+class ForAllEffect:
+    params: tuple[TypedVar, ...]
+    effect: "Effect"
+
+
+Effect = Union[Literal, Increase, AndEffect, When, ForAllEffect]
+
+
+def free_variables(formula: Formula) -> frozenset[str]:
+    """The variables of ``formula`` not bound by a quantifier inside it."""
+    if isinstance(formula, Atom):
+        return frozenset(a for a in formula.args if a.startswith("?"))
+    if isinstance(formula, Truth):
+        return frozenset()
+    if isinstance(formula, Not):
+        return free_variables(formula.part)
+    if isinstance(formula, (And, Or)):
+        return frozenset().union(*(free_variables(p) for p in formula.parts))
+    if isinstance(formula, Imply):
+        return free_variables(formula.antecedent) | free_variables(formula.consequent)
+    if isinstance(formula, (Exists, ForAll)):
+        return free_variables(formula.body) - {p.name for p in formula.params}
+    raise TypeError(formula)
+
+
+def atoms_of(formula: Formula) -> list[Atom]:
+    """All atoms in ``formula``, in order."""
+    if isinstance(formula, Atom):
+        return [formula]
+    if isinstance(formula, Truth):
+        return []
+    if isinstance(formula, Not):
+        return atoms_of(formula.part)
+    if isinstance(formula, (And, Or)):
+        return [a for p in formula.parts for a in atoms_of(p)]
+    if isinstance(formula, Imply):
+        return atoms_of(formula.antecedent) + atoms_of(formula.consequent)
+    if isinstance(formula, (Exists, ForAll)):
+        return atoms_of(formula.body)
+    raise TypeError(formula)
