@@ -169,3 +169,16 @@ class GroundTask:
 
     def fact_names(self, state: int) -> list[str]:
         return [self.facts[i] for i in facts_of(state)]
+
+
+def check_plan(task: GroundTask, plan: tuple[int, ...]) -> str | None:
+    """Replay ``plan`` on ``task``: None if every step applies and the goal holds, else why not."""
+    state = task.initial_state()
+    for step, i in enumerate(plan):
+        op = task.operators[i]
+        if not op.applicable(state):
+            return f"step {step + 1} {op} is not applicable"
+        state = task.successor(state, op)
+    if not task.is_goal(state):
+        return "the goal does not hold at the end of the plan"
+    return None

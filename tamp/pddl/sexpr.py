@@ -105,7 +105,32 @@ def parse_sexprs(text: str, filename: str = "<string>") -> list[SExpr]:
     if stack:
         start, items = stack[-1]
         first = short(items[0]) if items else ""
-        raise PDDLError(
-            "unbalanced parentheses: '(' is never closed",
-            start, found=f"({first} ..." if first else "(", expected="a matching ')' before the end of the file")
+        message = "unbalanced parentheses: '(' is never closed"
+        misplaced = find_misplaced_section(stack[0][1])
+        if misplaced is not None:
+            parent, child = misplaced
+            message += (f"; {short(child[0])} at line {child.loc.line} is inside the list opened at "
+                        f"{parent.loc.line}:{parent.loc.column}, which is probably missing its ')'")
+            start, first = parent.loc, short(parent[0]) if len(parent) else ""
+        raise PDDLError(message, start, found=f"({first} ..." if first else "(",
+                        expected="a matching ')' before the end of the file")
     return top
+
+
+SECTION_KEYWORDS = frozenset({
+    ":requirements", ":types", ":constants", ":predicates", ":functions", ":action", ":derived",
+    ":objects", ":init", ":goal", ":metric", ":stream", ":function", ":predicate",
+})
+
+
+def find_misplaced_section(items: list[SExpr]) -> tuple[SList, SList] | None:
+    """A section such as (:action ...) nested inside another section, the usual sign of a missing ')'."""
+    todo = [x for x in items if isinstance(x, SList)]
+    while todo:
+        parent = todo.pop(0)
+        for child in parent.items[1:]:
+            if isinstance(child, SList):
+                if child.items and isinstance(child[0], Atom) and child[0].name in SECTION_KEYWORDS:
+                    return parent, child
+                todo.append(child)
+    return None

@@ -1,0 +1,146 @@
+"""The ``tamp`` command line: ``tamp solve``.
+
+Exit codes: 0 solved, 1 unsolvable, 2 bad input, 3 out of budget,
+130 interrupted, 70 internal error. Results go to stdout; messages, progress
+and errors to stderr.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import math
+import sys
+import traceback
+from pathlib import Path
+from typing import Any, Sequence
+
+from tamp.errors import TampError
+from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, HEURISTICS, SEARCHES
+from tamp.status import EXIT_INTERNAL_ERROR, Status
+
+DOMAINS_DIR = Path(__file__).resolve().parent.parent / "domains"
+DEFAULT_PROBLEM = DOMAINS_DIR / "blocksworld"
+
+
+def positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got '{text}'") from None
+    if math.isnan(value) or value < 0:
+        raise argparse.ArgumentTypeError(f"expected a number >= 0, got '{text}'")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="tamp", description="Task and motion planning with PDDL and streams.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    solve = sub.add_parser("solve", help="solve a problem and print the plan",
+                           description="Solve DIR (domain.pddl + problem.pddl) or DOMAIN.pddl PROBLEM.pddl; "
+                                       "with no files, the bundled default problem.")
+    solve.add_argument("files", nargs="*", help="DIR, or DOMAIN.pddl PROBLEM.pddl")
+    solve.add_argument("--search", default=DEFAULT_SEARCH, choices=sorted(SEARCHES), help="search algorithm")
+    solve.add_argument("--heuristic", default=DEFAULT_HEURISTIC, choices=sorted(HEURISTICS), help="heuristic")
+    solve.add_argument("--weight", type=positive_float, default=None, help="heuristic weight w (inf for greedy)")
+    solve.add_argument("--max-time", type=positive_float, default=math.inf, help="time budget in seconds")
+    solve.add_argument("--max-expansions", type=positive_float, default=math.inf, help="expansion budget")
+    solve.add_argument("--json", action="store_true", help="print exactly one JSON object on stdout")
+    solve.add_argument("--no-validate", action="store_true", help="skip the independent plan validation")
+    solve.add_argument("-v", "--verbose", action="count", default=0, help="more messages on stderr")
+    solve.add_argument("-q", "--quiet", action="store_true", help="only errors on stderr")
+    return parser
+
+
+def resolve_files(files: Sequence[str]) -> tuple[Path, Path]:
+    if not files:
+        return DEFAULT_PROBLEM / "domain.pddl", DEFAULT_PROBLEM / "problem.pddl"
+    if len(files) == 1:
+        folder = Path(files[0])
+        if not folder.is_dir():
+            raise TampError(f"not a directory: {folder}", expected="DIR, or DOMAIN.pddl PROBLEM.pddl")
+        missing = [n for n in ("domain.pddl", "problem.pddl") if not (folder / n).is_file()]
+        if missing:
+            raise TampError(f"{folder} has no {' or '.join(missing)}",
+                            expected="a folder with domain.pddl and problem.pddl")
+        return folder / "domain.pddl", folder / "problem.pddl"
+    if len(files) == 2:
+        return Path(files[0]), Path(files[1])
+    raise TampError(f"expected at most 2 files, got {len(files)}", expected="DIR, or DOMAIN.pddl PROBLEM.pddl")
+
+
+def format_number(x: float | None) -> str:
+    if x is None:
+        return "null"
+    return str(int(x)) if float(x).is_integer() else f"{x:g}"
+
+
+def emit(result: Any, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps(result.to_json(), default=str))
+        return
+    if result.plan is not None:
+        for step in result.plan:
+            print(step)
+        print(f"; cost = {format_number(result.cost)}")
+
+
+def cmd_solve(args: argparse.Namespace) -> int:
+    from tamp.planning import plan_pddl
+
+    domain, problem = resolve_files(args.files)
+    result = plan_pddl(domain, problem, search=args.search, heuristic=args.heuristic, weight=args.weight,
+                       max_time=args.max_time, max_expansions=args.max_expansions,
+                       validate=not args.no_validate)
+    emit(result, args.json)
+    if result.status is not Status.SOLVED:
+        logging.getLogger("tamp").warning("%s: %s", result.status.value, result.message)
+    else:
+        logging.getLogger("tamp").info("solved: %d steps, cost %s, %.3fs", len(result.plan),
+                                       format_number(result.cost), result.stats.get("total_time", 0))
+    return result.status.exit_code
+
+
+def setup_logging(verbose: int, quiet: bool) -> None:
+    level = logging.ERROR if quiet else (logging.DEBUG if verbose > 1 else logging.INFO if verbose else logging.WARNING)
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("tamp: %(message)s"))
+    root = logging.getLogger("tamp")
+    root.handlers[:] = [handler]
+    root.setLevel(level)
+    root.propagate = False
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``tamp`` console script; returns the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    setup_logging(getattr(args, "verbose", 0), getattr(args, "quiet", False))
+    as_json = getattr(args, "json", False)
+    try:
+        return cmd_solve(args)
+    except TampError as err:
+        text = err.format()
+        print(text if err.location else f"tamp: {text}", file=sys.stderr)
+        if as_json:
+            print(json.dumps({"status": Status.ERROR.value, "plan": None, "cost": None, "stats": {},
+                              "message": err.format()}))
+        return Status.ERROR.exit_code
+    except KeyboardInterrupt:
+        print("tamp: interrupted", file=sys.stderr)
+        if as_json:
+            print(json.dumps({"status": Status.INTERRUPTED.value, "plan": None, "cost": None, "stats": {},
+                              "message": "interrupted"}))
+        return Status.INTERRUPTED.exit_code
+    except Exception as exc:  # a bug in tamp: say so plainly, keep the details for -v
+        print(f"tamp: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        if getattr(args, "verbose", 0):
+            traceback.print_exc()
+        if as_json:
+            print(json.dumps({"status": Status.ERROR.value, "plan": None, "cost": None, "stats": {},
+                              "message": f"internal error: {exc}"}))
+        return EXIT_INTERNAL_ERROR
+
+
+if __name__ == "__main__":
+    sys.exit(main())

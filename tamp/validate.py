@@ -1,0 +1,173 @@
+"""An independent plan validator working on the lifted PDDL model.
+
+It shares nothing with the normalizer and grounder: conditions are evaluated
+directly on sets of ground atoms (quantifiers over the objects of their types),
+derived predicates are evaluated on demand to their least fixpoint, and
+effects are applied with PDDL semantics (conditions read the old state;
+deletes first, then adds).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Iterable, Sequence
+
+from tamp.pddl.formulas import (
+    And, AndEffect, Atom, Effect, Exists, ForAll, ForAllEffect, Formula, Imply, Increase, Literal,
+    Not, Or, Truth, TypedVar, When,
+)
+from tamp.pddl.model import Domain, Problem
+
+GroundAtom = tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Validation:
+    """``valid`` with the plan's cost, or the first failure (step index, message)."""
+
+    valid: bool
+    cost: float
+    failed_step: int | None = None
+    message: str = ""
+
+
+class _Evaluator:
+    def __init__(self, domain: Domain, problem: Problem, state: frozenset[GroundAtom]) -> None:
+        self.domain = domain
+        self.problem = problem
+        self.state = state
+        self.axioms: dict[str, list] = {}
+        for ax in domain.axioms:
+            self.axioms.setdefault(ax.head, []).append(ax)
+        self.final: dict[GroundAtom, bool] = {}
+        self.current: dict[GroundAtom, bool] = {}
+        self.previous: dict[GroundAtom, bool] = {}
+        self.depth = 0
+
+    def objects(self, types: tuple[str, ...]) -> list[str]:
+        anc = self.domain.types.ancestors
+        return [o for o, t in self.problem.objects.items() if any(x in anc(t) for x in types)]
+
+    def holds(self, f: Formula, b: dict[str, str]) -> bool:
+        if isinstance(f, Atom):
+            args = tuple(b.get(a, a) for a in f.args)
+            if f.predicate == "=":
+                return args[0] == args[1]
+            atom = (f.predicate,) + args
+            if f.predicate in self.axioms:
+                return self.derived(atom)
+            return atom in self.state
+        if isinstance(f, Truth):
+            return True
+        if isinstance(f, Not):
+            return not self.holds(f.part, b)
+        if isinstance(f, And):
+            return all(self.holds(p, b) for p in f.parts)
+        if isinstance(f, Or):
+            return any(self.holds(p, b) for p in f.parts)
+        if isinstance(f, Imply):
+            return not self.holds(f.antecedent, b) or self.holds(f.consequent, b)
+        if isinstance(f, (Exists, ForAll)):
+            results = (self.holds(f.body, {**b, **dict(zip((p.name for p in f.params), combo))})
+                       for combo in self.bindings(f.params))
+            return any(results) if isinstance(f, Exists) else all(results)
+        raise TypeError(f)
+
+    def bindings(self, params: Sequence[TypedVar]) -> Iterable[tuple[str, ...]]:
+        if not params:
+            yield ()
+            return
+        first, rest = params[0], params[1:]
+        for o in self.objects(first.types):
+            for tail in self.bindings(rest):
+                yield (o,) + tail
+
+    def derived(self, atom: GroundAtom) -> bool:
+        if atom in self.final:
+            return self.final[atom]
+        if self.depth > 0:
+            if atom in self.current:
+                return self.current[atom]
+            return self.evaluate(atom)
+        # outermost demand: iterate to the least fixpoint of everything it touches
+        while True:
+            self.current = {}
+            self.depth += 1
+            try:
+                value = self.evaluate(atom)
+            finally:
+                self.depth -= 1
+            stable = all(self.previous.get(a, False) == v for a, v in self.current.items())
+            self.previous = dict(self.current)
+            if stable:
+                self.final.update(self.current)
+                self.previous = {}
+                return value
+
+    def evaluate(self, atom: GroundAtom) -> bool:
+        self.current[atom] = self.previous.get(atom, False)
+        value = False
+        for ax in self.axioms[atom[0]]:
+            b = {p.name: a for p, a in zip(ax.params, atom[1:])}
+            if all(a in self.objects(p.types) for p, a in zip(ax.params, atom[1:])) and self.holds(ax.body, b):
+                value = True
+                break
+        self.current[atom] = value or self.current[atom]
+        return self.current[atom]
+
+
+def _effects(ev: _Evaluator, e: Effect, b: dict[str, str], adds: set, dels: set, costs: list) -> None:
+    if isinstance(e, AndEffect):
+        for p in e.parts:
+            _effects(ev, p, b, adds, dels, costs)
+    elif isinstance(e, Literal):
+        atom = (e.atom.predicate,) + tuple(b.get(a, a) for a in e.atom.args)
+        (dels if e.negated else adds).add(atom)
+    elif isinstance(e, When):
+        if ev.holds(e.condition, b):
+            _effects(ev, e.effect, b, adds, dels, costs)
+    elif isinstance(e, ForAllEffect):
+        for combo in ev.bindings(e.params):
+            _effects(ev, e.effect, {**b, **dict(zip((p.name for p in e.params), combo))}, adds, dels, costs)
+    elif isinstance(e, Increase):
+        if isinstance(e.amount, Atom):
+            key = (e.amount.predicate,) + tuple(b.get(a, a) for a in e.amount.args)
+            if key not in ev.problem.function_values:
+                raise KeyError(key)
+            costs.append(ev.problem.function_values[key])
+        else:
+            costs.append(e.amount)
+
+
+def validate_plan(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Sequence[str]]]) -> Validation:
+    """Check ``plan`` (action name and arguments per step) step by step, then the goal."""
+    actions = {a.name: a for a in domain.actions}
+    state = frozenset((a.predicate,) + a.args for a in problem.init)
+    total = 0.0
+    for i, (name, args) in enumerate(plan):
+        name = name.lower()
+        args = tuple(a.lower() for a in args)
+        action = actions.get(name)
+        if action is None:
+            return Validation(False, total, i, f"step {i + 1}: unknown action '{name}'")
+        if len(args) != len(action.params):
+            return Validation(False, total, i, f"step {i + 1}: ({name}) takes {len(action.params)} arguments")
+        ev = _Evaluator(domain, problem, state)
+        for p, a in zip(action.params, args):
+            if a not in ev.objects(p.types):
+                return Validation(False, total, i, f"step {i + 1}: '{a}' is not an object of type {'/'.join(p.types)}")
+        b = dict(zip((p.name for p in action.params), args))
+        step = "(" + " ".join((name,) + args) + ")"
+        if not ev.holds(action.precondition, b):
+            return Validation(False, total, i, f"step {i + 1}: precondition of {step} does not hold")
+        adds: set[GroundAtom] = set()
+        dels: set[GroundAtom] = set()
+        costs: list[float] = []
+        try:
+            _effects(ev, action.effect, b, adds, dels, costs)
+        except KeyError as missing:
+            return Validation(False, total, i, f"step {i + 1}: no value for {missing.args[0]}")
+        total += sum(costs) if problem.metric else 1.0
+        state = frozenset((state - dels) | adds)
+    if not _Evaluator(domain, problem, state).holds(problem.goal, {}):
+        return Validation(False, total, None, "the goal does not hold at the end of the plan")
+    return Validation(True, total)

@@ -1,0 +1,25 @@
+"""Shared fixtures: paths to the benchmark set and the test data."""
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+DATA = Path(__file__).resolve().parent / "data"
+BENCHMARKS = ROOT.parent / "shared" / "benchmarks"
+
+
+def benchmark_tasks() -> list[dict[str, str]]:
+    """The rows of shared/benchmarks/tasks.tsv (empty when the folder is absent)."""
+    tsv = BENCHMARKS / "tasks.tsv"
+    if not tsv.exists():
+        return []
+    with tsv.open() as f:
+        return list(csv.DictReader(f, delimiter="\t"))
+
+
+@pytest.fixture
+def data_dir() -> Path:
+    return DATA

@@ -1,0 +1,3 @@
+(define (domain tiny)
+  (:requirements :strips :durative-actions)
+  (:predicates (at ?r)))

@@ -1,0 +1,4 @@
+(define (domain tiny)
+  (:requirements :strips)
+  (:predicates (at ?r)))
+  )

@@ -1,0 +1,5 @@
+(define (problem tiny-1)
+  (:domain tiny)
+  (:objects r1 - hall)
+  (:init (at r1))
+  (:goal (at r1)))

@@ -1,0 +1,5 @@
+(define (problem tiny-1)
+  (:domain huge)
+  (:objects r1 - room)
+  (:init (at r1))
+  (:goal (at r1)))

@@ -1,0 +1,4 @@
+(define (domain tiny)
+  (:requirements :strips :typing)
+  (:types room)
+  (:predicates (at ?r - location)))

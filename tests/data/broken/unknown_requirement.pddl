@@ -1,0 +1,3 @@
+(define (domain tiny)
+  (:requirements :strips :teleportation)
+  (:predicates (at ?r)))

@@ -1,0 +1,3 @@
+(define (domain tiny)
+  (:requirements :strips)
+  (:predicate (at ?r)))

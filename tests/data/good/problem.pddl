@@ -1,0 +1,5 @@
+(define (problem tiny-1)
+  (:domain tiny)
+  (:objects r1 r2 r3 - room)
+  (:init (at r1) (door r1 r2) (door r2 r3))
+  (:goal (at r3)))
