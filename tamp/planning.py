@@ -1,10 +1,9 @@
-"""Classical planning in one call: PDDL in, a :class:`PlanResult` out."""
+"""Classical planning in one call: PDDL in, a :class:`~tamp.solution.Solution` out."""
 from __future__ import annotations
 
 import logging
 import math
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -13,47 +12,11 @@ from tamp.grounding import ground, normalize
 from tamp.pddl import Domain, Problem, parse_domain, parse_problem
 from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, HEURISTICS, SEARCHES, Budget, SearchStatus, run_search
 from tamp.planners.task import check_plan
+from tamp.solution import PlanStep, Solution
 from tamp.status import Status
 from tamp.validate import validate_plan
 
 log = logging.getLogger(__name__)
-
-
-@dataclass(frozen=True)
-class PlanStep:
-    """One action of a plan with its arguments and cost."""
-
-    action: str
-    args: tuple[Any, ...]
-    cost: float = 1.0
-
-    def __str__(self) -> str:
-        return "(" + " ".join([self.action] + [str(a) for a in self.args]) + ")"
-
-
-@dataclass(frozen=True)
-class PlanResult:
-    """The outcome of a classical planning call."""
-
-    status: Status
-    plan: tuple[PlanStep, ...] | None
-    cost: float | None
-    stats: dict[str, Any] = field(default_factory=dict)
-    message: str = ""
-
-    @property
-    def solved(self) -> bool:
-        return self.status is Status.SOLVED
-
-    def to_json(self) -> dict[str, Any]:
-        """The JSON document of ``tamp solve --json``."""
-        return {
-            "status": self.status.value,
-            "plan": None if self.plan is None else [{"action": s.action, "args": list(s.args)} for s in self.plan],
-            "cost": self.cost,
-            "stats": self.stats,
-            "message": self.message,
-        }
 
 
 def read_source(source: str | Path, kind: str) -> tuple[str, str]:
@@ -96,7 +59,7 @@ def plan_pddl(
     max_time: float = math.inf,
     max_expansions: float = math.inf,
     validate: bool = True,
-) -> PlanResult:
+) -> Solution:
     """Plan for a PDDL ``problem`` of ``domain`` (paths or PDDL text).
 
     Raises :class:`~tamp.errors.TampError` on bad input. The plan returned has
@@ -121,19 +84,19 @@ def plan_pddl(
     if grounding.unreachable_goals:
         stats["total_time"] = round(time.perf_counter() - t0, 6)
         shown = ", ".join(grounding.unreachable_goals[:10])
-        return PlanResult(Status.UNSOLVABLE, None, None, stats,
+        return Solution(Status.UNSOLVABLE, None, None, stats,
                           f"goal facts unreachable even ignoring deletes: {shown}")
     try:
         result = run_search(task, search, heuristic, weight, budget)
     except KeyboardInterrupt:
         stats["total_time"] = round(time.perf_counter() - t0, 6)
-        return PlanResult(Status.INTERRUPTED, None, None, stats, "interrupted")
+        return Solution(Status.INTERRUPTED, None, None, stats, "interrupted")
     stats.update(result.stats.as_dict())
     stats["total_time"] = round(time.perf_counter() - t0, 6)
     if result.status is SearchStatus.UNSOLVABLE:
-        return PlanResult(Status.UNSOLVABLE, None, None, stats, "the reachable state space was exhausted")
+        return Solution(Status.UNSOLVABLE, None, None, stats, "the reachable state space was exhausted")
     if result.status is SearchStatus.TIMEOUT:
-        return PlanResult(Status.TIMEOUT, None, None, stats, "out of budget before a plan was found")
+        return Solution(Status.TIMEOUT, None, None, stats, "out of budget before a plan was found")
     assert result.plan is not None
     problem_found = check_plan(task, result.plan)
     if problem_found is not None:
@@ -144,4 +107,4 @@ def plan_pddl(
         v = validate_plan(d, p, [(s.action, s.args) for s in steps])
         if not v.valid:
             raise AssertionError(f"internal error: the plan found fails validation: {v.message}")
-    return PlanResult(Status.SOLVED, steps, result.cost, stats)
+    return Solution(Status.SOLVED, steps, result.cost, stats)

@@ -1,0 +1,1 @@
+"""TAMP algorithms: incremental, focused and adaptive, over a shared stream runtime."""

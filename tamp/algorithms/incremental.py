@@ -1,0 +1,104 @@
+"""The incremental algorithm: evaluate every stream, level by level, and search after each level.
+
+Each iteration (1) creates the stream instances whose domain facts hold and
+calls every live sampler once (so each round deepens the values available),
+then evaluates tests, external predicates and cost functions to a fixpoint,
+and (2) grounds and searches the task of the facts known so far. It stops
+with a plan, with ``unsolvable`` when every instance is exhausted and the
+search fails, or when a budget runs out.
+"""
+from __future__ import annotations
+
+import logging
+import math
+import time
+from typing import Any
+
+from tamp.algorithms.runtime import StreamRuntime
+from tamp.algorithms.task import build_problem, plan_steps, search_task
+from tamp.planners import Budget, SearchStatus
+from tamp.problem import TampProblem
+from tamp.settings import Settings
+from tamp.solution import Solution
+from tamp.status import Status
+
+log = logging.getLogger("tamp.incremental")
+
+SINGLE_CALL = ("test", "predicate", "function")
+
+
+def evaluate_single_calls(runtime: StreamRuntime, budget_ok) -> None:  # type: ignore[no-untyped-def]
+    """Tests, predicates and functions on every instance, until no new instance appears."""
+    while True:
+        runtime.instantiate()
+        todo = runtime.pending(SINGLE_CALL)
+        if not todo:
+            return
+        for inst in todo:
+            if not budget_ok():
+                return
+            runtime.call(inst)
+
+
+def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamRuntime | None = None) -> Solution:
+    """Solve ``problem`` with the incremental algorithm."""
+    start = time.perf_counter()
+    deadline = start + settings.max_time
+    runtime = runtime or StreamRuntime(problem, strict=settings.strict)
+    search_calls, search_time, expanded = 0, 0.0, 0
+    iteration = 0
+    last_unreachable: tuple[str, ...] = ()
+
+    def budget_ok() -> bool:
+        return time.perf_counter() < deadline and runtime.total_calls < settings.max_stream_calls
+
+    def stats() -> dict[str, Any]:
+        return {"algorithm": "incremental", "iterations": iteration, "facts": len(runtime.facts),
+                "objects": len(runtime.table), "instances": len(runtime.instances),
+                "stream_calls": runtime.total_calls, "streams": runtime.stream_stats(),
+                "search_calls": search_calls, "search_time": round(search_time, 6), "expanded": expanded,
+                "total_time": round(time.perf_counter() - start, 6)}
+
+    def out_of_budget(what: str) -> Solution:
+        return Solution(Status.TIMEOUT, None, None, stats(), f"out of budget ({what}) after {iteration} iteration(s)")
+
+    try:
+        evaluate_single_calls(runtime, budget_ok)
+        while True:
+            if iteration >= settings.max_iterations:
+                return out_of_budget("iterations")
+            if time.perf_counter() >= deadline:
+                return out_of_budget("time")
+            if runtime.total_calls >= settings.max_stream_calls:
+                return out_of_budget("stream calls")
+            iteration += 1
+            # (1) one level of samples
+            runtime.instantiate()
+            for inst in runtime.pending(("stream",)):
+                if not budget_ok():
+                    break
+                runtime.call(inst)
+            evaluate_single_calls(runtime, budget_ok)
+            # (2) search what is known
+            budget = Budget(max_time=max(0.0, deadline - time.perf_counter()))
+            outcome = search_task(build_problem(runtime), runtime, settings, budget)
+            search_calls += 1
+            search_time += outcome.time
+            expanded += outcome.expanded
+            last_unreachable = outcome.unreachable_goals
+            log.info("iteration %d: %d facts, %d stream calls, search %.3fs: %s", iteration, len(runtime.facts),
+                     runtime.total_calls, outcome.time, outcome.status.value)
+            if outcome.status is SearchStatus.SOLVED:
+                assert outcome.operators is not None
+                steps = plan_steps(outcome.operators, runtime)
+                return Solution(Status.SOLVED, steps, outcome.cost, stats())
+            if outcome.status is SearchStatus.TIMEOUT:
+                return out_of_budget("time")
+            runtime.instantiate()
+            if not runtime.pending(("stream",)) and not runtime.pending(SINGLE_CALL):
+                why = "every stream is exhausted and no plan exists over the facts they produced"
+                if last_unreachable:
+                    why += "; unreachable goal facts: " + ", ".join(last_unreachable[:10])
+                return Solution(Status.UNSOLVABLE, None, None, stats(), why)
+    except KeyboardInterrupt:
+        return Solution(Status.INTERRUPTED, None, None, stats(), "interrupted")

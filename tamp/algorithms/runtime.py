@@ -1,0 +1,262 @@
+"""The stream runtime: instances of declared streams, calling the user's functions, statistics.
+
+One :class:`StreamRuntime` per solve owns the object table, the known facts
+and every stream instance; nothing is shared between solves.
+"""
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable, Iterator
+
+from tamp.algorithms.matching import FactIndex, GroundFact, bindings
+from tamp.errors import StreamError
+from tamp.pddl.formulas import Atom
+from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl, StreamDecl
+from tamp.problem import TampProblem
+from tamp.values import ObjectTable, UnhashableValue
+
+log = logging.getLogger("tamp.streams")
+
+Decl = StreamDecl | FunctionDecl | PredicateDecl
+
+
+@dataclass
+class StreamStats:
+    """Per-stream counts: calls, calls that produced output, calls that did not, errors, time (s)."""
+
+    calls: int = 0
+    successes: int = 0
+    failures: int = 0
+    outputs: int = 0
+    errors: int = 0
+    time: float = 0.0
+
+    def as_dict(self) -> dict[str, float]:
+        return {"calls": self.calls, "successes": self.successes, "failures": self.failures,
+                "outputs": self.outputs, "errors": self.errors, "time": round(self.time, 6)}
+
+
+@dataclass
+class Instance:
+    """A declaration applied to input objects (PDDL names)."""
+
+    decl: Decl
+    inputs: tuple[str, ...]
+    iterator: Iterator[Any] | None = None
+    started: bool = False
+    exhausted: bool = False
+    calls: int = 0
+    outputs: list[tuple[str, ...]] = field(default_factory=list)
+
+    @property
+    def kind(self) -> str:
+        if isinstance(self.decl, FunctionDecl):
+            return "function"
+        if isinstance(self.decl, PredicateDecl):
+            return "predicate"
+        return "test" if self.decl.is_test else "stream"
+
+    def describe(self, table: ObjectTable) -> str:
+        args = ", ".join(repr(table.value(n)) for n in self.inputs)
+        return f"{self.decl.name}({args})"
+
+
+def substitute(atoms: tuple[Atom, ...], b: dict[str, str]) -> list[GroundFact]:
+    return [(a.predicate,) + tuple(b.get(x, x) for x in a.args) for a in atoms]
+
+
+
+
+class StreamRuntime:
+    """Known facts, function values and stream instances of one solve."""
+
+    def __init__(self, problem: TampProblem, strict: bool = False) -> None:
+        self.problem = problem
+        self.strict = strict
+        self.table = ObjectTable()
+        self.facts = FactIndex()
+        self.function_values: dict[tuple[str, ...], float] = {}
+        self.instances: dict[tuple[str, tuple[str, ...]], Instance] = {}
+        self.stats: dict[str, StreamStats] = {name: StreamStats() for name in problem.streams.names()}
+        self.decls: list[Decl] = [*problem.streams.streams, *problem.streams.functions, *problem.streams.predicates]
+        self.total_calls = 0
+        self._typed_cache: dict[tuple, list[str]] = {}
+        for c in problem.domain.constants:
+            self.table.name(c)
+        for fact in problem.init:
+            if fact[0] == "=":
+                key = (fact[1][0].lower(),) + tuple(self.name_of(v, "init") for v in fact[1][1:])
+                self.function_values[key] = float(fact[2])
+            else:
+                self.facts.add(self.ground(fact, "init"))
+        for sym in problem.object_types:
+            if sym not in self.table:
+                self.table.name(sym)
+
+    # -- values -------------------------------------------------------------
+    def name_of(self, value: Any, where: str) -> str:
+        try:
+            return self.table.name(value)
+        except UnhashableValue as exc:
+            raise StreamError(f"{where}: value {value!r} cannot be used: {exc}") from None
+
+    def ground(self, fact: tuple[Any, ...], where: str) -> GroundFact:
+        return (fact[0].lower(),) + tuple(self.name_of(v, where) for v in fact[1:])
+
+    # -- instances ----------------------------------------------------------
+    def instantiate(self) -> list[Instance]:
+        """Create the instances whose domain facts hold now; returns the new ones."""
+        new = []
+        for decl in self.decls:
+            params = decl.params
+            types = decl.param_types or tuple(("object",) for _ in params)
+            for b in list(bindings(decl.domain, self.facts)):
+                for full in self.typed_completions(params, types, b):
+                    inputs = tuple(full[p] for p in params)
+                    key = (decl.name, inputs)
+                    if key not in self.instances:
+                        inst = Instance(decl, inputs)
+                        self.instances[key] = inst
+                        new.append(inst)
+        return new
+
+    def objects_of(self, types: tuple[str, ...]) -> list[str]:
+        """Symbols whose type (from problem.py's ``objects`` or the domain's constants) is one of ``types``."""
+        key = (types, len(self.table))
+        cached = self._typed_cache.get(key)
+        if cached is not None:
+            return cached
+        anc = self.problem.domain.types.ancestors
+        out = []
+        for name in self.table.names():
+            if not self.table.is_symbol(name):
+                continue
+            t = self.problem.domain.constants.get(name) or self.problem.object_types.get(name)
+            if t is not None and any(x in anc(t) for x in types):
+                out.append(name)
+        self._typed_cache[key] = out
+        return out
+
+    def typed_completions(self, params: tuple[str, ...], types: tuple[tuple[str, ...], ...],
+                          b: dict[str, str]) -> list[dict[str, str]]:
+        """``b`` extended over the typed inputs it leaves unbound; bound ones must have their type."""
+        out = [b]
+        for p, t in zip(params, types):
+            if t == ("object",):
+                continue
+            allowed = self.objects_of(t)
+            if p in b:
+                if b[p] not in allowed:
+                    return []
+                continue
+            out = [dict(x, **{p: o}) for x in out for o in allowed]
+        return out
+
+    def pending(self, kinds: tuple[str, ...]) -> list[Instance]:
+        return [i for i in self.instances.values() if not i.exhausted and i.kind in kinds]
+
+    # -- calls ----------------------------------------------------------------
+    def call(self, inst: Instance) -> list[GroundFact]:
+        """Call ``inst`` once; returns the new facts it certifies (empty on failure)."""
+        fn: Callable[..., Any] = self.problem.implementations[inst.decl.name]
+        args = [self.table.value(n) for n in inst.inputs]
+        stats = self.stats[inst.decl.name]
+        stats.calls += 1
+        inst.calls += 1
+        self.total_calls += 1
+        start = time.perf_counter()
+        try:
+            produced = self._invoke(inst, fn, args)
+        except StreamError:
+            raise
+        except Exception as exc:  # the user's code failed: a failed sample unless strict
+            stats.errors += 1
+            stats.failures += 1
+            inst.exhausted = True
+            message = f"stream '{inst.decl.name}' raised {type(exc).__name__}: {exc} on inputs {inst.describe(self.table)}"
+            if self.strict:
+                raise StreamError(message) from exc
+            log.warning("%s (treated as a failed sample)", message)
+            return []
+        finally:
+            stats.time += time.perf_counter() - start
+        if produced:
+            stats.successes += 1
+        else:
+            stats.failures += 1
+        return produced
+
+    def _invoke(self, inst: Instance, fn: Callable[..., Any], args: list[Any]) -> list[GroundFact]:
+        decl = inst.decl
+        if isinstance(decl, FunctionDecl):
+            inst.exhausted = True
+            value = fn(*args)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) and not hasattr(value, "__float__"):
+                raise StreamError(f"function '{decl.name}' returned {value!r} on {inst.describe(self.table)}; "
+                                  "expected a number")
+            number = float(value)
+            if math.isnan(number):
+                raise StreamError(f"function '{decl.name}' returned NaN on {inst.describe(self.table)}")
+            self.function_values[(decl.name,) + inst.inputs] = number
+            return [("=", decl.name) + inst.inputs]
+        if isinstance(decl, PredicateDecl) or decl.is_test:
+            inst.exhausted = True
+            if not truth(fn(*args), decl.name):
+                return []
+            if isinstance(decl, PredicateDecl):
+                fact = (decl.name,) + inst.inputs
+                return [fact] if self.facts.add(fact) else []
+            b = dict(zip(decl.inputs, inst.inputs))
+            return [f for f in substitute(decl.certified, b) if self.facts.add(f)]
+        if not inst.started:
+            inst.started = True
+            result = fn(*args)
+            if result is None:
+                inst.exhausted = True
+                return []
+            try:
+                inst.iterator = iter(result)
+            except TypeError:
+                raise StreamError(f"stream '{decl.name}' returned {type(result).__name__} on "
+                                  f"{inst.describe(self.table)}; expected an iterable of output tuples") from None
+        assert inst.iterator is not None
+        try:
+            output = next(inst.iterator)
+        except StopIteration:
+            inst.exhausted = True
+            return []
+        if output is None:
+            return []
+        if not isinstance(output, (tuple, list)) or len(output) != len(decl.outputs):
+            raise StreamError(
+                f"stream '{decl.name}' yielded {output!r} on {inst.describe(self.table)}; expected a tuple of "
+                f"{len(decl.outputs)} value(s) for {' '.join(decl.outputs)}")
+        names = []
+        for out, value in zip(decl.outputs, output):
+            try:
+                names.append(self.table.name(value))
+            except UnhashableValue as exc:
+                raise StreamError(f"stream '{decl.name}' yielded an unusable value for {out}: {exc} "
+                                  f"(on {inst.describe(self.table)})") from None
+        inst.outputs.append(tuple(names))
+        self.stats[decl.name].outputs += 1
+        b = dict(zip(decl.inputs, inst.inputs)) | dict(zip(decl.outputs, names))
+        return [f for f in substitute(decl.certified, b) if self.facts.add(f)]
+
+    def stream_stats(self) -> dict[str, dict[str, float]]:
+        return {name: s.as_dict() for name, s in self.stats.items()}
+
+
+def truth(value: Any, name: str) -> bool:
+    """The truth of a test's result; a generator counts as true when it yields something."""
+    if value is None or isinstance(value, bool):
+        return bool(value)
+    if hasattr(value, "__next__"):
+        return next(iter(value), None) is not None
+    try:
+        return bool(value)
+    except Exception as exc:  # e.g. a numpy array of several values
+        raise StreamError(f"test '{name}' returned {type(value).__name__}, which has no truth value: {exc}") from None

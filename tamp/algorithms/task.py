@@ -1,0 +1,129 @@
+"""From known facts to a planning task, and from a found plan back to the user's values."""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+from tamp.algorithms.runtime import StreamRuntime
+from tamp.errors import PDDLError, ProblemDefinitionError
+from tamp.grounding import ground, normalize
+from tamp.pddl.formulas import (
+    And, AndEffect, Atom, Exists, ForAll, ForAllEffect, Formula, Imply, Increase, Not, Or, TypedVar, When,
+)
+from tamp.pddl.model import Problem
+from tamp.planners import Budget, SearchStatus, run_search
+from tamp.planners.task import GroundTask, Operator, check_plan
+from tamp.settings import Settings
+from tamp.solution import PlanStep
+
+
+@dataclass(frozen=True)
+class TaskOutcome:
+    """One search over the facts known so far."""
+
+    status: SearchStatus
+    operators: tuple[Operator, ...] | None
+    cost: float | None
+    task: GroundTask | None
+    unreachable_goals: tuple[str, ...]
+    time: float
+    expanded: int
+
+
+def goal_formula(goal: Any, runtime: StreamRuntime, scope: frozenset[str] = frozenset()) -> Formula:
+    """The goal tuples of problem.py as a formula over PDDL names."""
+    head = goal[0].lower()
+    if head == "and":
+        return And(tuple(goal_formula(g, runtime, scope) for g in goal[1:]))
+    if head == "or":
+        return Or(tuple(goal_formula(g, runtime, scope) for g in goal[1:]))
+    if head == "not":
+        return Not(goal_formula(goal[1], runtime, scope))
+    if head == "imply":
+        return Imply(goal_formula(goal[1], runtime, scope), goal_formula(goal[2], runtime, scope))
+    if head in ("exists", "forall"):
+        params = []
+        for v in goal[1]:
+            name, _, tname = (p.strip().lower() for p in v.partition(" - "))
+            params.append(TypedVar(name, (tname or "object",)))
+        body = goal_formula(goal[2], runtime, scope | {p.name for p in params})
+        return Exists(tuple(params), body) if head == "exists" else ForAll(tuple(params), body)
+    args = []
+    for a in goal[1:]:
+        if isinstance(a, str) and a.lower() in scope:
+            args.append(a.lower())
+        else:
+            args.append(runtime.name_of(a, "goal"))
+    return Atom(head, tuple(args))
+
+
+def has_increase(effect: Any) -> bool:
+    if isinstance(effect, Increase):
+        return True
+    if isinstance(effect, AndEffect):
+        return any(has_increase(p) for p in effect.parts)
+    if isinstance(effect, (When, ForAllEffect)):
+        return has_increase(effect.effect)
+    return False
+
+
+def uses_costs(runtime: StreamRuntime) -> bool:
+    """Whether any action increases total-cost (then plans minimize it)."""
+    return any(has_increase(a.effect) for a in runtime.problem.domain.actions)
+
+
+def build_problem(runtime: StreamRuntime, extra_facts: frozenset[tuple[str, ...]] = frozenset(),
+                  extra_values: dict[tuple[str, ...], float] | None = None) -> Problem:
+    """The PDDL problem of the facts known now (plus ``extra_facts``, e.g. optimistic ones)."""
+    domain = runtime.problem.domain
+    objects: dict[str, str] = {}
+    for name in runtime.table.names():
+        if name in domain.constants:
+            objects[name] = domain.constants[name]
+        elif runtime.table.is_symbol(name):
+            objects[name] = runtime.problem.object_types.get(name, "object")
+        else:
+            objects[name] = "object"
+    facts = [f for f in runtime.facts if f[0] != "="]
+    init = frozenset(Atom(f[0], f[1:]) for f in list(facts) + list(extra_facts))
+    values = dict(runtime.function_values)
+    if extra_values:
+        values.update(extra_values)
+    goal = goal_formula(runtime.problem.goal, runtime)
+    return Problem(runtime.problem.name, domain.name, objects, init, values, goal,
+                   metric=uses_costs(runtime), filename=runtime.problem.source)
+
+
+def search_task(problem: Problem, runtime: StreamRuntime, settings: Settings, budget: Budget) -> TaskOutcome:
+    """Ground and search ``problem``; the plan is replayed on the grounded task before it is returned."""
+    start = time.perf_counter()
+    try:
+        grounding = ground(normalize(runtime.problem.domain, problem))
+    except PDDLError as err:
+        raise ProblemDefinitionError(
+            f"{err.message} (an action uses a cost function outside the :domain of its declaration?)"
+            if "no value for" in err.message else err.message) from None
+    task = grounding.task
+    if grounding.unreachable_goals:
+        return TaskOutcome(SearchStatus.UNSOLVABLE, None, None, task, grounding.unreachable_goals,
+                           time.perf_counter() - start, 0)
+    result = run_search(task, settings.search, settings.heuristic, settings.weight, budget)
+    ops = None
+    if result.plan is not None:
+        problem_found = check_plan(task, result.plan)
+        if problem_found is not None:
+            raise AssertionError(f"internal error: plan fails on the grounded task: {problem_found}")
+        ops = tuple(task.operators[i] for i in result.plan)
+    return TaskOutcome(result.status, ops, result.cost, task, (), time.perf_counter() - start,
+                       result.stats.expanded)
+
+
+def plan_steps(ops: tuple[Operator, ...], runtime: StreamRuntime) -> tuple[PlanStep, ...]:
+    """Operators over PDDL names as steps over the user's values."""
+    return tuple(PlanStep(o.name, tuple(runtime.table.value(a) for a in o.args), o.cost) for o in ops)
+
+
+def remaining(budget_end: float) -> float:
+    return max(0.0, budget_end - time.perf_counter()) if not math.isinf(budget_end) else math.inf

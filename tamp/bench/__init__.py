@@ -1,0 +1,1 @@
+"""Benchmark helpers: the shared task list, external planners and validators for comparison."""

@@ -1,0 +1,97 @@
+"""Load a problem from files: ``domain.pddl``, ``stream.pddl`` and ``problem.py``.
+
+``problem.py`` defines at module level ``init`` (fact tuples), ``goal`` (a fact
+or a formula of tuples) and ``streams`` (a dict from every declared stream,
+function and predicate name to a Python callable). Optional: ``objects``, a
+dict from symbol to type name for typed domains, and ``problems``, a dict
+from a problem name to a dict with its own ``init``, ``goal`` (and
+``objects``), chosen with ``tamp solve DIR --problem NAME``.
+"""
+from __future__ import annotations
+
+import random
+import runpy
+import traceback
+from pathlib import Path
+from typing import Any
+
+from tamp.errors import ProblemDefinitionError, TampError
+from tamp.pddl import parse_domain
+from tamp.pddl.stream_parser import parse_streams
+from tamp.problem import TampProblem, empty_spec, make_problem
+
+
+def seed_everything(seed: int | None) -> None:
+    """Seed Python's ``random`` and NumPy's global generator (the samplers' usual sources)."""
+    if seed is None:
+        return
+    random.seed(seed)
+    try:
+        import numpy as np
+    except ImportError:  # pragma: no cover
+        return
+    np.random.seed(seed % (2 ** 32))
+
+
+def read_text(path: Path, what: str) -> str:
+    try:
+        return path.read_text()
+    except FileNotFoundError:
+        raise TampError(f"{what} not found: {path}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise TampError(f"cannot read {what} {path}: {exc}") from None
+
+
+def run_problem_module(path: Path) -> dict[str, Any]:
+    """Execute problem.py in a fresh namespace; errors in it point at its own lines."""
+    try:
+        return runpy.run_path(str(path), run_name="__tamp_problem__")
+    except SyntaxError as exc:
+        raise ProblemDefinitionError(f"{exc.filename}:{exc.lineno}:{exc.offset or 1}: syntax error: {exc.msg}") from None
+    except Exception as exc:
+        frames = [f for f in traceback.extract_tb(exc.__traceback__) if Path(f.filename) == path]
+        where = f"{path}:{frames[-1].lineno}: " if frames else f"{path}: "
+        raise ProblemDefinitionError(f"{where}loading the problem raised {type(exc).__name__}: {exc}") from None
+
+
+def load(directory: str | Path | None = None, *, domain: str | Path | None = None,
+         stream: str | Path | None = None, problem: str | Path | None = None,
+         name: str | None = None, seed: int | None = None) -> TampProblem:
+    """Load a TAMP problem from ``directory`` (or from explicit file paths).
+
+    ``seed`` seeds ``random`` and NumPy before problem.py runs. ``name`` picks
+    an entry of problem.py's ``problems`` dict.
+    """
+    folder = Path(directory) if directory is not None else None
+    domain_path = Path(domain) if domain else (folder / "domain.pddl" if folder else None)
+    stream_path = Path(stream) if stream else (folder / "stream.pddl" if folder else None)
+    problem_path = Path(problem) if problem else (folder / "problem.py" if folder else None)
+    if domain_path is None or problem_path is None:
+        raise TampError("need a folder, or the domain and problem.py paths")
+    if folder is not None and not folder.is_dir():
+        raise TampError(f"not a directory: {folder}")
+    d = parse_domain(read_text(domain_path, "domain file"), str(domain_path))
+    if stream_path is not None and stream_path.exists():
+        spec = parse_streams(read_text(stream_path, "stream file"), d, str(stream_path))
+    elif stream:
+        raise TampError(f"stream file not found: {stream_path}")
+    else:
+        spec = empty_spec()
+    if not problem_path.is_file():
+        raise TampError(f"problem file not found: {problem_path}")
+    seed_everything(seed)
+    module = run_problem_module(problem_path.resolve())
+    source = str(problem_path)
+    chosen: dict[str, Any] = module
+    if name is not None:
+        problems = module.get("problems")
+        if not isinstance(problems, dict) or name not in problems:
+            known = ", ".join(problems) if isinstance(problems, dict) else "(problem.py defines no 'problems' dict)"
+            raise ProblemDefinitionError(f"{source}: no problem named '{name}'", expected=f"one of {known}")
+        chosen = {**module, **problems[name]}
+    missing = [k for k in ("init", "goal", "streams") if k not in chosen]
+    if missing:
+        raise ProblemDefinitionError(f"{source}: problem.py must define {', '.join(missing)} at module level",
+                                     expected="init = [...], goal = (...), streams = {...}")
+    return make_problem(d, spec, chosen["init"], chosen["goal"], chosen["streams"], chosen.get("objects", {}),
+                        name or problem_path.parent.name, source)

@@ -1,0 +1,244 @@
+"""Parse ``stream.pddl``: stream, test, function and external-predicate declarations.
+
+    (define (stream NAME)
+      (:stream s-ik :inputs (?b ?p ?g) :domain (and (Pose ?b ?p) (Grasp ?b ?g))
+                    :outputs (?q) :certified (and (Kin ?b ?q ?p ?g) (Conf ?q)))
+      (:stream t-cfree :inputs (?b ?p ?b2 ?p2) :domain (and (Pose ?b ?p) (Pose ?b2 ?p2))
+                       :certified (CFree ?b ?p ?b2 ?p2))          ; a test: no outputs
+      (:function (Dist ?q1 ?q2) (and (Conf ?q1) (Conf ?q2)))     ; a cost term
+      (:predicate (Collides ?t ?p) (and (Traj ?t) (Pose ?b ?p)))) ; an external boolean test
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from tamp.errors import SourceLocation
+from tamp.pddl.domain_parser import split_define
+from tamp.pddl.formulas import And, AndEffect, Atom, ForAllEffect, Formula, Literal, Truth, When
+from tamp.pddl.model import Domain
+from tamp.pddl.sexpr import Atom as SAtom, SExpr, SList, parse_sexprs, short
+from tamp.pddl.syntax import FormulaReader, expect_list, fail, head_name, parse_typed_list
+
+
+@dataclass(frozen=True)
+class StreamDecl:
+    """A sampler (``outputs`` non-empty) or a test (no outputs)."""
+
+    name: str
+    inputs: tuple[str, ...]
+    domain: tuple[Atom, ...]
+    outputs: tuple[str, ...]
+    certified: tuple[Atom, ...]
+    loc: SourceLocation | None = None
+    input_types: tuple[tuple[str, ...], ...] = ()
+
+    @property
+    def params(self) -> tuple[str, ...]:
+        return self.inputs
+
+    @property
+    def param_types(self) -> tuple[tuple[str, ...], ...]:
+        return self.input_types or tuple(("object",) for _ in self.inputs)
+
+    @property
+    def is_test(self) -> bool:
+        return not self.outputs
+
+
+@dataclass(frozen=True)
+class FunctionDecl:
+    """A cost function ``(Head ?x ...)`` evaluated in Python where ``domain`` holds."""
+
+    name: str
+    params: tuple[str, ...]
+    domain: tuple[Atom, ...]
+    loc: SourceLocation | None = None
+    param_types: tuple[tuple[str, ...], ...] = ()
+
+
+@dataclass(frozen=True)
+class PredicateDecl:
+    """An external boolean predicate ``(Head ?x ...)``, true where the Python test says so."""
+
+    name: str
+    params: tuple[str, ...]
+    domain: tuple[Atom, ...]
+    loc: SourceLocation | None = None
+    param_types: tuple[tuple[str, ...], ...] = ()
+
+
+@dataclass(frozen=True)
+class StreamSpec:
+    name: str
+    streams: tuple[StreamDecl, ...]
+    functions: tuple[FunctionDecl, ...]
+    predicates: tuple[PredicateDecl, ...]
+    filename: str = "<stream>"
+
+    def names(self) -> list[str]:
+        """Every declared name, in file order."""
+        return [s.name for s in self.streams] + [f.name for f in self.functions] + [p.name for p in self.predicates]
+
+
+STREAM_KEYS = (":inputs", ":domain", ":outputs", ":certified")
+
+
+def conjunction(f: Formula, expr: SExpr, what: str) -> tuple[Atom, ...]:
+    """The atoms of a conjunction of positive atoms."""
+    if isinstance(f, Truth):
+        return ()
+    if isinstance(f, Atom):
+        return (f,)
+    if isinstance(f, And) and all(isinstance(p, Atom) for p in f.parts):
+        return tuple(f.parts)  # type: ignore[arg-type]
+    raise fail(f"{what} must be an atom or a conjunction (and ...) of atoms", expr,
+               expected="(and (Pred ?x ...) ...)")
+
+
+def variable_list(expr: SExpr, what: str, domain: Domain) -> tuple[tuple[str, ...], tuple[tuple[str, ...], ...]]:
+    """Variables (optionally typed, ``?b - block``) and their types."""
+    lst = expect_list(expr, f"a variable list for {what}, such as (?x ?y)")
+    names: list[str] = []
+    types: list[tuple[str, ...]] = []
+    for name, vtypes, tok in parse_typed_list(lst, True, "variable", domain.types.__contains__):
+        if name in names:
+            raise fail(f"variable '{tok}' appears twice in {what}", tok, expected="distinct variables")
+        names.append(name)
+        types.append(vtypes)
+    return tuple(names), tuple(types)
+
+
+def parse_streams(text: str, domain: Domain, filename: str = "<stream>") -> StreamSpec:
+    """Parse stream declarations for ``domain``; errors name ``filename:line:col``."""
+    name, top = split_define(parse_sexprs(text, filename), "stream", filename)
+    preds = {n: p.arity for n, p in domain.predicates.items()}
+    funcs = {n: len(f.params) for n, f in domain.functions.items()}
+    reader = FormulaReader(preds, objects=lambda o: o in domain.constants,
+                           types=domain.types.__contains__, functions=funcs)
+    effect_preds = effect_predicates(domain)
+    streams: list[StreamDecl] = []
+    functions: list[FunctionDecl] = []
+    predicates: list[PredicateDecl] = []
+    seen: dict[str, SExpr] = {}
+
+    def claim(n: str, tok: SExpr) -> None:
+        if n in seen:
+            raise fail(f"'{n}' is declared twice", tok, expected="a unique stream, function or predicate name")
+        seen[n] = tok
+
+    for section in top.items[2:]:
+        sec = expect_list(section, "a declaration such as (:stream ...)")
+        key = head_name(sec)
+        if key == ":stream":
+            decl = parse_stream(sec, reader, domain)
+            claim(decl.name, sec[1])
+            streams.append(decl)
+        elif key in (":function", ":predicate"):
+            if len(sec) != 3 or not isinstance(sec[1], SList) or not len(sec[1]) or head_name(sec[1]) is None:
+                raise fail(f"expected ({key} (Head ?x ...) DOMAIN)", sec, expected=f"({key} (Head ?x ...) (and ...))")
+            head = sec[1]
+            hname = head_name(head)
+            assert hname is not None
+            params, ptypes = variable_list(SList(head.items[1:], head.loc), hname, domain)
+            if key == ":function":
+                if hname not in funcs or hname == "total-cost":
+                    raise fail(f"function '{head[0]}' is not declared in the domain's :functions", head[0],
+                               expected="a function declared in domain.pddl (:functions ...)")
+                if funcs[hname] != len(params):
+                    raise fail(f"wrong arity: '{head[0]}' takes {funcs[hname]} argument(s), got {len(params)}",
+                               head, expected=f"{funcs[hname]} argument(s)")
+            else:
+                if hname not in preds:
+                    raise fail(f"predicate '{head[0]}' is not declared in the domain's :predicates", head[0],
+                               expected="a predicate declared in domain.pddl (:predicates ...)")
+                if preds[hname] != len(params):
+                    raise fail(f"wrong arity: '{head[0]}' takes {preds[hname]} argument(s), got {len(params)}",
+                               head, expected=f"{preds[hname]} argument(s)")
+                if hname in effect_preds or hname in domain.derived:
+                    raise fail(f"'{head[0]}' is changed by actions or derived, so it cannot be an external predicate",
+                               head[0], expected="a predicate no action changes")
+            dom = conjunction(reader.condition(sec[2], set(params)), sec[2], "the domain")
+            check_bound(params, ptypes, dom, hname, sec)
+            claim(hname, head[0])
+            if key == ":function":
+                functions.append(FunctionDecl(hname, params, dom, sec.loc, ptypes))
+            else:
+                predicates.append(PredicateDecl(hname, params, dom, sec.loc, ptypes))
+        else:
+            raise fail(f"unknown declaration '{short(sec[0]) if len(sec) else '()'}'", sec[0] if len(sec) else sec,
+                       expected="(:stream ...), (:function ...) or (:predicate ...)")
+    return StreamSpec(name, tuple(streams), tuple(functions), tuple(predicates), filename)
+
+
+def parse_stream(sec: SList, reader: FormulaReader, domain: Domain) -> StreamDecl:
+    if len(sec) < 2 or not isinstance(sec[1], SAtom) or sec[1].name.startswith((":", "?")):
+        raise fail("a stream needs a name", sec[1] if len(sec) > 1 else sec, expected="(:stream NAME :inputs ...)")
+    name = sec[1].name
+    fields: dict[str, SExpr] = {}
+    parts = sec.items[2:]
+    i = 0
+    while i < len(parts):
+        key = parts[i]
+        if not isinstance(key, SAtom) or key.name not in STREAM_KEYS:
+            raise fail(f"unexpected '{short(key)}' in stream '{name}'", key, expected="one of " + ", ".join(STREAM_KEYS))
+        if key.name in fields:
+            raise fail(f"duplicate {key.name} in stream '{name}'", key, expected="each keyword once")
+        if i + 1 >= len(parts):
+            raise fail(f"{key.name} has no value", key, expected=f"a value after {key.name}")
+        fields[key.name] = parts[i + 1]
+        i += 2
+    inputs, itypes = variable_list(fields[":inputs"], f"the inputs of '{name}'", domain) if ":inputs" in fields else ((), ())
+    outputs, _ = variable_list(fields[":outputs"], f"the outputs of '{name}'", domain) if ":outputs" in fields else ((), ())
+    for out in outputs:
+        if out in inputs:
+            tok = next(t for t in fields[":outputs"] if isinstance(t, SAtom) and t.name == out)
+            raise fail(f"output '{tok}' of stream '{name}' is also an input", tok,
+                       expected="outputs that are new variables")
+    dom = ()
+    if ":domain" in fields:
+        dom = conjunction(reader.condition(fields[":domain"], set(inputs)), fields[":domain"], "the domain")
+    if ":certified" not in fields:
+        raise fail(f"stream '{name}' has no :certified facts", sec, expected=":certified (and ...)")
+    cert = conjunction(reader.condition(fields[":certified"], set(inputs) | set(outputs)), fields[":certified"],
+                       "the certified facts")
+    for atom in cert:
+        if atom.predicate in domain.derived or atom.predicate == "=":
+            raise fail(f"stream '{name}' cannot certify '{atom.predicate}'", fields[":certified"],
+                       expected="facts of basic (non-derived) predicates")
+    for out in outputs:
+        if not any(out in a.args for a in cert):
+            raise fail(f"output '{out}' of stream '{name}' appears in no certified fact", fields[":certified"],
+                       expected=f"a certified fact that mentions {out}")
+    check_bound(inputs, itypes, dom, name, sec)
+    return StreamDecl(name, inputs, dom, outputs, cert, sec.loc, itypes)
+
+
+def check_bound(params: tuple[str, ...], types: tuple[tuple[str, ...], ...], dom: tuple[Atom, ...],
+                name: str, sec: SList) -> None:
+    """Every input is mentioned by a domain fact or has a declared type, so it can be instantiated."""
+    mentioned = {a for atom in dom for a in atom.args}
+    for p, t in zip(params, types):
+        if p not in mentioned and t == ("object",):
+            raise fail(f"input '{p}' of '{name}' is neither typed nor constrained by its :domain, "
+                       "so it can never be instantiated", sec,
+                       expected=f"a domain fact that mentions {p}, or a type: {p} - TYPE")
+
+
+def effect_predicates(domain: Domain) -> set[str]:
+    out: set[str] = set()
+
+    def walk(e) -> None:  # type: ignore[no-untyped-def]
+        if isinstance(e, AndEffect):
+            for p in e.parts:
+                walk(p)
+        elif isinstance(e, Literal):
+            out.add(e.atom.predicate)
+        elif isinstance(e, (When, ForAllEffect)):
+            walk(e.effect)
+
+    for a in domain.actions:
+        walk(a.effect)
+    return out
+
+
+__all__ = ["FunctionDecl", "PredicateDecl", "StreamDecl", "StreamSpec", "parse_streams"]

@@ -1,0 +1,146 @@
+"""A TAMP problem: domain, stream declarations, initial facts, goal and stream implementations.
+
+Built from files by :func:`tamp.loading.load` or directly in Python with
+:meth:`TampProblem.from_python`. Everything is checked when the problem is
+made, so that a solve starts from a consistent problem.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping, Sequence
+
+from tamp.errors import ProblemDefinitionError
+from tamp.pddl import Domain, parse_domain
+from tamp.pddl.stream_parser import StreamSpec, parse_streams
+
+Fact = tuple[Any, ...]
+
+GOAL_CONNECTIVES = ("and", "or", "not", "exists", "forall", "imply")
+
+
+@dataclass(frozen=True)
+class TampProblem:
+    """The inputs of a solve. ``implementations`` maps lower-cased declared names to callables."""
+
+    domain: Domain
+    streams: StreamSpec
+    init: tuple[Fact, ...]
+    goal: Any
+    implementations: Mapping[str, Callable[..., Any]]
+    object_types: Mapping[str, str] = field(default_factory=dict)
+    name: str = "problem"
+    source: str = "<python>"
+
+    @staticmethod
+    def from_python(domain_pddl: str, stream_pddl: str, init: Sequence[Fact], goal: Any,
+                    streams: Mapping[str, Callable[..., Any]], objects: Mapping[str, str] | None = None,
+                    name: str = "problem") -> "TampProblem":
+        """A problem from PDDL text and Python data, without files."""
+        domain = parse_domain(domain_pddl, "<domain>")
+        spec = parse_streams(stream_pddl, domain, "<stream>") if stream_pddl.strip() else empty_spec()
+        return make_problem(domain, spec, init, goal, streams, objects or {}, name, "<python>")
+
+
+def empty_spec() -> StreamSpec:
+    return StreamSpec("none", (), (), ())
+
+
+def make_problem(domain: Domain, spec: StreamSpec, init: Any, goal: Any, streams: Any,
+                 objects: Any, name: str, source: str) -> TampProblem:
+    """Check ``init``, ``goal``, ``streams`` and ``objects`` against the declarations."""
+    where = f"{source}: "
+    if not isinstance(init, (list, tuple)):
+        raise ProblemDefinitionError(f"{where}'init' must be a list of fact tuples, got {type(init).__name__}")
+    facts = []
+    for i, fact in enumerate(init):
+        facts.append(check_fact(domain, fact, f"{where}init[{i}]", allow_function=True))
+    check_goal(domain, goal, f"{where}goal", set())
+    if not isinstance(streams, Mapping):
+        raise ProblemDefinitionError(f"{where}'streams' must be a dict from stream names to functions")
+    impls: dict[str, Callable[..., Any]] = {}
+    for key, fn in streams.items():
+        if not isinstance(key, str):
+            raise ProblemDefinitionError(f"{where}stream names must be strings, got {key!r}")
+        if not callable(fn):
+            raise ProblemDefinitionError(f"{where}streams[{key!r}] is not callable")
+        impls[key.lower()] = fn
+    declared = spec.names()
+    missing = [n for n in declared if n not in impls]
+    extra = [k for k in streams if k.lower() not in declared]
+    if missing or extra:
+        parts = []
+        if missing:
+            parts.append(f"declared in {spec.filename} but with no function in 'streams': {', '.join(missing)}")
+        if extra:
+            parts.append(f"functions in 'streams' with no declaration in {spec.filename}: {', '.join(extra)}")
+        raise ProblemDefinitionError(f"{where}streams do not match their declarations: " + "; ".join(parts),
+                                     expected=f"exactly the names declared: {', '.join(declared) or '(none)'}")
+    if not isinstance(objects, Mapping):
+        raise ProblemDefinitionError(f"{where}'objects' must be a dict from symbol to type name")
+    types: dict[str, str] = {}
+    for sym, tname in objects.items():
+        if not isinstance(sym, str) or not isinstance(tname, str):
+            raise ProblemDefinitionError(f"{where}objects: {sym!r}: {tname!r} must map a symbol to a type name")
+        if tname.lower() not in domain.types:
+            raise ProblemDefinitionError(f"{where}objects: type '{tname}' of '{sym}' is not declared in the domain",
+                                         expected="a type from the domain's :types")
+        types[sym.lower()] = tname.lower()
+    return TampProblem(domain, spec, tuple(facts), goal, impls, types, name, source)
+
+
+def check_fact(domain: Domain, fact: Any, where: str, allow_function: bool = False, in_goal: bool = False) -> Fact:
+    if not isinstance(fact, tuple) or not fact or not isinstance(fact[0], str):
+        raise ProblemDefinitionError(f"{where}: a fact must be a tuple starting with a predicate name, got {fact!r}")
+    head = fact[0].lower()
+    if head == "=" and allow_function:
+        if len(fact) != 3 or not isinstance(fact[1], tuple) or not fact[1] or not isinstance(fact[1][0], str):
+            raise ProblemDefinitionError(f"{where}: expected ('=', ('Function', arg, ...), number), got {fact!r}")
+        fname = fact[1][0].lower()
+        if fname not in domain.functions:
+            raise ProblemDefinitionError(f"{where}: function '{fact[1][0]}' is not declared in the domain")
+        if len(domain.functions[fname].params) != len(fact[1]) - 1:
+            raise ProblemDefinitionError(f"{where}: '{fact[1][0]}' takes {len(domain.functions[fname].params)} "
+                                         f"argument(s), got {len(fact[1]) - 1}")
+        if isinstance(fact[2], bool) or not isinstance(fact[2], (int, float)):
+            raise ProblemDefinitionError(f"{where}: the value of {fact[1]!r} must be a number, got {fact[2]!r}")
+        return fact
+    pred = domain.predicates.get(head)
+    if pred is None:
+        raise ProblemDefinitionError(f"{where}: predicate '{fact[0]}' is not declared in the domain",
+                                     expected="one of " + ", ".join(sorted(domain.predicates)))
+    if pred.arity != len(fact) - 1:
+        raise ProblemDefinitionError(f"{where}: '{fact[0]}' takes {pred.arity} argument(s), got {len(fact) - 1}: {fact!r}")
+    if head in domain.derived and not in_goal:
+        raise ProblemDefinitionError(f"{where}: '{fact[0]}' is a derived predicate and cannot be an initial fact")
+    return fact
+
+
+def check_goal(domain: Domain, goal: Any, where: str, scope: set[str]) -> None:
+    if not isinstance(goal, tuple) or not goal or not isinstance(goal[0], str):
+        raise ProblemDefinitionError(f"{where}: expected a fact tuple or a formula such as ('and', ...), got {goal!r}")
+    head = goal[0].lower()
+    if head in ("and", "or"):
+        for i, part in enumerate(goal[1:]):
+            check_goal(domain, part, f"{where}[{i + 1}]", scope)
+    elif head == "not":
+        if len(goal) != 2:
+            raise ProblemDefinitionError(f"{where}: ('not', f) takes one formula")
+        check_goal(domain, goal[1], f"{where}[1]", scope)
+    elif head == "imply":
+        if len(goal) != 3:
+            raise ProblemDefinitionError(f"{where}: ('imply', a, b) takes two formulas")
+        check_goal(domain, goal[1], f"{where}[1]", scope)
+        check_goal(domain, goal[2], f"{where}[2]", scope)
+    elif head in ("exists", "forall"):
+        if len(goal) != 3 or not isinstance(goal[1], tuple) or not all(
+                isinstance(v, str) and v.startswith("?") for v in goal[1]):
+            raise ProblemDefinitionError(f"{where}: expected ('{head}', ('?x', ...), formula), got {goal!r}")
+        check_goal(domain, goal[2], f"{where}[2]", scope | {v.split(" - ")[0].strip().lower() for v in goal[1]})
+    elif head == "=":
+        if len(goal) != 3:
+            raise ProblemDefinitionError(f"{where}: ('=', a, b) takes two arguments")
+    else:
+        check_fact(domain, goal, where, in_goal=True)
+        for arg in goal[1:]:
+            if isinstance(arg, str) and arg.startswith("?") and arg.lower() not in scope:
+                raise ProblemDefinitionError(f"{where}: variable '{arg}' is not bound by an enclosing exists/forall")

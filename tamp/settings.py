@@ -1,0 +1,43 @@
+"""One settings object for a solve: algorithm, task planner and budgets."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Any
+
+from tamp.errors import TampError
+from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, HEURISTICS, SEARCHES
+
+ALGORITHMS = ("adaptive", "focused", "incremental")
+
+
+@dataclass(frozen=True)
+class Settings:
+    """How to solve. Budgets: ``max_time`` (s, wall clock), ``max_iterations``, ``max_stream_calls``."""
+
+    algorithm: str = "incremental"
+    search: str = DEFAULT_SEARCH
+    heuristic: str = DEFAULT_HEURISTIC
+    weight: float | None = None
+    max_time: float = math.inf
+    max_iterations: float = math.inf
+    max_stream_calls: float = math.inf
+    strict: bool = False
+    seed: int | None = None
+
+    def __post_init__(self) -> None:
+        if self.algorithm not in ALGORITHMS:
+            raise TampError(f"unknown algorithm '{self.algorithm}'", expected="one of " + ", ".join(ALGORITHMS))
+        if self.search not in SEARCHES:
+            raise TampError(f"unknown search '{self.search}'", expected="one of " + ", ".join(SEARCHES))
+        if self.heuristic not in HEURISTICS:
+            raise TampError(f"unknown heuristic '{self.heuristic}'", expected="one of " + ", ".join(HEURISTICS))
+        for name in ("max_time", "max_iterations", "max_stream_calls"):
+            value = getattr(self, name)
+            if not isinstance(value, (int, float)) or math.isnan(value) or value < 0:
+                raise TampError(f"{name} must be a number >= 0, got {value!r}")
+        if self.weight is not None and (math.isnan(self.weight) or self.weight < 0):
+            raise TampError(f"weight must be >= 0 (or inf), got {self.weight}")
+
+    def with_(self, **changes: Any) -> "Settings":
+        return replace(self, **changes)
