@@ -10,6 +10,7 @@ import argparse
 import json
 import logging
 import math
+import re
 import sys
 import traceback
 from pathlib import Path
@@ -17,10 +18,11 @@ from typing import Any, Sequence
 
 from tamp.errors import TampError
 from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, HEURISTICS, SEARCHES
+from tamp.settings import ALGORITHMS, Settings
 from tamp.status import EXIT_INTERNAL_ERROR, Status
 
 DOMAINS_DIR = Path(__file__).resolve().parent.parent / "domains"
-DEFAULT_PROBLEM = DOMAINS_DIR / "blocksworld"
+DEFAULT_PROBLEM = DOMAINS_DIR / "blocks2d"
 
 
 def positive_float(text: str) -> float:
@@ -37,9 +39,17 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="tamp", description="Task and motion planning with PDDL and streams.")
     sub = parser.add_subparsers(dest="command", required=True)
     solve = sub.add_parser("solve", help="solve a problem and print the plan",
-                           description="Solve DIR (domain.pddl + problem.pddl) or DOMAIN.pddl PROBLEM.pddl; "
-                                       "with no files, the bundled default problem.")
-    solve.add_argument("files", nargs="*", help="DIR, or DOMAIN.pddl PROBLEM.pddl")
+                           description="Solve a TAMP problem (DIR with domain.pddl, stream.pddl and problem.py, "
+                                       "or those files) or a classical one (DIR with domain.pddl and problem.pddl, "
+                                       "or DOMAIN.pddl PROBLEM.pddl). With no files, the bundled default problem.")
+    solve.add_argument("files", nargs="*", help="DIR, or the files (.pddl and problem.py) in any order")
+    solve.add_argument("--algorithm", default=None, choices=ALGORITHMS,
+                       help=f"TAMP algorithm (default {Settings().algorithm})")
+    solve.add_argument("--problem", default=None, help="a problem named in problem.py's 'problems' dict")
+    solve.add_argument("--seed", type=int, default=None, help="seed random and numpy before problem.py is loaded")
+    solve.add_argument("--max-iterations", type=positive_float, default=math.inf, help="TAMP iteration budget")
+    solve.add_argument("--max-stream-calls", type=positive_float, default=math.inf, help="stream call budget")
+    solve.add_argument("--strict", action="store_true", help="a stream that raises stops the solve with an error")
     solve.add_argument("--search", default=DEFAULT_SEARCH, choices=sorted(SEARCHES), help="search algorithm")
     solve.add_argument("--heuristic", default=DEFAULT_HEURISTIC, choices=sorted(HEURISTICS), help="heuristic")
     solve.add_argument("--weight", type=positive_float, default=None, help="heuristic weight w (inf for greedy)")
@@ -52,21 +62,59 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def resolve_files(files: Sequence[str]) -> tuple[Path, Path]:
+def pddl_kind(path: Path) -> str:
+    """'domain', 'problem' or 'stream', from the file's (define (KIND ...)) header."""
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise TampError(f"file not found: {path}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise TampError(f"cannot read {path}: {exc}") from None
+    match = re.search(r"\(\s*define\s*\(\s*(domain|problem|stream)\b", text, re.IGNORECASE)
+    if not match:
+        raise TampError(f"{path}: not a PDDL domain, problem or stream file",
+                        expected="(define (domain ...)), (define (problem ...)) or (define (stream ...))")
+    return match.group(1).lower()
+
+
+def resolve_files(files: Sequence[str]) -> dict[str, Path]:
+    """The role of each input: domain, problem (PDDL), stream, python (problem.py)."""
     if not files:
-        return DEFAULT_PROBLEM / "domain.pddl", DEFAULT_PROBLEM / "problem.pddl"
-    if len(files) == 1:
+        files = [str(DEFAULT_PROBLEM)]
+    if len(files) == 1 and Path(files[0]).is_dir():
         folder = Path(files[0])
-        if not folder.is_dir():
-            raise TampError(f"not a directory: {folder}", expected="DIR, or DOMAIN.pddl PROBLEM.pddl")
+        if (folder / "problem.py").is_file():
+            roles = {"domain": folder / "domain.pddl", "python": folder / "problem.py"}
+            if (folder / "stream.pddl").is_file():
+                roles["stream"] = folder / "stream.pddl"
+            return roles
         missing = [n for n in ("domain.pddl", "problem.pddl") if not (folder / n).is_file()]
         if missing:
-            raise TampError(f"{folder} has no {' or '.join(missing)}",
-                            expected="a folder with domain.pddl and problem.pddl")
-        return folder / "domain.pddl", folder / "problem.pddl"
-    if len(files) == 2:
-        return Path(files[0]), Path(files[1])
-    raise TampError(f"expected at most 2 files, got {len(files)}", expected="DIR, or DOMAIN.pddl PROBLEM.pddl")
+            raise TampError(f"{folder} has no problem.py, and no {' or '.join(missing)}",
+                            expected="a folder with domain.pddl, stream.pddl and problem.py, "
+                                     "or with domain.pddl and problem.pddl")
+        return {"domain": folder / "domain.pddl", "problem": folder / "problem.pddl"}
+    roles: dict[str, Path] = {}
+    for f in files:
+        path = Path(f)
+        if path.is_dir():
+            raise TampError(f"{path} is a directory; give either one directory or files",
+                            expected="DIR, or DOMAIN.pddl PROBLEM.pddl, or DOMAIN.pddl STREAM.pddl PROBLEM.py")
+        role = "python" if path.suffix == ".py" else pddl_kind(path)
+        if role in roles:
+            raise TampError(f"two {role} files: {roles[role]} and {path}")
+        roles[role] = path
+    if "python" in roles and "domain" not in roles:
+        folder = roles["python"].parent
+        roles["domain"] = folder / "domain.pddl"
+        if "stream" not in roles and (folder / "stream.pddl").is_file():
+            roles["stream"] = folder / "stream.pddl"
+    if "domain" not in roles or not ({"problem", "python"} & set(roles)):
+        raise TampError("need a domain and a problem", expected="DIR, or DOMAIN.pddl PROBLEM.pddl, "
+                                                                 "or DOMAIN.pddl STREAM.pddl PROBLEM.py")
+    if "problem" in roles and "python" in roles:
+        raise TampError("give either a PDDL problem or a problem.py, not both")
+    return roles
 
 
 def format_number(x: float | None) -> str:
@@ -77,7 +125,7 @@ def format_number(x: float | None) -> str:
 
 def emit(result: Any, as_json: bool) -> None:
     if as_json:
-        print(json.dumps(result.to_json(), default=str))
+        print(json.dumps(result.to_json()))
         return
     if result.plan is not None:
         for step in result.plan:
@@ -86,12 +134,24 @@ def emit(result: Any, as_json: bool) -> None:
 
 
 def cmd_solve(args: argparse.Namespace) -> int:
-    from tamp.planning import plan_pddl
+    roles = resolve_files(args.files)
+    if "python" in roles:
+        from tamp.api import solve
+        from tamp.loading import load
 
-    domain, problem = resolve_files(args.files)
-    result = plan_pddl(domain, problem, search=args.search, heuristic=args.heuristic, weight=args.weight,
-                       max_time=args.max_time, max_expansions=args.max_expansions,
-                       validate=not args.no_validate)
+        problem = load(domain=roles["domain"], stream=roles.get("stream"), problem=roles["python"],
+                       name=args.problem, seed=args.seed)
+        settings = Settings(algorithm=args.algorithm or Settings().algorithm, search=args.search,
+                            heuristic=args.heuristic, weight=args.weight, max_time=args.max_time,
+                            max_iterations=args.max_iterations, max_stream_calls=args.max_stream_calls,
+                            strict=args.strict)
+        result = solve(problem, settings)
+    else:
+        from tamp.planning import plan_pddl
+
+        result = plan_pddl(roles["domain"], roles["problem"], search=args.search, heuristic=args.heuristic,
+                           weight=args.weight, max_time=args.max_time, max_expansions=args.max_expansions,
+                           validate=not args.no_validate)
     emit(result, args.json)
     if result.status is not Status.SOLVED:
         logging.getLogger("tamp").warning("%s: %s", result.status.value, result.message)

@@ -193,7 +193,11 @@ class StreamRuntime:
         decl = inst.decl
         if isinstance(decl, FunctionDecl):
             inst.exhausted = True
-            value = fn(*args)
+            try:
+                value = fn(*args)
+            except Exception as exc:  # a cost cannot fail like a sample: stop with the reason
+                raise StreamError(f"function '{decl.name}' raised {type(exc).__name__}: {exc} on "
+                                  f"{inst.describe(self.table)}") from exc
             if isinstance(value, bool) or not isinstance(value, (int, float)) and not hasattr(value, "__float__"):
                 raise StreamError(f"function '{decl.name}' returned {value!r} on {inst.describe(self.table)}; "
                                   "expected a number")

@@ -1,0 +1,151 @@
+"""The stream language, problem.py checks and faults in user code."""
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from tamp.api import solve
+from tamp.errors import PDDLError, ProblemDefinitionError, StreamError
+from tamp.pddl import parse_domain
+from tamp.pddl.stream_parser import parse_streams
+from tamp.problem import TampProblem
+from tamp.status import Status
+
+from .tiny import DOMAIN, STREAMS, init_facts, successor
+
+
+def make(streams=None, goal=("At", 5), init=None, stream_text=STREAMS):
+    impl = {"next": successor, "Bad": lambda x: x == 3, "len": lambda x, y: float(y - x)}
+    impl.update(streams or {})
+    return TampProblem.from_python(DOMAIN, stream_text, init or init_facts(), goal, impl)
+
+
+def test_solves_avoiding_the_bad_number() -> None:
+    s = solve(make(), algorithm="incremental")
+    assert s.status is Status.SOLVED
+    visited = [0] + [st.args[1] for st in s.plan]
+    assert visited[-1] == 5 and 3 not in visited
+    assert all(b - a in (1, 2) for a, b in zip(visited, visited[1:]))
+    assert s.cost == 5.0
+    assert all(isinstance(v, int) for v in visited)
+
+
+def test_case_insensitive_names() -> None:
+    s = solve(make(goal=("at", 4), init=[("NUM", 0), ("at", 0)]), algorithm="incremental")
+    assert s.status is Status.SOLVED
+
+
+def test_unsolvable_when_streams_run_dry() -> None:
+    def finite(x):
+        if x < 2:
+            yield (x + 1,)
+
+    s = solve(make({"next": finite}), algorithm="incremental")
+    assert s.status is Status.UNSOLVABLE
+    assert "exhausted" in s.message
+
+
+def test_budgets_are_honoured() -> None:
+    def forever(x):
+        while True:
+            yield (x + 1000,)  # never reaches the goal
+
+    s = solve(make({"next": forever}), algorithm="incremental", max_iterations=3)
+    assert s.status is Status.TIMEOUT and s.stats["iterations"] == 3
+    s = solve(make({"next": forever}), algorithm="incremental", max_stream_calls=10)
+    assert s.status is Status.TIMEOUT and s.stats["stream_calls"] <= 12
+
+
+def test_a_raising_stream_is_a_failed_sample(caplog) -> None:
+    def flaky(x):
+        if x == 1:
+            raise ValueError("no luck")
+        yield (x + 1,)
+        yield (x + 2,)
+
+    s = solve(make({"next": flaky}), algorithm="incremental")
+    assert s.status is Status.SOLVED
+    assert s.stats["streams"]["next"]["errors"] == 1
+    assert "stream 'next' raised ValueError: no luck on inputs next(1)" in caplog.text
+
+
+def test_strict_turns_a_raise_into_an_error() -> None:
+    def broken(x):
+        raise RuntimeError("boom")
+
+    with pytest.raises(StreamError, match=r"stream 'next' raised RuntimeError: boom on inputs next\(0\)"):
+        solve(make({"next": broken}), algorithm="incremental", strict=True)
+
+
+@pytest.mark.parametrize("output,fragment", [
+    ((1, 2), "yielded (1, 2) on next(0); expected a tuple of 1 value(s) for ?y"),
+    (7, "yielded 7 on next(0); expected a tuple of 1 value(s) for ?y"),
+    (({"x": 1},), "yielded an unusable value for ?y: a dict is not a usable value"),
+    ((float("nan"),), "yielded an unusable value for ?y: NaN"),
+])
+def test_bad_outputs_name_the_stream(output, fragment) -> None:
+    def bad(x):
+        yield output
+
+    with pytest.raises(StreamError) as info:
+        solve(make({"next": bad}), algorithm="incremental")
+    assert fragment in info.value.message
+
+
+def test_function_must_return_a_number() -> None:
+    with pytest.raises(StreamError, match="function 'len' returned 'far'"):
+        solve(make({"len": lambda x, y: "far"}), algorithm="incremental")
+
+
+def test_a_raising_function_is_an_error() -> None:
+    def bad_len(x, y):
+        raise ZeroDivisionError("division by zero")
+
+    with pytest.raises(StreamError, match=r"function 'len' raised ZeroDivisionError: division by zero on len\(0, 1\)"):
+        solve(make({"len": bad_len}), algorithm="incremental")
+
+
+def test_missing_and_extra_stream_functions_are_listed() -> None:
+    with pytest.raises(ProblemDefinitionError) as info:
+        TampProblem.from_python(DOMAIN, STREAMS, init_facts(), ("At", 5),
+                                {"next": successor, "lenght": lambda x, y: 1.0, "bad": lambda x: False})
+    text = info.value.format()
+    assert "with no function in 'streams': len" in text
+    assert "with no declaration in <stream>: lenght" in text
+
+
+@pytest.mark.parametrize("fact,fragment", [
+    (("Numb", 0), "predicate 'Numb' is not declared"),
+    (("Num", 0, 1), "'Num' takes 1 argument(s), got 2"),
+    ("Num", "a fact must be a tuple"),
+])
+def test_bad_init_facts(fact, fragment) -> None:
+    with pytest.raises(ProblemDefinitionError, match=re.escape(fragment)):
+        make(init=[fact])
+
+
+@pytest.mark.parametrize("text,fragment,line,col", [
+    ("(define (stream s) (:stream a :inputs (?x) :domain (Num ?x) :outputs (?x) :certified (Num ?x)))",
+     "output '?x' of stream 'a' is also an input", 1, 71),
+    ("(define (stream s) (:stream a :inputs (?x) :domain (Num ?x) :outputs (?y ?y) :certified (Num ?y)))",
+     "variable '?y' appears twice", 1, 74),
+    ("(define (stream s)\n (:stream a :inputs (?x) :domain (Number ?x) :outputs (?y) :certified (Num ?y)))",
+     "undeclared predicate 'Number'", 2, 35),
+    ("(define (stream s) (:stream a :inputs (?x) :domain (Num ?x) :outputs (?y) :certified (Step ?y)))",
+     "wrong arity: 'Step' takes 2 argument(s), got 1", 1, 86),
+    ("(define (stream s) (:stream a :inputs (?x) :domain (Num ?x) :outputs (?y) :certified (Step ?x ?z)))",
+     "unknown variable '?z'", 1, 95),
+    ("(define (stream s) (:stream a :inputs (?x ?w) :domain (Num ?x) :outputs (?y) :certified (Step ?x ?y)))",
+     "input '?w' of 'a' is neither typed nor constrained", 1, 20),
+    ("(define (stream s) (:function (Length ?x) (Num ?x)))", "function 'Length' is not declared", 1, 32),
+    ("(define (stream s) (:predicate (At ?x) (Num ?x)))", "'At' is changed by actions", 1, 33),
+    ("(define (stream s) (:strem a))", "unknown declaration ':strem'", 1, 21),
+])
+def test_stream_file_errors(text, fragment, line, col) -> None:
+    domain = parse_domain(DOMAIN)
+    with pytest.raises(PDDLError) as info:
+        parse_streams(text, domain, "stream.pddl")
+    err = info.value
+    assert fragment in err.message
+    assert (err.location.file, err.location.line, err.location.column) == ("stream.pddl", line, col)

@@ -1,0 +1,77 @@
+"""blocks2d end to end: each problem solves and its plan survives an independent simulation."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tamp.api import solve
+from tamp.loading import load, run_problem_module
+from tamp.status import Status
+
+from .blocks2d_sim import PlanError, inside, simulate
+
+DOMAIN = Path(__file__).resolve().parents[2] / "domains" / "blocks2d"
+MODULE = run_problem_module(DOMAIN / "problem.py")
+GOALS = {"one": {"a": "red"}, "blocked": {"a": "red"}, "tight": {"a": "green", "b": "green"}}
+
+
+def init_poses(name: str) -> dict[str, np.ndarray]:
+    return {f[1]: f[2] for f in MODULE["problems"][name]["init"] if f[0] == "AtPose"}
+
+
+@pytest.mark.parametrize("algorithm", ["incremental"])
+@pytest.mark.parametrize("name", sorted(GOALS))
+def test_problem_solves_and_simulates(name: str, algorithm: str) -> None:
+    problem = load(DOMAIN, name=name, seed=3)
+    s = solve(problem, algorithm=algorithm, max_time=60)
+    assert s.status is Status.SOLVED, s.message
+    poses, held = simulate(s.plan, init_poses(name), MODULE["WIDTHS"], MODULE["START"])
+    assert held is None
+    for block, region in GOALS[name].items():
+        assert inside(poses[block], MODULE["WIDTHS"][block], MODULE["REGIONS"][region])
+    # the cost is the sum of the functions on the real values
+    expected = sum(MODULE["distance"](st.args[0], st.args[2]) if st.action == "move" else 1.0 for st in s.plan)
+    assert s.cost == pytest.approx(expected)
+
+
+def test_blocked_moves_b_out_first() -> None:
+    s = solve(load(DOMAIN, name="blocked", seed=0), algorithm="incremental", max_time=60)
+    picks = [st.args[0] for st in s.plan if st.action == "pick"]
+    assert picks[0] == "b" and picks[-1] == "a"
+    poses, _ = simulate(s.plan, init_poses("blocked"), MODULE["WIDTHS"], MODULE["START"])
+    assert inside(poses["a"], 2.0, MODULE["REGIONS"]["red"])
+    assert abs(poses["a"][0] - poses["b"][0]) >= 2.0
+
+
+def test_plan_values_are_the_users_objects() -> None:
+    problem = load(DOMAIN, name="one", seed=0)
+    s = solve(problem, algorithm="incremental")
+    start = next(f[1] for f in problem.init if f[0] == "AtConf")
+    assert s.plan[0].args[0] is start  # identity kept, not a copy
+    assert isinstance(s.plan[1].args[1], np.ndarray)
+
+
+def test_simulator_rejects_a_broken_plan() -> None:
+    s = solve(load(DOMAIN, name="one", seed=0), algorithm="incremental")
+    with pytest.raises(PlanError):
+        simulate(s.plan[1:], init_poses("one"), MODULE["WIDTHS"], MODULE["START"])
+
+
+def test_stats_are_data() -> None:
+    s = solve(load(DOMAIN, name="blocked", seed=0), algorithm="incremental")
+    st = s.stats
+    assert st["iterations"] >= 1 and st["search_calls"] == st["iterations"]
+    assert st["streams"]["s-pose"]["calls"] >= 1 and st["streams"]["t-cfree"]["calls"] >= 1
+    assert set(st["streams"]["s-ik"]) == {"calls", "successes", "failures", "outputs", "errors", "time"}
+    assert st["stream_calls"] == sum(v["calls"] for v in st["streams"].values())
+
+
+def test_same_seed_same_plan() -> None:
+    plans = []
+    for _ in range(2):
+        s = solve(load(DOMAIN, name="tight", seed=7), algorithm="incremental", max_time=60)
+        plans.append([(st.action, [np.asarray(a).tolist() if not isinstance(a, str) else a for a in st.args])
+                      for st in s.plan])
+    assert plans[0] == plans[1]
