@@ -49,7 +49,9 @@ class Instance:
     started: bool = False
     exhausted: bool = False
     calls: int = 0
+    failures: int = 0
     outputs: list[tuple[str, ...]] = field(default_factory=list)
+    truth: bool = False  # a test's or predicate's answer, once evaluated
 
     @property
     def kind(self) -> str:
@@ -83,6 +85,7 @@ class StreamRuntime:
         self.stats: dict[str, StreamStats] = {name: StreamStats() for name in problem.streams.names()}
         self.decls: list[Decl] = [*problem.streams.streams, *problem.streams.functions, *problem.streams.predicates]
         self.total_calls = 0
+        self.complexity: dict[str, int] = {}
         self._typed_cache: dict[tuple, list[str]] = {}
         for c in problem.domain.constants:
             self.table.name(c)
@@ -168,6 +171,7 @@ class StreamRuntime:
         inst.calls += 1
         self.total_calls += 1
         start = time.perf_counter()
+        outputs_before = len(inst.outputs)
         try:
             produced = self._invoke(inst, fn, args)
         except StreamError:
@@ -175,6 +179,7 @@ class StreamRuntime:
         except Exception as exc:  # the user's code failed: a failed sample unless strict
             stats.errors += 1
             stats.failures += 1
+            inst.failures += 1
             inst.exhausted = True
             message = f"stream '{inst.decl.name}' raised {type(exc).__name__}: {exc} on inputs {inst.describe(self.table)}"
             if self.strict:
@@ -183,11 +188,37 @@ class StreamRuntime:
             return []
         finally:
             stats.time += time.perf_counter() - start
-        if produced:
+        success = len(inst.outputs) > outputs_before if inst.kind == "stream" else bool(produced) or inst.truth
+        if success:
             stats.successes += 1
         else:
             stats.failures += 1
+            inst.failures += 1
+        if inst.kind == "stream" and len(inst.outputs) > outputs_before:
+            level = self.instance_complexity(inst)
+            for name in inst.outputs[-1]:
+                self.complexity.setdefault(name, level)
         return produced
+
+    def instance_complexity(self, inst: "Instance") -> int:
+        """How deep ``inst`` is: its inputs' complexity plus one, plus its calls so far (the backoff)."""
+        base = max((self.complexity.get(n, 0) for n in inst.inputs), default=0)
+        return base + 1 + inst.calls
+
+    def get_instance(self, decl: Decl, inputs: tuple[str, ...]) -> Instance | None:
+        """The instance of ``decl`` on ``inputs`` if its domain facts hold now (created if new)."""
+        key = (decl.name, inputs)
+        inst = self.instances.get(key)
+        if inst is not None:
+            return inst
+        b = dict(zip(decl.params, inputs))
+        if not all(f in self.facts for f in substitute(decl.domain, b)):
+            return None
+        if not self.typed_completions(decl.params, decl.param_types, b):
+            return None
+        inst = Instance(decl, inputs)
+        self.instances[key] = inst
+        return inst
 
     def _invoke(self, inst: Instance, fn: Callable[..., Any], args: list[Any]) -> list[GroundFact]:
         decl = inst.decl
@@ -208,7 +239,8 @@ class StreamRuntime:
             return [("=", decl.name) + inst.inputs]
         if isinstance(decl, PredicateDecl) or decl.is_test:
             inst.exhausted = True
-            if not truth(fn(*args), decl.name):
+            inst.truth = truth(fn(*args), decl.name)
+            if not inst.truth:
                 return []
             if isinstance(decl, PredicateDecl):
                 fact = (decl.name,) + inst.inputs

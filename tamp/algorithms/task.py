@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Iterable
 
 from tamp.algorithms.runtime import StreamRuntime
 from tamp.errors import PDDLError, ProblemDefinitionError
@@ -75,10 +75,11 @@ def uses_costs(runtime: StreamRuntime) -> bool:
 
 
 def build_problem(runtime: StreamRuntime, extra_facts: frozenset[tuple[str, ...]] = frozenset(),
-                  extra_values: dict[tuple[str, ...], float] | None = None) -> Problem:
-    """The PDDL problem of the facts known now (plus ``extra_facts``, e.g. optimistic ones)."""
+                  extra_values: dict[tuple[str, ...], float] | None = None,
+                  extra_objects: Iterable[str] = ()) -> Problem:
+    """The PDDL problem of the facts known now, plus optional optimistic facts, values and objects."""
     domain = runtime.problem.domain
-    objects: dict[str, str] = {}
+    objects: dict[str, str] = {name: "object" for name in extra_objects}
     for name in runtime.table.names():
         if name in domain.constants:
             objects[name] = domain.constants[name]

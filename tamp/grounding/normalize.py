@@ -72,6 +72,13 @@ class NormalTask:
     metric: bool
 
 
+def drop_trivial_types(lits: tuple[Lit, ...]) -> tuple[Lit, ...]:
+    """Remove ``type@object`` literals of variables that another positive literal binds anyway."""
+    bound = {a for l in lits if not l.negated and l.predicate != "=" and not l.predicate.startswith(TYPE_PREFIX)
+             for a in l.args}
+    return tuple(l for l in lits if not (l.predicate == TYPE_PREFIX + "object" and l.args[0] in bound))
+
+
 def type_literal(types: tuple[str, ...], var: str) -> Lit | None:
     """The static literal stating that ``var`` has one of ``types``."""
     if len(types) == 1:
@@ -176,7 +183,7 @@ class Normalizer:
             for v in extra:
                 self.var_types[v.name] = v.types
             self.axioms.append(NormAxiom(Lit(name, head_vars), head_vars + tuple(v.name for v in extra),
-                                         types + lits))
+                                         drop_trivial_types(types + lits)))
 
     def conjunctions(self, f: Formula, params: tuple[TypedVar, ...]) -> list[tuple[tuple[TypedVar, ...], tuple[Lit, ...]]]:
         for p in params:
@@ -227,7 +234,7 @@ class Normalizer:
             for extra, lits in self.conjunctions(a.precondition, a.params):
                 variables = tuple(v.name for v in a.params) + tuple(v.name for v in extra)
                 actions.append(NormAction(a.name, tuple(v.name for v in a.params), variables,
-                                          ptypes + lits, tuple(effs), tuple(costs)))
+                                          drop_trivial_types(ptypes + lits), tuple(effs), tuple(costs)))
         for ax in d.axioms:
             for v in ax.params:
                 self.var_types[v.name] = v.types

@@ -1,0 +1,281 @@
+"""The optimistic algorithms: focused and adaptive.
+
+Both plan first over optimistic stand-ins and then sample only what the
+candidate plan needs. The plan implies a stream plan: the instances that
+create its stand-ins, in dependency order. Binding it calls each instance
+once on real inputs; when every stand-in has a real value, the tests on the
+new values are evaluated and the real task is searched, so that a returned
+plan only ever rests on real, evaluated facts. A failed instance is set aside
+by a backoff (its complexity grows with its failures) and is tried again once
+the complexity limit has grown: probabilistic completeness.
+
+``focused`` binds one stream plan per optimistic search. ``adaptive`` keeps a
+queue of stream plans (skeletons) and splits its time between searching for
+new skeletons and binding queued ones, always the one visited least, so one
+hard skeleton cannot starve the others.
+"""
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+from tamp.algorithms.explain import explain_failure
+from tamp.algorithms.incremental import evaluate_single_calls
+from tamp.algorithms.optimistic import StandIns, optimistic_closure
+from tamp.algorithms.polarity import predicate_polarity
+from tamp.algorithms.runtime import StreamRuntime
+from tamp.algorithms.task import TaskOutcome, build_problem, goal_formula, plan_steps, search_task
+from tamp.planners import Budget, SearchStatus
+from tamp.planners.task import Operator
+from tamp.problem import TampProblem
+from tamp.settings import Settings
+from tamp.solution import Solution
+from tamp.status import Status
+
+log = logging.getLogger("tamp.focused")
+
+
+@dataclass
+class Skeleton:
+    """A candidate plan's stream plan and how far it is bound to real values."""
+
+    key: tuple
+    steps: list[tuple[str, tuple[str, ...]]]   # (declaration, inputs with stand-ins), dependency order
+    binding: dict[str, str] = field(default_factory=dict)
+    attempts: int = 0
+    created: int = 0
+
+
+class Optimistic:
+    """State shared by focused and adaptive: the runtime, stand-ins, limits and statistics."""
+
+    def __init__(self, problem: TampProblem, settings: Settings) -> None:
+        self.problem = problem
+        self.settings = settings
+        self.start = time.perf_counter()
+        self.deadline = self.start + settings.max_time
+        self.runtime = StreamRuntime(problem, strict=settings.strict)
+        self.stand_ins = StandIns()
+        self.polarity = predicate_polarity(problem.domain, goal_formula(problem.goal, self.runtime))
+        self.decls = {d.name: d for d in self.runtime.decls}
+        self.limit = 1
+        self.iterations = 0
+        self.counts = {"optimistic_searches": 0, "real_searches": 0, "skeletons": 0, "bindings": 0}
+        self.search_time = 0.0
+        self.sample_time = 0.0
+        self.expanded = 0
+        self.last_optimistic: TaskOutcome | None = None
+
+    # -- budget -------------------------------------------------------------
+    def budget_ok(self) -> bool:
+        return (time.perf_counter() < self.deadline
+                and self.runtime.total_calls < self.settings.max_stream_calls)
+
+    def out_of_budget(self) -> str | None:
+        if self.iterations >= self.settings.max_iterations:
+            return "iterations"
+        if time.perf_counter() >= self.deadline:
+            return "time"
+        if self.runtime.total_calls >= self.settings.max_stream_calls:
+            return "stream calls"
+        return None
+
+    def stats(self) -> dict[str, Any]:
+        rt = self.runtime
+        return {"algorithm": self.settings.algorithm, "iterations": self.iterations, "facts": len(rt.facts),
+                "objects": len(rt.table), "instances": len(rt.instances), "stream_calls": rt.total_calls,
+                "streams": rt.stream_stats(), "search_calls": self.counts["optimistic_searches"]
+                + self.counts["real_searches"], **self.counts, "complexity_limit": self.limit,
+                "search_time": round(self.search_time, 6), "sample_time": round(self.sample_time, 6),
+                "expanded": self.expanded, "total_time": round(time.perf_counter() - self.start, 6)}
+
+    # -- searches -----------------------------------------------------------
+    def search(self, optimistic: bool) -> tuple[TaskOutcome, Any]:
+        budget = Budget(max_time=max(0.0, self.deadline - time.perf_counter()))
+        closure = None
+        if optimistic:
+            closure = optimistic_closure(self.runtime, self.stand_ins, self.limit, self.polarity)
+            problem = build_problem(self.runtime, frozenset(closure.facts), closure.values, self.stand_ins.origin)
+            self.counts["optimistic_searches"] += 1
+        else:
+            problem = build_problem(self.runtime)
+            self.counts["real_searches"] += 1
+        outcome = search_task(problem, self.runtime, self.settings, budget)
+        if optimistic:
+            self.search_time += outcome.time
+        else:
+            self.sample_time += outcome.time  # checking bound values is part of sampling a skeleton
+        self.expanded += outcome.expanded
+        if optimistic:
+            self.last_optimistic = outcome
+        return outcome, closure
+
+    def real_plan(self) -> Solution | None:
+        outcome, _ = self.search(optimistic=False)
+        if outcome.status is SearchStatus.SOLVED:
+            assert outcome.operators is not None
+            return Solution(Status.SOLVED, plan_steps(outcome.operators, self.runtime), outcome.cost, self.stats())
+        return None
+
+    # -- stream plans ---------------------------------------------------------
+    def skeleton_of(self, ops: tuple[Operator, ...]) -> Skeleton | None:
+        """The creators of the stand-ins the plan uses, inputs before outputs; None if it uses none."""
+        needed: list[str] = []
+        for o in ops:
+            needed += [a for a in o.args if self.stand_ins.is_stand_in(a)]
+        if not needed:
+            return None
+        steps: list[tuple[str, tuple[str, ...]]] = []
+        seen: set[tuple[str, tuple[str, ...]]] = set()
+
+        def visit(name: str) -> None:
+            decl, inputs, _ = self.stand_ins.origin[name]
+            if (decl, inputs) in seen:
+                return
+            for x in inputs:
+                if self.stand_ins.is_stand_in(x):
+                    visit(x)
+            seen.add((decl, inputs))
+            steps.append((decl, inputs))
+
+        for name in needed:
+            visit(name)
+        key = tuple(steps)
+        self.counts["skeletons"] += 1
+        return Skeleton(key, steps, created=self.counts["skeletons"])
+
+    def bind(self, sk: Skeleton) -> str:
+        """Call the skeleton's next unbound instances: 'bound', 'failed' (retry later) or 'dead'."""
+        start = time.perf_counter()
+        try:
+            for decl_name, inputs in sk.steps:
+                decl = self.decls[decl_name]
+                outs = [self.stand_ins.names[(decl_name, inputs, i)] for i in range(len(decl.outputs))]
+                if all(o in sk.binding for o in outs):
+                    continue
+                real_inputs = tuple(sk.binding.get(x, x) for x in inputs)
+                if any(self.stand_ins.is_stand_in(x) for x in real_inputs):
+                    return "failed"
+                inst = self.runtime.get_instance(decl, real_inputs)
+                if inst is None or inst.exhausted:
+                    return "dead"
+                if not self.budget_ok():
+                    return "failed"
+                before = len(inst.outputs)
+                self.runtime.call(inst)
+                self.counts["bindings"] += 1
+                if len(inst.outputs) == before:
+                    return "dead" if inst.exhausted else "failed"
+                for o, real in zip(outs, inst.outputs[-1]):
+                    sk.binding[o] = real
+            return "bound"
+        finally:
+            # tests, predicates and functions on every new value, so that searches see their real answers
+            evaluate_single_calls(self.runtime, self.budget_ok)
+            self.sample_time += time.perf_counter() - start
+
+    def no_plan(self, status: Status, why: str) -> Solution:
+        return Solution(status, None, None, self.stats(), why)
+
+    def unsolvable_or_grow(self, closure: Any) -> Solution | None:
+        """After an optimistic search found nothing: prove unsolvable, or raise the complexity limit."""
+        if closure is not None and not closure.pruned:
+            return self.no_plan(Status.UNSOLVABLE, explain_failure(self, proven=True))
+        self.limit += 1
+        return None
+
+
+def solve_focused(problem: TampProblem, settings: Settings) -> Solution:
+    """Solve with ``settings.algorithm`` = 'focused' or 'adaptive'."""
+    state = Optimistic(problem, settings)
+    try:
+        evaluate_single_calls(state.runtime, state.budget_ok)
+        if settings.algorithm == "focused":
+            return _focused(state)
+        return _adaptive(state)
+    except KeyboardInterrupt:
+        return state.no_plan(Status.INTERRUPTED, "interrupted")
+
+
+def _focused(state: Optimistic) -> Solution:
+    while True:
+        why = state.out_of_budget()
+        if why:
+            return state.no_plan(Status.TIMEOUT, f"out of budget ({why}); " + explain_failure(state))
+        state.iterations += 1
+        outcome, closure = state.search(optimistic=True)
+        if outcome.status is SearchStatus.TIMEOUT:
+            return state.no_plan(Status.TIMEOUT, "out of budget (time); " + explain_failure(state))
+        if outcome.status is not SearchStatus.SOLVED:
+            result = state.unsolvable_or_grow(closure)
+            if result is not None:
+                return result
+            continue
+        assert outcome.operators is not None
+        log.debug("optimistic plan: %s", " ".join(str(o) for o in outcome.operators))
+        sk = state.skeleton_of(outcome.operators)
+        if sk is None or state.bind(sk) == "bound":
+            found = state.real_plan()
+            if found is not None:
+                return found
+        log.info("focused iteration %d: limit %d, %d stream calls", state.iterations, state.limit,
+                 state.runtime.total_calls)
+
+
+def _adaptive(state: Optimistic) -> Solution:
+    queue: list[Skeleton] = []
+    known: set[tuple] = set()
+    searched_version: tuple[int, int] | None = None
+    while True:
+        why = state.out_of_budget()
+        if why:
+            return state.no_plan(Status.TIMEOUT, f"out of budget ({why}); " + explain_failure(state))
+        state.iterations += 1
+        version = (len(state.runtime.facts), state.limit)
+        want_search = version != searched_version and (not queue or state.search_time <= state.sample_time)
+        if want_search or not queue:
+            if version == searched_version:
+                state.limit += 1  # nothing new to search with and nothing queued: look deeper
+                continue
+            searched_version = version
+            outcome, closure = state.search(optimistic=True)
+            if outcome.status is SearchStatus.TIMEOUT:
+                return state.no_plan(Status.TIMEOUT, "out of budget (time); " + explain_failure(state))
+            if outcome.status is not SearchStatus.SOLVED:
+                if not queue:
+                    result = state.unsolvable_or_grow(closure)
+                    if result is not None:
+                        return result
+                else:
+                    state.limit += 1  # the queued skeletons may all be hard: look deeper meanwhile
+                continue
+            assert outcome.operators is not None
+            log.debug("optimistic plan: %s", " ".join(str(o) for o in outcome.operators))
+            sk = state.skeleton_of(outcome.operators)
+            if sk is None:
+                found = state.real_plan()
+                if found is not None:
+                    return found
+                continue
+            if sk.key not in known:
+                known.add(sk.key)
+                queue.append(sk)
+            continue
+        # sample: the least-visited skeleton first
+        sk = min(queue, key=lambda s: (s.attempts, s.created))
+        result = state.bind(sk)
+        if result == "bound":
+            found = state.real_plan()
+            if found is not None:
+                return found
+            sk.binding.clear()  # the values did not work together: sample afresh next time
+            sk.attempts += 1
+        elif result == "dead":
+            queue.remove(sk)
+        else:
+            sk.attempts += 1
+        log.info("adaptive iteration %d: %d skeletons, limit %d, %d stream calls, search %.3fs, sample %.3fs",
+                 state.iterations, len(queue), state.limit, state.runtime.total_calls, state.search_time,
+                 state.sample_time)

@@ -1,0 +1,116 @@
+"""Optimistic evaluation: stand-in outputs for stream instances, without calling them.
+
+For every instance whose domain holds over the real and optimistic facts and
+whose complexity is within the current limit, each output gets a stand-in
+object (the same name for the same instance every time) and the instance's
+certified facts are assumed. Tests not yet evaluated are assumed to answer
+helpfully (true where conditions use their facts positively, false where they
+use them under a negation); cost functions on stand-ins are assumed 0.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from tamp.algorithms.matching import FactIndex, GroundFact, bindings
+from tamp.algorithms.runtime import Decl, StreamRuntime, substitute
+from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl
+
+StandIn = tuple[str, tuple[str, ...], int]  # (declaration, inputs, output index)
+
+
+@dataclass
+class StandIns:
+    """Stable names for stand-in objects, shared by all closures of one solve."""
+
+    names: dict[StandIn, str] = field(default_factory=dict)
+    origin: dict[str, StandIn] = field(default_factory=dict)
+
+    def name(self, key: StandIn) -> str:
+        found = self.names.get(key)
+        if found is None:
+            found = f"@{len(self.names)}"
+            self.names[key] = found
+            self.origin[found] = key
+        return found
+
+    def is_stand_in(self, name: str) -> bool:
+        return name in self.origin
+
+
+@dataclass
+class Closure:
+    """The optimistic facts and function values, and whether the limit cut anything off."""
+
+    facts: set[GroundFact]
+    values: dict[tuple[str, ...], float]
+    complexity: dict[str, int]
+    pruned: bool
+    instances: int
+
+
+def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
+                       polarity: dict[str, set[bool]]) -> Closure:
+    """All optimistic facts reachable within complexity ``limit``."""
+    index = FactIndex()
+    for f in runtime.facts:
+        index.add(f)
+    facts: set[GroundFact] = set()
+    values: dict[tuple[str, ...], float] = {}
+    complexity: dict[str, int] = {}
+    done: set[tuple[str, tuple[str, ...]]] = set()
+    pruned = False
+
+    def level(name: str) -> int:
+        return complexity.get(name, runtime.complexity.get(name, 0))
+
+    decls: list[Decl] = list(runtime.decls)
+    changed = True
+    while changed:
+        changed = False
+        for decl in decls:
+            for b in list(bindings(decl.domain, index)):
+                for full in runtime.typed_completions(decl.params, decl.param_types, b):
+                    inputs = tuple(full[p] for p in decl.params)
+                    key = (decl.name, inputs)
+                    if key in done:
+                        continue
+                    real = runtime.instances.get(key)
+                    if real is not None and real.exhausted:
+                        done.add(key)
+                        continue  # evaluated, or out of outputs: its real facts are known already
+                    calls = real.calls if real is not None else 0
+                    c = max((level(n) for n in inputs), default=0) + 1 + calls
+                    if c > limit:
+                        pruned = True
+                        continue
+                    done.add(key)
+                    changed = True
+                    new = assume(decl, inputs, full, stand_ins, polarity, values)
+                    for name in new[1]:
+                        complexity[name] = c
+                    for f in new[0]:
+                        if index.add(f):
+                            facts.add(f)
+    return Closure(facts, values, complexity, pruned, len(done))
+
+
+def assume(decl: Decl, inputs: tuple[str, ...], b: dict[str, str], stand_ins: StandIns,
+           polarity: dict[str, set[bool]], values: dict[tuple[str, ...], float]) -> tuple[list[GroundFact], list[str]]:
+    """The optimistic facts of one instance, and the stand-ins it creates."""
+    if isinstance(decl, FunctionDecl):
+        values[(decl.name,) + inputs] = 0.0
+        return [], []
+    if isinstance(decl, PredicateDecl):
+        return ([(decl.name,) + inputs] if helpful_true(decl.name, polarity) else []), []
+    if decl.is_test:
+        certified = substitute(decl.certified, b)
+        return [f for f in certified if helpful_true(f[0], polarity)], []
+    outs = [stand_ins.name((decl.name, inputs, i)) for i in range(len(decl.outputs))]
+    full = dict(b) | dict(zip(decl.outputs, outs))
+    return substitute(decl.certified, full), outs
+
+
+def helpful_true(predicate: str, polarity: dict[str, set[bool]]) -> bool:
+    """Assume a test fact true unless conditions only use it negated."""
+    signs = polarity.get(predicate, {True})
+    return True in signs or not signs
