@@ -9,7 +9,7 @@ deletes first, then adds).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterable, Sequence
+from typing import Callable, Iterable, Sequence
 
 from tamp.pddl.formulas import (
     And, AndEffect, Atom, Effect, Exists, ForAll, ForAllEffect, Formula, Imply, Increase, Literal,
@@ -30,11 +30,17 @@ class Validation:
     message: str = ""
 
 
+Observer = Callable[[GroundAtom, bool], None]
+
+
 class _Evaluator:
-    def __init__(self, domain: Domain, problem: Problem, state: frozenset[GroundAtom]) -> None:
+    def __init__(self, domain: Domain, problem: Problem, state: frozenset[GroundAtom],
+                 observe: Observer | None = None, objects_cache: dict | None = None) -> None:
         self.domain = domain
         self.problem = problem
         self.state = state
+        self.observe = observe
+        self._objects = objects_cache if objects_cache is not None else {}
         self.axioms: dict[str, list] = {}
         for ax in domain.axioms:
             self.axioms.setdefault(ax.head, []).append(ax)
@@ -44,8 +50,12 @@ class _Evaluator:
         self.depth = 0
 
     def objects(self, types: tuple[str, ...]) -> list[str]:
-        anc = self.domain.types.ancestors
-        return [o for o, t in self.problem.objects.items() if any(x in anc(t) for x in types)]
+        found = self._objects.get(types)
+        if found is None:
+            anc = self.domain.types.ancestors
+            found = [o for o, t in self.problem.objects.items() if any(x in anc(t) for x in types)]
+            self._objects[types] = found
+        return found
 
     def holds(self, f: Formula, b: dict[str, str]) -> bool:
         if isinstance(f, Atom):
@@ -55,7 +65,10 @@ class _Evaluator:
             atom = (f.predicate,) + args
             if f.predicate in self.axioms:
                 return self.derived(atom)
-            return atom in self.state
+            value = atom in self.state
+            if self.observe is not None:
+                self.observe(atom, value)
+            return value
         if isinstance(f, Truth):
             return True
         if isinstance(f, Not):
@@ -138,20 +151,26 @@ def _effects(ev: _Evaluator, e: Effect, b: dict[str, str], adds: set, dels: set,
             costs.append(e.amount)
 
 
-def validate_plan(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Sequence[str]]]) -> Validation:
-    """Check ``plan`` (action name and arguments per step) step by step, then the goal."""
+def validate_plan(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Sequence[str]]],
+                  observe: Observer | None = None) -> Validation:
+    """Check ``plan`` (action name and arguments per step) step by step, then the goal.
+
+    ``observe`` is told every basic atom the check looks up and its value: the
+    facts the plan relies on.
+    """
     actions = {a.name: a for a in domain.actions}
+    cache: dict = {}
     state = frozenset((a.predicate,) + a.args for a in problem.init)
     total = 0.0
     for i, (name, args) in enumerate(plan):
         name = name.lower()
-        args = tuple(a.lower() for a in args)
+        args = tuple(a.lower() if not a.startswith(("#", "@")) else a for a in args)
         action = actions.get(name)
         if action is None:
             return Validation(False, total, i, f"step {i + 1}: unknown action '{name}'")
         if len(args) != len(action.params):
             return Validation(False, total, i, f"step {i + 1}: ({name}) takes {len(action.params)} arguments")
-        ev = _Evaluator(domain, problem, state)
+        ev = _Evaluator(domain, problem, state, observe, cache)
         for p, a in zip(action.params, args):
             if a not in ev.objects(p.types):
                 return Validation(False, total, i, f"step {i + 1}: '{a}' is not an object of type {'/'.join(p.types)}")
@@ -168,6 +187,6 @@ def validate_plan(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Se
             return Validation(False, total, i, f"step {i + 1}: no value for {missing.args[0]}")
         total += sum(costs) if problem.metric else 1.0
         state = frozenset((state - dels) | adds)
-    if not _Evaluator(domain, problem, state).holds(problem.goal, {}):
+    if not _Evaluator(domain, problem, state, observe, cache).holds(problem.goal, {}):
         return Validation(False, total, None, "the goal does not hold at the end of the plan")
     return Validation(True, total)

@@ -33,6 +33,7 @@ from tamp.problem import TampProblem
 from tamp.settings import Settings
 from tamp.solution import Solution
 from tamp.status import Status
+from tamp.validate import validate_plan
 
 log = logging.getLogger("tamp.focused")
 
@@ -43,6 +44,7 @@ class Skeleton:
 
     key: tuple
     steps: list[tuple[str, tuple[str, ...]]]   # (declaration, inputs with stand-ins), dependency order
+    tests: list[tuple[str, tuple[str, ...]]] = field(default_factory=list)  # tests the plan assumed true
     binding: dict[str, str] = field(default_factory=dict)
     attempts: int = 0
     created: int = 0
@@ -61,12 +63,25 @@ class Optimistic:
         self.polarity = predicate_polarity(problem.domain, goal_formula(problem.goal, self.runtime))
         self.decls = {d.name: d for d in self.runtime.decls}
         self.limit = 1
+        negative = {p for p, signs in self.polarity.items() if False in signs}
+        self.eager_kinds = negative
+
         self.iterations = 0
         self.counts = {"optimistic_searches": 0, "real_searches": 0, "skeletons": 0, "bindings": 0}
         self.search_time = 0.0
         self.sample_time = 0.0
         self.expanded = 0
         self.last_optimistic: TaskOutcome | None = None
+        self.last_problem: Any = None
+
+    def eager(self, inst: Any) -> bool:
+        """Evaluate functions and tests used under a negation on every value (closed world stays sound);
+        tests used only positively stay lazy: a plan needs them true, so they are checked per skeleton."""
+        if inst.kind == "function":
+            return True
+        decl = inst.decl
+        certified = [decl.name] if inst.kind == "predicate" else [a.predicate for a in decl.certified]
+        return any(p in self.eager_kinds for p in certified)
 
     # -- budget -------------------------------------------------------------
     def budget_ok(self) -> bool:
@@ -99,6 +114,7 @@ class Optimistic:
             closure = optimistic_closure(self.runtime, self.stand_ins, self.limit, self.polarity)
             problem = build_problem(self.runtime, frozenset(closure.facts), closure.values, self.stand_ins.origin)
             self.counts["optimistic_searches"] += 1
+            self.last_problem = problem
         else:
             problem = build_problem(self.runtime)
             self.counts["real_searches"] += 1
@@ -112,6 +128,9 @@ class Optimistic:
             self.last_optimistic = outcome
         return outcome, closure
 
+    def evaluate(self) -> None:
+        evaluate_single_calls(self.runtime, self.budget_ok, self.eager)
+
     def real_plan(self) -> Solution | None:
         outcome, _ = self.search(optimistic=False)
         if outcome.status is SearchStatus.SOLVED:
@@ -120,12 +139,23 @@ class Optimistic:
         return None
 
     # -- stream plans ---------------------------------------------------------
-    def skeleton_of(self, ops: tuple[Operator, ...]) -> Skeleton | None:
-        """The creators of the stand-ins the plan uses, inputs before outputs; None if it uses none."""
+    def skeleton_of(self, ops: tuple[Operator, ...], closure: Any, problem: Any) -> Skeleton | None:
+        """The stream plan of an optimistic plan: the creators of the stand-ins it uses (inputs before
+        outputs) and the unevaluated tests it assumed true; None if it relies on real facts only."""
+        relied: dict[tuple[str, ...], bool] = {}
+        validate_plan(self.problem.domain, problem, [(o.name, o.args) for o in ops],
+                      observe=lambda atom, value: relied.setdefault(atom, value))
         needed: list[str] = []
         for o in ops:
             needed += [a for a in o.args if self.stand_ins.is_stand_in(a)]
-        if not needed:
+        tests: list[tuple[str, tuple[str, ...]]] = []
+        for atom, value in relied.items():
+            if value and atom in closure.facts:
+                needed += [a for a in atom[1:] if self.stand_ins.is_stand_in(a)]
+                origin = closure.test_origin.get(atom)
+                if origin is not None and origin not in tests:
+                    tests.append(origin)
+        if not needed and not tests:
             return None
         steps: list[tuple[str, tuple[str, ...]]] = []
         seen: set[tuple[str, tuple[str, ...]]] = set()
@@ -142,9 +172,24 @@ class Optimistic:
 
         for name in needed:
             visit(name)
-        key = tuple(steps)
+        key = (tuple(steps), tuple(tests))
         self.counts["skeletons"] += 1
-        return Skeleton(key, steps, created=self.counts["skeletons"])
+        return Skeleton(key, steps, tests, created=self.counts["skeletons"])
+
+    def tests_hold(self, sk: Skeleton) -> bool:
+        """Evaluate the skeleton's assumed tests whose inputs are all bound; False if one fails."""
+        for decl_name, inputs in sk.tests:
+            real_inputs = tuple(sk.binding.get(x, x) for x in inputs)
+            if any(self.stand_ins.is_stand_in(x) for x in real_inputs):
+                continue
+            inst = self.runtime.get_instance(self.decls[decl_name], real_inputs)
+            if inst is None:
+                return False
+            if not inst.exhausted:
+                self.runtime.call(inst)
+            if not inst.truth:
+                return False
+        return True
 
     def bind(self, sk: Skeleton) -> str:
         """Call the skeleton's next unbound instances: 'bound', 'failed' (retry later) or 'dead'."""
@@ -170,10 +215,13 @@ class Optimistic:
                     return "dead" if inst.exhausted else "failed"
                 for o, real in zip(outs, inst.outputs[-1]):
                     sk.binding[o] = real
-            return "bound"
+                if not self.tests_hold(sk):
+                    sk.binding.clear()  # these values fail a test the plan needs: sample afresh
+                    return "failed"
+            return "bound" if self.tests_hold(sk) else "dead"
         finally:
-            # tests, predicates and functions on every new value, so that searches see their real answers
-            evaluate_single_calls(self.runtime, self.budget_ok)
+            # functions and negated tests on every new value, so that searches see their real answers
+            self.evaluate()
             self.sample_time += time.perf_counter() - start
 
     def no_plan(self, status: Status, why: str) -> Solution:
@@ -191,7 +239,7 @@ def solve_focused(problem: TampProblem, settings: Settings) -> Solution:
     """Solve with ``settings.algorithm`` = 'focused' or 'adaptive'."""
     state = Optimistic(problem, settings)
     try:
-        evaluate_single_calls(state.runtime, state.budget_ok)
+        state.evaluate()
         if settings.algorithm == "focused":
             return _focused(state)
         return _adaptive(state)
@@ -215,7 +263,7 @@ def _focused(state: Optimistic) -> Solution:
             continue
         assert outcome.operators is not None
         log.debug("optimistic plan: %s", " ".join(str(o) for o in outcome.operators))
-        sk = state.skeleton_of(outcome.operators)
+        sk = state.skeleton_of(outcome.operators, closure, state.last_problem)
         if sk is None or state.bind(sk) == "bound":
             found = state.real_plan()
             if found is not None:
@@ -233,7 +281,7 @@ def _adaptive(state: Optimistic) -> Solution:
         if why:
             return state.no_plan(Status.TIMEOUT, f"out of budget ({why}); " + explain_failure(state))
         state.iterations += 1
-        version = (len(state.runtime.facts), state.limit)
+        version = (state.runtime.total_calls, state.limit)
         want_search = version != searched_version and (not queue or state.search_time <= state.sample_time)
         if want_search or not queue:
             if version == searched_version:
@@ -253,7 +301,7 @@ def _adaptive(state: Optimistic) -> Solution:
                 continue
             assert outcome.operators is not None
             log.debug("optimistic plan: %s", " ".join(str(o) for o in outcome.operators))
-            sk = state.skeleton_of(outcome.operators)
+            sk = state.skeleton_of(outcome.operators, closure, state.last_problem)
             if sk is None:
                 found = state.real_plan()
                 if found is not None:

@@ -27,11 +27,14 @@ log = logging.getLogger("tamp.incremental")
 SINGLE_CALL = ("test", "predicate", "function")
 
 
-def evaluate_single_calls(runtime: StreamRuntime, budget_ok) -> None:  # type: ignore[no-untyped-def]
-    """Tests, predicates and functions on every instance, until no new instance appears."""
+def evaluate_single_calls(runtime: StreamRuntime, budget_ok, eager=None) -> None:  # type: ignore[no-untyped-def]
+    """Tests, predicates and functions on every instance, until no new instance appears.
+
+    ``eager``, if given, keeps only the instances it accepts (the others stay lazy).
+    """
     while True:
         runtime.instantiate()
-        todo = runtime.pending(SINGLE_CALL)
+        todo = [i for i in runtime.pending(SINGLE_CALL) if eager is None or eager(i)]
         if not todo:
             return
         for inst in todo:

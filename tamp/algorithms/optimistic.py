@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 from tamp.algorithms.matching import FactIndex, GroundFact, bindings
 from tamp.algorithms.runtime import Decl, StreamRuntime, substitute
-from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl
+from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl, StreamDecl
 
 StandIn = tuple[str, tuple[str, ...], int]  # (declaration, inputs, output index)
 
@@ -46,6 +46,7 @@ class Closure:
     complexity: dict[str, int]
     pruned: bool
     instances: int
+    test_origin: dict[GroundFact, tuple[str, tuple[str, ...]]]
 
 
 def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
@@ -58,12 +59,16 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
     values: dict[tuple[str, ...], float] = {}
     complexity: dict[str, int] = {}
     done: set[tuple[str, tuple[str, ...]]] = set()
+    test_origin: dict[GroundFact, tuple[str, tuple[str, ...]]] = {}
     pruned = False
 
     def level(name: str) -> int:
         return complexity.get(name, runtime.complexity.get(name, 0))
 
     decls: list[Decl] = list(runtime.decls)
+    # what each sampler certifies about its outputs: a test of the same predicate on such a
+    # stand-in is not assumed (the sampler says where its outputs lie; others would need luck)
+    certifies = {d.name: {a.predicate for a in d.certified} for d in decls if isinstance(d, StreamDecl) and d.outputs}
     changed = True
     while changed:
         changed = False
@@ -83,6 +88,11 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                     if c > limit:
                         pruned = True
                         continue
+                    if isinstance(decl, StreamDecl) and decl.is_test and any(
+                            stand_ins.is_stand_in(x) and certifies.get(stand_ins.origin[x][0], set())
+                            & {a.predicate for a in decl.certified} for x in inputs):
+                        done.add(key)
+                        continue
                     done.add(key)
                     changed = True
                     new = assume(decl, inputs, full, stand_ins, polarity, values)
@@ -91,7 +101,9 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                     for f in new[0]:
                         if index.add(f):
                             facts.add(f)
-    return Closure(facts, values, complexity, pruned, len(done))
+                            if not new[1]:
+                                test_origin[f] = key
+    return Closure(facts, values, complexity, pruned, len(done), test_origin)
 
 
 def assume(decl: Decl, inputs: tuple[str, ...], b: dict[str, str], stand_ins: StandIns,
