@@ -59,7 +59,36 @@ def build_parser() -> argparse.ArgumentParser:
     solve.add_argument("--no-validate", action="store_true", help="skip the independent plan validation")
     solve.add_argument("-v", "--verbose", action="count", default=0, help="more messages on stderr")
     solve.add_argument("-q", "--quiet", action="store_true", help="only errors on stderr")
+    bench = sub.add_parser("bench", help="problems x algorithms x seeds -> a table",
+                           description="Solve each problem of the given domain folders with each algorithm and "
+                                       "seed, in this process, and print a table of solve rate, times, stream "
+                                       "calls, searches and costs.")
+    bench.add_argument("folders", nargs="*", help="domain folders (default: every folder in domains/ with a problem.py)")
+    bench.add_argument("--algorithms", default=",".join(ALGORITHMS), help="comma-separated algorithms")
+    bench.add_argument("--seeds", type=int, default=10, help="number of seeds (0..N-1)")
+    bench.add_argument("--max-time", type=positive_float, default=60.0, help="time budget per solve")
+    bench.add_argument("--problem", default=None, help="only the problem with this name")
+    bench.add_argument("--csv", type=Path, default=None, help="also write every run to this CSV file")
+    bench.add_argument("--process-seeds", type=int, default=0,
+                       help="also time this many whole 'tamp solve' processes per row")
+    bench.add_argument("-v", "--verbose", action="count", default=0)
+    bench.add_argument("-q", "--quiet", action="store_true")
     return parser
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from tamp.bench.tamp_bench import bench
+
+    folders = [Path(f) for f in args.folders] or sorted(p.parent for p in DOMAINS_DIR.glob("*/problem.py"))
+    for f in folders:
+        if not (f / "problem.py").is_file():
+            raise TampError(f"{f} has no problem.py", expected="a domain folder with domain.pddl, stream.pddl, problem.py")
+    algorithms = [a.strip() for a in args.algorithms.split(",") if a.strip()]
+    for a in algorithms:
+        if a not in ALGORITHMS:
+            raise TampError(f"unknown algorithm '{a}'", expected="one of " + ", ".join(ALGORITHMS))
+    print(bench(folders, algorithms, range(args.seeds), args.max_time, args.csv, args.process_seeds, args.problem))
+    return 0
 
 
 def pddl_kind(path: Path) -> str:
@@ -178,7 +207,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     setup_logging(getattr(args, "verbose", 0), getattr(args, "quiet", False))
     as_json = getattr(args, "json", False)
     try:
-        return cmd_solve(args)
+        return cmd_bench(args) if args.command == "bench" else cmd_solve(args)
     except TampError as err:
         text = err.format()
         print(text if err.location else f"tamp: {text}", file=sys.stderr)

@@ -15,7 +15,7 @@ ALGORITHMS = ("adaptive", "focused", "incremental")
 class Settings:
     """How to solve. Budgets: ``max_time`` (s, wall clock), ``max_iterations``, ``max_stream_calls``."""
 
-    algorithm: str = "incremental"
+    algorithm: str = "adaptive"
     search: str = DEFAULT_SEARCH
     heuristic: str = DEFAULT_HEURISTIC
     weight: float | None = None

@@ -8,7 +8,8 @@ have their own widths. Regions are x intervals.
 Pick a problem with ``tamp solve domains/blocks2d --problem NAME``:
 ``one`` (one block to red), ``blocked`` (the default: block b sits in red and
 must be moved out before a goes in; red is 4 wide, the blocks 2) and ``tight``
-(two blocks of width 2 into green, which is 5 wide).
+(two blocks of width 2 into green, which is 5 wide) and ``clear`` (both blocks
+into blue, 5 wide, where b sits in the middle and must make room).
 """
 import random
 
@@ -16,7 +17,7 @@ import numpy as np
 
 BLOCK_HEIGHT = 1.0
 TRAVEL_HEIGHT = 5.0
-REGIONS = {"table": (-10.0, 10.0), "red": (5.0, 9.0), "green": (-9.5, -4.5)}
+REGIONS = {"table": (-10.0, 10.0), "red": (5.0, 9.0), "green": (-9.5, -4.5), "blue": (3.0, 8.0)}
 WIDTHS = {"a": 2.0, "b": 2.0}
 
 
@@ -77,7 +78,7 @@ streams = {
     "Dist": distance,
 }
 
-objects = {"a": "block", "b": "block", "table": "region", "red": "region", "green": "region"}
+objects = {"a": "block", "b": "block", "table": "region", "red": "region", "green": "region", "blue": "region"}
 START = np.array([0.0, TRAVEL_HEIGHT])
 
 
@@ -91,9 +92,10 @@ def initial_state(poses):
 
 problems = {
     "one": {"init": initial_state({"a": -5.0}), "goal": ("In", "a", "red"),
-            "objects": {"a": "block", "table": "region", "red": "region", "green": "region"}},
+            "objects": {"a": "block", "table": "region", "red": "region", "green": "region", "blue": "region"}},
     "blocked": {"init": initial_state({"a": -5.0, "b": 7.0}), "goal": ("In", "a", "red")},
     "tight": {"init": initial_state({"a": 0.0, "b": 3.0}), "goal": ("and", ("In", "a", "green"), ("In", "b", "green"))},
+    "clear": {"init": initial_state({"a": -5.0, "b": 5.5}), "goal": ("and", ("In", "a", "blue"), ("In", "b", "blue"))},
 }
 
 # the default problem

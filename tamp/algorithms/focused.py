@@ -10,9 +10,10 @@ by a backoff (its complexity grows with its failures) and is tried again once
 the complexity limit has grown: probabilistic completeness.
 
 ``focused`` binds one stream plan per optimistic search. ``adaptive`` keeps a
-queue of stream plans (skeletons) and splits its time between searching for
-new skeletons and binding queued ones, always the one visited least, so one
-hard skeleton cannot starve the others.
+queue of stream plans (skeletons) and alternates between searching for new
+skeletons and binding queued ones, always the one visited least, so one
+hard skeleton cannot starve the others. The split is counted (one binding
+attempt per skeleton per search round), not timed, so runs are reproducible.
 """
 from __future__ import annotations
 
@@ -37,6 +38,9 @@ from tamp.validate import validate_plan
 
 log = logging.getLogger("tamp.focused")
 
+#: binding attempts a skeleton gets per optimistic search (adaptive)
+ATTEMPTS_PER_ROUND = 1
+
 
 @dataclass
 class Skeleton:
@@ -48,6 +52,7 @@ class Skeleton:
     binding: dict[str, str] = field(default_factory=dict)
     attempts: int = 0
     created: int = 0
+    round: int = 0  # the optimistic search that found it
 
 
 class Optimistic:
@@ -216,6 +221,7 @@ class Optimistic:
                 for o, real in zip(outs, inst.outputs[-1]):
                     sk.binding[o] = real
                 if not self.tests_hold(sk):
+                    inst.penalty += 1
                     sk.binding.clear()  # these values fail a test the plan needs: sample afresh
                     return "failed"
             return "bound" if self.tests_hold(sk) else "dead"
@@ -282,8 +288,12 @@ def _adaptive(state: Optimistic) -> Solution:
             return state.no_plan(Status.TIMEOUT, f"out of budget ({why}); " + explain_failure(state))
         state.iterations += 1
         version = (state.runtime.total_calls, state.limit)
-        want_search = version != searched_version and (not queue or state.search_time <= state.sample_time)
-        if want_search or not queue:
+        searches = state.counts["optimistic_searches"]
+        # each skeleton gets one binding attempt per search round: the split between searching and
+        # sampling is counted, not timed, so that the same seed gives the same plan
+        eligible = [q for q in queue if q.attempts < ATTEMPTS_PER_ROUND * (searches - q.round + 1)]
+        want_search = version != searched_version and not eligible
+        if want_search or not eligible:
             if version == searched_version:
                 state.limit += 1  # nothing new to search with and nothing queued: look deeper
                 continue
@@ -309,10 +319,11 @@ def _adaptive(state: Optimistic) -> Solution:
                 continue
             if sk.key not in known:
                 known.add(sk.key)
+                sk.round = state.counts["optimistic_searches"]
                 queue.append(sk)
             continue
         # sample: the least-visited skeleton first
-        sk = min(queue, key=lambda s: (s.attempts, s.created))
+        sk = min(eligible, key=lambda s: (s.attempts, s.created))
         result = state.bind(sk)
         if result == "bound":
             found = state.real_plan()

@@ -14,12 +14,14 @@ class FactIndex:
     def __init__(self) -> None:
         self.by_pred: dict[str, list[GroundFact]] = {}
         self.all: set[GroundFact] = set()
+        self.order: list[GroundFact] = []  # insertion order: iteration never depends on hashing
 
     def add(self, fact: GroundFact) -> bool:
         """Add ``fact``; True if it is new."""
         if fact in self.all:
             return False
         self.all.add(fact)
+        self.order.append(fact)
         self.by_pred.setdefault(fact[0], []).append(fact)
         return True
 
@@ -30,7 +32,7 @@ class FactIndex:
         return len(self.all)
 
     def __iter__(self) -> Iterator[GroundFact]:
-        return iter(self.all)
+        return iter(self.order)
 
 
 def bindings(atoms: Sequence[Atom], index: FactIndex, binding: dict[str, str] | None = None) -> Iterator[dict[str, str]]:

@@ -83,8 +83,8 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                     if real is not None and real.exhausted:
                         done.add(key)
                         continue  # evaluated, or out of outputs: its real facts are known already
-                    calls = real.calls if real is not None else 0
-                    c = max((level(n) for n in inputs), default=0) + 1 + calls
+                    backoff = real.calls + real.penalty if real is not None else 0
+                    c = max((level(n) for n in inputs), default=0) + 1 + backoff
                     if c > limit:
                         pruned = True
                         continue

@@ -30,6 +30,7 @@ class StreamStats:
     calls: int = 0
     successes: int = 0
     failures: int = 0
+    penalty: int = 0  # outputs that a test the plan needed rejected (a backoff for optimistic planning)
     outputs: int = 0
     errors: int = 0
     time: float = 0.0
@@ -50,6 +51,7 @@ class Instance:
     exhausted: bool = False
     calls: int = 0
     failures: int = 0
+    penalty: int = 0  # outputs that a test the plan needed rejected (a backoff for optimistic planning)
     outputs: list[tuple[str, ...]] = field(default_factory=list)
     truth: bool = False  # a test's or predicate's answer, once evaluated
 
@@ -203,7 +205,7 @@ class StreamRuntime:
     def instance_complexity(self, inst: "Instance") -> int:
         """How deep ``inst`` is: its inputs' complexity plus one, plus its calls so far (the backoff)."""
         base = max((self.complexity.get(n, 0) for n in inst.inputs), default=0)
-        return base + 1 + inst.calls
+        return base + 1 + inst.calls + inst.penalty
 
     def get_instance(self, decl: Decl, inputs: tuple[str, ...]) -> Instance | None:
         """The instance of ``decl`` on ``inputs`` if its domain facts hold now (created if new)."""

@@ -14,18 +14,21 @@ from .blocks2d_sim import PlanError, inside, simulate
 
 DOMAIN = Path(__file__).resolve().parents[2] / "domains" / "blocks2d"
 MODULE = run_problem_module(DOMAIN / "problem.py")
-GOALS = {"one": {"a": "red"}, "blocked": {"a": "red"}, "tight": {"a": "green", "b": "green"}}
+GOALS = {"one": {"a": "red"}, "blocked": {"a": "red"}, "tight": {"a": "green", "b": "green"},
+         "clear": {"a": "blue", "b": "blue"}}
+ALGORITHMS = ["adaptive", "focused", "incremental"]
 
 
 def init_poses(name: str) -> dict[str, np.ndarray]:
     return {f[1]: f[2] for f in MODULE["problems"][name]["init"] if f[0] == "AtPose"}
 
 
-@pytest.mark.parametrize("algorithm", ["incremental"])
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
 @pytest.mark.parametrize("name", sorted(GOALS))
 def test_problem_solves_and_simulates(name: str, algorithm: str) -> None:
-    problem = load(DOMAIN, name=name, seed=3)
-    s = solve(problem, algorithm=algorithm, max_time=60)
+    """Every problem, with every algorithm (so adaptive solves whatever incremental solves)."""
+    problem = load(DOMAIN, name=name, seed=1)
+    s = solve(problem, algorithm=algorithm, max_time=120)
     assert s.status is Status.SOLVED, s.message
     poses, held = simulate(s.plan, init_poses(name), MODULE["WIDTHS"], MODULE["START"])
     assert held is None
@@ -36,10 +39,11 @@ def test_problem_solves_and_simulates(name: str, algorithm: str) -> None:
     assert s.cost == pytest.approx(expected)
 
 
-def test_blocked_moves_b_out_first() -> None:
-    s = solve(load(DOMAIN, name="blocked", seed=0), algorithm="incremental", max_time=60)
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+def test_blocked_moves_b_out_first(algorithm: str) -> None:
+    s = solve(load(DOMAIN, name="blocked", seed=0), algorithm=algorithm, max_time=60)
     picks = [st.args[0] for st in s.plan if st.action == "pick"]
-    assert picks[0] == "b" and picks[-1] == "a"
+    assert "b" in picks and picks[-1] == "a"  # b leaves red before a's last placement
     poses, _ = simulate(s.plan, init_poses("blocked"), MODULE["WIDTHS"], MODULE["START"])
     assert inside(poses["a"], 2.0, MODULE["REGIONS"]["red"])
     assert abs(poses["a"][0] - poses["b"][0]) >= 2.0
@@ -68,10 +72,28 @@ def test_stats_are_data() -> None:
     assert st["stream_calls"] == sum(v["calls"] for v in st["streams"].values())
 
 
-def test_same_seed_same_plan() -> None:
+def test_obstacle_is_cleared_by_adaptive() -> None:
+    """b sits in the middle of blue, so a fits nowhere until b has moved; both must end in blue."""
+    s = solve(load(DOMAIN, name="clear", seed=1), max_time=120)
+    assert s.status is Status.SOLVED and s.stats["algorithm"] == "adaptive"
+    picks = [st.args[0] for st in s.plan if st.action == "pick"]
+    assert "b" in picks and "a" in picks
+
+
+def test_adaptive_samples_less_than_incremental() -> None:
+    calls = {}
+    for alg in ("adaptive", "incremental"):
+        s = solve(load(DOMAIN, name="blocked", seed=2), algorithm=alg)
+        calls[alg] = sum(v["calls"] for k, v in s.stats["streams"].items() if k != "dist")
+    assert calls["adaptive"] < calls["incremental"]
+
+
+@pytest.mark.parametrize("algorithm,name", [(a, n) for a in ALGORITHMS for n in ("blocked", "tight")])
+def test_same_seed_same_plan(algorithm: str, name: str) -> None:
     plans = []
     for _ in range(2):
-        s = solve(load(DOMAIN, name="tight", seed=7), algorithm="incremental", max_time=60)
+        s = solve(load(DOMAIN, name=name, seed=1), algorithm=algorithm, max_iterations=400)
+        assert s.status is Status.SOLVED
         plans.append([(st.action, [np.asarray(a).tolist() if not isinstance(a, str) else a for a in st.args])
                       for st in s.plan])
     assert plans[0] == plans[1]

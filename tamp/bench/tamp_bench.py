@@ -1,0 +1,112 @@
+"""``tamp bench``: problems x algorithms x seeds -> a table (and optionally a CSV file).
+
+Each solve runs in this process on a freshly loaded problem (``--seed`` as in
+``tamp solve``). Stream calls are split into sampler and test calls (streams,
+tests, external predicates) and cost-function calls.
+"""
+from __future__ import annotations
+
+import csv
+import statistics
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Sequence
+
+from tamp.api import solve
+from tamp.loading import load
+from tamp.settings import Settings
+
+
+@dataclass(frozen=True)
+class Run:
+    problem: str
+    algorithm: str
+    seed: int
+    status: str
+    time: float
+    sample_calls: int
+    function_calls: int
+    search_calls: int
+    cost: float | None
+
+
+def problem_names(folder: Path) -> list[str | None]:
+    """The named problems of a domain folder's problem.py, or [None] for its only problem."""
+    from tamp.loading import run_problem_module
+
+    module = run_problem_module((folder / "problem.py").resolve())
+    problems = module.get("problems")
+    return list(problems) if isinstance(problems, dict) else [None]
+
+
+def run_one(folder: Path, name: str | None, algorithm: str, seed: int, max_time: float) -> Run:
+    problem = load(folder, name=name, seed=seed)
+    function_names = {f.name for f in problem.streams.functions}
+    start = time.perf_counter()
+    s = solve(problem, Settings(algorithm=algorithm, max_time=max_time))
+    elapsed = time.perf_counter() - start
+    streams = s.stats.get("streams", {})
+    fcalls = sum(v["calls"] for k, v in streams.items() if k in function_names)
+    scalls = sum(v["calls"] for k, v in streams.items() if k not in function_names)
+    label = f"{folder.name}/{name}" if name else folder.name
+    return Run(label, algorithm, seed, s.status.value, elapsed, scalls, fcalls, s.stats.get("search_calls", 0), s.cost)
+
+
+def process_time(folder: Path, name: str | None, algorithm: str, seed: int) -> float:
+    """Wall time of a whole ``tamp solve`` process (start-up and imports included)."""
+    cmd = [sys.executable, "-m", "tamp", "solve", str(folder), "--algorithm", algorithm, "--seed", str(seed), "-q"]
+    if name:
+        cmd += ["--problem", name]
+    start = time.perf_counter()
+    subprocess.run(cmd, capture_output=True, timeout=600)
+    return time.perf_counter() - start
+
+
+def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | None = None) -> str:
+    groups: dict[tuple[str, str], list[Run]] = {}
+    for r in runs:
+        groups.setdefault((r.problem, r.algorithm), []).append(r)
+    head = (f"{'problem':24} {'algorithm':11} {'solved':>7} {'median s':>9} {'max s':>8} {'samples+tests':>13} "
+            f"{'functions':>9} {'searches':>8} {'cost':>8}")
+    if process:
+        head += f" {'process s':>9}"
+    lines = [head, "-" * len(head)]
+    for (prob, alg), rs in groups.items():
+        ok = [r for r in rs if r.status == "solved"]
+        med = statistics.median(r.time for r in rs)
+        costs = [r.cost for r in ok if r.cost is not None]
+        line = (f"{prob:24} {alg:11} {len(ok):>3}/{len(rs):<3} {med:9.3f} {max(r.time for r in rs):8.3f} "
+                f"{statistics.median(r.sample_calls for r in rs):13.0f} {statistics.median(r.function_calls for r in rs):9.0f} "
+                f"{statistics.median(r.search_calls for r in rs):8.0f} "
+                f"{statistics.median(costs) if costs else float('nan'):8.1f}")
+        if process:
+            times = process.get((prob, alg))
+            line += f" {statistics.median(times):9.3f}" if times else f" {'-':>9}"
+        lines.append(line)
+    return "\n".join(lines)
+
+
+def bench(folders: Sequence[Path], algorithms: Sequence[str], seeds: Sequence[int], max_time: float,
+          csv_path: Path | None = None, process_seeds: int = 0, only: str | None = None) -> str:
+    runs: list[Run] = []
+    process: dict[tuple[str, str], list[float]] = {}
+    for folder in folders:
+        for name in problem_names(folder):
+            if only and (name or folder.name) != only:
+                continue
+            for alg in algorithms:
+                for seed in seeds:
+                    runs.append(run_one(folder, name, alg, seed, max_time))
+                for seed in list(seeds)[:process_seeds]:
+                    label = f"{folder.name}/{name}" if name else folder.name
+                    process.setdefault((label, alg), []).append(process_time(folder, name, alg, seed))
+    if csv_path is not None:
+        with csv_path.open("w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(Run.__dataclass_fields__)
+            for r in runs:
+                w.writerow([getattr(r, k) for k in Run.__dataclass_fields__])
+    return table(runs, process or None)
