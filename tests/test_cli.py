@@ -1,0 +1,100 @@
+"""The tamp command through its real entry point: output formats, exit codes, messages, no tracebacks."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+DATA = Path(__file__).resolve().parent / "data"
+BLOCKS2D = ROOT / "domains" / "blocks2d"
+BLOCKSWORLD = ROOT / "domains" / "blocksworld"
+
+
+def tamp(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "tamp", *args], capture_output=True, text=True, timeout=timeout)
+
+
+def test_default_problem_solves() -> None:
+    r = tamp("solve", "--seed", "0")
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.strip().splitlines()
+    assert lines[-1].startswith("; cost = ")
+    assert all(l.startswith("(") for l in lines[:-1]) and any(l.startswith("(place a") for l in lines)
+
+
+def test_classical_plain_output_is_ipc_format() -> None:
+    r = tamp("solve", str(BLOCKSWORLD / "domain.pddl"), str(BLOCKSWORLD / "problem.pddl"))
+    assert r.returncode == 0
+    lines = r.stdout.strip().splitlines()
+    assert lines[-1] == f"; cost = {len(lines) - 1}"
+    assert lines[0] == "(unstack a b)"
+
+
+def test_json_is_one_object_with_the_documented_keys() -> None:
+    r = tamp("solve", str(BLOCKS2D), "--seed", "1", "--json")
+    assert r.returncode == 0
+    doc = json.loads(r.stdout)
+    assert set(doc) == {"status", "plan", "cost", "stats", "message"}
+    assert doc["status"] == "solved"
+    step = doc["plan"][0]
+    assert step["action"] == "move" and isinstance(step["args"][0], list) and isinstance(step["args"][0][0], float)
+    assert any(s["action"] == "pick" and s["args"][0] in ("a", "b") for s in doc["plan"])
+    assert doc["stats"]["streams"]["s-pose"]["calls"] >= 1
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+def test_algorithm_option(algorithm: str) -> None:
+    r = tamp("solve", str(BLOCKS2D), "--problem", "one", "--algorithm", algorithm, "--json", "--seed", "2")
+    doc = json.loads(r.stdout)
+    assert r.returncode == 0 and doc["stats"]["algorithm"] == algorithm
+
+
+def test_unsolvable_exit_code() -> None:
+    problem = (DATA / "good" / "problem.pddl").read_text().replace("(door r2 r3)", "")
+    path = DATA / "good" / "unsolvable.pddl"
+    path.write_text(problem)
+    try:
+        r = tamp("solve", str(DATA / "good" / "domain.pddl"), str(path), "--json")
+    finally:
+        path.unlink()
+    assert r.returncode == 1
+    doc = json.loads(r.stdout)
+    assert doc["status"] == "unsolvable" and doc["plan"] is None
+    assert "unreachable" in doc["message"]
+
+
+def test_timeout_exit_code() -> None:
+    r = tamp("solve", str(BLOCKS2D), "--problem", "tight", "--max-iterations", "1", "--json")
+    assert r.returncode == 3
+    assert json.loads(r.stdout)["status"] == "timeout"
+
+
+@pytest.mark.parametrize("args,fragment", [
+    (["solve", str(DATA / "broken" / "wrong_arity.pddl"), str(DATA / "good" / "problem.pddl")],
+     "wrong_arity.pddl:7:23: error: wrong arity"),
+    (["solve", "missing-dir"], "file not found: missing-dir"),
+    (["solve", str(BLOCKS2D), "--problem", "nope"], "no problem named 'nope'"),
+    (["solve", str(DATA / "good" / "domain.pddl")], "need a domain and a problem"),
+])
+def test_bad_input_is_a_clear_message(args, fragment) -> None:
+    r = tamp(*args)
+    assert r.returncode == 2
+    assert fragment in r.stderr
+    assert "Traceback" not in r.stderr and r.stdout == ""
+
+
+def test_bad_option_value() -> None:
+    r = tamp("solve", "--max-time", "soon")
+    assert r.returncode == 2 and "expected a number" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_bench_prints_a_table() -> None:
+    r = tamp("bench", str(BLOCKS2D), "--problem", "one", "--seeds", "2", "--algorithms", "adaptive,incremental")
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert lines[0].split()[:3] == ["problem", "algorithm", "solved"]
+    assert any(l.startswith("blocks2d/one") and "adaptive" in l and "2/2" in l for l in lines)
