@@ -85,7 +85,8 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                         continue  # evaluated, or out of outputs: its real facts are known already
                     backoff = real.calls + real.penalty if real is not None else 0
                     c = max((level(n) for n in inputs), default=0) + 1 + backoff
-                    if c > limit:
+                    creates_objects = isinstance(decl, StreamDecl) and bool(decl.outputs)
+                    if c > limit and creates_objects:  # only new objects are limited; tests and costs follow them
                         pruned = True
                         continue
                     if isinstance(decl, StreamDecl) and decl.is_test and any(
