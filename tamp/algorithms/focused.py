@@ -38,6 +38,8 @@ from tamp.validate import validate_plan
 
 log = logging.getLogger("tamp.focused")
 
+#: optimistic searches in a row without a plan before one incremental level is sampled
+FRUITLESS_LIMITS = 4
 #: binding attempts a skeleton gets per optimistic search (adaptive)
 ATTEMPTS_PER_ROUND = 1
 
@@ -72,7 +74,9 @@ class Optimistic:
         self.eager_kinds = negative
 
         self.iterations = 0
-        self.counts = {"optimistic_searches": 0, "real_searches": 0, "skeletons": 0, "bindings": 0}
+        self.counts = {"optimistic_searches": 0, "real_searches": 0, "skeletons": 0, "bindings": 0,
+                       "incremental_levels": 0}
+        self.fruitless = 0
         self.search_time = 0.0
         self.sample_time = 0.0
         self.expanded = 0
@@ -234,10 +238,27 @@ class Optimistic:
         return Solution(status, None, None, self.stats(), why)
 
     def unsolvable_or_grow(self, closure: Any) -> Solution | None:
-        """After an optimistic search found nothing: prove unsolvable, or raise the complexity limit."""
+        """After an optimistic search found nothing: prove unsolvable, or raise the complexity limit.
+
+        Every few fruitless limits, one incremental level is sampled as well (each live sampler
+        called once): optimistic stand-ins can never equal a specific value that a goal names,
+        so this keeps the optimistic algorithms as complete as the incremental one.
+        """
         if closure is not None and not closure.pruned:
             return self.no_plan(Status.UNSOLVABLE, explain_failure(self, proven=True))
         self.limit += 1
+        self.fruitless += 1
+        if self.fruitless >= FRUITLESS_LIMITS:
+            self.fruitless = 0
+            start = time.perf_counter()
+            self.runtime.instantiate()
+            for inst in self.runtime.pending(("stream",)):
+                if not self.budget_ok():
+                    break
+                self.runtime.call(inst)
+            self.evaluate()
+            self.counts["incremental_levels"] += 1
+            self.sample_time += time.perf_counter() - start
         return None
 
 
@@ -268,6 +289,7 @@ def _focused(state: Optimistic) -> Solution:
                 return result
             continue
         assert outcome.operators is not None
+        state.fruitless = 0
         log.debug("optimistic plan: %s", " ".join(str(o) for o in outcome.operators))
         sk = state.skeleton_of(outcome.operators, closure, state.last_problem)
         if sk is None or state.bind(sk) == "bound":
@@ -310,6 +332,7 @@ def _adaptive(state: Optimistic) -> Solution:
                     state.limit += 1  # the queued skeletons may all be hard: look deeper meanwhile
                 continue
             assert outcome.operators is not None
+            state.fruitless = 0
             log.debug("optimistic plan: %s", " ".join(str(o) for o in outcome.operators))
             sk = state.skeleton_of(outcome.operators, closure, state.last_problem)
             if sk is None:

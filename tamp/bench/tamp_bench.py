@@ -31,6 +31,7 @@ class Run:
     function_calls: int
     search_calls: int
     cost: float | None
+    per_stream: tuple[tuple[str, int], ...] = ()
 
 
 def problem_names(folder: Path) -> list[str | None]:
@@ -52,7 +53,9 @@ def run_one(folder: Path, name: str | None, algorithm: str, seed: int, max_time:
     fcalls = sum(v["calls"] for k, v in streams.items() if k in function_names)
     scalls = sum(v["calls"] for k, v in streams.items() if k not in function_names)
     label = f"{folder.name}/{name}" if name else folder.name
-    return Run(label, algorithm, seed, s.status.value, elapsed, scalls, fcalls, s.stats.get("search_calls", 0), s.cost)
+    per_stream = tuple((k, v["calls"]) for k, v in streams.items())
+    return Run(label, algorithm, seed, s.status.value, elapsed, scalls, fcalls, s.stats.get("search_calls", 0),
+               s.cost, per_stream)
 
 
 def process_time(folder: Path, name: str | None, algorithm: str, seed: int) -> float:
@@ -86,6 +89,16 @@ def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | Non
             times = process.get((prob, alg))
             line += f" {statistics.median(times):9.3f}" if times else f" {'-':>9}"
         lines.append(line)
+    names = list(dict.fromkeys(k for r in runs for k, _ in r.per_stream))
+    if names:
+        lines += ["", "median calls per stream:",
+                  f"{'problem':24} {'algorithm':11} " + " ".join(f"{n[:10]:>10}" for n in names)]
+        for (prob, alg), rs in groups.items():
+            cells = []
+            for n in names:
+                calls = [dict(r.per_stream).get(n, 0) for r in rs]
+                cells.append(f"{statistics.median(calls):10.0f}")
+            lines.append(f"{prob:24} {alg:11} " + " ".join(cells))
     return "\n".join(lines)
 
 
@@ -108,5 +121,6 @@ def bench(folders: Sequence[Path], algorithms: Sequence[str], seeds: Sequence[in
             w = csv.writer(f)
             w.writerow(Run.__dataclass_fields__)
             for r in runs:
-                w.writerow([getattr(r, k) for k in Run.__dataclass_fields__])
+                w.writerow([getattr(r, k) if k != "per_stream" else dict(r.per_stream)
+                            for k in Run.__dataclass_fields__])
     return table(runs, process or None)

@@ -149,3 +149,42 @@ def test_stream_file_errors(text, fragment, line, col) -> None:
     err = info.value
     assert fragment in err.message
     assert (err.location.file, err.location.line, err.location.column) == ("stream.pddl", line, col)
+
+
+NEGATED_TEST_STREAMS = """
+(define (stream walk)
+  (:stream next :inputs (?x) :domain (Num ?x) :outputs (?y) :certified (and (Num ?y) (Step ?x ?y)))
+  (:stream t-bad :inputs (?x) :domain (Num ?x) :certified (Bad ?x))
+  (:function (Len ?x ?y) (Step ?x ?y)))
+"""
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+def test_negated_test_stream_in_every_algorithm(algorithm: str) -> None:
+    """(not (Bad ?y)) in a precondition, with Bad certified by a test stream: 3 must be avoided."""
+    problem = TampProblem.from_python(DOMAIN, NEGATED_TEST_STREAMS, init_facts(), ("At", 5),
+                                      {"next": successor, "t-bad": lambda x: x == 3, "len": lambda x, y: 1.0})
+    s = solve(problem, algorithm=algorithm, max_time=60)
+    assert s.status is Status.SOLVED, s.message
+    visited = [0] + [st.args[1] for st in s.plan]
+    assert visited[-1] == 5 and 3 not in visited
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused"])
+def test_goal_on_a_specific_value_is_reached_by_optimistic_algorithms(algorithm: str) -> None:
+    """No stand-in can equal the value 5 the goal names: incremental levels keep them complete."""
+    s = solve(make(), algorithm=algorithm, max_time=60)
+    assert s.status is Status.SOLVED and s.plan[-1].args[1] == 5
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+def test_finite_unsolvable_problem_is_proven(algorithm: str) -> None:
+    def finite(x):
+        if x < 2:
+            yield (x + 1,)
+
+    goal = ("exists", ("?x",), ("and", ("At", "?x"), ("Goal", "?x")))  # nothing produces Goal
+    s = solve(make({"next": finite}, goal=goal), algorithm=algorithm, max_time=60)
+    assert s.status is Status.UNSOLVABLE
+    if algorithm != "incremental":
+        assert "no action, stream or initial fact produces: goal" in s.message
