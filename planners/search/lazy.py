@@ -42,7 +42,6 @@ def lazy_search(task: GroundTask, heuristic: Heuristic, budget: Budget, weight: 
 
     init = task.initial_state()
     space.add(init, 0.0, None, -1)
-    entry: tuple[int | None, int, float] | None = (None, -1, 0.0)  # parent, op, g
     state: int | None = init
     while True:
         if state is not None:

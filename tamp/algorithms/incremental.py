@@ -10,7 +10,6 @@ search fails, or when a budget runs out.
 from __future__ import annotations
 
 import logging
-import math
 import time
 from typing import Any
 

@@ -1,7 +1,6 @@
 """From known facts to a planning task, and from a found plan back to the user's values."""
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass
 from typing import Any, Iterable
@@ -125,6 +124,3 @@ def plan_steps(ops: tuple[Operator, ...], runtime: StreamRuntime) -> tuple[PlanS
     """Operators over PDDL names as steps over the user's values."""
     return tuple(PlanStep(o.name, tuple(runtime.table.value(a) for a in o.args), o.cost) for o in ops)
 
-
-def remaining(budget_end: float) -> float:
-    return max(0.0, budget_end - time.perf_counter()) if not math.isinf(budget_end) else math.inf

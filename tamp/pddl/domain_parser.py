@@ -6,7 +6,7 @@ from tamp.pddl.formulas import AndEffect, Truth, TypedVar
 from tamp.pddl.model import Action, Axiom, Domain, Function, Predicate, TypeHierarchy
 from tamp.pddl.sexpr import Atom as SAtom, SExpr, SList, parse_sexprs, short
 from tamp.pddl.syntax import (
-    KNOWN_UNSUPPORTED, SUPPORTED_REQUIREMENTS, FormulaReader, expect_keyword, expect_list,
+    KNOWN_UNSUPPORTED, SUPPORTED_REQUIREMENTS, FormulaReader, expect_list,
     expect_name, fail, head_name, parse_typed_list,
 )
 

@@ -42,12 +42,6 @@ def expect_name(expr: SExpr, what: str) -> str:
     return expr.name
 
 
-def expect_keyword(items: SList, index: int, keyword: str) -> None:
-    if index >= len(items) or not isinstance(items[index], SAtom) or items[index].name != keyword:
-        where = items[index] if index < len(items) else (items.end or items.loc)
-        raise fail(f"expected '{keyword}'", where, expected=f"'{keyword}'")
-
-
 def head_name(expr: SList) -> str | None:
     return expr[0].name if len(expr) and isinstance(expr[0], SAtom) else None
 
