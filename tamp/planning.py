@@ -10,8 +10,9 @@ from typing import Any
 from tamp.errors import TampError
 from tamp.grounding import ground, normalize
 from tamp.pddl import Domain, Problem, parse_domain, parse_problem
-from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, HEURISTICS, SEARCHES, Budget, SearchStatus, run_search
+from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, Budget, SearchStatus, run_search
 from tamp.planners.task import check_plan
+from tamp.settings import Settings
 from tamp.solution import PlanStep, Solution
 from tamp.status import Status
 from tamp.validate import validate_plan
@@ -41,12 +42,8 @@ def load_pddl(domain: str | Path, problem: str | Path) -> tuple[Domain, Problem]
 
 
 def check_options(search: str, heuristic: str, weight: float | None) -> None:
-    if search not in SEARCHES:
-        raise TampError(f"unknown search '{search}'", expected="one of " + ", ".join(SEARCHES))
-    if heuristic not in HEURISTICS:
-        raise TampError(f"unknown heuristic '{heuristic}'", expected="one of " + ", ".join(HEURISTICS))
-    if weight is not None and (weight < 0 or math.isnan(weight)):
-        raise TampError(f"weight must be >= 0 (or inf), got {weight}")
+    """Raise TampError on an unknown search or heuristic or a bad weight (the checks of Settings)."""
+    Settings(search=search, heuristic=heuristic, weight=weight)
 
 
 def plan_pddl(

@@ -7,7 +7,7 @@ from tamp.pddl.model import Action, Axiom, Domain, Function, Predicate, TypeHier
 from tamp.pddl.sexpr import Atom as SAtom, SExpr, SList, parse_sexprs, short
 from tamp.pddl.syntax import (
     KNOWN_UNSUPPORTED, SUPPORTED_REQUIREMENTS, FormulaReader, expect_list,
-    expect_name, fail, head_name, parse_typed_list,
+    expect_name, fail, head_name, keyword_fields, parse_typed_list,
 )
 
 DOMAIN_SECTIONS = (":requirements", ":types", ":constants", ":predicates", ":functions", ":action", ":derived")
@@ -142,20 +142,7 @@ def parse_action(expr: SList, reader: FormulaReader) -> Action:
     if len(expr) < 2:
         raise fail("an action needs a name", expr, expected="(:action NAME :parameters (...) ...)")
     name = expect_name(expr[1], "an action name")
-    parts = expr.items[2:]
-    fields: dict[str, SExpr] = {}
-    i = 0
-    allowed = (":parameters", ":precondition", ":effect")
-    while i < len(parts):
-        key = parts[i]
-        if not isinstance(key, SAtom) or key.name not in allowed:
-            raise fail(f"unexpected '{short(key)}' in action '{name}'", key, expected="one of " + ", ".join(allowed))
-        if key.name in fields:
-            raise fail(f"duplicate {key.name} in action '{name}'", key, expected="each keyword once")
-        if i + 1 >= len(parts):
-            raise fail(f"{key.name} has no value", key, expected=f"a value after {key.name}")
-        fields[key.name] = parts[i + 1]
-        i += 2
+    fields = keyword_fields(expr.items[2:], (":parameters", ":precondition", ":effect"), f"action '{name}'")
     params: tuple[TypedVar, ...] = ()
     if ":parameters" in fields:
         params = reader.params(fields[":parameters"], set())

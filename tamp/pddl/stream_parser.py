@@ -17,7 +17,7 @@ from tamp.pddl.domain_parser import split_define
 from tamp.pddl.formulas import And, AndEffect, Atom, ForAllEffect, Formula, Literal, Truth, When
 from tamp.pddl.model import Domain
 from tamp.pddl.sexpr import Atom as SAtom, SExpr, SList, parse_sexprs, short
-from tamp.pddl.syntax import FormulaReader, expect_list, fail, head_name, parse_typed_list
+from tamp.pddl.syntax import FormulaReader, expect_list, fail, head_name, keyword_fields, parse_typed_list
 
 
 @dataclass(frozen=True)
@@ -46,8 +46,8 @@ class StreamDecl:
 
 
 @dataclass(frozen=True)
-class FunctionDecl:
-    """A cost function ``(Head ?x ...)`` evaluated in Python where ``domain`` holds."""
+class HeadDecl:
+    """A declaration ``(:KIND (Head ?x ...) DOMAIN)``: a head with parameters and a domain."""
 
     name: str
     params: tuple[str, ...]
@@ -57,14 +57,13 @@ class FunctionDecl:
 
 
 @dataclass(frozen=True)
-class PredicateDecl:
-    """An external boolean predicate ``(Head ?x ...)``, true where the Python test says so."""
+class FunctionDecl(HeadDecl):
+    """A cost function ``(Head ?x ...)`` evaluated in Python where ``domain`` holds."""
 
-    name: str
-    params: tuple[str, ...]
-    domain: tuple[Atom, ...]
-    loc: SourceLocation | None = None
-    param_types: tuple[tuple[str, ...], ...] = ()
+
+@dataclass(frozen=True)
+class PredicateDecl(HeadDecl):
+    """An external boolean predicate ``(Head ?x ...)``, true where the Python test says so."""
 
 
 @dataclass(frozen=True)
@@ -174,19 +173,7 @@ def parse_stream(sec: SList, reader: FormulaReader, domain: Domain) -> StreamDec
     if len(sec) < 2 or not isinstance(sec[1], SAtom) or sec[1].name.startswith((":", "?")):
         raise fail("a stream needs a name", sec[1] if len(sec) > 1 else sec, expected="(:stream NAME :inputs ...)")
     name = sec[1].name
-    fields: dict[str, SExpr] = {}
-    parts = sec.items[2:]
-    i = 0
-    while i < len(parts):
-        key = parts[i]
-        if not isinstance(key, SAtom) or key.name not in STREAM_KEYS:
-            raise fail(f"unexpected '{short(key)}' in stream '{name}'", key, expected="one of " + ", ".join(STREAM_KEYS))
-        if key.name in fields:
-            raise fail(f"duplicate {key.name} in stream '{name}'", key, expected="each keyword once")
-        if i + 1 >= len(parts):
-            raise fail(f"{key.name} has no value", key, expected=f"a value after {key.name}")
-        fields[key.name] = parts[i + 1]
-        i += 2
+    fields = keyword_fields(sec.items[2:], STREAM_KEYS, f"stream '{name}'")
     inputs, itypes = variable_list(fields[":inputs"], f"the inputs of '{name}'", domain) if ":inputs" in fields else ((), ())
     outputs, _ = variable_list(fields[":outputs"], f"the outputs of '{name}'", domain) if ":outputs" in fields else ((), ())
     for out in outputs:

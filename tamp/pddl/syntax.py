@@ -42,6 +42,23 @@ def expect_name(expr: SExpr, what: str) -> str:
     return expr.name
 
 
+def keyword_fields(parts: tuple[SExpr, ...], allowed: tuple[str, ...], what: str) -> dict[str, SExpr]:
+    """``:key value :key value ...`` as a dict; ``what`` names the construct in errors ("action 'go'")."""
+    fields: dict[str, SExpr] = {}
+    i = 0
+    while i < len(parts):
+        key = parts[i]
+        if not isinstance(key, SAtom) or key.name not in allowed:
+            raise fail(f"unexpected '{short(key)}' in {what}", key, expected="one of " + ", ".join(allowed))
+        if key.name in fields:
+            raise fail(f"duplicate {key.name} in {what}", key, expected="each keyword once")
+        if i + 1 >= len(parts):
+            raise fail(f"{key.name} has no value", key, expected=f"a value after {key.name}")
+        fields[key.name] = parts[i + 1]
+        i += 2
+    return fields
+
+
 def head_name(expr: SList) -> str | None:
     return expr[0].name if len(expr) and isinstance(expr[0], SAtom) else None
 
