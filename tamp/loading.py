@@ -88,7 +88,18 @@ def load(directory: str | Path | None = None, *, domain: str | Path | None = Non
         if not isinstance(problems, dict) or name not in problems:
             known = ", ".join(problems) if isinstance(problems, dict) else "(problem.py defines no 'problems' dict)"
             raise ProblemDefinitionError(f"{source}: no problem named '{name}'", expected=f"one of {known}")
-        chosen = {**module, **problems[name]}
+        entry = problems[name]
+        if callable(entry):  # a function building the problem: heavy setup runs only when chosen
+            try:
+                entry = entry()
+            except Exception as exc:
+                raise ProblemDefinitionError(f"{source}: building problem '{name}' raised "
+                                             f"{type(exc).__name__}: {exc}") from None
+        if not isinstance(entry, dict):
+            raise ProblemDefinitionError(f"{source}: problem '{name}' is a {type(entry).__name__}",
+                                         expected="a dict with init, goal (and streams, objects), or a function "
+                                                  "returning one")
+        chosen = {**module, **entry}
     missing = [k for k in ("init", "goal", "streams") if k not in chosen]
     if missing:
         raise ProblemDefinitionError(f"{source}: problem.py must define {', '.join(missing)} at module level",

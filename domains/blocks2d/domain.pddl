@@ -9,7 +9,7 @@
     ; static facts, certified by streams
     (Pose ?b - block ?p) (Grasp ?b - block ?g) (Conf ?q) (Traj ?t)
     (Kin ?b - block ?q ?p ?g) (Motion ?q1 ?t ?q2)
-    (CFree ?b1 - block ?p1 ?b2 - block ?p2) (Contain ?b - block ?p ?r - region)
+    (CFree ?b1 - block ?p1 - object ?b2 - block ?p2) (Contain ?b - block ?p ?r - region)
     ; fluents
     (AtPose ?b - block ?p) (AtGrasp ?b - block ?g) (AtConf ?q) (HandEmpty) (CanMove)
     ; derived

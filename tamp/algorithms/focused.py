@@ -29,6 +29,7 @@ from tamp.algorithms.polarity import predicate_polarity
 from tamp.algorithms.runtime import StreamRuntime
 from tamp.algorithms.task import TaskOutcome, build_problem, goal_formula, plan_steps, search_task
 from tamp.planners import Budget, SearchStatus
+from tamp.pddl.stream_parser import StreamDecl
 from tamp.planners.task import Operator
 from tamp.problem import TampProblem
 from tamp.settings import Settings
@@ -61,16 +62,24 @@ class Optimistic:
     """State shared by focused and adaptive: the runtime, stand-ins, limits and statistics."""
 
     def __init__(self, problem: TampProblem, settings: Settings) -> None:
-        self.problem = problem
         self.settings = settings
         self.start = time.perf_counter()
         self.deadline = self.start + settings.max_time
         self.runtime = StreamRuntime(problem, strict=settings.strict)
+        self.problem = problem = self.runtime.problem  # with negated-only tests compiled (see negated.py)
         self.stand_ins = StandIns()
         self.polarity = predicate_polarity(problem.domain, goal_formula(problem.goal, self.runtime))
         self.decls = {d.name: d for d in self.runtime.decls}
+        # "~P" -> the tests certifying P, with where each of their inputs sits in P's arguments
+        self.negated_tests: dict[str, list[tuple[str, tuple[int, ...]]]] = {}
+        for d in self.runtime.decls:
+            if isinstance(d, StreamDecl) and d.is_test:
+                for a in d.certified:
+                    if a.predicate in self.runtime.negated and all(x in a.args for x in d.inputs):
+                        self.negated_tests.setdefault("~" + a.predicate, []).append(
+                            (d.name, tuple(a.args.index(x) for x in d.inputs)))
         self.limit = 1
-        negative = {p for p, signs in self.polarity.items() if False in signs}
+        negative = {p for p, signs in self.polarity.items() if False in signs} | set(self.runtime.negated)
         self.eager_kinds = negative
 
         self.iterations = 0
@@ -157,13 +166,27 @@ class Optimistic:
         needed: list[str] = []
         for o in ops:
             needed += [a for a in o.args if self.stand_ins.is_stand_in(a)]
+        used = self.ancestors(needed)
         tests: list[tuple[str, tuple[str, ...]]] = []
         for atom, value in relied.items():
             if value and atom in closure.facts:
-                needed += [a for a in atom[1:] if self.stand_ins.is_stand_in(a)]
+                # stand-ins that only an existential's failed candidates mention (another object's
+                # hypothetical pose, say) are not part of the plan: do not sample them
+                extra = [a for a in atom[1:] if self.stand_ins.is_stand_in(a) and a not in used]
+                if extra and used:
+                    continue
+                needed += extra
                 origin = closure.test_origin.get(atom)
                 if origin is not None and origin not in tests:
                     tests.append(origin)
+            elif not value and atom[0] in self.negated_tests:
+                # the plan relies on a compiled negated test not having come back false
+                if any(self.stand_ins.is_stand_in(a) and a not in used for a in atom[1:]):
+                    continue
+                for decl_name, positions in self.negated_tests[atom[0]]:
+                    origin = (decl_name, tuple(atom[1 + i] for i in positions))
+                    if origin not in tests:
+                        tests.append(origin)
         if not needed and not tests:
             return None
         steps: list[tuple[str, tuple[str, ...]]] = []
@@ -185,25 +208,49 @@ class Optimistic:
         self.counts["skeletons"] += 1
         return Skeleton(key, steps, tests, created=self.counts["skeletons"])
 
-    def tests_hold(self, sk: Skeleton) -> bool:
-        """Evaluate the skeleton's assumed tests whose inputs are all bound; False if one fails."""
+    def ancestors(self, names: list[str]) -> set[str]:
+        """The stand-ins ``names`` and every stand-in their creating streams take as input."""
+        seen: set[str] = set()
+        todo = list(names)
+        while todo:
+            name = todo.pop()
+            if name in seen:
+                continue
+            seen.add(name)
+            todo += [x for x in self.stand_ins.origin[name][1] if self.stand_ins.is_stand_in(x)]
+        return seen
+
+    def tests_hold(self, sk: Skeleton) -> tuple[str, set[str]]:
+        """Evaluate the skeleton's assumed tests whose inputs are all bound.
+
+        ('ok', {}) if none fails; ('failed', stand-ins) if one on values bound here fails (those
+        values must be sampled afresh); ('dead', {}) if one on the problem's own objects fails.
+        """
         for decl_name, inputs in sk.tests:
             real_inputs = tuple(sk.binding.get(x, x) for x in inputs)
             if any(self.stand_ins.is_stand_in(x) for x in real_inputs):
                 continue
             inst = self.runtime.get_instance(self.decls[decl_name], real_inputs)
-            if inst is None:
-                return False
-            if not inst.exhausted:
+            if inst is not None and not inst.exhausted:
                 self.runtime.call(inst)
-            if not inst.truth:
-                return False
-        return True
+            if inst is None or not inst.truth:
+                roots = {x for x in inputs if x in sk.binding}
+                return ("failed", roots) if roots else ("dead", set())
+        return "ok", set()
 
     def bind(self, sk: Skeleton) -> str:
-        """Call the skeleton's next unbound instances: 'bound', 'failed' (retry later) or 'dead'."""
+        """Call the skeleton's next unbound instances: 'bound', 'failed' (retry later) or 'dead'.
+
+        When an instance on values bound earlier in the skeleton is out of outputs, or values
+        fail a test the plan needs, those values (and what was computed from them) are unbound
+        so that the next attempt samples them afresh; the rest of the binding is kept. Only
+        instances and tests on the problem's own objects can make the skeleton dead.
+        """
         start = time.perf_counter()
         try:
+            verdict, roots = self.tests_hold(sk)
+            if verdict != "ok":
+                return self._unbind(sk, roots, verdict)
             for decl_name, inputs in sk.steps:
                 decl = self.decls[decl_name]
                 outs = [self.stand_ins.names[(decl_name, inputs, i)] for i in range(len(decl.outputs))]
@@ -212,27 +259,43 @@ class Optimistic:
                 real_inputs = tuple(sk.binding.get(x, x) for x in inputs)
                 if any(self.stand_ins.is_stand_in(x) for x in real_inputs):
                     return "failed"
+                bound_inputs = {x for x in inputs if x in sk.binding}
                 inst = self.runtime.get_instance(decl, real_inputs)
                 if inst is None or inst.exhausted:
-                    return "dead"
+                    return self._unbind(sk, bound_inputs, "failed" if bound_inputs else "dead")
                 if not self.budget_ok():
                     return "failed"
                 before = len(inst.outputs)
                 self.runtime.call(inst)
                 self.counts["bindings"] += 1
                 if len(inst.outputs) == before:
-                    return "dead" if inst.exhausted else "failed"
+                    log.debug("binding: %s%s gave no output", decl_name, list(real_inputs))
+                    if inst.exhausted:
+                        return self._unbind(sk, bound_inputs, "failed" if bound_inputs else "dead")
+                    return "failed"
                 for o, real in zip(outs, inst.outputs[-1]):
                     sk.binding[o] = real
-                if not self.tests_hold(sk):
+                verdict, roots = self.tests_hold(sk)
+                if verdict != "ok":
+                    log.debug("binding: the outputs of %s%s fail a test", decl_name, list(real_inputs))
                     inst.penalty += 1
-                    sk.binding.clear()  # these values fail a test the plan needs: sample afresh
-                    return "failed"
-            return "bound" if self.tests_hold(sk) else "dead"
+                    return self._unbind(sk, roots, verdict)
+            return "bound"
         finally:
             # functions and negated tests on every new value, so that searches see their real answers
             self.evaluate()
             self.sample_time += time.perf_counter() - start
+
+    def _unbind(self, sk: Skeleton, roots: set[str], verdict: str) -> str:
+        """Forget the values of ``roots`` and of every stand-in computed from them."""
+        gone = set(roots)
+        for decl_name, inputs in sk.steps:
+            if any(x in gone for x in inputs):
+                decl = self.decls[decl_name]
+                gone |= {self.stand_ins.names[(decl_name, inputs, i)] for i in range(len(decl.outputs))}
+        for name in gone:
+            sk.binding.pop(name, None)
+        return verdict
 
     def no_plan(self, status: Status, why: str) -> Solution:
         return Solution(status, None, None, self.stats(), why)
@@ -348,6 +411,7 @@ def _adaptive(state: Optimistic) -> Solution:
         # sample: the least-visited skeleton first
         sk = min(eligible, key=lambda s: (s.attempts, s.created))
         result = state.bind(sk)
+        log.debug("bind %s -> %s", " ".join(f"{d}{list(i)}" for d, i in sk.steps), result)
         if result == "bound":
             found = state.real_plan()
             if found is not None:

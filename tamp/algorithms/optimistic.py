@@ -89,6 +89,10 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                     if c > limit and creates_objects:  # only new objects are limited; tests and costs follow them
                         pruned = True
                         continue
+                    if isinstance(decl, StreamDecl) and decl.is_test and runtime.negated and all(
+                            a.predicate in runtime.negated for a in decl.certified):
+                        done.add(key)  # used only negated: unevaluated answers are helpful with no facts
+                        continue
                     if isinstance(decl, StreamDecl) and decl.is_test and any(
                             stand_ins.is_stand_in(x) and certifies.get(stand_ins.origin[x][0], set())
                             & {a.predicate for a in decl.certified} for x in inputs):

@@ -78,7 +78,11 @@ class StreamRuntime:
     """Known facts, function values and stream instances of one solve."""
 
     def __init__(self, problem: TampProblem, strict: bool = False) -> None:
-        self.problem = problem
+        from tamp.algorithms.negated import PREFIX, compile_negated_tests
+
+        # `(not (P ...))` of tests used only negated becomes `(~P ...)`: facts of false answers
+        self.problem, self.negated = compile_negated_tests(problem)
+        self._negated_prefix = PREFIX
         self.strict = strict
         self.table = ObjectTable()
         self.facts = FactIndex()
@@ -243,7 +247,11 @@ class StreamRuntime:
             inst.exhausted = True
             inst.truth = truth(fn(*args), decl.name)
             if not inst.truth:
-                return []
+                if isinstance(decl, PredicateDecl) or not self.negated:
+                    return []
+                b = dict(zip(decl.inputs, inst.inputs))
+                return [(self._negated_prefix + f[0],) + f[1:] for f in substitute(decl.certified, b)
+                        if f[0] in self.negated and self.facts.add((self._negated_prefix + f[0],) + f[1:])]
             if isinstance(decl, PredicateDecl):
                 fact = (decl.name,) + inst.inputs
                 return [fact] if self.facts.add(fact) else []

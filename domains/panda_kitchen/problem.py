@@ -1,0 +1,119 @@
+"""panda_kitchen: a Franka Panda at a kitchen counter, with PyBullet, Pinocchio and OMPL streams.
+
+Problems (``tamp solve domains/panda_kitchen --problem NAME``):
+
+``kitchen`` (the default): put the mustard into the blue region. The mustard
+stands against the back wall with the cracker box right in front of it; the
+mustard is grasped from the side (it is a tall bottle), and every side grasp
+is blocked by the wall or by the cracker box, so the cracker box must be moved
+first. Nothing in the domain says so: the planner finds it out.
+
+``sort``: three boxes on the counter; the two red ones go into the red region,
+the green one into the green region.
+
+Units are metres and radians. The robot stands at the origin on the counter
+top (z = 0); x points away from the robot.
+"""
+import random
+
+from tamp.streams import Conf, Move, Panda, Pick, PickPlaceStreams, Place, Pose, World, render_plan, replay
+from tamp.streams.placement import contained, resting_pose
+
+START = Conf((0.0, -0.6, 0.0, -2.4, 0.0, 1.9, 0.785))
+WOOD = (0.75, 0.6, 0.45, 1.0)
+WALL = (0.85, 0.85, 0.8, 1.0)
+
+
+def counter() -> tuple[World, Panda]:
+    """The counter (1.0 x 1.4 m), the back wall along its far edge, the robot, the regions."""
+    world = World()
+    world.add_box("counter", (1.0, 1.4, 0.05), Pose.of((0.45, 0.0, -0.025)), WOOD, movable=False)
+    world.add_box("wall", (0.04, 1.4, 0.5), Pose.of((0.72, 0.0, 0.25)), WALL, movable=False)
+    robot = Panda(world, "panda", Pose())
+    world.add_region("table", "counter", (0.25, -0.6), (0.70, 0.6))
+    return world, robot
+
+
+def build(problem: str) -> dict:
+    """The world, the streams and the facts of one problem."""
+    world, robot = counter()
+    robot.set_conf(START)
+    if problem == "kitchen":
+        world.add_region("blue", "counter", (0.30, 0.30), (0.50, 0.50), (0.2, 0.3, 0.9, 1.0))
+        items = {"mustard": ((0.07, 0.07, 0.19), (0.95, 0.8, 0.1, 1.0), (0.655, -0.15)),
+                 "cracker": ((0.06, 0.16, 0.21), (0.8, 0.15, 0.1, 1.0), (0.555, -0.15))}
+        regions = ["table", "blue"]
+        goal = ("On", "mustard", "blue")
+        grasp_kinds = {"mustard": "side", "cracker": "top"}
+    elif problem == "sort":
+        world.add_region("red", "counter", (0.30, 0.30), (0.50, 0.50), (0.9, 0.2, 0.2, 1.0))
+        world.add_region("green", "counter", (0.30, -0.50), (0.50, -0.30), (0.2, 0.8, 0.2, 1.0))
+        items = {"red1": ((0.05, 0.05, 0.10), (0.9, 0.1, 0.1, 1.0), (0.55, 0.0)),
+                 "red2": ((0.05, 0.05, 0.10), (0.9, 0.1, 0.1, 1.0), (0.45, -0.4)),
+                 "green1": ((0.05, 0.05, 0.10), (0.1, 0.8, 0.1, 1.0), (0.60, 0.35))}
+        regions = ["table", "red", "green"]
+        goal = ("and", ("On", "red1", "red"), ("On", "red2", "red"), ("On", "green1", "green"))
+        grasp_kinds = {}
+    else:  # pragma: no cover - the problems dict lists the names
+        raise ValueError(problem)
+    facts = [("Conf", START), ("AtConf", START), ("HandEmpty",), ("CanMove",)]
+    for name, (size, color, (x, y)) in items.items():
+        world.add_box(name, size, Pose.of((x, y, 0.0)), color)
+        pose = resting_pose(world, name, "table", x, y, 0.0)
+        world.set_pose(name, pose)
+        facts += [("Pose", name, pose), ("AtPose", name, pose)]
+        facts += [("Stackable", name, r) for r in regions]
+    # the streams draw from their own generator, seeded from `tamp solve --seed`
+    s = PickPlaceStreams(world, robot, seed=random.randrange(2 ** 31), grasp_kinds=grasp_kinds,
+                         start=START)
+    streams = {
+        "sample-pose": s.sample_pose,
+        "sample-grasp": s.sample_grasp,
+        "inverse-kinematics": s.inverse_kinematics,
+        "plan-free-motion": s.plan_free_motion,
+        "plan-holding-motion": s.plan_holding_motion,
+        "test-supported": s.supported,
+        "test-cfree-pose-pose": s.cfree_pose_pose,
+        "test-cfree-traj-pose": s.cfree_traj_pose,
+        "Distance": s.distance,
+    }
+    objects = {name: "item" for name in items} | {r: "region" for r in regions}
+    on_goals = [goal] if goal[0] == "On" else list(goal[1:])
+
+    def commands(plan):
+        """The robot commands of a plan's steps."""
+        out = []
+        for step in plan:
+            a = step.args
+            if step.action in ("move_free", "move_holding"):
+                out.append(Move(a[1]))
+            elif step.action == "pick":
+                out.append(Pick(a[0], a[2], a[4]))
+            elif step.action == "place":
+                out.append(Place(a[0], a[1], a[2], a[4]))
+        return out
+
+    def goal_holds(w: World) -> bool:
+        return all(contained(w, body, w.pose(body), region) for _, body, region in on_goals)
+
+    def check(plan) -> list[str]:
+        """Replay ``plan`` in a fresh copy of the world; the problems found (empty: the plan is good)."""
+        report = replay(world, robot.name, START, commands(plan), goal_holds)
+        return list(report.problems) + ([] if report.goal_holds else ["the goal does not hold after the plan"])
+
+    def render(plan, path) -> str:
+        """Draw the executed plan into ``path`` (.gif, or .png with the start and the end)."""
+        with world.saved():
+            robot.set_conf(START)
+            return str(render_plan(robot, commands(plan), path))
+
+    return {"init": facts, "goal": goal, "streams": streams, "objects": objects, "check": check,
+            "render": render, "statistics": s.statistics, "world": world}
+
+
+problems = {"kitchen": lambda: build("kitchen"), "sort": lambda: build("sort")}
+
+# the default problem
+_default = build("kitchen")
+init, goal, streams, objects = _default["init"], _default["goal"], _default["streams"], _default["objects"]
+check, render, statistics = _default["check"], _default["render"], _default["statistics"]

@@ -1,0 +1,46 @@
+; The samplers and tests of panda_kitchen; problem.py maps them to
+; tamp.streams.PickPlaceStreams (PyBullet, Pinocchio IK, OMPL motion).
+(define (stream panda_kitchen)
+  ; a resting pose of ?o inside region ?r (infinite)
+  (:stream sample-pose
+    :inputs (?o - item ?r - region)
+    :domain (Stackable ?o ?r)
+    :outputs (?p)
+    :certified (and (Pose ?o ?p) (Supported ?o ?p ?r)))
+  ; the grasps of ?o (finite: top and side grasps of a box)
+  (:stream sample-grasp
+    :inputs (?o - item)
+    :outputs (?g)
+    :certified (Grasp ?o ?g))
+  ; IK: the conf above the grasp and the vertical approach to it
+  (:stream inverse-kinematics
+    :inputs (?o ?p ?g)
+    :domain (and (Pose ?o ?p) (Grasp ?o ?g))
+    :outputs (?q ?t)
+    :certified (and (Conf ?q) (Traj ?t) (Kin ?o ?p ?g ?q ?t)))
+  ; motions around the fixed scene (OMPL)
+  (:stream plan-free-motion
+    :inputs (?q1 ?q2)
+    :domain (and (Conf ?q1) (Conf ?q2))
+    :outputs (?t)
+    :certified (and (Traj ?t) (FreeMotion ?q1 ?t ?q2)))
+  (:stream plan-holding-motion
+    :inputs (?q1 ?q2 ?o ?g)
+    :domain (and (Conf ?q1) (Conf ?q2) (Grasp ?o ?g))
+    :outputs (?t)
+    :certified (and (Traj ?t) (HoldingMotion ?q1 ?t ?q2 ?o ?g)))
+  ; tests
+  (:stream test-supported
+    :inputs (?o - item ?p - object ?r - region)
+    :domain (and (Pose ?o ?p) (Stackable ?o ?r))
+    :certified (Supported ?o ?p ?r))
+  (:stream test-cfree-pose-pose
+    :inputs (?o ?p ?o2 ?p2)
+    :domain (and (Pose ?o ?p) (Pose ?o2 ?p2))
+    :certified (CFreePosePose ?o ?p ?o2 ?p2))
+  (:stream test-cfree-traj-pose
+    :inputs (?t ?o2 ?p2)
+    :domain (and (Traj ?t) (Pose ?o2 ?p2))
+    :certified (CFreeTrajPose ?t ?o2 ?p2))
+  ; the cost of a move: joint-space distance
+  (:function (Distance ?q1 ?q2) (and (Conf ?q1) (Conf ?q2))))

@@ -1,0 +1,85 @@
+"""Top and side grasps of boxes, as the object's pose in the tool frame.
+
+The tool frame's z axis points into the object and the fingers close along its
+y axis, so a grasp is possible when the box's width across the fingers is
+below the gripper's opening. Every grasp has a lift: the pre-grasp tool pose
+is the grasp tool pose raised by ``lift`` metres (the approach and retreat).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from tamp.streams.geometry import Pose, matrix_quat
+from tamp.streams.robot import MAX_OPENING
+
+CLEARANCE = 0.008  # the fingers' margin on the box's width
+
+
+@dataclass(frozen=True)
+class Grasp:
+    """How ``body`` is held: ``tool_from_object`` and the vertical ``lift`` of the approach."""
+
+    body: str
+    kind: str  # "top" or "side"
+    tool_from_object: Pose
+    lift: float = 0.1
+
+    def tool_pose(self, object_pose: Pose) -> Pose:
+        """Where the tool is when the object is at ``object_pose`` and held this way."""
+        return object_pose * self.tool_from_object.inverse()
+
+    def approach_pose(self, object_pose: Pose) -> Pose:
+        """The pre-grasp tool pose: the grasp pose raised by ``lift``."""
+        return Pose.of((0.0, 0.0, self.lift)) * self.tool_pose(object_pose)
+
+    def to_json(self) -> dict:
+        return {"body": self.body, "kind": self.kind, "tool_from_object": self.tool_from_object.to_json()}
+
+    def __str__(self) -> str:
+        x, y, z = self.tool_from_object.position
+        return f"{self.kind}-grasp({self.body} {x:.2f} {y:.2f} {z:.2f} yaw {math.degrees(self.tool_from_object.yaw()):.0f})"
+
+
+def _grasp(body: str, kind: str, x_axis, y_axis, z_axis, origin, lift: float) -> Grasp:
+    rot = np.column_stack([x_axis, y_axis, z_axis])
+    object_from_tool = Pose.of(origin, matrix_quat(rot))
+    return Grasp(body, kind, object_from_tool.inverse(), lift)
+
+
+def top_grasps(body: str, size: tuple[float, float, float], depth: float = 0.03, lift: float = 0.1) -> list[Grasp]:
+    """Grasps from above, fingers across the box's x or y side (four yaws)."""
+    sx, sy, sz = size
+    z_axis = np.array([0.0, 0.0, -1.0])
+    origin = np.array([0.0, 0.0, sz / 2 - min(depth, sz / 2)])
+    grasps = []
+    for k in range(4):
+        angle = k * math.pi / 2
+        y_axis = np.array([math.cos(angle), math.sin(angle), 0.0])
+        width = sx if k % 2 == 0 else sy
+        if width > MAX_OPENING - CLEARANCE:
+            continue
+        grasps.append(_grasp(body, "top", np.cross(y_axis, z_axis), y_axis, z_axis, origin, lift))
+    return grasps
+
+
+def side_grasps(body: str, size: tuple[float, float, float], height: float = 0.0, depth: float = 0.02,
+                lift: float = 0.1) -> list[Grasp]:
+    """Grasps from each of the four sides at ``height`` above the centre, in both wrist rolls."""
+    sx, sy, sz = size
+    grasps = []
+    for k in range(4):
+        angle = k * math.pi / 2
+        towards = np.array([math.cos(angle), math.sin(angle), 0.0])  # from the gripper into the box
+        extent = sx if k % 2 == 0 else sy
+        width = sy if k % 2 == 0 else sx
+        if width > MAX_OPENING - CLEARANCE:
+            continue
+        origin = -towards * (extent / 2 - min(depth, extent / 2)) + np.array([0.0, 0.0, height])
+        y_axis = np.array([-towards[1], towards[0], 0.0])
+        for roll in (1.0, -1.0):
+            y = roll * y_axis
+            grasps.append(_grasp(body, "side", np.cross(y, towards), y, towards, origin, lift))
+    return grasps

@@ -1,0 +1,79 @@
+"""Inverse kinematics of the Panda with Pinocchio, on the URDF PyBullet loads.
+
+The two finger joints are locked (open) with ``buildReducedModel``, leaving the
+7-DOF arm. :meth:`PandaIK.solve` runs damped least squares on the 6D pose
+error from random restarts inside the joint limits; random restarts, not more
+iterations, are what make it reliable.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from tamp.streams.geometry import Pose
+from tamp.streams.robot import FINGER_OPEN, Conf
+
+TOOL_FRAME = "panda_grasptarget"
+
+
+class PandaIK:
+    """IK for a Panda whose base sits at ``base`` in the world."""
+
+    def __init__(self, urdf: str, base: Pose = Pose(), *, rng: np.random.Generator | None = None,
+                 damping: float = 1e-3, tolerance: float = 1e-4, iterations: int = 60) -> None:
+        full = pin.buildModelFromUrdf(urdf)
+        q_ref = pin.neutral(full)
+        locked = []
+        for name in ("panda_finger_joint1", "panda_finger_joint2"):
+            jid = full.getJointId(name)
+            locked.append(jid)
+            q_ref[full.joints[jid].idx_q] = FINGER_OPEN
+        self.model = pin.buildReducedModel(full, locked, q_ref)
+        self.data = self.model.createData()
+        self.frame = self.model.getFrameId(TOOL_FRAME)
+        self.lower = self.model.lowerPositionLimit.copy()
+        self.upper = self.model.upperPositionLimit.copy()
+        self.base_inverse = base.inverse()
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.damping = damping
+        self.tolerance = tolerance
+        self.iterations = iterations
+        self.calls = 0
+        self.solved = 0
+
+    def forward(self, conf: Conf) -> Pose:
+        """The tool pose in the world frame (base pose applied)."""
+        pin.framesForwardKinematics(self.model, self.data, conf.array())
+        m = self.data.oMf[self.frame]
+        return self.base_inverse.inverse() * Pose.from_matrix(m.homogeneous)
+
+    def _descend(self, q: np.ndarray, target: pin.SE3) -> np.ndarray | None:
+        model, data, frame = self.model, self.data, self.frame
+        eye = np.eye(6)
+        for _ in range(self.iterations):
+            pin.forwardKinematics(model, data, q)
+            pin.updateFramePlacement(model, data, frame)
+            error = pin.log6(data.oMf[frame].actInv(target)).vector
+            if np.dot(error, error) < self.tolerance ** 2:
+                return q
+            jac = pin.computeFrameJacobian(model, data, q, frame, pin.LOCAL)
+            step = jac.T @ np.linalg.solve(jac @ jac.T + self.damping * eye, error)
+            q = np.clip(q + step, self.lower, self.upper)
+        return None
+
+    def solve(self, target: Pose, seed: Conf | None = None, restarts: int = 20) -> Conf | None:
+        """A configuration putting the tool at ``target`` (world frame), or None.
+
+        Starts from ``seed`` when given, then from random configurations.
+        """
+        self.calls += 1
+        local = self.base_inverse * target
+        goal = pin.SE3(local.matrix())
+        starts = [seed.array()] if seed is not None else []
+        for attempt in range(restarts + len(starts)):
+            q0 = starts[attempt] if attempt < len(starts) else self.rng.uniform(self.lower, self.upper)
+            q = self._descend(np.array(q0, dtype=float), goal)
+            if q is not None:
+                self.solved += 1
+                return Conf.of(q)
+        return None

@@ -1,0 +1,138 @@
+"""Joint-space motion planning with OMPL.
+
+RRTConnect by default; RRT, RRT*, PRM and BIT* by name. The collision checker
+is the validity function. Each query first tries the straight line (checked
+at the fine step), then runs the planner within its time budget, simplifies
+the path, and rechecks it at the fine step: a path that fails the recheck is
+not returned. A failed query returns None.
+"""
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import util as ou
+
+from tamp.errors import TampError
+from tamp.streams.collision import Attachment, CollisionChecker, interpolate
+from tamp.streams.robot import Conf
+
+log = logging.getLogger(__name__)
+PLANNERS = {"rrtconnect": og.RRTConnect, "rrt": og.RRT, "rrtstar": og.RRTstar, "prm": og.PRM,
+            "bitstar": og.BITstar}
+ANYTIME = {"rrtstar", "prm", "bitstar"}
+ou.setLogLevel(ou.LOG_WARN)
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """A joint-space path (waypoints, linear in between), possibly holding an object."""
+
+    path: tuple[Conf, ...]
+    attachment: Attachment | None = None
+
+    @property
+    def start(self) -> Conf:
+        return self.path[0]
+
+    @property
+    def end(self) -> Conf:
+        return self.path[-1]
+
+    def length(self) -> float:
+        """Sum of joint-space Euclidean segment lengths (radians)."""
+        qs = np.array([q.values for q in self.path])
+        return float(np.linalg.norm(np.diff(qs, axis=0), axis=1).sum()) if len(qs) > 1 else 0.0
+
+    def reversed(self) -> "Trajectory":
+        return Trajectory(tuple(reversed(self.path)), self.attachment)
+
+    def to_json(self) -> dict:
+        return {"path": [list(q.values) for q in self.path],
+                "holding": None if self.attachment is None else self.attachment.body}
+
+    def __str__(self) -> str:
+        held = f" holding {self.attachment.body}" if self.attachment else ""
+        return f"traj({len(self.path)} waypoints{held})"
+
+
+@dataclass
+class MotionStats:
+    """Per-planner counters: queries, solved, direct (straight line) and total seconds."""
+
+    calls: int = 0
+    solved: int = 0
+    direct: int = 0
+    seconds: list[float] = field(default_factory=list)
+
+
+class MotionPlanner:
+    """Plans collision-free paths for ``checker``'s robot."""
+
+    def __init__(self, checker: CollisionChecker, *, planner: str = "rrtconnect", time_limit: float = 1.0,
+                 resolution: float = 0.002, step: float = 0.01, seed: int = 1) -> None:
+        if planner not in PLANNERS:
+            raise TampError(f"unknown motion planner '{planner}'", expected=" | ".join(PLANNERS))
+        self.checker = checker
+        self.planner = planner
+        self.time_limit = time_limit
+        self.resolution = resolution
+        self.step = step
+        self.stats = MotionStats()
+        ou.RNG.setSeed(seed)
+        robot = checker.robot
+        self.space = ob.RealVectorStateSpace(7)
+        bounds = ob.RealVectorBounds(7)
+        for i in range(7):
+            bounds.setLow(i, float(robot.lower[i]))
+            bounds.setHigh(i, float(robot.upper[i]))
+        self.space.setBounds(bounds)
+
+    def plan(self, start: Conf, goal: Conf, obstacles: frozenset[int],
+             attachment: Attachment | None = None) -> Trajectory | None:
+        """A path from ``start`` to ``goal`` avoiding ``obstacles`` (holding ``attachment``), or None."""
+        began = time.perf_counter()
+        self.stats.calls += 1
+        try:
+            path = self._plan(start, goal, obstacles, attachment)
+        finally:
+            self.stats.seconds.append(time.perf_counter() - began)
+        if path is not None:
+            self.stats.solved += 1
+            return Trajectory(tuple(path), attachment)
+        return None
+
+    def _plan(self, start: Conf, goal: Conf, obstacles, attachment) -> list[Conf] | None:
+        checker = self.checker
+        if checker.colliding(start, obstacles, attachment) or checker.colliding(goal, obstacles, attachment):
+            return None
+        if not checker.path_colliding([start, goal], obstacles, attachment, self.step):
+            self.stats.direct += 1
+            return [start, goal]
+
+        def valid(state) -> bool:
+            return not checker.colliding(Conf(tuple(state[i] for i in range(7))), obstacles, attachment)
+
+        setup = og.SimpleSetup(self.space)
+        setup.setStateValidityChecker(valid)
+        setup.getSpaceInformation().setStateValidityCheckingResolution(self.resolution)
+        s, g = self.space.allocState(), self.space.allocState()
+        for i in range(7):
+            s[i] = start.values[i]
+            g[i] = goal.values[i]
+        setup.setStartAndGoalStates(s, g)
+        setup.setPlanner(PLANNERS[self.planner](setup.getSpaceInformation()))
+        if not setup.solve(self.time_limit) or not setup.haveExactSolutionPath():
+            return None
+        setup.simplifySolution()
+        solution = setup.getSolutionPath()
+        path = [Conf(tuple(st[i] for i in range(7))) for st in solution.getStates()]
+        path[0], path[-1] = start, goal
+        if checker.path_colliding(path, obstacles, attachment, self.step):
+            log.debug("motion: path failed the fine recheck; discarded")
+            return None
+        return path

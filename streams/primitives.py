@@ -1,0 +1,172 @@
+"""The pick-and-place streams of a Panda at a table, ready to map in a problem.py.
+
+:class:`PickPlaceStreams` bundles one world's IK solver, collision checker and
+motion planner and exposes the usual TAMP streams as methods: placements,
+grasps, IK with an approach, free and holding motions, and the collision
+tests the domain uses under ``not``. Streams treat only the fixed scene as
+obstacles; movable objects are the planner's business, through the tests.
+Each instance keeps its own random generator: same seed, same samples.
+"""
+from __future__ import annotations
+
+import itertools
+import time
+from dataclasses import dataclass, field
+from typing import Iterator
+
+import numpy as np
+
+from tamp.streams.collision import Attachment, CollisionChecker, interpolate
+from tamp.streams.geometry import Pose
+from tamp.streams.grasps import Grasp, side_grasps, top_grasps
+from tamp.streams.kinematics import PandaIK
+from tamp.streams.motion import MotionPlanner, Trajectory
+from tamp.streams.placement import contained, sample_placements
+from tamp.streams.robot import Conf, Panda
+from tamp.streams.world import World
+
+MAX_APPROACH_JUMP = 1.0  # rad: an approach whose IK branch flips is not a straight lift
+
+
+@dataclass
+class IKStats:
+    """IK stream calls, successes and seconds per call."""
+
+    calls: int = 0
+    solved: int = 0
+    seconds: list[float] = field(default_factory=list)
+
+
+class PickPlaceStreams:
+    """Streams over ``world`` for ``robot``. ``grasp_kinds`` maps a body to "top", "side" or "both"."""
+
+    def __init__(self, world: World, robot: Panda, *, seed: int = 0, grasp_kinds: dict[str, str] | None = None,
+                 motion_planner: str = "rrtconnect", motion_time: float = 1.0, ik_restarts: int = 20,
+                 ik_attempts: int = 3, step: float = 0.01, start: Conf | None = None) -> None:
+        self.world = world
+        self.robot = robot
+        self.rng = np.random.default_rng(seed)
+        self.ik = PandaIK(robot.urdf, robot.base, rng=np.random.default_rng(seed + 1))
+        self.checker = CollisionChecker(robot)
+        self.checker.mount = {world.uid(n) for n in world.fixed() if n != robot.name}
+        self.motion = MotionPlanner(self.checker, planner=motion_planner, time_limit=motion_time,
+                                    step=step, seed=seed + 1)
+        self.grasp_kinds = grasp_kinds or {}
+        self.ik_restarts = ik_restarts
+        self.ik_attempts = ik_attempts
+        self.start = start if start is not None else robot.conf()
+        self.step = step
+        self.ik_stats = IKStats()
+        self.fixed = self.checker.ids(n for n in world.fixed() if n != robot.name)
+        self.start_poses = {n: world.pose(n) for n in world.movable()}
+
+    # --- samplers ---------------------------------------------------------
+    def sample_pose(self, body: str, region: str) -> Iterator[tuple[Pose] | None]:
+        """Placements of ``body`` in ``region`` (infinite)."""
+        return sample_placements(self.world, body, region, self.rng)
+
+    def sample_grasp(self, body: str) -> Iterator[tuple[Grasp]]:
+        """The body's grasps (finite), in a seeded random order."""
+        size = self.world.size(body)
+        kind = self.grasp_kinds.get(body, "both")
+        grasps = (top_grasps(body, size) if kind in ("top", "both") else []) + \
+                 (side_grasps(body, size) if kind in ("side", "both") else [])
+        for i in self.rng.permutation(len(grasps)):
+            yield (grasps[i],)
+
+    def inverse_kinematics(self, body: str, pose: Pose, grasp: Grasp) -> Iterator[tuple[Conf, Trajectory] | None]:
+        """(approach conf, approach trajectory) for holding ``body`` at ``pose`` with ``grasp``.
+
+        Up to ``ik_attempts`` calls, each with ``ik_restarts`` random restarts (the first from the
+        robot's start conf, for natural arm postures); a grasp that none of them reaches is
+        given up (the stream is exhausted), as an unreachable grasp usually stays unreachable.
+        """
+        for _ in range(self.ik_attempts):
+            began = time.perf_counter()
+            result = self._ik(body, pose, grasp)
+            self.ik_stats.calls += 1
+            self.ik_stats.solved += result is not None
+            self.ik_stats.seconds.append(time.perf_counter() - began)
+            yield result
+
+    def _ik(self, body: str, pose: Pose, grasp: Grasp) -> tuple[Conf, Trajectory] | None:
+        attachment = Attachment(body, grasp.tool_from_object)
+        with self.world.saved():
+            self.world.set_pose(body, pose)
+            obstacles = self.fixed | {self.world.uid(body)}
+            above = self.ik.solve(grasp.approach_pose(pose), seed=self.start, restarts=self.ik_restarts)
+            if above is None or self.checker.colliding(above, obstacles):
+                return None
+            at = self.ik.solve(grasp.tool_pose(pose), seed=above, restarts=2)
+            if at is None or np.max(np.abs(at.array() - above.array())) > MAX_APPROACH_JUMP:
+                return None
+            path = [above, at]
+            # descending empty-handed around the object, and rising with it
+            if self.checker.path_colliding(path, obstacles, None, self.step):
+                return None
+            if self.checker.path_colliding(path, self.fixed, attachment, self.step):
+                return None
+        return above, Trajectory((above, at), attachment)
+
+    def plan_free_motion(self, q1: Conf, q2: Conf) -> Iterator[tuple[Trajectory] | None]:
+        """Empty-handed paths from ``q1`` to ``q2`` (retried on failure; see :meth:`_motions`)."""
+        return self._motions(q1, q2, None)
+
+    def plan_holding_motion(self, q1: Conf, q2: Conf, body: str, grasp: Grasp) -> Iterator[tuple[Trajectory] | None]:
+        """Paths holding ``body`` with ``grasp`` (retried on failure; see :meth:`_motions`)."""
+        return self._motions(q1, q2, Attachment(body, grasp.tool_from_object))
+
+    def _motions(self, q1: Conf, q2: Conf, attachment: Attachment | None) -> Iterator[tuple[Trajectory] | None]:
+        """Paths around the fixed scene. The first (and every other) call also keeps clear of the movable objects at their
+        start poses: objects mostly stay put, so such paths rarely fail the planner's collision
+        tests (objects that the path's ends touch at their start poses must have moved and are
+        not avoided); even calls ignore them, so a path that must cross a start pose is found."""
+        movable = [n for n in self.start_poses if attachment is None or n != attachment.body]
+        for attempt in itertools.count():
+            with self.world.saved():
+                obstacles = self.fixed
+                if attempt % 2 == 0 and movable:
+                    for name in movable:
+                        self.world.set_pose(name, self.start_poses[name])
+                    # objects whose start pose the ends touch must have moved: not obstacles
+                    stay = [n for n in movable if not (self.checker.robot_touches(q1, n, attachment)
+                                                       or self.checker.robot_touches(q2, n, attachment))]
+                    obstacles = obstacles | self.checker.ids(stay)
+                t = self.motion.plan(q1, q2, obstacles, attachment)
+            yield None if t is None else (t,)
+
+    # --- tests ------------------------------------------------------------
+    def supported(self, body: str, pose: Pose, region: str) -> bool:
+        """``body`` at ``pose`` stands inside ``region``."""
+        return contained(self.world, body, pose, region)
+
+    def cfree_pose_pose(self, b1: str, p1: Pose, b2: str, p2: Pose) -> bool:
+        """``b1`` at ``p1`` and ``b2`` at ``p2`` do not touch (a body never collides with itself)."""
+        if b1 == b2:
+            return True
+        with self.world.saved():
+            self.world.set_pose(b1, p1)
+            self.world.set_pose(b2, p2)
+            return not self.checker.bodies_touch(b1, b2)
+
+    def cfree_traj_pose(self, traj: Trajectory, body: str, pose: Pose) -> bool:
+        """The arm (and what it holds) along ``traj`` stays clear of ``body`` at ``pose``."""
+        held = traj.attachment
+        if held is not None and held.body == body:
+            return True
+        with self.world.saved():
+            self.world.set_pose(body, pose)
+            return not any(self.checker.robot_touches(q, body, held) for q in interpolate(list(traj.path), self.step))
+
+    @staticmethod
+    def distance(q1: Conf, q2: Conf) -> float:
+        """Joint-space distance: the cost of a move."""
+        return float(np.linalg.norm(q1.array() - q2.array()))
+
+    def statistics(self) -> dict:
+        """IK and motion counters as data."""
+        m = self.motion.stats
+        return {"ik_calls": self.ik_stats.calls, "ik_solved": self.ik_stats.solved,
+                "ik_seconds": list(self.ik_stats.seconds), "ik_solver_calls": self.ik.calls,
+                "motion_calls": m.calls, "motion_solved": m.solved, "motion_direct": m.direct,
+                "motion_seconds": list(m.seconds), "collision_checks": self.checker.calls}

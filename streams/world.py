@@ -1,0 +1,235 @@
+"""A headless PyBullet world that owns its physics client.
+
+Bodies have names; movable bodies are dynamic (so the collision pipeline
+checks them against the fixed scene), fixed bodies are static. Regions are
+named rectangles on the top face of a surface body. The world records how it
+was built, so :meth:`World.clone` makes an independent copy (used to replay a
+plan in a fresh world). Two worlds in one process never interfere.
+"""
+from __future__ import annotations
+
+import os
+from contextlib import contextmanager
+from dataclasses import dataclass
+from typing import Iterator
+
+import numpy as np
+import pybullet as p
+import pybullet_data
+
+from tamp.errors import TampError
+from tamp.streams.geometry import Pose
+
+
+@dataclass(frozen=True)
+class Region:
+    """An axis-aligned rectangle ``[lower, upper]`` (x, y) on top of ``surface`` at height ``z``."""
+
+    name: str
+    surface: str
+    lower: tuple[float, float]
+    upper: tuple[float, float]
+    z: float
+
+    def contains(self, footprint: np.ndarray) -> bool:
+        """True when every (x, y) corner of ``footprint`` lies inside the rectangle."""
+        return bool(np.all(footprint[:, 0] >= self.lower[0]) and np.all(footprint[:, 0] <= self.upper[0])
+                    and np.all(footprint[:, 1] >= self.lower[1]) and np.all(footprint[:, 1] <= self.upper[1]))
+
+
+@dataclass(frozen=True)
+class BodyInfo:
+    """What the world knows about a body: its id, whether it can move, its box size if it is a box."""
+
+    name: str
+    uid: int
+    movable: bool
+    size: tuple[float, float, float] | None = None
+    color: tuple[float, float, float, float] = (0.6, 0.6, 0.6, 1.0)
+
+
+@dataclass(frozen=True)
+class WorldState:
+    """Saved poses of the bodies and joint positions of articulated bodies."""
+
+    poses: tuple[tuple[str, Pose], ...]
+    joints: tuple[tuple[str, tuple[float, ...]], ...]
+
+
+def data_path(relative: str) -> str:
+    """A file shipped with ``pybullet_data`` (e.g. ``franka_panda/panda.urdf``)."""
+    return os.path.join(pybullet_data.getDataPath(), relative)
+
+
+class World:
+    """A PyBullet DIRECT client with named bodies, regions, and save/restore."""
+
+    def __init__(self) -> None:
+        self.client = p.connect(p.DIRECT)
+        if self.client < 0:  # pragma: no cover
+            raise TampError("PyBullet could not start a DIRECT client")
+        self.bodies: dict[str, BodyInfo] = {}
+        self.regions: dict[str, Region] = {}
+        self._names: dict[int, str] = {}
+        self._recipe: list[tuple[str, tuple, dict]] = []
+
+    # --- building ---------------------------------------------------------
+    def _record(self, method: str, args: tuple, kwargs: dict) -> None:
+        self._recipe.append((method, args, kwargs))
+
+    def _register(self, name: str, uid: int, movable: bool, size=None, color=(0.6, 0.6, 0.6, 1.0)) -> int:
+        if name in self.bodies:
+            raise TampError(f"the world already has a body named '{name}'")
+        self.bodies[name] = BodyInfo(name, uid, movable, size, tuple(color))
+        self._names[uid] = name
+        return uid
+
+    def add_box(self, name: str, size: tuple[float, float, float], pose: Pose,
+                color: tuple[float, float, float, float] = (0.6, 0.6, 0.6, 1.0), movable: bool = True) -> int:
+        """A box of full extents ``size`` centred at ``pose``. Movable boxes get mass 1."""
+        self._record("add_box", (name, size, pose), {"color": color, "movable": movable})
+        half = [s / 2 for s in size]
+        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=self.client)
+        vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=color, physicsClientId=self.client)
+        uid = p.createMultiBody(baseMass=1.0 if movable else 0.0, baseCollisionShapeIndex=col,
+                                baseVisualShapeIndex=vis, basePosition=pose.position,
+                                baseOrientation=pose.quaternion, physicsClientId=self.client)
+        return self._register(name, uid, movable, tuple(size), color)
+
+    def add_cylinder(self, name: str, radius: float, height: float, pose: Pose,
+                     color: tuple[float, float, float, float] = (0.6, 0.6, 0.6, 1.0), movable: bool = True) -> int:
+        """An upright cylinder centred at ``pose``."""
+        self._record("add_cylinder", (name, radius, height, pose), {"color": color, "movable": movable})
+        col = p.createCollisionShape(p.GEOM_CYLINDER, radius=radius, height=height, physicsClientId=self.client)
+        vis = p.createVisualShape(p.GEOM_CYLINDER, radius=radius, length=height, rgbaColor=color,
+                                  physicsClientId=self.client)
+        uid = p.createMultiBody(baseMass=1.0 if movable else 0.0, baseCollisionShapeIndex=col,
+                                baseVisualShapeIndex=vis, basePosition=pose.position,
+                                baseOrientation=pose.quaternion, physicsClientId=self.client)
+        return self._register(name, uid, movable, (2 * radius, 2 * radius, height), color)
+
+    def load_urdf(self, name: str, path: str, pose: Pose = Pose(), fixed: bool = True,
+                  self_collision: bool = False) -> int:
+        """Load a URDF (a path, or a file relative to ``pybullet_data``)."""
+        self._record("load_urdf", (name, path, pose), {"fixed": fixed, "self_collision": self_collision})
+        full = path if os.path.isabs(path) else data_path(path)
+        if not os.path.exists(full):
+            raise TampError(f"URDF not found: {full}")
+        flags = p.URDF_USE_SELF_COLLISION if self_collision else 0
+        uid = p.loadURDF(full, basePosition=pose.position, baseOrientation=pose.quaternion,
+                         useFixedBase=fixed, flags=flags, physicsClientId=self.client)
+        return self._register(name, uid, not fixed)
+
+    def add_region(self, name: str, surface: str, lower: tuple[float, float], upper: tuple[float, float],
+                   color: tuple[float, float, float, float] | None = None) -> Region:
+        """A placement region on the top face of ``surface``; drawn as a thin coloured patch if ``color``."""
+        self._record("add_region", (name, surface, lower, upper), {"color": color})
+        lo, hi = p.getAABB(self.uid(surface), physicsClientId=self.client)
+        region = Region(name, surface, tuple(map(float, lower)), tuple(map(float, upper)), float(hi[2]))
+        if color is not None:  # visual only: no collision shape
+            half = [(upper[0] - lower[0]) / 2, (upper[1] - lower[1]) / 2, 0.0005]
+            vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=color, physicsClientId=self.client)
+            centre = [(upper[0] + lower[0]) / 2, (upper[1] + lower[1]) / 2, hi[2] + 0.0005]
+            p.createMultiBody(baseMass=0.0, baseVisualShapeIndex=vis, basePosition=centre,
+                              physicsClientId=self.client)
+        self.regions[name] = region
+        return region
+
+    def clone(self) -> "World":
+        """A fresh, independent world built the same way (bodies at their initial poses)."""
+        other = World()
+        for method, args, kwargs in self._recipe:
+            getattr(other, method)(*args, **kwargs)
+        return other
+
+    # --- queries ----------------------------------------------------------
+    def uid(self, name: str) -> int:
+        """The PyBullet id of a named body."""
+        try:
+            return self.bodies[name].uid
+        except KeyError:
+            raise TampError(f"the world has no body named '{name}'") from None
+
+    def name_of(self, uid: int) -> str:
+        return self._names[uid]
+
+    def movable(self) -> list[str]:
+        """Names of the movable bodies, in insertion order."""
+        return [n for n, b in self.bodies.items() if b.movable]
+
+    def fixed(self) -> list[str]:
+        """Names of the fixed bodies, in insertion order."""
+        return [n for n, b in self.bodies.items() if not b.movable]
+
+    def pose(self, name: str) -> Pose:
+        pos, quat = p.getBasePositionAndOrientation(self.uid(name), physicsClientId=self.client)
+        return Pose.of(pos, quat)
+
+    def set_pose(self, name: str, pose: Pose) -> None:
+        p.resetBasePositionAndOrientation(self.uid(name), pose.position, pose.quaternion,
+                                          physicsClientId=self.client)
+
+    def size(self, name: str) -> tuple[float, float, float]:
+        """Full extents of a box or cylinder body."""
+        size = self.bodies[name].size
+        if size is None:
+            raise TampError(f"body '{name}' has no primitive size")
+        return size
+
+    def footprint(self, name: str, pose: Pose) -> np.ndarray:
+        """The four (x, y) corners of a box body's base at ``pose``."""
+        sx, sy, _ = self.size(name)
+        corners = np.array([[sx, sy], [sx, -sy], [-sx, sy], [-sx, -sy]]) / 2
+        yaw = pose.yaw()
+        c, s = np.cos(yaw), np.sin(yaw)
+        rot = np.array([[c, -s], [s, c]])
+        return corners @ rot.T + np.asarray(pose.position[:2])
+
+    def closest_distance_below(self, a: str, b: str, threshold: float = 0.0) -> bool:
+        """True when bodies ``a`` and ``b`` are closer than ``threshold`` (penetration counts)."""
+        points = p.getClosestPoints(self.uid(a), self.uid(b), distance=threshold, physicsClientId=self.client)
+        return any(pt[8] < threshold for pt in points)
+
+    # --- state ------------------------------------------------------------
+    def save(self) -> WorldState:
+        """Poses of every movable body and joint positions of every articulated body."""
+        poses = tuple((n, self.pose(n)) for n in self.movable())
+        joints = []
+        for name, info in self.bodies.items():
+            count = p.getNumJoints(info.uid, physicsClientId=self.client)
+            if count:
+                states = p.getJointStates(info.uid, range(count), physicsClientId=self.client)
+                joints.append((name, tuple(s[0] for s in states)))
+        return WorldState(poses, tuple(joints))
+
+    def restore(self, state: WorldState) -> None:
+        for name, pose in state.poses:
+            self.set_pose(name, pose)
+        for name, values in state.joints:
+            uid = self.uid(name)
+            for j, v in enumerate(values):
+                p.resetJointState(uid, j, v, physicsClientId=self.client)
+
+    @contextmanager
+    def saved(self) -> Iterator["World"]:
+        """Restore the world's state when the block ends."""
+        state = self.save()
+        try:
+            yield self
+        finally:
+            self.restore(state)
+
+    def close(self) -> None:
+        """Disconnect the client (idempotent)."""
+        if self.client is not None and self.client >= 0:
+            try:
+                p.disconnect(physicsClientId=self.client)
+            except p.error:  # pragma: no cover - already gone
+                pass
+            self.client = -1
+
+    def __del__(self) -> None:  # pragma: no cover - interpreter shutdown order varies
+        try:
+            self.close()
+        except Exception:
+            pass
