@@ -48,6 +48,8 @@ class _Evaluator:
         self.current: dict[GroundAtom, bool] = {}
         self.previous: dict[GroundAtom, bool] = {}
         self.depth = 0
+        self._index: dict[str, list[GroundAtom]] | None = None
+        self._object_sets: dict[tuple[str, ...], set[str]] = {}
 
     def objects(self, types: tuple[str, ...]) -> list[str]:
         found = self._objects.get(types)
@@ -79,11 +81,57 @@ class _Evaluator:
             return any(self.holds(p, b) for p in f.parts)
         if isinstance(f, Imply):
             return not self.holds(f.antecedent, b) or self.holds(f.consequent, b)
+        if isinstance(f, Exists):
+            anchored = self.anchored(f, b)
+            if anchored is not None:
+                return any(self.holds(f.body, nb) for nb in anchored)
         if isinstance(f, (Exists, ForAll)):
             results = (self.holds(f.body, {**b, **dict(zip((p.name for p in f.params), combo))})
                        for combo in self.bindings(f.params))
             return any(results) if isinstance(f, Exists) else all(results)
         raise TypeError(f)
+
+    def anchored(self, f: Exists, b: dict[str, str]) -> Iterable[dict[str, str]] | None:
+        """Bindings of an existential's variables drawn from the state facts of one positive atom
+        of its conjunction (instead of every combination of objects); None if it has none."""
+        names = {p.name for p in f.params}
+        parts = f.body.parts if isinstance(f.body, And) else (f.body,)
+        anchor = next((p for p in parts if isinstance(p, Atom) and p.predicate not in self.axioms
+                       and p.predicate != "=" and not p.predicate.startswith("~")
+                       and any(a in names for a in p.args)), None)
+        if anchor is None:
+            return None
+        outer = {k: v for k, v in b.items() if k not in names}
+        types = {p.name: p.types for p in f.params}
+
+        def generate() -> Iterable[dict[str, str]]:
+            for fact in self.facts_of(anchor.predicate):
+                nb = dict(outer)
+                for a, v in zip(anchor.args, fact[1:]):
+                    if a in names:
+                        if nb.setdefault(a, v) != v or v not in self.object_set(types[a]):
+                            break
+                    elif outer.get(a, a) != v:
+                        break
+                else:
+                    rest = [p for p in f.params if p.name not in nb]
+                    for combo in self.bindings(rest):
+                        yield {**nb, **dict(zip((p.name for p in rest), combo))}
+        return generate()
+
+    def facts_of(self, predicate: str) -> list[GroundAtom]:
+        index = self._index
+        if index is None:
+            index = self._index = {}
+            for atom in self.state:
+                index.setdefault(atom[0], []).append(atom)
+        return index.get(predicate, [])
+
+    def object_set(self, types: tuple[str, ...]) -> set[str]:
+        found = self._object_sets.get(types)
+        if found is None:
+            found = self._object_sets[types] = set(self.objects(types))
+        return found
 
     def bindings(self, params: Sequence[TypedVar]) -> Iterable[tuple[str, ...]]:
         if not params:

@@ -69,11 +69,13 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
     # what each sampler certifies about its outputs: a test of the same predicate on such a
     # stand-in is not assumed (the sampler says where its outputs lie; others would need luck)
     certifies = {d.name: {a.predicate for a in d.certified} for d in decls if isinstance(d, StreamDecl) and d.outputs}
+    delta: FactIndex | None = None  # facts new since the previous pass (None: the first pass)
     changed = True
     while changed:
         changed = False
+        fresh = FactIndex()
         for decl in decls:
-            for b in list(bindings(decl.domain, index)):
+            for b in list(_new_bindings(decl.domain, index, delta)):
                 for full in runtime.typed_completions(decl.params, decl.param_types, b):
                     inputs = tuple(full[p] for p in decl.params)
                     key = (decl.name, inputs)
@@ -105,10 +107,26 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                         complexity[name] = c
                     for f in new[0]:
                         if index.add(f):
+                            fresh.add(f)
                             facts.add(f)
                             if not new[1]:
                                 test_origin[f] = key
+        delta = fresh
     return Closure(facts, values, complexity, pruned, len(done), test_origin)
+
+
+def _new_bindings(atoms, index: FactIndex, delta: FactIndex | None):
+    """Bindings of ``atoms`` in ``index``; after the first pass only those using a fact of ``delta``
+    (semi-naive evaluation: the others were seen in an earlier pass)."""
+    if delta is None or not atoms:
+        yield from (bindings(atoms, index) if delta is None else ())
+        return
+    for i, atom in enumerate(atoms):
+        if atom.predicate not in delta.by_pred:
+            continue
+        rest = list(atoms[:i]) + list(atoms[i + 1:])
+        for b in bindings([atom], delta):
+            yield from bindings(rest, index, b)
 
 
 def assume(decl: Decl, inputs: tuple[str, ...], b: dict[str, str], stand_ins: StandIns,
