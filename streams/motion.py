@@ -70,6 +70,18 @@ class MotionStats:
     seconds: list[float] = field(default_factory=list)
 
 
+_OMPL_SEEDED: list[int] = []
+
+
+def seed_ompl(seed: int) -> None:
+    """Seed OMPL's random generator. OMPL's generator is process-wide and accepts a seed only
+    before its first use, so only the first seed in a process takes effect: same seed, same
+    paths holds per process (``tamp solve`` runs one solve per process)."""
+    if not _OMPL_SEEDED:
+        ou.RNG.setSeed(max(1, seed))
+        _OMPL_SEEDED.append(seed)
+
+
 class MotionPlanner:
     """Plans collision-free paths for ``checker``'s robot."""
 
@@ -83,7 +95,7 @@ class MotionPlanner:
         self.resolution = resolution
         self.step = step
         self.stats = MotionStats()
-        ou.RNG.setSeed(seed)
+        seed_ompl(seed)
         robot = checker.robot
         self.space = ob.RealVectorStateSpace(7)
         bounds = ob.RealVectorBounds(7)

@@ -79,7 +79,8 @@ class Optimistic:
                         self.negated_tests.setdefault("~" + a.predicate, []).append(
                             (d.name, tuple(a.args.index(x) for x in d.inputs)))
         self.limit = 1
-        negative = {p for p, signs in self.polarity.items() if False in signs} | set(self.runtime.negated)
+        # tests used only negated are not here: they are evaluated lazily, for the plans that need them
+        negative = {p for p, signs in self.polarity.items() if False in signs}
         self.eager_kinds = negative
 
         self.iterations = 0
@@ -91,6 +92,7 @@ class Optimistic:
         self.expanded = 0
         self.last_optimistic: TaskOutcome | None = None
         self.last_problem: Any = None
+        self.last_real: Any = None
 
     def eager(self, inst: Any) -> bool:
         """Evaluate functions and tests used under a negation on every value (closed world stays sound);
@@ -136,6 +138,7 @@ class Optimistic:
         else:
             problem = build_problem(self.runtime)
             self.counts["real_searches"] += 1
+            self.last_real = problem
         outcome = search_task(problem, self.runtime, self.settings, budget)
         if optimistic:
             self.search_time += outcome.time
@@ -150,11 +153,39 @@ class Optimistic:
         evaluate_single_calls(self.runtime, self.budget_ok, self.eager)
 
     def real_plan(self) -> Solution | None:
-        outcome, _ = self.search(optimistic=False)
-        if outcome.status is SearchStatus.SOLVED:
+        """A plan over real values only, or None.
+
+        Tests used only negated are evaluated lazily: the plan found is checked for the ones it
+        relies on; if one of them comes back false (a collision, say), search again knowing it.
+        Each round evaluates at least one new test, so this ends; the plan returned relies on
+        no unevaluated test.
+        """
+        while True:
+            outcome, _ = self.search(optimistic=False)
+            if outcome.status is not SearchStatus.SOLVED:
+                return None
             assert outcome.operators is not None
-            return Solution(Status.SOLVED, plan_steps(outcome.operators, self.runtime), outcome.cost, self.stats())
-        return None
+            if self.negated_tests_hold(outcome.operators, self.last_real):
+                return Solution(Status.SOLVED, plan_steps(outcome.operators, self.runtime), outcome.cost,
+                                self.stats())
+
+    def negated_tests_hold(self, ops: tuple[Operator, ...], problem: Any) -> bool:
+        """Evaluate the negated-only tests ``ops`` relies on; False if one came back false."""
+        if not self.negated_tests:
+            return True
+        relied: dict[tuple[str, ...], bool] = {}
+        validate_plan(self.problem.domain, problem, [(o.name, o.args) for o in ops],
+                      observe=lambda atom, value: relied.setdefault(atom, value))
+        ok = True
+        for atom, value in relied.items():
+            if value or atom[0] not in self.negated_tests:
+                continue
+            for decl_name, positions in self.negated_tests[atom[0]]:
+                inst = self.runtime.get_instance(self.decls[decl_name], tuple(atom[1 + i] for i in positions))
+                if inst is not None and not inst.exhausted:
+                    self.runtime.call(inst)
+                    ok = ok and inst.truth
+        return ok
 
     # -- stream plans ---------------------------------------------------------
     def skeleton_of(self, ops: tuple[Operator, ...], closure: Any, problem: Any) -> Skeleton | None:

@@ -1,7 +1,8 @@
 """Tests used only under ``not``: plan with the answers that came back false.
 
 A collision test such as ``(CFreeTrajPose ?t ?o ?p)`` typically appears only as
-``(not (CFreeTrajPose ...))`` inside a derived "unsafe" predicate. Assuming
+``(not (CFreeTrajPose ...))`` inside a derived "unsafe" predicate that actions
+require to be false (so the test is wanted true). Assuming
 every such test true for every optimistic object makes the optimistic task
 grow with (trajectories x poses) facts. Instead, each literal
 ``(not (P ...))`` of such a predicate is compiled to an atom of ``~P`` (a name
@@ -15,6 +16,7 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Any
 
+from tamp.algorithms.polarity import predicate_polarity
 from tamp.pddl.formulas import (
     And, AndEffect, Atom, Exists, ForAll, ForAllEffect, Formula, Imply, Not, Or, When,
 )
@@ -76,7 +78,12 @@ def negated_only(problem: TampProblem) -> frozenset[str]:
     for f in _conditions(problem.domain):
         _count(f, tests, pos, neg)
     _goal_predicates(problem.goal, pos)
-    return frozenset(p for p in neg if p not in pos and p not in produced and p not in initial)
+    # the literal (not (P ...)) must itself sit in negative contexts only (inside a derived
+    # "unsafe" predicate that actions require false): then P's own uses are all positive, the
+    # helpful default is "no false answer known", and that needs no facts
+    signs = predicate_polarity(problem.domain)
+    return frozenset(p for p in neg if p not in pos and p not in produced and p not in initial
+                     and signs.get(p) == {True})
 
 
 def _rewrite(f: Formula, preds: frozenset[str]) -> Formula:
