@@ -62,18 +62,25 @@ class CollisionChecker:
                 continue
             other = c[2]
             if other == robot:
-                if self_collisions and (c[3], c[4]) not in self.allowed_self:
-                    return True
+                hit = self_collisions and (c[3], c[4]) not in self.allowed_self
             elif other == held:
-                if c[3] not in HAND_LINKS:
-                    return True
-            elif other in obstacles and not (c[3] == -1 and other in self.mount):
+                hit = c[3] not in HAND_LINKS
+            else:
+                hit = other in obstacles and not (c[3] == -1 and other in self.mount)
+            if hit and self._confirmed(c):
                 return True
         if held is not None:
             for c in p.getContactPoints(bodyA=held, physicsClientId=client):
-                if c[8] <= self.depth and c[2] in obstacles and c[2] != held:
+                if c[8] <= self.depth and c[2] in obstacles and c[2] != held and self._confirmed(c):
                     return True
         return False
+
+    def _confirmed(self, c) -> bool:
+        """Recompute one reported contact from scratch. PyBullet keeps contact manifolds between
+        calls, and after a body is teleported out of a deep penetration the stale points can
+        survive ``performCollisionDetection``; a fresh closest-point query is exact."""
+        points = p.getClosestPoints(c[1], c[2], 0.0, c[3], c[4], physicsClientId=self.world.client)
+        return any(pt[8] <= self.depth for pt in points)
 
     def path_colliding(self, path: list[Conf], obstacles: frozenset[int], attachment: Attachment | None = None,
                        step: float = 0.01) -> bool:

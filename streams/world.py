@@ -136,10 +136,11 @@ class World:
         return region
 
     def clone(self) -> "World":
-        """A fresh, independent world built the same way (bodies at their initial poses)."""
+        """A fresh, independent world built the same way, in this world's current state."""
         other = World()
         for method, args, kwargs in self._recipe:
             getattr(other, method)(*args, **kwargs)
+        other.restore(self.save())
         return other
 
     # --- queries ----------------------------------------------------------

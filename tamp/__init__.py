@@ -1,1 +1,17 @@
-"""tamp: task and motion planning with PDDL and streams."""
+"""tamp: task and motion planning with PDDL and streams.
+
+>>> import tamp
+>>> problem = tamp.load("domains/blocks2d", seed=0)       # doctest: +SKIP
+>>> solution = tamp.solve(problem, max_time=30)           # doctest: +SKIP
+>>> solution.status, [str(step) for step in solution.plan]  # doctest: +SKIP
+"""
+from tamp.api import check_plan, render_plan, solve
+from tamp.errors import TampError
+from tamp.loading import load
+from tamp.problem import TampProblem
+from tamp.settings import Settings
+from tamp.solution import PlanStep, Solution
+from tamp.status import Status
+
+__all__ = ["PlanStep", "Settings", "Solution", "Status", "TampError", "TampProblem", "check_plan", "load",
+           "render_plan", "solve"]

@@ -13,6 +13,7 @@ import math
 import re
 import sys
 import traceback
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -22,7 +23,8 @@ from tamp.settings import ALGORITHMS, Settings
 from tamp.status import EXIT_INTERNAL_ERROR, Status
 
 DOMAINS_DIR = Path(__file__).resolve().parent.parent / "domains"
-DEFAULT_PROBLEM = DOMAINS_DIR / "blocks2d"
+DEFAULT_PROBLEM = DOMAINS_DIR / "panda_kitchen"
+DEFAULT_PICTURE = "tamp-kitchen.gif"
 
 
 def positive_float(text: str) -> float:
@@ -56,7 +58,11 @@ def build_parser() -> argparse.ArgumentParser:
     solve.add_argument("--max-time", type=positive_float, default=math.inf, help="time budget in seconds")
     solve.add_argument("--max-expansions", type=positive_float, default=math.inf, help="expansion budget")
     solve.add_argument("--json", action="store_true", help="print exactly one JSON object on stdout")
-    solve.add_argument("--no-validate", action="store_true", help="skip the independent plan validation")
+    solve.add_argument("--no-validate", action="store_true",
+                       help="skip the independent plan validation (and the domain's replay check)")
+    solve.add_argument("--output", type=Path, default=None, help="also write the JSON document to this file")
+    solve.add_argument("--render", type=Path, default=None,
+                       help="draw the plan to this file (.gif or .png; the domain's render function)")
     solve.add_argument("-v", "--verbose", action="count", default=0, help="more messages on stderr")
     solve.add_argument("-q", "--quiet", action="store_true", help="only errors on stderr")
     bench = sub.add_parser("bench", help="problems x algorithms x seeds -> a table",
@@ -162,8 +168,30 @@ def emit(result: Any, as_json: bool) -> None:
         print(f"; cost = {format_number(result.cost)}")
 
 
+def unused_name(name: str) -> Path:
+    """``name`` in the working directory, or ``stem-1.ext``, ``stem-2.ext``, ... if it exists."""
+    path = Path(name)
+    n = 1
+    while path.exists():
+        path = Path(f"{Path(name).stem}-{n}{Path(name).suffix}")
+        n += 1
+    return path
+
+
+def guard_outputs(args: argparse.Namespace, roles: dict[str, Path]) -> None:
+    """Never write over an input file."""
+    inputs = {p.resolve() for p in roles.values()}
+    for out in (args.output, args.render):
+        if out is not None and out.resolve() in inputs:
+            raise TampError(f"refusing to write {out}: it is one of the input files")
+
+
 def cmd_solve(args: argparse.Namespace) -> int:
+    default = not args.files
     roles = resolve_files(args.files)
+    guard_outputs(args, roles)
+    log = logging.getLogger("tamp")
+    problem = None
     if "python" in roles:
         from tamp.api import solve
         from tamp.loading import load
@@ -173,20 +201,41 @@ def cmd_solve(args: argparse.Namespace) -> int:
         settings = Settings(algorithm=args.algorithm or Settings().algorithm, search=args.search,
                             heuristic=args.heuristic, weight=args.weight, max_time=args.max_time,
                             max_iterations=args.max_iterations, max_stream_calls=args.max_stream_calls,
-                            strict=args.strict)
+                            strict=args.strict, seed=args.seed, progress=not args.quiet)
         result = solve(problem, settings)
     else:
+        if args.render is not None:
+            raise TampError("--render needs a TAMP problem (a problem.py with a render function)")
         from tamp.planning import plan_pddl
 
         result = plan_pddl(roles["domain"], roles["problem"], search=args.search, heuristic=args.heuristic,
                            weight=args.weight, max_time=args.max_time, max_expansions=args.max_expansions,
                            validate=not args.no_validate)
+    if result.solved and problem is not None and not args.no_validate and "check" in problem.hooks:
+        from tamp.api import check_plan
+
+        found = check_plan(problem, result)
+        if found:  # a plan that fails its replay is a bug of ours or of the streams: never "solved"
+            result = replace(result, status=Status.ERROR,
+                             message="the plan failed the domain's replay check: " + "; ".join(found[:5]))
+        else:
+            log.info("replay check: the plan is collision-free and reaches the goal")
     emit(result, args.json)
+    if args.output is not None:
+        args.output.write_text(json.dumps(result.to_json(), indent=1) + "\n")
+        log.info("wrote %s", args.output)
+    picture = args.render if args.render is not None else (
+        unused_name(DEFAULT_PICTURE) if default and problem is not None and "render" in problem.hooks else None)
+    if result.solved and picture is not None and problem is not None:
+        from tamp.api import render_plan
+
+        written = render_plan(problem, result, str(picture))
+        print(f"tamp: picture of the plan: {written}", file=sys.stderr)
     if result.status is not Status.SOLVED:
-        logging.getLogger("tamp").warning("%s: %s", result.status.value, result.message)
+        log.warning("%s: %s", result.status.value, result.message)
     else:
-        logging.getLogger("tamp").info("solved: %d steps, cost %s, %.3fs", len(result.plan),
-                                       format_number(result.cost), result.stats.get("total_time", 0))
+        log.info("solved: %d steps, cost %s, %.3fs", len(result.plan), format_number(result.cost),
+                 result.stats.get("total_time", 0))
     return result.status.exit_code
 
 

@@ -5,11 +5,15 @@ or a formula of tuples) and ``streams`` (a dict from every declared stream,
 function and predicate name to a Python callable). Optional: ``objects``, a
 dict from symbol to type name for typed domains, and ``problems``, a dict
 from a problem name to a dict with its own ``init``, ``goal`` (and
-``objects``), chosen with ``tamp solve DIR --problem NAME``.
+``objects``), or a function returning such a dict (so that heavy setup runs only
+for the problem chosen), picked with ``tamp solve DIR --problem NAME``. Optional
+hooks: ``check(plan) -> list[str]`` (replay a plan, return the problems found),
+``render(plan, path)`` (draw it) and ``statistics() -> dict``.
 """
 from __future__ import annotations
 
 import random
+from dataclasses import replace
 import runpy
 import traceback
 from pathlib import Path
@@ -104,5 +108,10 @@ def load(directory: str | Path | None = None, *, domain: str | Path | None = Non
     if missing:
         raise ProblemDefinitionError(f"{source}: problem.py must define {', '.join(missing)} at module level",
                                      expected="init = [...], goal = (...), streams = {...}")
-    return make_problem(d, spec, chosen["init"], chosen["goal"], chosen["streams"], chosen.get("objects", {}),
-                        name or problem_path.parent.name, source)
+    problem = make_problem(d, spec, chosen["init"], chosen["goal"], chosen["streams"], chosen.get("objects", {}),
+                           name or problem_path.parent.name, source)
+    hooks = {k: chosen[k] for k in HOOKS if callable(chosen.get(k))}
+    return replace(problem, hooks=hooks) if hooks else problem
+
+
+HOOKS = ("check", "render", "statistics")

@@ -30,6 +30,9 @@ class TampProblem:
     object_types: Mapping[str, str] = field(default_factory=dict)
     name: str = "problem"
     source: str = "<python>"
+    hooks: Mapping[str, Callable[..., Any]] = field(default_factory=dict)
+    """Optional functions from problem.py: ``check(plan) -> list[str]`` replays a plan and returns
+    the problems found; ``render(plan, path) -> str`` draws it; ``statistics() -> dict``."""
 
     @staticmethod
     def from_python(domain_pddl: str, stream_pddl: str, init: Sequence[Fact], goal: Any,

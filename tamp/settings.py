@@ -9,6 +9,7 @@ from tamp.errors import TampError
 from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, HEURISTICS, SEARCHES
 
 ALGORITHMS = ("adaptive", "focused", "incremental")
+TIMEOUT_SLACK = 0.5  # seconds past max_time a stream call may run before it is stopped
 
 
 @dataclass(frozen=True)
@@ -24,6 +25,13 @@ class Settings:
     max_stream_calls: float = math.inf
     strict: bool = False
     seed: int | None = None
+    stream_timeout: float = math.inf
+    """Seconds one stream call may take before it is stopped (and counted as a failed sample).
+    Every call is also stopped at the end of ``max_time`` (plus :data:`TIMEOUT_SLACK`)."""
+    max_facts: float = math.inf
+    max_instances: float = math.inf
+    progress: bool = False
+    """Report progress on stderr (one updating line on a terminal, plain lines otherwise)."""
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
@@ -32,7 +40,8 @@ class Settings:
             raise TampError(f"unknown search '{self.search}'", expected="one of " + ", ".join(SEARCHES))
         if self.heuristic not in HEURISTICS:
             raise TampError(f"unknown heuristic '{self.heuristic}'", expected="one of " + ", ".join(HEURISTICS))
-        for name in ("max_time", "max_iterations", "max_stream_calls"):
+        for name in ("max_time", "max_iterations", "max_stream_calls", "stream_timeout", "max_facts",
+                     "max_instances"):
             value = getattr(self, name)
             if not isinstance(value, (int, float)) or math.isnan(value) or value < 0:
                 raise TampError(f"{name} must be a number >= 0, got {value!r}")

@@ -59,6 +59,9 @@ def to_jsonable(value: Any) -> Any:
     tolist = getattr(value, "tolist", None)
     if callable(tolist):
         return to_jsonable(tolist())
+    to_json = getattr(value, "to_json", None)  # user values may describe themselves
+    if callable(to_json):
+        return to_jsonable(to_json())
     return repr(value)
 
 

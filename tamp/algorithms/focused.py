@@ -32,6 +32,7 @@ from tamp.planners import Budget, SearchStatus
 from tamp.pddl.stream_parser import StreamDecl
 from tamp.planners.task import Operator
 from tamp.problem import TampProblem
+from tamp.progress import Progress
 from tamp.settings import Settings
 from tamp.solution import Solution
 from tamp.status import Status
@@ -65,7 +66,9 @@ class Optimistic:
         self.settings = settings
         self.start = time.perf_counter()
         self.deadline = self.start + settings.max_time
-        self.runtime = StreamRuntime(problem, strict=settings.strict)
+        self.runtime = StreamRuntime(problem, strict=settings.strict, deadline=self.deadline,
+                                     stream_timeout=settings.stream_timeout)
+        self.progress = Progress(settings.progress)
         self.problem = problem = self.runtime.problem  # with negated-only tests compiled (see negated.py)
         self.stand_ins = StandIns()
         self.polarity = predicate_polarity(problem.domain, goal_formula(problem.goal, self.runtime))
@@ -115,6 +118,11 @@ class Optimistic:
             return "time"
         if self.runtime.total_calls >= self.settings.max_stream_calls:
             return "stream calls"
+        if len(self.runtime.facts) >= self.settings.max_facts:
+            return "facts"
+        if len(self.runtime.instances) >= self.settings.max_instances:
+            return "stream instances"
+        self.progress.update(self.iterations, len(self.runtime.facts), self.runtime.total_calls)
         return None
 
     def stats(self) -> dict[str, Any]:
@@ -365,7 +373,9 @@ def solve_focused(problem: TampProblem, settings: Settings) -> Solution:
             return _focused(state)
         return _adaptive(state)
     except KeyboardInterrupt:
-        return state.no_plan(Status.INTERRUPTED, "interrupted")
+        return state.no_plan(Status.INTERRUPTED, "interrupted (Ctrl-C); no plan was found before")
+    finally:
+        state.progress.close()
 
 
 def _focused(state: Optimistic) -> Solution:

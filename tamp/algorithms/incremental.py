@@ -17,6 +17,7 @@ from tamp.algorithms.runtime import StreamRuntime
 from tamp.algorithms.task import build_problem, plan_steps, search_task
 from tamp.planners import Budget, SearchStatus
 from tamp.problem import TampProblem
+from tamp.progress import Progress
 from tamp.settings import Settings
 from tamp.solution import Solution
 from tamp.status import Status
@@ -46,7 +47,9 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
     """Solve ``problem`` with the incremental algorithm."""
     start = time.perf_counter()
     deadline = start + settings.max_time
-    runtime = runtime or StreamRuntime(problem, strict=settings.strict)
+    runtime = runtime or StreamRuntime(problem, strict=settings.strict, deadline=deadline,
+                                       stream_timeout=settings.stream_timeout)
+    progress = Progress(settings.progress)
     search_calls, search_time, expanded = 0, 0.0, 0
     iteration = 0
     last_unreachable: tuple[str, ...] = ()
@@ -73,6 +76,11 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
                 return out_of_budget("time")
             if runtime.total_calls >= settings.max_stream_calls:
                 return out_of_budget("stream calls")
+            if len(runtime.facts) >= settings.max_facts:
+                return out_of_budget("facts")
+            if len(runtime.instances) >= settings.max_instances:
+                return out_of_budget("stream instances")
+            progress.update(iteration, len(runtime.facts), runtime.total_calls)
             iteration += 1
             # (1) one level of samples
             runtime.instantiate()
@@ -103,4 +111,6 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
                     why += "; unreachable goal facts: " + ", ".join(last_unreachable[:10])
                 return Solution(Status.UNSOLVABLE, None, None, stats(), why)
     except KeyboardInterrupt:
-        return Solution(Status.INTERRUPTED, None, None, stats(), "interrupted")
+        return Solution(Status.INTERRUPTED, None, None, stats(), "interrupted (Ctrl-C); no plan was found before")
+    finally:
+        progress.close()

@@ -7,7 +7,10 @@ from __future__ import annotations
 
 import logging
 import math
+import signal
+import threading
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterator
 
@@ -16,6 +19,7 @@ from tamp.errors import StreamError
 from tamp.pddl.formulas import Atom
 from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl, StreamDecl
 from tamp.problem import TampProblem
+from tamp.settings import TIMEOUT_SLACK
 from tamp.values import ObjectTable, UnhashableValue
 
 log = logging.getLogger("tamp.streams")
@@ -74,14 +78,47 @@ def substitute(atoms: tuple[Atom, ...], b: dict[str, str]) -> list[GroundFact]:
 
 
 
+class StreamTimeout(BaseException):
+    """Raised inside a stream call that ran past its time limit (a BaseException, so that the
+    user's own ``except Exception`` cannot swallow it)."""
+
+
+@contextmanager
+def time_limit(seconds: float) -> Iterator[None]:
+    """Interrupt the block after ``seconds`` with :class:`StreamTimeout` (SIGALRM; main thread only).
+
+    Python code is interrupted between bytecodes; a C extension that holds the interpreter
+    (one OMPL solve, say) is interrupted when it returns.
+    """
+    usable = (math.isfinite(seconds) and hasattr(signal, "setitimer")
+              and threading.current_thread() is threading.main_thread())
+    if not usable:
+        yield
+        return
+
+    def expire(signum: int, frame: Any) -> None:
+        raise StreamTimeout()
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-3))
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
 class StreamRuntime:
     """Known facts, function values and stream instances of one solve."""
 
-    def __init__(self, problem: TampProblem, strict: bool = False) -> None:
+    def __init__(self, problem: TampProblem, strict: bool = False, deadline: float = math.inf,
+                 stream_timeout: float = math.inf) -> None:
         from tamp.algorithms.negated import PREFIX, compile_negated_tests
 
         # `(not (P ...))` of tests used only negated becomes `(~P ...)`: facts of false answers
         self.problem, self.negated = compile_negated_tests(problem)
+        self.deadline = deadline  # perf_counter time at which the solve's budget ends
+        self.stream_timeout = stream_timeout
         self._negated_prefix = PREFIX
         self.strict = strict
         self.table = ObjectTable()
@@ -178,10 +215,23 @@ class StreamRuntime:
         self.total_calls += 1
         start = time.perf_counter()
         outputs_before = len(inst.outputs)
+        limit = min(self.stream_timeout, self.deadline + TIMEOUT_SLACK - start)
         try:
-            produced = self._invoke(inst, fn, args)
+            with time_limit(limit):
+                produced = self._invoke(inst, fn, args)
         except StreamError:
             raise
+        except StreamTimeout:
+            stats.errors += 1
+            stats.failures += 1
+            inst.failures += 1
+            inst.exhausted = True  # a generator stopped mid-call cannot be resumed
+            message = (f"stream '{inst.decl.name}' did not return within {limit:.3g}s on inputs "
+                       f"{inst.describe(self.table)}")
+            if self.strict:
+                raise StreamError(message) from None
+            log.warning("%s (stopped; treated as a failed sample)", message)
+            return []
         except Exception as exc:  # the user's code failed: a failed sample unless strict
             stats.errors += 1
             stats.failures += 1

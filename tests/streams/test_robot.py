@@ -1,0 +1,181 @@
+"""The world, the Panda, IK, collisions, motion, replay: each against PyBullet's own answers."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from tamp.streams import (Attachment, CollisionChecker, Conf, Move, MotionPlanner, Panda, PandaIK, Pose,
+                          PickPlaceStreams, Trajectory, World, replay, side_grasps, top_grasps)
+from tamp.streams.collision import interpolate
+from tamp.streams.robot import HOME
+
+
+@pytest.fixture()
+def scene():
+    world = World()
+    world.add_box("table", (1.0, 1.4, 0.05), Pose.of((0.45, 0.0, -0.025)), movable=False)
+    world.add_box("wall", (0.05, 0.5, 0.5), Pose.of((0.5, 0.0, 0.25)), movable=False)
+    robot = Panda(world)
+    world.add_box("box", (0.05, 0.05, 0.1), Pose.of((0.4, 0.4, 0.051)))
+    yield world, robot
+    world.close()
+
+
+def test_pose_algebra() -> None:
+    a = Pose.from_xyz_yaw(0.1, 0.2, 0.3, 0.7)
+    b = Pose.of((0.3, -0.1, 0.05), (0.1, 0.2, 0.3, 0.9))
+    ab = a * b
+    assert np.allclose(ab.matrix(), a.matrix() @ b.matrix())
+    assert np.allclose((a * a.inverse()).matrix(), np.eye(4), atol=1e-12)
+    assert math.isclose(a.yaw(), 0.7)
+
+
+def test_two_worlds_do_not_interfere(scene) -> None:
+    world, _ = scene
+    other = World()
+    other.add_box("box", (0.05, 0.05, 0.1), Pose.of((0.0, 0.0, 1.0)))
+    world.set_pose("box", Pose.of((0.2, 0.2, 0.051)))
+    assert other.pose("box").position == pytest.approx((0.0, 0.0, 1.0))
+    assert world.pose("box").position == pytest.approx((0.2, 0.2, 0.051))
+    other.close()
+
+
+def test_save_restore_and_clone(scene) -> None:
+    world, robot = scene
+    state = world.save()
+    world.set_pose("box", Pose.of((0.6, -0.3, 0.051)))
+    robot.set_conf(Conf((0.3,) * 7))
+    world.restore(state)
+    assert world.pose("box").position == pytest.approx((0.4, 0.4, 0.051))
+    assert robot.conf().values == pytest.approx(HOME)
+    copy = world.clone()
+    assert copy.client != world.client and sorted(copy.bodies) == sorted(world.bodies)
+    assert copy.pose("box").position == pytest.approx((0.4, 0.4, 0.051), abs=1e-6)
+    copy.close()
+
+
+def test_pinocchio_forward_kinematics_matches_pybullet(scene) -> None:
+    _, robot = scene
+    ik = PandaIK(robot.urdf, robot.base)
+    rng = np.random.default_rng(3)
+    for _ in range(25):
+        q = Conf.of(rng.uniform(robot.lower, robot.upper))
+        robot.set_conf(q)
+        d, angle = robot.tool_pose().distance(ik.forward(q))
+        assert d < 1e-6 and angle < 1e-5
+
+
+def test_ik_reaches_reachable_targets_within_limits(scene) -> None:
+    _, robot = scene
+    ik = PandaIK(robot.urdf, robot.base, rng=np.random.default_rng(0))
+    rng = np.random.default_rng(1)
+    solved = 0
+    for _ in range(40):
+        target = ik.forward(Conf.of(rng.uniform(robot.lower, robot.upper)))
+        q = ik.solve(target)
+        if q is None:
+            continue
+        solved += 1
+        assert robot.within_limits(q)
+        d, angle = ik.forward(q).distance(target)
+        assert d < 1e-3 and angle < 1e-2
+    assert solved >= 38
+    assert ik.solve(Pose.of((3.0, 0.0, 0.5))) is None  # out of reach
+
+
+def test_grasps_geometry() -> None:
+    tops = top_grasps("b", (0.05, 0.12, 0.1))
+    assert len(tops) == 2  # fingers across the 5 cm side only: 12 cm exceeds the opening
+    for g in tops:
+        tool = g.tool_pose(Pose.of((0.5, 0.0, 0.05)))
+        z_axis = tool.matrix()[:3, 2]
+        assert np.allclose(z_axis, (0, 0, -1), atol=1e-9)  # pointing down into the box
+        assert tool.position[2] == pytest.approx(0.05 + 0.05 - 0.03)
+        assert g.approach_pose(Pose.of((0.5, 0.0, 0.05))).position[2] == pytest.approx(tool.position[2] + 0.1)
+    sides = side_grasps("b", (0.07, 0.07, 0.19))
+    assert len(sides) == 8
+    assert all(abs(g.tool_pose(Pose()).matrix()[2, 2]) < 1e-9 for g in sides)  # horizontal approach
+
+
+def test_collision_checker_scene_self_and_attachment(scene) -> None:
+    world, robot = scene
+    checker = CollisionChecker(robot)
+    checker.mount = {world.uid("table")}
+    fixed = checker.ids(["table", "wall"])
+    assert not checker.colliding(Conf(HOME), fixed)
+    ik = PandaIK(robot.urdf, robot.base)
+    down = Pose.of((0, 0, 0), (1, 0, 0, 0))
+    into_wall = ik.solve(Pose.of((0.5, 0.0, 0.25)) * down)
+    assert into_wall is not None and checker.colliding(into_wall, fixed)
+    folded = Conf((0.0, 1.5, 0.0, -0.1, 0.0, 0.5, 0.0))  # the hand down into the table
+    assert checker.colliding(folded, fixed)
+    # holding the box 20 cm below the tool pushes it into the table at a low conf
+    low = ik.solve(Pose.of((0.3, -0.4, 0.12)) * down)
+    assert low is not None and not checker.colliding(low, fixed)
+    assert checker.colliding(low, fixed, Attachment("box", Pose.of((0.0, 0.0, 0.2))))
+    assert not checker.colliding(low, fixed, Attachment("box", Pose.of((0.0, 0.0, 0.055))))
+
+
+def test_pose_pose_and_trajectory_pose_tests(scene) -> None:
+    world, robot = scene
+    world.add_box("other", (0.05, 0.05, 0.1), Pose.of((0.3, -0.4, 0.051)))
+    s = PickPlaceStreams(world, robot, seed=0)
+    p1 = Pose.of((0.3, 0.3, 0.051))
+    assert not s.cfree_pose_pose("box", p1, "other", Pose.of((0.32, 0.31, 0.051)))
+    assert s.cfree_pose_pose("box", p1, "other", Pose.of((0.45, 0.3, 0.051)))
+    assert s.cfree_pose_pose("box", p1, "box", p1)  # a body never collides with itself
+    ik = s.ik
+    down = Pose.of((0, 0, 0), (1, 0, 0, 0))
+    above = ik.solve(Pose.of((0.3, -0.4, 0.3)) * down)
+    through = ik.solve(Pose.of((0.3, -0.4, 0.06)) * down)
+    traj = Trajectory((above, through))
+    assert not s.cfree_traj_pose(traj, "other", Pose.of((0.3, -0.4, 0.051)))
+    assert s.cfree_traj_pose(traj, "other", Pose.of((0.6, 0.4, 0.051)))
+
+
+def test_motion_around_a_wall_is_collision_free_at_a_fine_step(scene) -> None:
+    world, robot = scene
+    checker = CollisionChecker(robot)
+    checker.mount = {world.uid("table")}
+    fixed = checker.ids(["table", "wall"])
+    ik = PandaIK(robot.urdf, robot.base, rng=np.random.default_rng(2))
+    down = Pose.of((0, 0, 0), (1, 0, 0, 0))
+
+    def free(target):
+        for _ in range(50):
+            q = ik.solve(target)
+            if q is not None and not checker.colliding(q, fixed):
+                return q
+        raise AssertionError("no collision-free IK")
+
+    q1, q2 = free(Pose.of((0.5, -0.4, 0.15)) * down), free(Pose.of((0.5, 0.4, 0.15)) * down)
+    assert checker.path_colliding([q1, q2], fixed)  # the straight line hits the wall
+    planner = MotionPlanner(checker, time_limit=5.0, seed=1)
+    solved = 0
+    for _ in range(3):
+        t = planner.plan(q1, q2, fixed)
+        if t is None:
+            continue
+        solved += 1
+        assert t.start == q1 and t.end == q2
+        assert not any(checker.colliding(q, fixed) for q in interpolate(list(t.path), 0.005))
+    assert solved >= 2
+    assert planner.plan(q1, Conf((0.0, 1.5, 0.0, -0.1, 0.0, 0.5, 0.0)), fixed) is None  # goal in collision
+
+
+def test_replay_reports_collisions_and_broken_chains(scene) -> None:
+    world, robot = scene
+    ik = PandaIK(robot.urdf, robot.base)
+    down = Pose.of((0, 0, 0), (1, 0, 0, 0))
+    a = ik.solve(Pose.of((0.3, -0.35, 0.3)) * down, seed=Conf(HOME))
+    b = ik.solve(Pose.of((0.5, 0.0, 0.25)) * down, seed=a)  # inside the wall
+    ok = replay(world, "panda", Conf(HOME), [Move(Trajectory((Conf(HOME), a)))])
+    assert ok.ok and ok.steps > 2
+    through_wall = replay(world, "panda", Conf(HOME), [Move(Trajectory((Conf(HOME), a))), Move(Trajectory((a, b)))])
+    assert not through_wall.ok and "command 1: collision" in through_wall.problems[0]
+    broken = replay(world, "panda", Conf(HOME), [Move(Trajectory((a, b)))])
+    assert "command 0: the move starts at" in broken.problems[0]
+    failed_goal = replay(world, "panda", Conf(HOME), [], goal=lambda w: False)
+    assert not failed_goal.ok and not failed_goal.problems
