@@ -65,7 +65,10 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
     def level(name: str) -> int:
         return complexity.get(name, runtime.complexity.get(name, 0))
 
-    decls: list[Decl] = list(runtime.decls)
+    # tests used only negated are never assumed (negated.py): not even enumerated
+    decls: list[Decl] = [d for d in runtime.decls if not (
+        isinstance(d, StreamDecl) and d.is_test and runtime.negated
+        and all(a.predicate in runtime.negated for a in d.certified))]
     # what each sampler certifies about its outputs: a test of the same predicate on such a
     # stand-in is not assumed (the sampler says where its outputs lie; others would need luck)
     certifies = {d.name: {a.predicate for a in d.certified} for d in decls if isinstance(d, StreamDecl) and d.outputs}
