@@ -120,12 +120,18 @@ class _Evaluator:
         return generate()
 
     def facts_of(self, predicate: str) -> list[GroundAtom]:
+        """The state's atoms of ``predicate``, sorted (the same order in every process)."""
         index = self._index
         if index is None:
             index = self._index = {}
             for atom in self.state:
                 index.setdefault(atom[0], []).append(atom)
-        return index.get(predicate, [])
+            self._sorted: set[str] = set()
+        found = index.get(predicate, [])
+        if predicate not in self._sorted:
+            found.sort()
+            self._sorted.add(predicate)
+        return found
 
     def object_set(self, types: tuple[str, ...]) -> set[str]:
         found = self._object_sets.get(types)

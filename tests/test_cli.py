@@ -14,16 +14,24 @@ BLOCKS2D = ROOT / "domains" / "blocks2d"
 BLOCKSWORLD = ROOT / "domains" / "blocksworld"
 
 
-def tamp(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "tamp", *args], capture_output=True, text=True, timeout=timeout)
+def tamp(*args: str, timeout: float = 120, cwd=None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "tamp", *args], capture_output=True, text=True, timeout=timeout,
+                          cwd=cwd)
 
 
-def test_default_problem_solves() -> None:
-    r = tamp("solve", "--seed", "0")
+def test_default_problem_solves_the_kitchen_and_draws_it(tmp_path) -> None:
+    """`tamp solve` alone: the Panda kitchen, the plan on stdout, a GIF in the working directory."""
+    (tmp_path / "tamp-kitchen.gif").write_text("the user's own file")
+    r = tamp("solve", "--seed", "3", "--max-time", "100", timeout=200, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     lines = r.stdout.strip().splitlines()
     assert lines[-1].startswith("; cost = ")
-    assert all(l.startswith("(") for l in lines[:-1]) and any(l.startswith("(place a") for l in lines)
+    assert all(l.startswith("(") for l in lines[:-1])
+    actions = [l.split()[0][1:] + " " + l.split()[1] for l in lines[:-1] if l.startswith(("(pick", "(place"))]
+    assert actions[-2:] == ["pick mustard", "place mustard"] and "pick cracker" in actions
+    assert (tmp_path / "tamp-kitchen.gif").read_text() == "the user's own file"  # never overwritten
+    assert "picture of the plan: tamp-kitchen-1.gif" in r.stderr
+    assert (tmp_path / "tamp-kitchen-1.gif").read_bytes()[:6] == b"GIF89a"
 
 
 def test_classical_plain_output_is_ipc_format() -> None:

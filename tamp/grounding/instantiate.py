@@ -84,7 +84,7 @@ def ground(task: NormalTask) -> Grounding:
         body, cons = split(ax.body)
         rules.append(Rule(("x", xi), ax.variables, body, cons, (ax.head,)))
 
-    reach = Reachability(rules, init, lambda atom: atom in init)
+    reach = Reachability(rules, sorted(init), lambda atom: atom in init)  # sorted: same order in every process
     reach.run()
 
     atoms = sorted((p,) + args for p in variable_preds for args in reach.atoms.get(p, ()))
