@@ -23,10 +23,10 @@ from tamp.streams.world import World
 class Camera:
     """A camera looking at ``target`` from ``distance`` metres at ``yaw`` and ``pitch`` (degrees)."""
 
-    target: tuple[float, float, float] = (0.45, 0.0, 0.1)
-    distance: float = 1.6
-    yaw: float = 60.0
-    pitch: float = -35.0
+    target: tuple[float, float, float] = (0.5, 0.0, 0.1)
+    distance: float = 1.5
+    yaw: float = 240.0
+    pitch: float = -40.0
     width: int = 320
     height: int = 240
 
@@ -49,13 +49,12 @@ def render_plan(robot: Panda, commands: Sequence[Command], path: str | Path, cam
     if suffix not in (".gif", ".png"):
         raise TampError(f"cannot render to '{out}'", expected="a .gif or .png file name")
     world = robot.world
-    with world.saved():
-        steps = list(execute(robot, commands))
-        keep = set(np.linspace(0, len(steps) - 1, num=min(frames, len(steps)), dtype=int).tolist())
-        if suffix == ".png":
-            keep = {0, len(steps) - 1}
-        pictures = []
-    # execute again, taking the pictures at the chosen steps (execute moves the bodies)
+    with world.saved():  # count the steps first (execution is cheap: it only sets joints)
+        count = sum(1 for _ in execute(robot, commands))
+    keep = set(np.linspace(0, count - 1, num=min(frames, count), dtype=int).tolist())
+    if suffix == ".png":
+        keep = {0, count - 1}
+    pictures = []
     with world.saved():
         for i, _ in enumerate(execute(robot, commands)):
             if i in keep:

@@ -69,6 +69,13 @@ def build_parser() -> argparse.ArgumentParser:
                            description="Solve each problem of the given domain folders with each algorithm and "
                                        "seed, in this process, and print a table of solve rate, times, stream "
                                        "calls, searches and costs.")
+    check = sub.add_parser("check", help="parse and validate the files without solving; report every error",
+                           description="Parse and validate a domain, stream file and problem (DIR or the files) "
+                                       "without solving. Every error is reported with file:line:col; the exit code "
+                                       "is 2 if there is any.")
+    check.add_argument("files", nargs="*", help="DIR, or the files (.pddl and problem.py) in any order")
+    check.add_argument("-v", "--verbose", action="count", default=0)
+    check.add_argument("-q", "--quiet", action="store_true")
     bench.add_argument("folders", nargs="*", help="domain folders (default: every folder in domains/ with a problem.py)")
     bench.add_argument("--algorithms", default=",".join(ALGORITHMS), help="comma-separated algorithms")
     bench.add_argument("--seeds", type=int, default=10, help="number of seeds (0..N-1)")
@@ -239,6 +246,22 @@ def cmd_solve(args: argparse.Namespace) -> int:
     return result.status.exit_code
 
 
+def cmd_check(args: argparse.Namespace) -> int:
+    from tamp.check import check_files
+
+    report = check_files(resolve_files(args.files))
+    for err in report.errors:
+        text = err.format()
+        print(text if err.location else f"tamp: {text}", file=sys.stderr)
+    if report.errors:
+        print(f"tamp check: {len(report.errors)} error(s)", file=sys.stderr)
+        return Status.ERROR.exit_code
+    for line in report.summary:
+        print(line)
+    print("tamp check: no errors")
+    return 0
+
+
 def setup_logging(verbose: int, quiet: bool) -> None:
     level = logging.ERROR if quiet else (logging.DEBUG if verbose > 1 else logging.INFO if verbose else logging.WARNING)
     handler = logging.StreamHandler(sys.stderr)
@@ -256,7 +279,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     setup_logging(getattr(args, "verbose", 0), getattr(args, "quiet", False))
     as_json = getattr(args, "json", False)
     try:
-        return cmd_bench(args) if args.command == "bench" else cmd_solve(args)
+        if args.command == "bench":
+            return cmd_bench(args)
+        if args.command == "check":
+            return cmd_check(args)
+        return cmd_solve(args)
     except TampError as err:
         text = err.format()
         print(text if err.location else f"tamp: {text}", file=sys.stderr)

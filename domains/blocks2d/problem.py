@@ -98,6 +98,45 @@ problems = {
     "clear": {"init": initial_state({"a": -5.0, "b": 5.5}), "goal": ("and", ("In", "a", "blue"), ("In", "b", "blue"))},
 }
 
+def render(plan, path):
+    """Draw a plan with matplotlib: the table, the regions, each block's start and end, the gripper's path."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
+
+    colors = {"red": "#d62728", "green": "#2ca02c", "blue": "#1f77b4", "table": "#8c564b"}
+    fig, ax = plt.subplots(figsize=(8, 3))
+    lo, hi = REGIONS["table"]
+    ax.add_patch(Rectangle((lo, -0.3), hi - lo, 0.3, color=colors["table"], alpha=0.4))
+    for name, (a, b) in REGIONS.items():
+        if name != "table":
+            ax.add_patch(Rectangle((a, -0.25), b - a, 0.2, color=colors[name], alpha=0.6, label=name))
+    poses = {}
+    for step in plan:
+        if step.action in ("pick", "place"):
+            block, pose = step.args[0], step.args[1]
+            poses.setdefault(block, []).append(np.asarray(pose, dtype=float))
+        if step.action == "move":
+            waypoints = np.asarray(step.args[1], dtype=float)
+            ax.plot(waypoints[:, 0], waypoints[:, 1], color="gray", lw=1)
+    for block, seen in poses.items():
+        for i, pose in enumerate(seen[:1] + seen[-1:]):
+            w = WIDTHS[block]
+            ax.add_patch(Rectangle((pose[0] - w / 2, 0.0), w, BLOCK_HEIGHT, fill=i == 1, alpha=0.8 if i else 1.0,
+                                   edgecolor="black", facecolor="#ff7f0e"))
+            ax.text(pose[0], BLOCK_HEIGHT / 2, block, ha="center", va="center")
+    ax.set_xlim(lo - 0.5, hi + 0.5)
+    ax.set_ylim(-0.5, TRAVEL_HEIGHT + 0.5)
+    ax.set_aspect("equal")
+    ax.set_title(f"blocks2d plan: {len(plan)} steps (outline: start, filled: end)")
+    ax.legend(loc="upper right", fontsize=7)
+    fig.savefig(path, dpi=80, bbox_inches="tight")
+    plt.close(fig)
+    return str(path)
+
+
 # the default problem
 init = problems["blocked"]["init"]
 goal = problems["blocked"]["goal"]
