@@ -1,0 +1,118 @@
+"""`tamp check`, --output, --render, input protection and progress, through the real entry point."""
+from __future__ import annotations
+
+import io
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from tamp.progress import Progress
+
+ROOT = Path(__file__).resolve().parents[1]
+BLOCKS2D = ROOT / "domains" / "blocks2d"
+
+
+def tamp(*args: str, timeout: float = 120, cwd=None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "tamp", *args], capture_output=True, text=True, timeout=timeout,
+                          cwd=cwd)
+
+
+def broken_copy(tmp_path: Path) -> Path:
+    folder = tmp_path / "broken"
+    shutil.copytree(BLOCKS2D, folder)
+    d = (folder / "domain.pddl").read_text()
+    d = d.replace("(AtConf ?q2) (not (AtConf ?q1))", "(AtConf ?q2) (not (AtConf ?q3))")
+    d = d.replace("(and (Kin ?b ?q ?p ?g) (AtPose ?b ?p) (HandEmpty) (AtConf ?q))",
+                  "(and (Kin ?b ?q ?p) (AtPose ?b ?p) (HandEmpty) (AtConf ?q))")
+    d = d.replace("(In ?b - block ?r - region)\n    (exists", "(In ?b - block ?r - region)\n    (exist")
+    (folder / "domain.pddl").write_text(d)
+    s = (folder / "stream.pddl").read_text().replace(":certified (Grasp ?b ?g))", ":certified (Grap ?b ?g))")
+    (folder / "stream.pddl").write_text(s)
+    return folder
+
+
+def test_check_reports_every_error_with_its_location(tmp_path) -> None:
+    folder = broken_copy(tmp_path)
+    r = tamp("check", str(folder))
+    assert r.returncode == 2
+    domain, stream = folder / "domain.pddl", folder / "stream.pddl"
+    lines = [l for l in r.stderr.splitlines() if ": error: " in l]
+    assert lines == [
+        f"{domain}:20:12: error: expected a variable or object name",
+        f"{domain}:29:44: error: unknown variable '?q3'",
+        f"{domain}:33:24: error: wrong arity: 'Kin' takes 4 argument(s), got 3",
+        f"{stream}:12:17: error: undeclared predicate 'Grap'",
+    ]
+    assert "tamp check: 4 error(s)" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_check_passes_good_problems_and_solves_nothing() -> None:
+    r = tamp("check", str(BLOCKS2D))
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip().endswith("tamp check: no errors")
+    assert "4 action(s)" not in r.stdout and "3 action(s)" in r.stdout
+    classical = ROOT / "domains" / "blocksworld"
+    r = tamp("check", str(classical / "domain.pddl"), str(classical / "problem.pddl"))
+    assert r.returncode == 0 and "initial fact(s)" in r.stdout
+
+
+def test_output_file_is_the_json_document(tmp_path) -> None:
+    out = tmp_path / "result.json"
+    r = tamp("solve", str(BLOCKS2D), "--seed", "0", "--output", str(out), "-q")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(out.read_text())
+    assert doc["status"] == "solved" and doc["plan"][0]["action"] == "move"
+    assert set(doc) == {"status", "plan", "cost", "stats", "message"}
+    assert doc["stats"]["streams"]["s-pose"]["calls"] >= 1
+    assert r.stdout.strip().splitlines()[-1].startswith("; cost = ")  # stdout keeps the plain plan
+
+
+def test_render_blocks2d_draws_a_png(tmp_path) -> None:
+    png = tmp_path / "plan.png"
+    r = tamp("solve", str(BLOCKS2D), "--seed", "0", "--render", str(png))
+    assert r.returncode == 0, r.stderr
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert f"picture of the plan: {png}" in r.stderr
+
+
+def test_outputs_never_overwrite_inputs(tmp_path) -> None:
+    folder = tmp_path / "b"
+    shutil.copytree(BLOCKS2D, folder)
+    before = (folder / "problem.py").read_text()
+    r = tamp("solve", str(folder), "--output", str(folder / "problem.py"))
+    assert r.returncode == 2 and "refusing to write" in r.stderr
+    assert (folder / "problem.py").read_text() == before
+
+
+def test_render_needs_a_tamp_problem() -> None:
+    bw = ROOT / "domains" / "blocksworld"
+    r = tamp("solve", str(bw / "domain.pddl"), str(bw / "problem.pddl"), "--render", "x.gif")
+    assert r.returncode == 2 and "--render needs a TAMP problem" in r.stderr
+
+
+def test_progress_lines_plain_and_terminal() -> None:
+    plain = io.StringIO()
+    p = Progress(True, plain, every=0.0)
+    p.update(3, 120, 45, 7.5)
+    p.update(4, 130, 50)
+    p.close()
+    lines = plain.getvalue().splitlines()
+    assert lines[0].startswith("tamp: iteration 3, 120 facts, 45 stream calls, best cost 7.5, ")
+    assert "best cost -" in lines[1] and len(lines) == 2
+
+    class Tty(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    tty = Tty()
+    p = Progress(True, tty, every=0.0)
+    p.update(1, 10, 2)
+    p.update(2, 11, 3)
+    p.close()
+    text = tty.getvalue()
+    assert text.count("\r") == 2 and text.endswith("\n") and text.count("\n") == 1
+    quiet = io.StringIO()
+    Progress(False, quiet, every=0.0).update(1, 1, 1)
+    assert quiet.getvalue() == ""
