@@ -51,6 +51,10 @@ def build_parser() -> argparse.ArgumentParser:
     solve.add_argument("--seed", type=int, default=None, help="seed random and numpy before problem.py is loaded")
     solve.add_argument("--max-iterations", type=positive_float, default=math.inf, help="TAMP iteration budget")
     solve.add_argument("--max-stream-calls", type=positive_float, default=math.inf, help="stream call budget")
+    solve.add_argument("--stream-timeout", type=positive_float, default=math.inf,
+                       help="seconds one stream call may take before it is stopped (a failed sample)")
+    solve.add_argument("--max-facts", type=positive_float, default=math.inf, help="budget on known facts")
+    solve.add_argument("--max-instances", type=positive_float, default=math.inf, help="budget on stream instances")
     solve.add_argument("--strict", action="store_true", help="a stream that raises stops the solve with an error")
     solve.add_argument("--search", default=DEFAULT_SEARCH, choices=sorted(SEARCHES), help="search algorithm")
     solve.add_argument("--heuristic", default=DEFAULT_HEURISTIC, choices=sorted(HEURISTICS), help="heuristic")
@@ -208,7 +212,9 @@ def cmd_solve(args: argparse.Namespace) -> int:
         settings = Settings(algorithm=args.algorithm or Settings().algorithm, search=args.search,
                             heuristic=args.heuristic, weight=args.weight, max_time=args.max_time,
                             max_iterations=args.max_iterations, max_stream_calls=args.max_stream_calls,
-                            strict=args.strict, seed=args.seed, progress=not args.quiet)
+                            strict=args.strict, seed=args.seed, progress=not args.quiet,
+                            stream_timeout=args.stream_timeout, max_facts=args.max_facts,
+                            max_instances=args.max_instances)
         result = solve(problem, settings)
     else:
         if args.render is not None:

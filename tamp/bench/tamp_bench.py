@@ -32,6 +32,7 @@ class Run:
     search_calls: int
     cost: float | None
     per_stream: tuple[tuple[str, int], ...] = ()
+    domain: tuple[tuple[str, object], ...] = ()  # problem.py's statistics() (robot domains: IK, motion)
 
 
 def problem_names(folder: Path) -> list[str | None]:
@@ -47,7 +48,7 @@ def run_one(folder: Path, name: str | None, algorithm: str, seed: int, max_time:
     problem = load(folder, name=name, seed=seed)
     function_names = {f.name for f in problem.streams.functions}
     start = time.perf_counter()
-    s = solve(problem, Settings(algorithm=algorithm, max_time=max_time))
+    s = solve(problem, Settings(algorithm=algorithm, max_time=max_time, seed=seed))
     elapsed = time.perf_counter() - start
     streams = s.stats.get("streams", {})
     fcalls = sum(v["calls"] for k, v in streams.items() if k in function_names)
@@ -55,7 +56,7 @@ def run_one(folder: Path, name: str | None, algorithm: str, seed: int, max_time:
     label = f"{folder.name}/{name}" if name else folder.name
     per_stream = tuple((k, v["calls"]) for k, v in streams.items())
     return Run(label, algorithm, seed, s.status.value, elapsed, scalls, fcalls, s.stats.get("search_calls", 0),
-               s.cost, per_stream)
+               s.cost, per_stream, tuple(s.stats.get("domain", {}).items()))
 
 
 def process_time(folder: Path, name: str | None, algorithm: str, seed: int) -> float:
@@ -99,6 +100,27 @@ def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | Non
                 calls = [dict(r.per_stream).get(n, 0) for r in rs]
                 cells.append(f"{statistics.median(calls):10.0f}")
             lines.append(f"{prob:24} {alg:11} " + " ".join(cells))
+    robot = [(key, rs) for key, rs in groups.items() if any(r.domain for r in rs)]
+    if robot:
+        lines += ["", "robot streams (all calls of all seeds):",
+                  f"{'problem':24} {'algorithm':11} {'IK calls':>8} {'IK ok %':>8} {'IK ms med':>9} "
+                  f"{'IK ms p90':>9} {'motions':>7} {'direct %':>8} {'motion ms med':>13} {'motion ms max':>13} "
+                  f"{'checks':>8}"]
+        for (prob, alg), rs in robot:
+            d = [dict(r.domain) for r in rs if r.domain]
+            ik = [t for x in d for t in x.get("ik_seconds", [])]
+            mo = [t for x in d for t in x.get("motion_seconds", [])]
+            calls = sum(x.get("ik_calls", 0) for x in d)
+            solved = sum(x.get("ik_solved", 0) for x in d)
+            motions = sum(x.get("motion_calls", 0) for x in d)
+            direct = sum(x.get("motion_direct", 0) for x in d)
+            checks = sum(x.get("collision_checks", 0) for x in d)
+            q = statistics.quantiles(ik, n=10)[-1] if len(ik) > 1 else float("nan")
+            lines.append(
+                f"{prob:24} {alg:11} {calls:8d} {100 * solved / max(calls, 1):8.1f} "
+                f"{1e3 * statistics.median(ik) if ik else float('nan'):9.2f} {1e3 * q:9.2f} {motions:7d} "
+                f"{100 * direct / max(motions, 1):8.1f} {1e3 * statistics.median(mo) if mo else float('nan'):13.1f} "
+                f"{1e3 * max(mo) if mo else float('nan'):13.1f} {checks:8d}")
     return "\n".join(lines)
 
 
@@ -121,6 +143,6 @@ def bench(folders: Sequence[Path], algorithms: Sequence[str], seeds: Sequence[in
             w = csv.writer(f)
             w.writerow(Run.__dataclass_fields__)
             for r in runs:
-                w.writerow([getattr(r, k) if k != "per_stream" else dict(r.per_stream)
+                w.writerow([dict(getattr(r, k)) if k in ("per_stream", "domain") else getattr(r, k)
                             for k in Run.__dataclass_fields__])
     return table(runs, process or None)
