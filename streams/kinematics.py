@@ -7,6 +7,8 @@ iterations, are what make it reliable.
 """
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pinocchio as pin
 
@@ -40,6 +42,7 @@ class PandaIK:
         self.iterations = iterations
         self.calls = 0
         self.solved = 0
+        self.seconds: list[float] = []  # per solve() call
 
     def forward(self, conf: Conf) -> Pose:
         """The tool pose in the world frame (base pose applied)."""
@@ -67,6 +70,13 @@ class PandaIK:
         Starts from ``seed`` when given, then from random configurations.
         """
         self.calls += 1
+        began = time.perf_counter()
+        try:
+            return self._solve(target, seed, restarts)
+        finally:
+            self.seconds.append(time.perf_counter() - began)
+
+    def _solve(self, target: Pose, seed: Conf | None, restarts: int) -> Conf | None:
         local = self.base_inverse * target
         goal = pin.SE3(local.matrix())
         starts = [seed.array()] if seed is not None else []

@@ -168,5 +168,6 @@ class PickPlaceStreams:
         m = self.motion.stats
         return {"ik_calls": self.ik_stats.calls, "ik_solved": self.ik_stats.solved,
                 "ik_seconds": list(self.ik_stats.seconds), "ik_solver_calls": self.ik.calls,
+                "ik_solver_solved": self.ik.solved, "ik_solver_seconds": list(self.ik.seconds),
                 "motion_calls": m.calls, "motion_solved": m.solved, "motion_direct": m.direct,
                 "motion_seconds": list(m.seconds), "collision_checks": self.checker.calls}

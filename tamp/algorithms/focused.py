@@ -26,14 +26,14 @@ from tamp.algorithms.explain import explain_failure
 from tamp.algorithms.incremental import evaluate_single_calls
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import predicate_polarity
-from tamp.algorithms.runtime import StreamRuntime
+from tamp.algorithms.runtime import SolveTimeout, StreamRuntime, time_limit
 from tamp.algorithms.task import TaskOutcome, build_problem, goal_formula, plan_steps, search_task
 from tamp.planners import Budget, SearchStatus
 from tamp.pddl.stream_parser import StreamDecl
 from tamp.planners.task import Operator
 from tamp.problem import TampProblem
 from tamp.progress import Progress
-from tamp.settings import Settings
+from tamp.settings import TIMEOUT_SLACK, Settings
 from tamp.solution import Solution
 from tamp.status import Status
 from tamp.validate import validate_plan
@@ -368,10 +368,13 @@ def solve_focused(problem: TampProblem, settings: Settings) -> Solution:
     """Solve with ``settings.algorithm`` = 'focused' or 'adaptive'."""
     state = Optimistic(problem, settings)
     try:
-        state.evaluate()
-        if settings.algorithm == "focused":
-            return _focused(state)
-        return _adaptive(state)
+        with time_limit(settings.max_time + 2 * TIMEOUT_SLACK, SolveTimeout):
+            state.evaluate()
+            if settings.algorithm == "focused":
+                return _focused(state)
+            return _adaptive(state)
+    except SolveTimeout:
+        return state.no_plan(Status.TIMEOUT, "out of budget (time, stopped mid-step); " + explain_failure(state))
     except KeyboardInterrupt:
         return state.no_plan(Status.INTERRUPTED, "interrupted (Ctrl-C); no plan was found before")
     finally:

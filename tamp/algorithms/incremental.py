@@ -13,12 +13,12 @@ import logging
 import time
 from typing import Any
 
-from tamp.algorithms.runtime import StreamRuntime
+from tamp.algorithms.runtime import SolveTimeout, StreamRuntime, time_limit
 from tamp.algorithms.task import build_problem, plan_steps, search_task
 from tamp.planners import Budget, SearchStatus
 from tamp.problem import TampProblem
 from tamp.progress import Progress
-from tamp.settings import Settings
+from tamp.settings import TIMEOUT_SLACK, Settings
 from tamp.solution import Solution
 from tamp.status import Status
 
@@ -67,7 +67,8 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
     def out_of_budget(what: str) -> Solution:
         return Solution(Status.TIMEOUT, None, None, stats(), f"out of budget ({what}) after {iteration} iteration(s)")
 
-    try:
+    def _levels() -> Solution:
+        nonlocal iteration, search_calls, search_time, expanded, last_unreachable
         evaluate_single_calls(runtime, budget_ok)
         while True:
             if iteration >= settings.max_iterations:
@@ -110,6 +111,12 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
                 if last_unreachable:
                     why += "; unreachable goal facts: " + ", ".join(last_unreachable[:10])
                 return Solution(Status.UNSOLVABLE, None, None, stats(), why)
+
+    try:
+        with time_limit(settings.max_time + 2 * TIMEOUT_SLACK, SolveTimeout):
+            return _levels()
+    except SolveTimeout:
+        return out_of_budget("time, stopped mid-step")
     except KeyboardInterrupt:
         return Solution(Status.INTERRUPTED, None, None, stats(), "interrupted (Ctrl-C); no plan was found before")
     finally:

@@ -83,12 +83,17 @@ class StreamTimeout(BaseException):
     user's own ``except Exception`` cannot swallow it)."""
 
 
-@contextmanager
-def time_limit(seconds: float) -> Iterator[None]:
-    """Interrupt the block after ``seconds`` with :class:`StreamTimeout` (SIGALRM; main thread only).
+class SolveTimeout(BaseException):
+    """Raised wherever a solve is when its whole time budget (plus slack) has run out."""
 
-    Python code is interrupted between bytecodes; a C extension that holds the interpreter
-    (one OMPL solve, say) is interrupted when it returns.
+
+@contextmanager
+def time_limit(seconds: float, error: type[BaseException] = StreamTimeout) -> Iterator[None]:
+    """Interrupt the block after ``seconds`` by raising ``error`` (SIGALRM; main thread only).
+
+    Limits nest: an inner limit (one stream call) restores the outer one (the whole solve) when
+    it ends. Python code is interrupted between bytecodes; a C extension that holds the
+    interpreter (one OMPL solve, say) is interrupted when it returns.
     """
     usable = (math.isfinite(seconds) and hasattr(signal, "setitimer")
               and threading.current_thread() is threading.main_thread())
@@ -97,15 +102,18 @@ def time_limit(seconds: float) -> Iterator[None]:
         return
 
     def expire(signum: int, frame: Any) -> None:
-        raise StreamTimeout()
+        raise error()
 
+    began = time.perf_counter()
     previous = signal.signal(signal.SIGALRM, expire)
-    signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-3))
+    outer, _ = signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-3))
     try:
         yield
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
+        if outer > 0:  # give the enclosing limit back what is left of it
+            signal.setitimer(signal.ITIMER_REAL, max(outer - (time.perf_counter() - began), 1e-3))
 
 
 class StreamRuntime:

@@ -102,10 +102,11 @@ def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | Non
             lines.append(f"{prob:24} {alg:11} " + " ".join(cells))
     robot = [(key, rs) for key, rs in groups.items() if any(r.domain for r in rs)]
     if robot:
-        lines += ["", "robot streams (all calls of all seeds):",
+        lines += ["", "robot streams (all calls of all seeds; IK = the stream: approach and grasp IK and the "
+                      "approach's collision checks; solve = one PandaIK.solve):",
                   f"{'problem':24} {'algorithm':11} {'IK calls':>8} {'IK ok %':>8} {'IK ms med':>9} "
-                  f"{'IK ms p90':>9} {'motions':>7} {'direct %':>8} {'motion ms med':>13} {'motion ms max':>13} "
-                  f"{'checks':>8}"]
+                  f"{'IK ms p90':>9} {'solves':>7} {'solve ok %':>10} {'solve ms':>8} {'motions':>7} {'direct %':>8} "
+                  f"{'motion ms med':>13} {'motion ms max':>13} {'checks':>8}"]
         for (prob, alg), rs in robot:
             d = [dict(r.domain) for r in rs if r.domain]
             ik = [t for x in d for t in x.get("ik_seconds", [])]
@@ -116,9 +117,14 @@ def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | Non
             direct = sum(x.get("motion_direct", 0) for x in d)
             checks = sum(x.get("collision_checks", 0) for x in d)
             q = statistics.quantiles(ik, n=10)[-1] if len(ik) > 1 else float("nan")
+            solver = [t for x in d for t in x.get("ik_solver_seconds", [])]
+            solves = sum(x.get("ik_solver_calls", 0) for x in d)
+            solves_ok = sum(x.get("ik_solver_solved", 0) for x in d)
             lines.append(
                 f"{prob:24} {alg:11} {calls:8d} {100 * solved / max(calls, 1):8.1f} "
-                f"{1e3 * statistics.median(ik) if ik else float('nan'):9.2f} {1e3 * q:9.2f} {motions:7d} "
+                f"{1e3 * statistics.median(ik) if ik else float('nan'):9.2f} {1e3 * q:9.2f} {solves:7d} "
+                f"{100 * solves_ok / max(solves, 1):10.1f} "
+                f"{1e3 * statistics.median(solver) if solver else float('nan'):8.2f} {motions:7d} "
                 f"{100 * direct / max(motions, 1):8.1f} {1e3 * statistics.median(mo) if mo else float('nan'):13.1f} "
                 f"{1e3 * max(mo) if mo else float('nan'):13.1f} {checks:8d}")
     return "\n".join(lines)
