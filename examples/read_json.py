@@ -6,7 +6,7 @@ import json
 import subprocess
 import sys
 
-out = subprocess.run([sys.executable, "-m", "tamp", "solve", "--json", "--seed", "0"],
+out = subprocess.run([sys.executable, "-m", "tamp", "solve", "--json", "--seed", "3"],
                      capture_output=True, text=True)
 doc = json.loads(out.stdout)
 print("status:", doc["status"], "exit code:", out.returncode, "cost:", doc["cost"])
