@@ -13,7 +13,7 @@ import logging
 import time
 from typing import Any
 
-from tamp.algorithms.runtime import SolveTimeout, StreamRuntime, time_limit
+from tamp.algorithms.runtime import Instance, SolveTimeout, StreamRuntime, decl_kind, time_limit
 from tamp.algorithms.task import build_problem, plan_steps, search_task
 from tamp.planners import Budget, SearchStatus
 from tamp.problem import TampProblem
@@ -32,8 +32,13 @@ def evaluate_single_calls(runtime: StreamRuntime, budget_ok, eager=None) -> None
 
     ``eager``, if given, keeps only the instances it accepts (the others stay lazy).
     """
+    def wanted(decl) -> bool:  # type: ignore[no-untyped-def]
+        if decl_kind(decl) not in SINGLE_CALL:
+            return False
+        return eager is None or eager(Instance(decl, ()))
+
     while True:
-        runtime.instantiate()
+        runtime.instantiate(wanted)
         todo = [i for i in runtime.pending(SINGLE_CALL) if eager is None or eager(i)]
         if not todo:
             return

@@ -72,6 +72,15 @@ class Instance:
         return f"{self.decl.name}({args})"
 
 
+def decl_kind(decl: Decl) -> str:
+    """'function', 'predicate', 'test' or 'stream'."""
+    if isinstance(decl, FunctionDecl):
+        return "function"
+    if isinstance(decl, PredicateDecl):
+        return "predicate"
+    return "test" if decl.is_test else "stream"
+
+
 def substitute(atoms: tuple[Atom, ...], b: dict[str, str]) -> list[GroundFact]:
     return [(a.predicate,) + tuple(b.get(x, x) for x in a.args) for a in atoms]
 
@@ -161,10 +170,13 @@ class StreamRuntime:
         return (fact[0].lower(),) + tuple(self.name_of(v, where) for v in fact[1:])
 
     # -- instances ----------------------------------------------------------
-    def instantiate(self) -> list[Instance]:
-        """Create the instances whose domain facts hold now; returns the new ones."""
+    def instantiate(self, which: Callable[[Decl], bool] | None = None) -> list[Instance]:
+        """Create the instances (of the declarations ``which`` accepts, default all) whose domain
+        facts hold now; returns the new ones."""
         new = []
         for decl in self.decls:
+            if which is not None and not which(decl):
+                continue
             params = decl.params
             types = decl.param_types or tuple(("object",) for _ in params)
             for b in list(bindings(decl.domain, self.facts)):
