@@ -72,6 +72,7 @@ def plan_pddl(
     t2 = time.perf_counter()
     task = grounding.task
     stats: dict[str, Any] = {
+        "search": search, "heuristic": heuristic, "weight": weight,
         "parse_time": round(t1 - t0, 6), "ground_time": round(t2 - t1, 6),
         "facts": len(task.facts), "operators": len(task.operators),
         "axioms": sum(len(s) for s in task.strata), "reachable_atoms": grounding.reachable_atoms,

@@ -21,7 +21,8 @@ class PlanStep:
 
 @dataclass(frozen=True)
 class Solution:
-    """The outcome of a solve. ``message`` explains a failure; ``stats`` is plain data."""
+    """The outcome of a solve. ``message`` explains a failure; ``stats`` is plain data;
+    ``certificate`` lists the static facts (initial or certified by streams) the plan relies on."""
 
     status: Status
     plan: tuple[PlanStep, ...] | None
@@ -43,6 +44,7 @@ class Solution:
             "cost": self.cost,
             "stats": to_jsonable(self.stats),
             "message": self.message,
+            "certificate": [to_jsonable(list(f)) for f in self.certificate],
         }
 
 

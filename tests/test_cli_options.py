@@ -64,7 +64,7 @@ def test_output_file_is_the_json_document(tmp_path) -> None:
     assert r.returncode == 0, r.stderr
     doc = json.loads(out.read_text())
     assert doc["status"] == "solved" and doc["plan"][0]["action"] == "move"
-    assert set(doc) == {"status", "plan", "cost", "stats", "message"}
+    assert set(doc) == {"status", "plan", "cost", "stats", "message", "certificate"}
     assert doc["stats"]["streams"]["s-pose"]["calls"] >= 1
     assert r.stdout.strip().splitlines()[-1].startswith("; cost = ")  # stdout keeps the plain plan
 
@@ -116,3 +116,25 @@ def test_progress_lines_plain_and_terminal() -> None:
     quiet = io.StringIO()
     Progress(False, quiet, every=0.0).update(1, 1, 1)
     assert quiet.getvalue() == ""
+
+
+def test_search_heuristic_weight_and_problem_options() -> None:
+    bw = ROOT / "domains" / "blocksworld"
+    r = tamp("solve", str(bw / "domain.pddl"), str(bw / "problem.pddl"), "--search", "astar",
+             "--heuristic", "hmax", "--json")
+    doc = json.loads(r.stdout)
+    assert r.returncode == 0 and doc["stats"]["search"] == "astar" and doc["stats"]["heuristic"] == "hmax"
+    r = tamp("solve", str(BLOCKS2D), "--problem", "one", "--seed", "0", "--search", "eager", "--weight", "2",
+             "--json")
+    doc = json.loads(r.stdout)
+    assert r.returncode == 0, r.stderr
+    assert [s["action"] for s in doc["plan"]] == ["move", "pick", "move", "place"]  # only block a exists
+    r = tamp("solve", str(BLOCKS2D), "--problem", "nope")
+    assert r.returncode == 2 and "no problem named 'nope'" in r.stderr
+
+
+def test_quiet_and_verbose() -> None:
+    quiet = tamp("solve", str(BLOCKS2D), "--seed", "0", "-q")
+    assert quiet.returncode == 0 and quiet.stderr == ""
+    loud = tamp("solve", str(BLOCKS2D), "--seed", "0", "-v")
+    assert loud.returncode == 0 and "adaptive iteration" in loud.stderr and "solved:" in loud.stderr

@@ -27,7 +27,7 @@ from tamp.algorithms.incremental import evaluate_single_calls
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import predicate_polarity
 from tamp.algorithms.runtime import SolveTimeout, StreamRuntime, time_limit
-from tamp.algorithms.task import TaskOutcome, build_problem, goal_formula, plan_steps, search_task
+from tamp.algorithms.task import plan_certificate, TaskOutcome, build_problem, goal_formula, plan_steps, search_task
 from tamp.planners import Budget, SearchStatus
 from tamp.pddl.stream_parser import StreamDecl
 from tamp.planners.task import Operator
@@ -127,7 +127,8 @@ class Optimistic:
 
     def stats(self) -> dict[str, Any]:
         rt = self.runtime
-        return {"algorithm": self.settings.algorithm, "iterations": self.iterations, "facts": len(rt.facts),
+        return {"algorithm": self.settings.algorithm, "search": self.settings.search,
+                "heuristic": self.settings.heuristic, "weight": self.settings.weight, "iterations": self.iterations, "facts": len(rt.facts),
                 "objects": len(rt.table), "instances": len(rt.instances), "stream_calls": rt.total_calls,
                 "streams": rt.stream_stats(), "search_calls": self.counts["optimistic_searches"]
                 + self.counts["real_searches"], **self.counts, "complexity_limit": self.limit,
@@ -175,7 +176,7 @@ class Optimistic:
             assert outcome.operators is not None
             if self.negated_tests_hold(outcome.operators, self.last_real):
                 return Solution(Status.SOLVED, plan_steps(outcome.operators, self.runtime), outcome.cost,
-                                self.stats())
+                                self.stats(), certificate=plan_certificate(outcome.operators, self.runtime))
 
     def negated_tests_hold(self, ops: tuple[Operator, ...], problem: Any) -> bool:
         """Evaluate the negated-only tests ``ops`` relies on; False if one came back false."""

@@ -14,7 +14,7 @@ import time
 from typing import Any
 
 from tamp.algorithms.runtime import Instance, SolveTimeout, StreamRuntime, decl_kind, time_limit
-from tamp.algorithms.task import build_problem, plan_steps, search_task
+from tamp.algorithms.task import plan_certificate, build_problem, plan_steps, search_task
 from tamp.planners import Budget, SearchStatus
 from tamp.problem import TampProblem
 from tamp.progress import Progress
@@ -63,7 +63,8 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
         return time.perf_counter() < deadline and runtime.total_calls < settings.max_stream_calls
 
     def stats() -> dict[str, Any]:
-        return {"algorithm": "incremental", "iterations": iteration, "facts": len(runtime.facts),
+        return {"algorithm": "incremental", "search": settings.search, "heuristic": settings.heuristic,
+                "weight": settings.weight, "iterations": iteration, "facts": len(runtime.facts),
                 "objects": len(runtime.table), "instances": len(runtime.instances),
                 "stream_calls": runtime.total_calls, "streams": runtime.stream_stats(),
                 "search_calls": search_calls, "search_time": round(search_time, 6), "expanded": expanded,
@@ -107,7 +108,8 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
             if outcome.status is SearchStatus.SOLVED:
                 assert outcome.operators is not None
                 steps = plan_steps(outcome.operators, runtime)
-                return Solution(Status.SOLVED, steps, outcome.cost, stats())
+                return Solution(Status.SOLVED, steps, outcome.cost, stats(),
+                                certificate=plan_certificate(outcome.operators, runtime))
             if outcome.status is SearchStatus.TIMEOUT:
                 return out_of_budget("time")
             runtime.instantiate()

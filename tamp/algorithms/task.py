@@ -124,3 +124,33 @@ def plan_steps(ops: tuple[Operator, ...], runtime: StreamRuntime) -> tuple[PlanS
     """Operators over PDDL names as steps over the user's values."""
     return tuple(PlanStep(o.name, tuple(runtime.table.value(a) for a in o.args), o.cost) for o in ops)
 
+
+
+def plan_certificate(ops: tuple[Operator, ...], runtime: StreamRuntime) -> tuple[tuple[Any, ...], ...]:
+    """The static facts (initial or certified by streams) that the plan's preconditions and goal
+    rely on, over the user's values: what must stay true for the plan to stay valid."""
+    from tamp.validate import validate_plan
+
+    domain = runtime.problem.domain
+    fluents = {e for a in domain.actions for e in effect_predicates(a.effect)} | set(domain.derived)
+    relied: dict[tuple[str, ...], bool] = {}
+    validate_plan(domain, build_problem(runtime), [(o.name, o.args) for o in ops],
+                  observe=lambda atom, value: relied.setdefault(atom, value))
+    out = []
+    for atom, value in relied.items():
+        if value and atom[0] not in fluents and not atom[0].startswith("~"):
+            out.append((atom[0],) + tuple(runtime.table.value(a) for a in atom[1:]))
+    return tuple(out)
+
+
+def effect_predicates(effect: Any) -> set[str]:
+    """Predicates an effect adds or deletes."""
+    from tamp.pddl.formulas import AndEffect, ForAllEffect, Literal, When
+
+    if isinstance(effect, Literal):
+        return {effect.atom.predicate}
+    if isinstance(effect, AndEffect):
+        return set().union(*(effect_predicates(p) for p in effect.parts)) if effect.parts else set()
+    if isinstance(effect, (When, ForAllEffect)):
+        return effect_predicates(effect.effect)
+    return set()

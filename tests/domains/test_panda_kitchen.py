@@ -98,3 +98,12 @@ def test_plan_step_values_print_readably(kitchen) -> None:
     text = str(s.plan[1])
     assert text.startswith("(pick cracker pose(") and "top-grasp(cracker" in text
     assert isinstance(s.plan[0], PlanStep)
+
+
+def test_certificate_lists_the_stream_facts_the_plan_relies_on(kitchen) -> None:
+    _, s = kitchen
+    preds = {f[0] for f in s.certificate}
+    assert {"kin", "freemotion", "holdingmotion", "supported"} <= preds
+    picks = [st for st in s.plan if st.action == "pick"]
+    kin = [f for f in s.certificate if f[0] == "kin"]
+    assert all(any(f[1:] == st.args for f in kin) for st in picks)  # (Kin o p g q t) of every pick
