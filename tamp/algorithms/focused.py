@@ -43,7 +43,9 @@ log = logging.getLogger("tamp.focused")
 #: optimistic searches in a row without a plan before one incremental level is sampled
 FRUITLESS_LIMITS = 4
 #: binding attempts a skeleton gets per optimistic search (adaptive)
-ATTEMPTS_PER_ROUND = 1
+ATTEMPTS_PER_ROUND = 1  # binding attempts each queued skeleton gets per optimistic search, at least
+WORK_PER_ATTEMPT = 1000  # ...plus one per this many units of search work (ground operators + expansions)
+MAX_ATTEMPTS_PER_ROUND = 16
 
 
 @dataclass
@@ -55,6 +57,7 @@ class Skeleton:
     tests: list[tuple[str, tuple[str, ...]]] = field(default_factory=list)  # tests the plan assumed true
     binding: dict[str, str] = field(default_factory=dict)
     attempts: int = 0
+    allowance: int = 0  # binding attempts granted so far (grows with every optimistic search)
     created: int = 0
     round: int = 0  # the optimistic search that found it
 
@@ -418,10 +421,10 @@ def _adaptive(state: Optimistic) -> Solution:
             return state.no_plan(Status.TIMEOUT, f"out of budget ({why}); " + explain_failure(state))
         state.iterations += 1
         version = (state.runtime.total_calls, state.limit)
-        searches = state.counts["optimistic_searches"]
-        # each skeleton gets one binding attempt per search round: the split between searching and
-        # sampling is counted, not timed, so that the same seed gives the same plan
-        eligible = [q for q in queue if q.attempts < ATTEMPTS_PER_ROUND * (searches - q.round + 1)]
+        # each optimistic search grants every queued skeleton binding attempts in proportion to
+        # the work the search did (an expensive search buys more sampling before the next one);
+        # the split is counted, not timed, so that the same seed gives the same plan
+        eligible = [q for q in queue if q.attempts < q.allowance]
         want_search = version != searched_version and not eligible
         if want_search or not eligible:
             if version == searched_version:
@@ -429,6 +432,10 @@ def _adaptive(state: Optimistic) -> Solution:
                 continue
             searched_version = version
             outcome, closure = state.search(optimistic=True)
+            work = outcome.expanded + (len(outcome.task.operators) if outcome.task is not None else 0)
+            grant = min(MAX_ATTEMPTS_PER_ROUND, ATTEMPTS_PER_ROUND + work // WORK_PER_ATTEMPT)
+            for q in queue:
+                q.allowance += grant
             if outcome.status is SearchStatus.TIMEOUT:
                 return state.no_plan(Status.TIMEOUT, "out of budget (time); " + explain_failure(state))
             if outcome.status is not SearchStatus.SOLVED:
@@ -451,6 +458,7 @@ def _adaptive(state: Optimistic) -> Solution:
             if sk.key not in known:
                 known.add(sk.key)
                 sk.round = state.counts["optimistic_searches"]
+                sk.allowance = grant
                 queue.append(sk)
             continue
         # sample: the least-visited skeleton first
