@@ -179,3 +179,26 @@ def test_replay_reports_collisions_and_broken_chains(scene) -> None:
     assert "command 0: the move starts at" in broken.problems[0]
     failed_goal = replay(world, "panda", Conf(HOME), [], goal=lambda w: False)
     assert not failed_goal.ok and not failed_goal.problems
+
+
+@pytest.mark.parametrize("name", ["rrtconnect", "rrt", "rrtstar", "prm", "bitstar"])
+def test_every_named_planner_finds_a_checked_path(scene, name) -> None:
+    world, robot = scene
+    checker = CollisionChecker(robot)
+    checker.mount = {world.uid("table")}
+    fixed = checker.ids(["table", "wall"])
+    q1 = Conf((-1.2, 0.3, 0.0, -1.8, 0.0, 2.1, 0.8))
+    q2 = Conf((1.2, 0.3, 0.0, -1.8, 0.0, 2.1, 0.8))
+    assert not checker.colliding(q1, fixed) and not checker.colliding(q2, fixed)
+    assert checker.path_colliding([q1, q2], fixed)  # the wall is in the way of the straight line
+    t = MotionPlanner(checker, planner=name, time_limit=1.0).plan(q1, q2, fixed)
+    assert t is not None and t.start == q1 and t.end == q2
+    assert not checker.path_colliding(list(t.path), fixed, step=0.005)
+
+
+def test_unknown_planner_is_a_clear_error(scene) -> None:
+    from tamp import TampError
+
+    _, robot = scene
+    with pytest.raises(TampError, match="unknown motion planner 'astar'"):
+        MotionPlanner(CollisionChecker(robot), planner="astar")
