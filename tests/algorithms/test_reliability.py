@@ -120,3 +120,30 @@ def test_ctrl_c_ends_cleanly_with_status_interrupted(endless) -> None:
     assert doc["status"] == "interrupted" and doc["plan"] is None
     assert doc["stats"]["iterations"] >= 1  # the statistics of the work done so far
     assert "Traceback" not in err
+
+
+FAULTY = {
+    "wrong_arity": ("def walk(x):\n    yield (x + 1, x + 2)\n", 2, "stream 'next' yielded (1, 2)"),
+    "raises_strict": ("def walk(x):\n    raise RuntimeError('sensor offline')\n    yield\n", 2,
+                      "stream 'next' raised RuntimeError: sensor offline"),
+    "nan": ("def walk(x):\n    yield (float('nan'),)\n", 2, "stream 'next' yielded an unusable value for ?y"),
+    "hangs": ("def walk(x):\n    while True:\n        pass\n    yield\n", 3, "stream 'next' did not return within"),
+}
+
+
+@pytest.mark.parametrize("fault", sorted(FAULTY))
+def test_faulty_streams_through_the_cli(tmp_path, fault) -> None:
+    code, expected_exit, fragment = FAULTY[fault]
+    folder = tmp_path / fault
+    folder.mkdir()
+    (folder / "domain.pddl").write_text(DOMAIN)
+    (folder / "stream.pddl").write_text(STREAMS)
+    (folder / "problem.py").write_text(code + 'init = [("Num", 0), ("At", 0)]\ngoal = ("At", 3)\n'
+                                       'streams = {"next": walk, "bad": lambda x: False, "len": lambda x, y: 1.0}\n')
+    args = [sys.executable, "-m", "tamp", "solve", str(folder), "--max-time", "2"]
+    if fault == "raises_strict":
+        args.append("--strict")
+    r = subprocess.run(args, capture_output=True, text=True, timeout=60)
+    assert r.returncode == expected_exit, r.stderr
+    assert fragment in r.stderr
+    assert "Traceback" not in r.stderr
