@@ -48,7 +48,8 @@ def build_parser() -> argparse.ArgumentParser:
     solve.add_argument("--algorithm", default=None, choices=ALGORITHMS,
                        help=f"TAMP algorithm (default {Settings().algorithm})")
     solve.add_argument("--problem", default=None, help="a problem named in problem.py's 'problems' dict")
-    solve.add_argument("--seed", type=int, default=None, help="seed random and numpy before problem.py is loaded")
+    solve.add_argument("--seed", type=int, default=0,
+                       help="seed random and numpy before problem.py is loaded (default 0: runs repeat exactly)")
     solve.add_argument("--max-iterations", type=positive_float, default=math.inf, help="TAMP iteration budget")
     solve.add_argument("--max-stream-calls", type=positive_float, default=math.inf, help="stream call budget")
     solve.add_argument("--stream-timeout", type=positive_float, default=math.inf,
