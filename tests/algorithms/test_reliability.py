@@ -104,9 +104,9 @@ def test_max_time_is_honoured_by_the_process(endless, algorithm) -> None:
     r = subprocess.run([sys.executable, "-m", "tamp", "solve", str(endless), "--algorithm", algorithm,
                         "--max-time", "3", "--json"], capture_output=True, text=True, timeout=60)
     elapsed = time.perf_counter() - start
-    assert r.returncode == 3, r.stderr
+    assert r.returncode == 3, (r.returncode, r.stdout[-500:], r.stderr[-2000:])
     assert json.loads(r.stdout)["status"] == "timeout"
-    assert elapsed < 3 * 1.1 + 1 + 1.0  # + 1 s for starting Python and importing
+    assert elapsed < 3 * 1.1 + 1 + 1.0, elapsed  # + 1 s for starting Python and importing
 
 
 def test_ctrl_c_ends_cleanly_with_status_interrupted(endless) -> None:
