@@ -78,9 +78,10 @@ def test_sort_three_boxes_into_two_regions() -> None:
     assert tamp.check_plan(problem, s) == []
 
 
-def test_same_seed_same_plan_across_processes(tmp_path) -> None:
+@pytest.mark.parametrize("args", [("--seed", "2"), ("--problem", "sort", "--algorithm", "focused")])
+def test_same_seed_same_plan_across_processes(tmp_path, args) -> None:
     def run() -> list:
-        r = subprocess.run([sys.executable, "-m", "tamp", "solve", str(KITCHEN), "--seed", "2", "--json",
+        r = subprocess.run([sys.executable, "-m", "tamp", "solve", str(KITCHEN), *args, "--json",
                             "--max-time", "100"], capture_output=True, text=True, timeout=200)
         assert r.returncode == 0, r.stderr
         doc = json.loads(r.stdout)
