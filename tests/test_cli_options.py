@@ -138,3 +138,24 @@ def test_quiet_and_verbose() -> None:
     assert quiet.returncode == 0 and quiet.stderr == ""
     loud = tamp("solve", str(BLOCKS2D), "--seed", "0", "-v")
     assert loud.returncode == 0 and "adaptive iteration" in loud.stderr and "solved:" in loud.stderr
+
+
+def test_budget_options_end_with_timeout_and_say_which() -> None:
+    cases = [("--max-stream-calls", "3", "stream calls"), ("--max-facts", "10", "facts"),
+             ("--max-instances", "5", "stream instances")]
+    for option, value, what in cases:
+        r = tamp("solve", str(BLOCKS2D), "--problem", "clear", "--algorithm", "incremental", option, value, "--json")
+        doc = json.loads(r.stdout)
+        assert r.returncode == 3 and doc["status"] == "timeout", (option, r.stderr)
+        assert f"out of budget ({what})" in doc["message"]
+    bw = ROOT / "domains" / "blocksworld"
+    r = tamp("solve", str(bw / "domain.pddl"), str(bw / "problem.pddl"), "--max-expansions", "1", "--search",
+             "astar", "--heuristic", "blind", "--json")
+    assert r.returncode == 3 and json.loads(r.stdout)["status"] == "timeout"
+
+
+def test_no_validate_and_stream_timeout_options() -> None:
+    r = tamp("solve", str(BLOCKS2D), "--no-validate", "--stream-timeout", "5", "--json")
+    assert r.returncode == 0 and json.loads(r.stdout)["status"] == "solved"
+    r = tamp("solve", str(BLOCKS2D), "--stream-timeout", "-1")
+    assert r.returncode == 2
