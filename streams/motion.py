@@ -86,7 +86,7 @@ class MotionPlanner:
     """Plans collision-free paths for ``checker``'s robot."""
 
     def __init__(self, checker: CollisionChecker, *, planner: str = "rrtconnect", time_limit: float = 1.0,
-                 resolution: float = 0.002, step: float = 0.01, seed: int = 1) -> None:
+                 resolution: float = 0.005, step: float = 0.01, seed: int = 1) -> None:
         if planner not in PLANNERS:
             raise TampError(f"unknown motion planner '{planner}'", expected=" | ".join(PLANNERS))
         self.checker = checker
@@ -129,22 +129,39 @@ class MotionPlanner:
         def valid(state) -> bool:
             return not checker.colliding(Conf(tuple(state[i] for i in range(7))), obstacles, attachment)
 
+        deadline = time.perf_counter() + self.time_limit
+        # a coarse validity resolution first (fast); if the path fails the fine recheck, once more
+        # at a fine resolution with the time left
+        for resolution in (self.resolution, self.resolution / 2.5):
+            left = deadline - time.perf_counter()
+            if left <= 0:
+                return None
+            path = self._query(start, goal, valid, resolution, left)
+            if path is None:
+                return None
+            if not checker.path_colliding(path, obstacles, attachment, self.step):
+                return path
+            log.debug("motion: path failed the fine recheck at resolution %g", resolution)
+        return None
+
+    def _query(self, start: Conf, goal: Conf, valid, resolution: float, seconds: float) -> list[Conf] | None:
+        """One OMPL query: a simplified path from ``start`` to ``goal``, or None."""
         setup = og.SimpleSetup(self.space)
         setup.setStateValidityChecker(valid)
-        setup.getSpaceInformation().setStateValidityCheckingResolution(self.resolution)
+        setup.getSpaceInformation().setStateValidityCheckingResolution(resolution)
         s, g = self.space.allocState(), self.space.allocState()
         for i in range(7):
             s[i] = start.values[i]
             g[i] = goal.values[i]
         setup.setStartAndGoalStates(s, g)
+        if self.planner in ANYTIME:  # stop at the first path instead of optimizing to the time limit
+            objective = ob.PathLengthOptimizationObjective(setup.getSpaceInformation())
+            objective.setCostThreshold(ob.Cost(float("inf")))
+            setup.setOptimizationObjective(objective)
         setup.setPlanner(PLANNERS[self.planner](setup.getSpaceInformation()))
-        if not setup.solve(self.time_limit) or not setup.haveExactSolutionPath():
+        if not setup.solve(seconds) or not setup.haveExactSolutionPath():
             return None
         setup.simplifySolution()
-        solution = setup.getSolutionPath()
-        path = [Conf(tuple(st[i] for i in range(7))) for st in solution.getStates()]
+        path = [Conf(tuple(st[i] for i in range(7))) for st in setup.getSolutionPath().getStates()]
         path[0], path[-1] = start, goal
-        if checker.path_colliding(path, obstacles, attachment, self.step):
-            log.debug("motion: path failed the fine recheck; discarded")
-            return None
         return path
