@@ -41,9 +41,11 @@ class CollisionChecker:
         self.mount: set[int] = set()  # bodies the base link may touch (the table it stands on)
 
     def ids(self, names: Iterable[str]) -> frozenset[int]:
+        """The PyBullet ids of named bodies, as an obstacle set."""
         return frozenset(self.world.uid(n) for n in names)
 
     def place_attachment(self, attachment: Attachment | None) -> None:
+        """Move the held body to the tool at the arm's current configuration."""
         if attachment is not None:
             self.world.set_pose(attachment.body, self.robot.tool_pose() * attachment.tool_from_object)
 

@@ -73,6 +73,7 @@ class ReplayReport:
 
     @property
     def ok(self) -> bool:
+        """No problem found and the goal holds."""
         return not self.problems and self.goal_holds
 
 

@@ -121,6 +121,7 @@ class Pose:
         return d, 2.0 * math.acos(min(1.0, dot))
 
     def to_json(self) -> dict:
+        """``{"position": [...], "quaternion": [...]}``."""
         return {"position": list(self.position), "quaternion": list(self.quaternion)}
 
     def __str__(self) -> str:

@@ -36,6 +36,7 @@ class Grasp:
         return Pose.of((0.0, 0.0, self.lift)) * self.tool_pose(object_pose)
 
     def to_json(self) -> dict:
+        """The body, the kind and the tool-from-object pose."""
         return {"body": self.body, "kind": self.kind, "tool_from_object": self.tool_from_object.to_json()}
 
     def __str__(self) -> str:

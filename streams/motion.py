@@ -37,10 +37,12 @@ class Trajectory:
 
     @property
     def start(self) -> Conf:
+        """The first waypoint."""
         return self.path[0]
 
     @property
     def end(self) -> Conf:
+        """The last waypoint."""
         return self.path[-1]
 
     def length(self) -> float:
@@ -49,9 +51,11 @@ class Trajectory:
         return float(np.linalg.norm(np.diff(qs, axis=0), axis=1).sum()) if len(qs) > 1 else 0.0
 
     def reversed(self) -> "Trajectory":
+        """The same path backwards."""
         return Trajectory(tuple(reversed(self.path)), self.attachment)
 
     def to_json(self) -> dict:
+        """The waypoints and the held body's name."""
         return {"path": [list(q.values) for q in self.path],
                 "holding": None if self.attachment is None else self.attachment.body}
 

@@ -32,12 +32,15 @@ class Conf:
 
     @staticmethod
     def of(values) -> "Conf":
+        """A conf from any sequence of seven numbers."""
         return Conf(tuple(float(v) for v in values))
 
     def array(self) -> np.ndarray:
+        """The angles as a NumPy array."""
         return np.asarray(self.values)
 
     def to_json(self) -> list[float]:
+        """The seven angles."""
         return list(self.values)
 
     def __str__(self) -> str:
@@ -82,6 +85,7 @@ class Panda:
                                    physicsClientId=self.world.client)
 
     def conf(self) -> Conf:
+        """The arm's current configuration."""
         states = p.getJointStates(self.uid, ARM_JOINTS, physicsClientId=self.world.client)
         return Conf.of(s[0] for s in states)
 
@@ -92,5 +96,6 @@ class Panda:
         return Pose.of(state[4], state[5])
 
     def within_limits(self, conf: Conf) -> bool:
+        """True when every joint of ``conf`` is inside its URDF limits."""
         q = conf.array()
         return bool(np.all(q >= self.lower - 1e-9) and np.all(q <= self.upper + 1e-9))

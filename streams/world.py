@@ -152,6 +152,7 @@ class World:
             raise TampError(f"the world has no body named '{name}'") from None
 
     def name_of(self, uid: int) -> str:
+        """The name of a PyBullet body id."""
         return self._names[uid]
 
     def movable(self) -> list[str]:
@@ -163,10 +164,12 @@ class World:
         return [n for n, b in self.bodies.items() if not b.movable]
 
     def pose(self, name: str) -> Pose:
+        """The base pose of a named body."""
         pos, quat = p.getBasePositionAndOrientation(self.uid(name), physicsClientId=self.client)
         return Pose.of(pos, quat)
 
     def set_pose(self, name: str, pose: Pose) -> None:
+        """Teleport a named body (no physics)."""
         p.resetBasePositionAndOrientation(self.uid(name), pose.position, pose.quaternion,
                                           physicsClientId=self.client)
 
@@ -204,6 +207,7 @@ class World:
         return WorldState(poses, tuple(joints))
 
     def restore(self, state: WorldState) -> None:
+        """Put every body and joint back as ``state`` recorded."""
         for name, pose in state.poses:
             self.set_pose(name, pose)
         for name, values in state.joints:

@@ -49,4 +49,5 @@ class Settings:
             raise TampError(f"weight must be >= 0 (or inf), got {self.weight}")
 
     def with_(self, **changes: Any) -> "Settings":
+        """A copy with ``changes`` applied (validated again)."""
         return replace(self, **changes)

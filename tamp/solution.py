@@ -33,6 +33,7 @@ class Solution:
 
     @property
     def solved(self) -> bool:
+        """True when the status is ``solved``."""
         return self.status is Status.SOLVED
 
     def to_json(self) -> dict[str, Any]:

@@ -15,6 +15,7 @@ class Status(str, enum.Enum):
 
     @property
     def exit_code(self) -> int:
+        """The documented process exit code of this status."""
         return EXIT_CODES[self]
 
 
