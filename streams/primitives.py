@@ -59,6 +59,7 @@ class PickPlaceStreams:
         self.ik_stats = IKStats()
         self.fixed = self.checker.ids(n for n in world.fixed() if n != robot.name)
         self.start_poses = {n: world.pose(n) for n in world.movable()}
+        self.blockers: dict[str, Pose] = {}  # body -> the last pose at which it blocked a trajectory
 
     # --- samplers ---------------------------------------------------------
     def sample_pose(self, body: str, region: str) -> Iterator[tuple[Pose] | None]:
@@ -117,23 +118,29 @@ class PickPlaceStreams:
         return self._motions(q1, q2, Attachment(body, grasp.tool_from_object))
 
     def _motions(self, q1: Conf, q2: Conf, attachment: Attachment | None) -> Iterator[tuple[Trajectory] | None]:
-        """Paths around the fixed scene. The first (and every other) call also keeps clear of the movable objects at their
-        start poses: objects mostly stay put, so such paths rarely fail the planner's collision
-        tests (objects that the path's ends touch at their start poses must have moved and are
-        not avoided); even calls ignore them, so a path that must cross a start pose is found."""
-        movable = [n for n in self.start_poses if attachment is None or n != attachment.body]
+        """Paths around the fixed scene, retried on failure, each call avoiding a different guess
+        of where the movable objects will be: first their start poses (objects mostly stay put),
+        then the poses at which objects last blocked a trajectory in a collision test (evidence
+        from the planner's own tests), then none at all, so that a path which must cross one of
+        those poses is still found. Objects that the path's ends touch at a guessed pose must
+        have moved, and are not avoided there."""
+        guesses = (self._start_guess, self._blocker_guess, lambda: {})
         for attempt in itertools.count():
             with self.world.saved():
-                obstacles = self.fixed
-                if attempt % 2 == 0 and movable:
-                    for name in movable:
-                        self.world.set_pose(name, self.start_poses[name])
-                    # objects whose start pose the ends touch must have moved: not obstacles
-                    stay = [n for n in movable if not (self.checker.robot_touches(q1, n, attachment)
-                                                       or self.checker.robot_touches(q2, n, attachment))]
-                    obstacles = obstacles | self.checker.ids(stay)
-                t = self.motion.plan(q1, q2, obstacles, attachment)
+                poses = {n: p for n, p in guesses[attempt % 3]().items()
+                         if attachment is None or n != attachment.body}
+                for name, pose in poses.items():
+                    self.world.set_pose(name, pose)
+                stay = [n for n in poses if not (self.checker.robot_touches(q1, n, attachment)
+                                                 or self.checker.robot_touches(q2, n, attachment))]
+                t = self.motion.plan(q1, q2, self.fixed | self.checker.ids(stay), attachment)
             yield None if t is None else (t,)
+
+    def _start_guess(self) -> dict[str, Pose]:
+        return dict(self.start_poses)
+
+    def _blocker_guess(self) -> dict[str, Pose]:
+        return dict(self.blockers)
 
     # --- tests ------------------------------------------------------------
     def supported(self, body: str, pose: Pose, region: str) -> bool:
@@ -156,7 +163,10 @@ class PickPlaceStreams:
             return True
         with self.world.saved():
             self.world.set_pose(body, pose)
-            return not any(self.checker.robot_touches(q, body, held) for q in interpolate(list(traj.path), self.step))
+            hit = any(self.checker.robot_touches(q, body, held) for q in interpolate(list(traj.path), self.step))
+        if hit:
+            self.blockers[body] = pose  # later motions try to avoid it there
+        return not hit
 
     @staticmethod
     def distance(q1: Conf, q2: Conf) -> float:
