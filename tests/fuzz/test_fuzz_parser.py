@@ -89,3 +89,28 @@ def test_mutated_domains_ground_or_fail_cleanly(ops) -> None:
         ground(normalize(d, parse_problem(problem_text, d, "p.pddl")))
 
     check(run)
+
+
+KITCHEN = ROOT / "domains" / "panda_kitchen"
+
+
+@settings(max_examples=120, deadline=None)
+@given(st.sampled_from(["blocks2d", "panda_kitchen"]), OPS)
+def test_mutated_stream_files_of_every_domain(name, ops) -> None:
+    folder = ROOT / "domains" / name
+    domain = parse_domain((folder / "domain.pddl").read_text())
+    text = mutate((folder / "stream.pddl").read_text(), ops)
+    check(lambda: parse_streams(text, domain, "stream.pddl"))
+
+
+@settings(max_examples=120, deadline=None)
+@given(OPS)
+def test_check_collects_errors_of_mutated_files_and_ends(ops) -> None:
+    """`tamp check`'s error collection: only located project errors, never a crash or a loop."""
+    from tamp.check import MAX_ERRORS, all_errors
+
+    text = mutate((KITCHEN / "domain.pddl").read_text(), ops)
+    errors, result = all_errors(lambda t: parse_domain(t, "fuzz.pddl"), text)
+    assert len(errors) <= MAX_ERRORS
+    assert all(isinstance(e, TampError) and e.format() for e in errors)
+    assert errors or result is not None  # no error means the file parsed
