@@ -464,7 +464,8 @@ def _adaptive(state: Optimistic) -> Solution:
         # sample: the least-visited skeleton first
         sk = min(eligible, key=lambda s: (s.attempts, s.created))
         result = state.bind(sk)
-        log.debug("bind %s -> %s", " ".join(f"{d}{list(i)}" for d, i in sk.steps), result)
+        if log.isEnabledFor(logging.DEBUG):
+            log.debug("bind %s -> %s", " ".join(f"{d}{list(i)}" for d, i in sk.steps), result)
         if result == "bound":
             found = state.real_plan()
             if found is not None:
