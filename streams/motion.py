@@ -18,7 +18,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from tamp.errors import TampError
-from tamp.streams.collision import Attachment, CollisionChecker, interpolate
+from tamp.streams.collision import Attachment, CollisionChecker
 from tamp.streams.robot import Conf
 
 log = logging.getLogger(__name__)

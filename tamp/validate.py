@@ -13,7 +13,7 @@ from typing import Callable, Iterable, Sequence
 
 from tamp.pddl.formulas import (
     And, AndEffect, Atom, Effect, Exists, ForAll, ForAllEffect, Formula, Imply, Increase, Literal,
-    Not, Or, Truth, TypedVar, When,
+    NEGATED_TEST_PREFIX, Not, Or, Truth, TypedVar, When,
 )
 from tamp.pddl.model import Domain, Problem
 
@@ -97,7 +97,7 @@ class _Evaluator:
         names = {p.name for p in f.params}
         parts = f.body.parts if isinstance(f.body, And) else (f.body,)
         anchor = next((p for p in parts if isinstance(p, Atom) and p.predicate not in self.axioms
-                       and p.predicate != "=" and not p.predicate.startswith("~")
+                       and p.predicate != "=" and not p.predicate.startswith(NEGATED_TEST_PREFIX)
                        and any(a in names for a in p.args)), None)
         if anchor is None:
             return None

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from tamp.pddl.formulas import AndEffect, ForAllEffect, Literal, When, atoms_of
+from tamp.pddl.formulas import NEGATED_TEST_PREFIX, AndEffect, ForAllEffect, Literal, When, atoms_of
 
 
 def produced_predicates(runtime: Any) -> set[str]:
@@ -25,6 +25,7 @@ def produced_predicates(runtime: Any) -> set[str]:
     for s in problem.streams.streams:
         out.update(a.predicate for a in s.certified)
     out.update(p.name for p in problem.streams.predicates)
+    out.update(NEGATED_TEST_PREFIX + p for p in runtime.negated)  # the false answers of those tests
     return out
 
 

@@ -27,8 +27,9 @@ from tamp.algorithms.incremental import evaluate_single_calls
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import predicate_polarity
 from tamp.algorithms.runtime import SolveTimeout, StreamRuntime, time_limit
-from tamp.algorithms.task import plan_certificate, TaskOutcome, build_problem, goal_formula, plan_steps, search_task
+from tamp.algorithms.task import plan_certificate, relied_atoms, TaskOutcome, build_problem, goal_formula, plan_steps, search_task
 from tamp.planners import Budget, SearchStatus
+from tamp.pddl.formulas import NEGATED_TEST_PREFIX
 from tamp.pddl.stream_parser import StreamDecl
 from tamp.planners.task import Operator
 from tamp.problem import TampProblem
@@ -36,7 +37,6 @@ from tamp.progress import Progress
 from tamp.settings import TIMEOUT_SLACK, Settings
 from tamp.solution import Solution
 from tamp.status import Status
-from tamp.validate import validate_plan
 
 log = logging.getLogger("tamp.focused")
 
@@ -82,7 +82,7 @@ class Optimistic:
             if isinstance(d, StreamDecl) and d.is_test:
                 for a in d.certified:
                     if a.predicate in self.runtime.negated and all(x in a.args for x in d.inputs):
-                        self.negated_tests.setdefault("~" + a.predicate, []).append(
+                        self.negated_tests.setdefault(NEGATED_TEST_PREFIX + a.predicate, []).append(
                             (d.name, tuple(a.args.index(x) for x in d.inputs)))
         self.limit = 1
         # tests used only negated are not here: they are evaluated lazily, for the plans that need them
@@ -179,33 +179,34 @@ class Optimistic:
             assert outcome.operators is not None
             if self.negated_tests_hold(outcome.operators, self.last_real):
                 return Solution(Status.SOLVED, plan_steps(outcome.operators, self.runtime), outcome.cost,
-                                self.stats(), certificate=plan_certificate(outcome.operators, self.runtime))
+                                self.stats(),
+                                certificate=plan_certificate(outcome.operators, self.runtime, self.last_real))
 
     def negated_tests_hold(self, ops: tuple[Operator, ...], problem: Any) -> bool:
         """Evaluate the negated-only tests ``ops`` relies on; False if one came back false."""
         if not self.negated_tests:
             return True
-        relied: dict[tuple[str, ...], bool] = {}
-        validate_plan(self.problem.domain, problem, [(o.name, o.args) for o in ops],
-                      observe=lambda atom, value: relied.setdefault(atom, value))
         ok = True
-        for atom, value in relied.items():
-            if value or atom[0] not in self.negated_tests:
+        for atom, value in relied_atoms(self.problem.domain, problem, ops).items():
+            if value:
                 continue
-            for decl_name, positions in self.negated_tests[atom[0]]:
-                inst = self.runtime.get_instance(self.decls[decl_name], tuple(atom[1 + i] for i in positions))
+            for decl_name, inputs in self.negated_origins(atom):
+                inst = self.runtime.get_instance(self.decls[decl_name], inputs)
                 if inst is not None and not inst.exhausted:
                     self.runtime.call(inst)
                     ok = ok and inst.truth
         return ok
 
+    def negated_origins(self, atom: tuple[str, ...]) -> list[tuple[str, tuple[str, ...]]]:
+        """The test instances (declaration, inputs) whose false answer would make ``~P`` ``atom``."""
+        return [(decl_name, tuple(atom[1 + i] for i in positions))
+                for decl_name, positions in self.negated_tests.get(atom[0], ())]
+
     # -- stream plans ---------------------------------------------------------
     def skeleton_of(self, ops: tuple[Operator, ...], closure: Any, problem: Any) -> Skeleton | None:
         """The stream plan of an optimistic plan: the creators of the stand-ins it uses (inputs before
         outputs) and the unevaluated tests it assumed true; None if it relies on real facts only."""
-        relied: dict[tuple[str, ...], bool] = {}
-        validate_plan(self.problem.domain, problem, [(o.name, o.args) for o in ops],
-                      observe=lambda atom, value: relied.setdefault(atom, value))
+        relied = relied_atoms(self.problem.domain, problem, ops)
         needed: list[str] = []
         for o in ops:
             needed += [a for a in o.args if self.stand_ins.is_stand_in(a)]
@@ -226,8 +227,7 @@ class Optimistic:
                 # the plan relies on a compiled negated test not having come back false
                 if any(self.stand_ins.is_stand_in(a) and a not in used for a in atom[1:]):
                     continue
-                for decl_name, positions in self.negated_tests[atom[0]]:
-                    origin = (decl_name, tuple(atom[1 + i] for i in positions))
+                for origin in self.negated_origins(atom):
                     if origin not in tests:
                         tests.append(origin)
         if not needed and not tests:

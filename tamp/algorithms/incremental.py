@@ -98,7 +98,8 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
             evaluate_single_calls(runtime, budget_ok)
             # (2) search what is known
             budget = Budget(max_time=max(0.0, deadline - time.perf_counter()))
-            outcome = search_task(build_problem(runtime), runtime, settings, budget)
+            problem_now = build_problem(runtime)
+            outcome = search_task(problem_now, runtime, settings, budget)
             search_calls += 1
             search_time += outcome.time
             expanded += outcome.expanded
@@ -109,7 +110,7 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
                 assert outcome.operators is not None
                 steps = plan_steps(outcome.operators, runtime)
                 return Solution(Status.SOLVED, steps, outcome.cost, stats(),
-                                certificate=plan_certificate(outcome.operators, runtime))
+                                certificate=plan_certificate(outcome.operators, runtime, problem_now))
             if outcome.status is SearchStatus.TIMEOUT:
                 return out_of_budget("time")
             runtime.instantiate()

@@ -16,14 +16,14 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Any
 
-from tamp.algorithms.polarity import predicate_polarity
+from tamp.algorithms.polarity import effect_conditions, predicate_polarity
 from tamp.pddl.formulas import (
-    And, AndEffect, Atom, Exists, ForAll, ForAllEffect, Formula, Imply, Not, Or, When,
+    NEGATED_TEST_PREFIX, And, AndEffect, Atom, Exists, ForAll, ForAllEffect, Formula, Imply, Not, Or, When,
 )
 from tamp.pddl.model import Domain, Predicate
 from tamp.problem import TampProblem
 
-PREFIX = "~"
+PREFIX = NEGATED_TEST_PREFIX
 
 
 def _count(f: Formula, tests: set[str], pos: set[str], neg: set[str]) -> None:
@@ -45,19 +45,8 @@ def _count(f: Formula, tests: set[str], pos: set[str], neg: set[str]) -> None:
 
 def _conditions(domain: Domain) -> list[Formula]:
     out: list[Formula] = [a.precondition for a in domain.actions] + [ax.body for ax in domain.axioms]
-
-    def effects(e: Any) -> None:
-        if isinstance(e, AndEffect):
-            for p in e.parts:
-                effects(p)
-        elif isinstance(e, When):
-            out.append(e.condition)
-            effects(e.effect)
-        elif isinstance(e, ForAllEffect):
-            effects(e.effect)
-
     for a in domain.actions:
-        effects(a.effect)
+        effect_conditions(a.effect, out)
     return out
 
 

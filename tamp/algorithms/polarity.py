@@ -32,15 +32,15 @@ def _walk(f: Formula, sign: bool, out: dict[str, set[bool]]) -> None:
         _walk(f.body, sign, out)
 
 
-def _effect_conditions(e: Any, out: list[Formula]) -> None:
+def effect_conditions(e: Any, out: list[Formula]) -> None:
     if isinstance(e, AndEffect):
         for p in e.parts:
-            _effect_conditions(p, out)
+            effect_conditions(p, out)
     elif isinstance(e, When):
         out.append(e.condition)
-        _effect_conditions(e.effect, out)
+        effect_conditions(e.effect, out)
     elif isinstance(e, ForAllEffect):
-        _effect_conditions(e.effect, out)
+        effect_conditions(e.effect, out)
 
 
 def predicate_polarity(domain: Domain, goal: Formula | None = None) -> dict[str, set[bool]]:
@@ -49,7 +49,7 @@ def predicate_polarity(domain: Domain, goal: Formula | None = None) -> dict[str,
     for a in domain.actions:
         _walk(a.precondition, True, out)
         conds: list[Formula] = []
-        _effect_conditions(a.effect, conds)
+        effect_conditions(a.effect, conds)
         for c in conds:
             _walk(c, True, out)
     if goal is not None:

@@ -16,7 +16,7 @@ from typing import Any, Callable, Iterator
 
 from tamp.algorithms.matching import FactIndex, GroundFact, bindings
 from tamp.errors import StreamError
-from tamp.pddl.formulas import Atom
+from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Atom
 from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl, StreamDecl
 from tamp.problem import TampProblem
 from tamp.settings import TIMEOUT_SLACK
@@ -61,11 +61,7 @@ class Instance:
 
     @property
     def kind(self) -> str:
-        if isinstance(self.decl, FunctionDecl):
-            return "function"
-        if isinstance(self.decl, PredicateDecl):
-            return "predicate"
-        return "test" if self.decl.is_test else "stream"
+        return decl_kind(self.decl)
 
     def describe(self, table: ObjectTable) -> str:
         args = ", ".join(repr(table.value(n)) for n in self.inputs)
@@ -130,13 +126,12 @@ class StreamRuntime:
 
     def __init__(self, problem: TampProblem, strict: bool = False, deadline: float = math.inf,
                  stream_timeout: float = math.inf) -> None:
-        from tamp.algorithms.negated import PREFIX, compile_negated_tests
+        from tamp.algorithms.negated import compile_negated_tests
 
         # `(not (P ...))` of tests used only negated becomes `(~P ...)`: facts of false answers
         self.problem, self.negated = compile_negated_tests(problem)
         self.deadline = deadline  # perf_counter time at which the solve's budget ends
         self.stream_timeout = stream_timeout
-        self._negated_prefix = PREFIX
         self.strict = strict
         self.table = ObjectTable()
         self.facts = FactIndex()
@@ -320,8 +315,8 @@ class StreamRuntime:
                 if isinstance(decl, PredicateDecl) or not self.negated:
                     return []
                 b = dict(zip(decl.inputs, inst.inputs))
-                return [(self._negated_prefix + f[0],) + f[1:] for f in substitute(decl.certified, b)
-                        if f[0] in self.negated and self.facts.add((self._negated_prefix + f[0],) + f[1:])]
+                return [(NEGATED_TEST_PREFIX + f[0],) + f[1:] for f in substitute(decl.certified, b)
+                        if f[0] in self.negated and self.facts.add((NEGATED_TEST_PREFIX + f[0],) + f[1:])]
             if isinstance(decl, PredicateDecl):
                 fact = (decl.name,) + inst.inputs
                 return [fact] if self.facts.add(fact) else []

@@ -9,13 +9,16 @@ from tamp.algorithms.runtime import StreamRuntime
 from tamp.errors import PDDLError, ProblemDefinitionError
 from tamp.grounding import ground, normalize
 from tamp.pddl.formulas import (
-    And, AndEffect, Atom, Exists, ForAll, ForAllEffect, Formula, Imply, Increase, Not, Or, TypedVar, When,
+    NEGATED_TEST_PREFIX, And, AndEffect, Atom, Exists, ForAll, ForAllEffect, Formula, Imply, Increase, Not, Or,
+    TypedVar, When,
 )
 from tamp.pddl.model import Problem
+from tamp.pddl.stream_parser import effect_predicates
 from tamp.planners import Budget, SearchStatus, run_search
 from tamp.planners.task import GroundTask, Operator, check_plan
 from tamp.settings import Settings
 from tamp.solution import PlanStep
+from tamp.validate import validate_plan
 
 
 @dataclass(frozen=True)
@@ -126,31 +129,22 @@ def plan_steps(ops: tuple[Operator, ...], runtime: StreamRuntime) -> tuple[PlanS
 
 
 
-def plan_certificate(ops: tuple[Operator, ...], runtime: StreamRuntime) -> tuple[tuple[Any, ...], ...]:
-    """The static facts (initial or certified by streams) that the plan's preconditions and goal
-    rely on, over the user's values: what must stay true for the plan to stay valid."""
-    from tamp.validate import validate_plan
-
-    domain = runtime.problem.domain
-    fluents = {e for a in domain.actions for e in effect_predicates(a.effect)} | set(domain.derived)
+def relied_atoms(domain: Any, problem: Problem, ops: tuple[Operator, ...]) -> dict[tuple[str, ...], bool]:
+    """Every basic atom the lifted validator looks up while checking ``ops``, with its value
+    (in the order looked up): the facts a plan relies on, and the absences it relies on."""
     relied: dict[tuple[str, ...], bool] = {}
-    validate_plan(domain, build_problem(runtime), [(o.name, o.args) for o in ops],
+    validate_plan(domain, problem, [(o.name, o.args) for o in ops],
                   observe=lambda atom, value: relied.setdefault(atom, value))
-    out = []
-    for atom, value in relied.items():
-        if value and atom[0] not in fluents and not atom[0].startswith("~"):
-            out.append((atom[0],) + tuple(runtime.table.value(a) for a in atom[1:]))
-    return tuple(out)
+    return relied
 
 
-def effect_predicates(effect: Any) -> set[str]:
-    """Predicates an effect adds or deletes."""
-    from tamp.pddl.formulas import AndEffect, ForAllEffect, Literal, When
-
-    if isinstance(effect, Literal):
-        return {effect.atom.predicate}
-    if isinstance(effect, AndEffect):
-        return set().union(*(effect_predicates(p) for p in effect.parts)) if effect.parts else set()
-    if isinstance(effect, (When, ForAllEffect)):
-        return effect_predicates(effect.effect)
-    return set()
+def plan_certificate(ops: tuple[Operator, ...], runtime: StreamRuntime,
+                     problem: Problem | None = None) -> tuple[tuple[Any, ...], ...]:
+    """The static facts (initial or certified by streams) that the plan's preconditions and goal
+    rely on, over the user's values: what must stay true for the plan to stay valid. ``problem``
+    is the real PDDL problem the plan was found in (built again if not given)."""
+    domain = runtime.problem.domain
+    fluents = effect_predicates(domain) | set(domain.derived)
+    relied = relied_atoms(domain, problem or build_problem(runtime), ops)
+    return tuple((atom[0],) + tuple(runtime.table.value(a) for a in atom[1:]) for atom, value in relied.items()
+                 if value and atom[0] not in fluents and not atom[0].startswith(NEGATED_TEST_PREFIX))

@@ -12,6 +12,11 @@ from typing import Union
 from tamp.errors import SourceLocation
 
 
+#: prefix of the predicates that hold a test's false answers (see tamp/algorithms/negated.py);
+#: no PDDL file can spell a name that starts with it
+NEGATED_TEST_PREFIX = "~"
+
+
 @dataclass(frozen=True)
 class TypedVar:
     """A parameter ``?x - type``; ``types`` has several names for ``(either ...)``."""
