@@ -52,8 +52,9 @@ def main() -> None:
     parser.add_argument("--time", type=float, default=1.0, help="time budget per query (s)")
     args = parser.parse_args()
     module = runpy.run_path(str(KITCHEN), run_name="__bench__")
-    streams = module["_default"]["streams"]["inverse-kinematics"].__self__
-    world = module["_default"]["world"]
+    kitchen = module["problems"]["kitchen"]()
+    streams = kitchen["streams"]["inverse-kinematics"].__self__
+    world = kitchen["world"]
     pairs = queries(streams, args.queries, np.random.default_rng(0))
     print(f"{len(pairs)} queries whose straight line collides; budget {args.time} s per query")
     print(f"{'planner':28} {'solved':>7} {'median ms':>9} {'mean ms':>9} {'max ms':>9} {'length':>8}")

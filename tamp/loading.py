@@ -8,7 +8,9 @@ from a problem name to a dict with its own ``init``, ``goal`` (and
 ``objects``), or a function returning such a dict (so that heavy setup runs only
 for the problem chosen), picked with ``tamp solve DIR --problem NAME``. Optional
 hooks: ``check(plan) -> list[str]`` (replay a plan, return the problems found),
-``render(plan, path)`` (draw it) and ``statistics() -> dict``.
+``render(plan, path)`` (draw it) and ``statistics() -> dict``. Instead of a
+module-level problem, ``default = "NAME"`` names the entry of ``problems`` to use
+when none is chosen.
 """
 from __future__ import annotations
 
@@ -87,6 +89,8 @@ def load(directory: str | Path | None = None, *, domain: str | Path | None = Non
     module = run_problem_module(problem_path.resolve())
     source = str(problem_path)
     chosen: dict[str, Any] = module
+    if name is None and "init" not in module and isinstance(module.get("default"), str):
+        name = module["default"]  # no module-level problem: the named default of `problems`
     if name is not None:
         problems = module.get("problems")
         if not isinstance(problems, dict) or name not in problems:
@@ -107,7 +111,7 @@ def load(directory: str | Path | None = None, *, domain: str | Path | None = Non
     missing = [k for k in ("init", "goal", "streams") if k not in chosen]
     if missing:
         raise ProblemDefinitionError(f"{source}: problem.py must define {', '.join(missing)} at module level",
-                                     expected="init = [...], goal = (...), streams = {...}")
+                                     expected="init = [...], goal = (...), streams = {...} (or problems = {...} and default = \"NAME\")")
     problem = make_problem(d, spec, chosen["init"], chosen["goal"], chosen["streams"], chosen.get("objects", {}),
                            name or problem_path.parent.name, source)
     hooks = {k: chosen[k] for k in HOOKS if callable(chosen.get(k))}

@@ -112,8 +112,4 @@ def build(problem: str) -> dict:
 
 
 problems = {"kitchen": lambda: build("kitchen"), "sort": lambda: build("sort")}
-
-# the default problem
-_default = build("kitchen")
-init, goal, streams, objects = _default["init"], _default["goal"], _default["streams"], _default["objects"]
-check, render, statistics = _default["check"], _default["render"], _default["statistics"]
+default = "kitchen"  # each world is built only when its problem is chosen

@@ -46,6 +46,8 @@ FRUITLESS_LIMITS = 4
 ATTEMPTS_PER_ROUND = 1  # binding attempts each queued skeleton gets per optimistic search, at least
 WORK_PER_ATTEMPT = 1000  # ...plus one per this many units of search work (ground operators + expansions)
 MAX_ATTEMPTS_PER_ROUND = 16
+#: after this many of an instance's outputs failed a test the plan needs, its inputs are resampled too
+RESAMPLE_INPUTS_AFTER = 3
 
 
 @dataclass
@@ -322,6 +324,8 @@ class Optimistic:
                 if verdict != "ok":
                     log.debug("binding: the outputs of %s%s fail a test", decl_name, list(real_inputs))
                     inst.penalty += 1
+                    if inst.penalty % RESAMPLE_INPUTS_AFTER == 0:
+                        roots = roots | bound_inputs  # its inputs may be the trouble: sample them afresh too
                     return self._unbind(sk, roots, verdict)
             return "bound"
         finally:

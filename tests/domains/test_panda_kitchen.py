@@ -78,7 +78,7 @@ def test_sort_three_boxes_into_two_regions() -> None:
     assert tamp.check_plan(problem, s) == []
 
 
-@pytest.mark.parametrize("args", [("--seed", "2"), ("--problem", "sort", "--algorithm", "focused")])
+@pytest.mark.parametrize("args", [("--seed", "2"), ("--problem", "sort", "--algorithm", "focused", "--seed", "3")])
 def test_same_seed_same_plan_across_processes(tmp_path, args) -> None:
     def run() -> list:
         r = subprocess.run([sys.executable, "-m", "tamp", "solve", str(KITCHEN), *args, "--json",
