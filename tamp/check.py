@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from tamp.errors import PDDLError, TampError
+from tamp.errors import Diagnostic, PDDLError, TampError
 
 MAX_ERRORS = 50
 DECLARATIONS = (":requirements", ":types", ":constants", ":predicates", ":functions", ":objects", ":domain")
@@ -26,6 +26,7 @@ class CheckReport:
 
     errors: list[TampError] = field(default_factory=list)
     summary: list[str] = field(default_factory=list)
+    warnings: list[Diagnostic] = field(default_factory=list)
 
     @property
     def ok(self) -> bool:
@@ -111,6 +112,9 @@ def check_files(roles: dict[str, Path]) -> CheckReport:
     if spath is not None:
         serrors, spec = all_errors(lambda t: parse_streams(t, domain, str(spath)), read_text(spath, "stream file"))
         report.errors += serrors
+        if spec is not None:
+            report.warnings += spec.warnings
+            domain = spec.extend(domain)
         if spec is not None and not serrors:
             report.summary.append(f"{spath}: {len(spec.streams)} stream(s), {len(spec.functions)} function(s), "
                                   f"{len(spec.predicates)} predicate(s)")

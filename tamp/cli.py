@@ -124,8 +124,10 @@ def pddl_kind(path: Path) -> str:
     return match.group(1).lower()
 
 
-def resolve_files(files: Sequence[str]) -> dict[str, Path]:
-    """The role of each input: domain, problem (PDDL), stream, python (problem.py)."""
+def resolve_files(files: Sequence[str], need_problem: bool = True) -> dict[str, Path]:
+    """The role of each input: domain, problem (PDDL), stream, python (problem.py).
+
+    With ``need_problem`` False (``tamp check``), a lone domain or a domain and stream file will do."""
     if not files:
         files = [str(DEFAULT_PROBLEM)]
     if len(files) == 1 and Path(files[0]).is_dir():
@@ -156,7 +158,7 @@ def resolve_files(files: Sequence[str]) -> dict[str, Path]:
         roles["domain"] = folder / "domain.pddl"
         if "stream" not in roles and (folder / "stream.pddl").is_file():
             roles["stream"] = folder / "stream.pddl"
-    if "domain" not in roles or not ({"problem", "python"} & set(roles)):
+    if "domain" not in roles or (need_problem and not ({"problem", "python"} & set(roles))):
         raise TampError("need a domain and a problem", expected="DIR, or DOMAIN.pddl PROBLEM.pddl, "
                                                                  "or DOMAIN.pddl STREAM.pddl PROBLEM.py")
     if "problem" in roles and "python" in roles:
@@ -210,6 +212,8 @@ def cmd_solve(args: argparse.Namespace) -> int:
 
         problem = load(domain=roles["domain"], stream=roles.get("stream"), problem=roles["python"],
                        name=args.problem, seed=args.seed)
+        for warning in problem.streams.warnings:
+            log.warning("%s", warning.format())
         settings = Settings(algorithm=args.algorithm or Settings().algorithm, search=args.search,
                             heuristic=args.heuristic, weight=args.weight, max_time=args.max_time,
                             max_iterations=args.max_iterations, max_stream_calls=args.max_stream_calls,
@@ -256,7 +260,9 @@ def cmd_solve(args: argparse.Namespace) -> int:
 def cmd_check(args: argparse.Namespace) -> int:
     from tamp.check import check_files
 
-    report = check_files(resolve_files(args.files))
+    report = check_files(resolve_files(args.files, need_problem=False))
+    for warning in report.warnings:
+        print(warning.format(), file=sys.stderr)
     for err in report.errors:
         text = err.format()
         print(text if err.location else f"tamp: {text}", file=sys.stderr)
@@ -265,7 +271,7 @@ def cmd_check(args: argparse.Namespace) -> int:
         return Status.ERROR.exit_code
     for line in report.summary:
         print(line)
-    print("tamp check: no errors")
+    print(f"tamp check: no errors, {len(report.warnings)} warning(s)" if report.warnings else "tamp check: no errors")
     return 0
 
 

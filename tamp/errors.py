@@ -22,6 +22,21 @@ class SourceLocation:
         return f"{self.file}:{self.line}:{self.column}"
 
 
+@dataclass(frozen=True)
+class Diagnostic:
+    """A warning about accepted input: something PDDLStream accepts that tamp reads leniently."""
+
+    message: str
+    location: SourceLocation | None = None
+
+    def format(self) -> str:
+        head = f"{self.location}: " if self.location else ""
+        return f"{head}warning: {self.message}"
+
+    def __str__(self) -> str:
+        return self.format()
+
+
 class TampError(Exception):
     """Root of every error raised by tamp on bad input or bad user code."""
 

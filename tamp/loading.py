@@ -79,6 +79,7 @@ def load(directory: str | Path | None = None, *, domain: str | Path | None = Non
     d = parse_domain(read_text(domain_path, "domain file"), str(domain_path))
     if stream_path is not None and stream_path.exists():
         spec = parse_streams(read_text(stream_path, "stream file"), d, str(stream_path))
+        d = spec.extend(d)
     elif stream:
         raise TampError(f"stream file not found: {stream_path}")
     else:

@@ -41,6 +41,7 @@ class TampProblem:
         """A problem from PDDL text and Python data, without files."""
         domain = parse_domain(domain_pddl, "<domain>")
         spec = parse_streams(stream_pddl, domain, "<stream>") if stream_pddl.strip() else empty_spec()
+        domain = spec.extend(domain)
         return make_problem(domain, spec, init, goal, streams, objects or {}, name, "<python>")
 
 

@@ -10,12 +10,13 @@
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
-from tamp.errors import SourceLocation
+from tamp.errors import Diagnostic, PDDLError, SourceLocation
 from tamp.pddl.domain_parser import split_define
 from tamp.pddl.formulas import And, AndEffect, Atom, ForAllEffect, Formula, Literal, Truth, When
-from tamp.pddl.model import Domain
+from tamp.pddl.model import Domain, Function
+from tamp.pddl.formulas import TypedVar
 from tamp.pddl.sexpr import Atom as SAtom, SExpr, SList, parse_sexprs, short
 from tamp.pddl.syntax import FormulaReader, expect_list, fail, head_name, keyword_fields, parse_typed_list
 
@@ -73,6 +74,20 @@ class StreamSpec:
     functions: tuple[FunctionDecl, ...]
     predicates: tuple[PredicateDecl, ...]
     filename: str = "<stream>"
+    warnings: tuple[Diagnostic, ...] = ()
+    """What was accepted leniently, as PDDLStream would (each with its location)."""
+    extra_functions: tuple[str, ...] = ()
+    """``:function`` names that the domain's ``:functions`` does not list (added by :meth:`extend`)."""
+
+    def extend(self, domain: Domain) -> Domain:
+        """``domain`` with the functions this file declares and the domain does not."""
+        if not self.extra_functions:
+            return domain
+        functions = dict(domain.functions)
+        for f in self.functions:
+            if f.name in self.extra_functions:
+                functions[f.name] = Function(f.name, tuple(TypedVar(p, t) for p, t in zip(f.params, f.param_types)))
+        return replace(domain, functions=functions)
 
     def names(self) -> list[str]:
         """Every declared name, in file order."""
@@ -107,8 +122,11 @@ def variable_list(expr: SExpr, what: str, domain: Domain) -> tuple[tuple[str, ..
     return tuple(names), tuple(types)
 
 
-def parse_streams(text: str, domain: Domain, filename: str = "<stream>") -> StreamSpec:
-    """Parse stream declarations for ``domain``; errors name ``filename:line:col``."""
+def parse_streams(text: str, domain: Domain, filename: str = "<stream>", strict: bool = False) -> StreamSpec:
+    """Parse stream declarations for ``domain``; errors name ``filename:line:col``.
+
+    What PDDLStream accepts and tamp reads leniently is in the result's ``warnings``;
+    with ``strict`` each of them is an error instead."""
     name, top = split_define(parse_sexprs(text, filename), "stream", filename)
     preds = {n: p.arity for n, p in domain.predicates.items()}
     funcs = {n: len(f.params) for n, f in domain.functions.items()}
@@ -119,6 +137,13 @@ def parse_streams(text: str, domain: Domain, filename: str = "<stream>") -> Stre
     functions: list[FunctionDecl] = []
     predicates: list[PredicateDecl] = []
     seen: dict[str, SExpr] = {}
+    warnings: list[Diagnostic] = []
+    extra_functions: list[str] = []
+
+    def lenient(message: str, tok: SExpr, expected: str) -> None:
+        if strict:
+            raise fail(message, tok, expected=expected)
+        warnings.append(Diagnostic(message + " (accepted, as PDDLStream does)", tok.loc))
 
     def claim(n: str, tok: SExpr) -> None:
         if n in seen:
@@ -140,10 +165,14 @@ def parse_streams(text: str, domain: Domain, filename: str = "<stream>") -> Stre
             assert hname is not None
             params, ptypes = variable_list(SList(head.items[1:], head.loc), hname, domain)
             if key == ":function":
-                if hname not in funcs or hname == "total-cost":
-                    raise fail(f"function '{head[0]}' is not declared in the domain's :functions", head[0],
-                               expected="a function declared in domain.pddl (:functions ...)")
-                if funcs[hname] != len(params):
+                if hname == "total-cost":
+                    raise fail("'total-cost' is the plan's cost, not a stream function", head[0],
+                               expected="a cost function such as (Dist ?q1 ?q2)")
+                if hname not in funcs:
+                    lenient(f"function '{head[0]}' is not declared in the domain's :functions", head[0],
+                            expected="a function declared in domain.pddl (:functions ...)")
+                    extra_functions.append(hname)
+                elif funcs[hname] != len(params):
                     raise fail(f"wrong arity: '{head[0]}' takes {funcs[hname]} argument(s), got {len(params)}",
                                head, expected=f"{funcs[hname]} argument(s)")
             else:
@@ -166,7 +195,8 @@ def parse_streams(text: str, domain: Domain, filename: str = "<stream>") -> Stre
         else:
             raise fail(f"unknown declaration '{short(sec[0]) if len(sec) else '()'}'", sec[0] if len(sec) else sec,
                        expected="(:stream ...), (:function ...) or (:predicate ...)")
-    return StreamSpec(name, tuple(streams), tuple(functions), tuple(predicates), filename)
+    return StreamSpec(name, tuple(streams), tuple(functions), tuple(predicates), filename, tuple(warnings),
+                      tuple(extra_functions))
 
 
 def parse_stream(sec: SList, reader: FormulaReader, domain: Domain) -> StreamDecl:
