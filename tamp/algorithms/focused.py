@@ -27,7 +27,7 @@ from tamp.algorithms.incremental import evaluate_single_calls
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import predicate_polarity
 from tamp.algorithms.runtime import SolveTimeout, StreamRuntime, time_limit
-from tamp.algorithms.task import plan_certificate, relied_atoms, TaskOutcome, build_problem, goal_formula, plan_steps, search_task
+from tamp.algorithms.task import plan_certificate, relied_atoms, TaskOutcome, build_problem, plan_steps, search_task
 from tamp.planners import Budget, SearchStatus
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX
 from tamp.pddl.stream_parser import StreamDecl
@@ -76,7 +76,7 @@ class Optimistic:
         self.progress = Progress(settings.progress)
         self.problem = problem = self.runtime.problem  # with negated-only tests compiled (see negated.py)
         self.stand_ins = StandIns()
-        self.polarity = predicate_polarity(problem.domain, goal_formula(problem.goal, self.runtime))
+        self.polarity = predicate_polarity(problem.domain, self.runtime.goal())
         self.decls = {d.name: d for d in self.runtime.decls}
         # "~P" -> the tests certifying P, with where each of their inputs sits in P's arguments
         self.negated_tests: dict[str, list[tuple[str, tuple[int, ...]]]] = {}

@@ -10,6 +10,12 @@ no PDDL file can spell), whose facts are the instances of the test that were
 evaluated and came back false. Unevaluated tests are then helpful by default,
 with no facts at all; evaluated ones are exact. Every test on real values is
 evaluated before a real search, so for real plans ``~P`` is exactly ``not P``.
+
+Equivalent ways of writing "no collision" compile to the same form: conditions are
+first rewritten so that every universal is a negated existential
+(``forall x: A -> P`` is ``not exists x: A and not P``, see :func:`canonical`), so a
+``forall``/``imply`` precondition, a ``not exists`` and a derived "unsafe" predicate
+over ``(not (P ...))`` all end up as ``~P`` literals under a negation.
 """
 from __future__ import annotations
 
@@ -18,12 +24,49 @@ from typing import Any
 
 from tamp.algorithms.polarity import effect_conditions, predicate_polarity
 from tamp.pddl.formulas import (
-    NEGATED_TEST_PREFIX, And, AndEffect, Atom, Exists, ForAll, ForAllEffect, Formula, Imply, Not, Or, When,
+    NEGATED_TEST_PREFIX, And, AndEffect, Atom, Exists, ForAll, ForAllEffect, Formula, Imply, Not, Or, Truth, When,
 )
 from tamp.pddl.model import Domain, Predicate
 from tamp.problem import TampProblem
 
 PREFIX = NEGATED_TEST_PREFIX
+
+
+def canonical(f: Formula, negate: bool = False) -> Formula:
+    """``f`` (or its negation) with negations pushed onto atoms and existentials, ``imply``
+    expanded, and every universal written as a negated existential. Equivalent to ``f``."""
+    if isinstance(f, Atom):
+        return Not(f) if negate else f
+    if isinstance(f, Truth):
+        return Or(()) if negate else f
+    if isinstance(f, Not):
+        return canonical(f.part, not negate)
+    if isinstance(f, (And, Or)):
+        kind = Or if isinstance(f, And) == negate else And
+        parts: list[Formula] = []
+        for p in f.parts:  # flattened: (and (and a b) c) is (and a b c)
+            c = canonical(p, negate)
+            parts += c.parts if isinstance(c, kind) else [c]
+        return kind(tuple(parts))
+    if isinstance(f, Imply):
+        return canonical(Or((Not(f.antecedent), f.consequent)), negate)
+    if isinstance(f, Exists):
+        inner = Exists(f.params, canonical(f.body))
+        return Not(inner) if negate else inner
+    if isinstance(f, ForAll):  # forall x: phi  ==  not exists x: not phi
+        inner = Exists(f.params, canonical(f.body, True))
+        return inner if negate else Not(inner)
+    raise TypeError(f)
+
+
+def _canonical_effect(e: Any) -> Any:
+    if isinstance(e, AndEffect):
+        return AndEffect(tuple(_canonical_effect(p) for p in e.parts))
+    if isinstance(e, When):
+        return When(canonical(e.condition), _canonical_effect(e.effect))
+    if isinstance(e, ForAllEffect):
+        return ForAllEffect(e.params, _canonical_effect(e.effect))
+    return e
 
 
 def _count(f: Formula, tests: set[str], pos: set[str], neg: set[str]) -> None:
@@ -32,7 +75,9 @@ def _count(f: Formula, tests: set[str], pos: set[str], neg: set[str]) -> None:
     elif isinstance(f, Atom):
         pos.add(f.predicate)
     elif isinstance(f, Not):
-        _count(f.part, tests, pos, pos)  # a test under a compound negation: not a plain literal
+        # a compound negation (a negated existential): plain literals inside still count as
+        # such; that their context is a negative one is checked by the polarity below
+        _count(f.part, tests, pos, neg)
     elif isinstance(f, (And, Or)):
         for p in f.parts:
             _count(p, tests, pos, neg)
@@ -47,14 +92,22 @@ def _conditions(domain: Domain) -> list[Formula]:
     out: list[Formula] = [a.precondition for a in domain.actions] + [ax.body for ax in domain.axioms]
     for a in domain.actions:
         effect_conditions(a.effect, out)
-    return out
+    return [canonical(f) for f in out]
 
 
-def _goal_predicates(goal: Any, out: set[str]) -> None:
-    if isinstance(goal, (tuple, list)) and goal and isinstance(goal[0], str):
-        out.add(goal[0].lower())
-        for part in goal[1:]:
-            _goal_predicates(part, out)
+def goal_shape(goal: Any) -> Formula:
+    """problem.py's goal tuples as a formula of the same structure (arguments left out)."""
+    head = goal[0].lower()
+    parts = goal[1:]
+    if head in ("and", "or"):
+        return (And if head == "and" else Or)(tuple(goal_shape(g) for g in parts))
+    if head == "not":
+        return Not(goal_shape(parts[0]))
+    if head == "imply":
+        return Imply(goal_shape(parts[0]), goal_shape(parts[1]))
+    if head in ("exists", "forall"):
+        return (Exists if head == "exists" else ForAll)((), goal_shape(parts[1]))
+    return Atom(head, ())
 
 
 def negated_only(problem: TampProblem) -> frozenset[str]:
@@ -64,13 +117,13 @@ def negated_only(problem: TampProblem) -> frozenset[str]:
     initial = {f[0].lower() for f in problem.init if isinstance(f, tuple) and f and isinstance(f[0], str)}
     pos: set[str] = set()
     neg: set[str] = set()
-    for f in _conditions(problem.domain):
+    goal = goal_shape(problem.goal)
+    for f in _conditions(problem.domain) + [canonical(goal)]:
         _count(f, tests, pos, neg)
-    _goal_predicates(problem.goal, pos)
     # the literal (not (P ...)) must itself sit in negative contexts only (inside a derived
-    # "unsafe" predicate that actions require false): then P's own uses are all positive, the
+    # "unsafe" predicate that actions require to be false): then P's own uses are all positive, the
     # helpful default is "no false answer known", and that needs no facts
-    signs = predicate_polarity(problem.domain)
+    signs = predicate_polarity(problem.domain, goal)
     return frozenset(p for p in neg if p not in pos and p not in produced and p not in initial
                      and signs.get(p) == {True})
 
@@ -103,6 +156,12 @@ def _rewrite_effect(e: Any, preds: frozenset[str]) -> Any:
     return e
 
 
+def compile_condition(f: Formula, preds: frozenset[str]) -> Formula:
+    """A condition (a precondition, an axiom body, the goal) in canonical form with
+    ``(not (P ...))`` as ``(~P ...)`` for the negated-only tests ``preds``."""
+    return _rewrite(canonical(f), preds) if preds else f
+
+
 def compile_negated_tests(problem: TampProblem) -> tuple[TampProblem, frozenset[str]]:
     """The problem with ``(not (P ...))`` as ``(~P ...)`` for each negated-only test predicate."""
     preds = negated_only(problem)
@@ -112,7 +171,7 @@ def compile_negated_tests(problem: TampProblem) -> tuple[TampProblem, frozenset[
     predicates = dict(d.predicates)
     for p in preds:
         predicates[PREFIX + p] = Predicate(PREFIX + p, d.predicates[p].params)
-    actions = tuple(replace(a, precondition=_rewrite(a.precondition, preds), effect=_rewrite_effect(a.effect, preds))
-                    for a in d.actions)
-    axioms = tuple(replace(ax, body=_rewrite(ax.body, preds)) for ax in d.axioms)
+    actions = tuple(replace(a, precondition=compile_condition(a.precondition, preds),
+                            effect=_rewrite_effect(_canonical_effect(a.effect), preds)) for a in d.actions)
+    axioms = tuple(replace(ax, body=compile_condition(ax.body, preds)) for ax in d.axioms)
     return replace(problem, domain=replace(d, predicates=predicates, actions=actions, axioms=axioms)), preds

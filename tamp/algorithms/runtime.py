@@ -16,7 +16,7 @@ from typing import Any, Callable, Iterator
 
 from tamp.algorithms.matching import FactIndex, GroundFact, bindings
 from tamp.errors import StreamError
-from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Atom
+from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Atom, Formula
 from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl, StreamDecl
 from tamp.problem import TampProblem
 from tamp.settings import TIMEOUT_SLACK
@@ -142,6 +142,7 @@ class StreamRuntime:
         self.total_calls = 0
         self.complexity: dict[str, int] = {}
         self._typed_cache: dict[tuple, list[str]] = {}
+        self._goal: Formula | None = None
         for c in problem.domain.constants:
             self.table.name(c)
         for fact in problem.init:
@@ -153,6 +154,15 @@ class StreamRuntime:
         for sym in problem.object_types:
             if sym not in self.table:
                 self.table.name(sym)
+
+    def goal(self) -> "Formula":
+        """The goal as a formula over PDDL names, compiled like the domain's conditions."""
+        from tamp.algorithms.negated import compile_condition
+        from tamp.algorithms.task import goal_formula
+
+        if self._goal is None:
+            self._goal = compile_condition(goal_formula(self.problem.goal, self), self.negated)
+        return self._goal
 
     # -- values -------------------------------------------------------------
     def name_of(self, value: Any, where: str) -> str:

@@ -94,7 +94,7 @@ def build_problem(runtime: StreamRuntime, extra_facts: frozenset[tuple[str, ...]
     values = dict(runtime.function_values)
     if extra_values:
         values.update(extra_values)
-    goal = goal_formula(runtime.problem.goal, runtime)
+    goal = runtime.goal()
     return Problem(runtime.problem.name, domain.name, objects, init, values, goal,
                    metric=uses_costs(runtime), filename=runtime.problem.source)
 

@@ -125,6 +125,21 @@ def test_bad_init_facts(fact, fragment) -> None:
         make(init=[fact])
 
 
+def test_undeclared_function_is_a_warning_or_a_strict_error() -> None:
+    """PDDLStream accepts a stream-file :function that the domain does not list: so does tamp, with
+    a warning at its location; ``strict`` makes it the error it was."""
+    domain = parse_domain(DOMAIN)
+    text = "(define (stream s) (:function (Length ?x) (Num ?x)))"
+    spec = parse_streams(text, domain, "stream.pddl")
+    [warning] = spec.warnings
+    assert "function 'Length' is not declared" in warning.message
+    assert (warning.location.line, warning.location.column) == (1, 32)
+    assert warning.format().startswith("stream.pddl:1:32: warning:")
+    assert "length" in spec.extend(domain).functions and "length" not in domain.functions
+    with pytest.raises(PDDLError, match="function 'Length' is not declared"):
+        parse_streams(text, domain, "stream.pddl", strict=True)
+
+
 @pytest.mark.parametrize("text,fragment,line,col", [
     ("(define (stream s) (:stream a :inputs (?x) :domain (Num ?x) :outputs (?x) :certified (Num ?x)))",
      "output '?x' of stream 'a' is also an input", 1, 71),
@@ -138,7 +153,6 @@ def test_bad_init_facts(fact, fragment) -> None:
      "unknown variable '?z'", 1, 95),
     ("(define (stream s) (:stream a :inputs (?x ?w) :domain (Num ?x) :outputs (?y) :certified (Step ?x ?y)))",
      "input '?w' of 'a' is neither typed nor constrained", 1, 20),
-    ("(define (stream s) (:function (Length ?x) (Num ?x)))", "function 'Length' is not declared", 1, 32),
     ("(define (stream s) (:predicate (At ?x) (Num ?x)))", "'At' is changed by actions", 1, 33),
     ("(define (stream s) (:strem a))", "unknown declaration ':strem'", 1, 21),
 ])
