@@ -83,7 +83,11 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("-q", "--quiet", action="store_true")
     bench.add_argument("folders", nargs="*", help="domain folders (default: every folder in domains/ with a problem.py)")
     bench.add_argument("--algorithms", default=",".join(ALGORITHMS), help="comma-separated algorithms")
-    bench.add_argument("--seeds", type=int, default=10, help="number of seeds (0..N-1)")
+    bench.add_argument("--seeds", type=int, default=10, help="number of seeds (FIRST..FIRST+N-1)")
+    bench.add_argument("--first-seed", type=int, default=0, help="the first seed (default 0)")
+    bench.add_argument("--domain", type=Path, default=None,
+                       help="the domain.pddl to use for the folders given (default: each folder's own)")
+    bench.add_argument("--stream", type=Path, default=None, help="the stream.pddl to use for the folders given (default: each folder's own)")
     bench.add_argument("--max-time", type=positive_float, default=60.0, help="time budget per solve")
     bench.add_argument("--problem", default=None, help="only the problem with this name")
     bench.add_argument("--csv", type=Path, default=None, help="also write every run to this CSV file")
@@ -95,17 +99,24 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from tamp.bench.tamp_bench import bench
+    from tamp.bench.tamp_bench import Source, bench
 
     folders = [Path(f) for f in args.folders] or sorted(p.parent for p in DOMAINS_DIR.glob("*/problem.py"))
+    sources = []
     for f in folders:
         if not (f / "problem.py").is_file():
             raise TampError(f"{f} has no problem.py", expected="a domain folder with domain.pddl, stream.pddl, problem.py")
+        source = Source.of(f, args.domain, args.stream)
+        for path in (source.domain, source.stream):
+            if path is not None and not path.is_file():
+                raise TampError(f"{path} not found", expected=f"{f}/domain.pddl, or --domain FILE (and --stream FILE)")
+        sources.append(source)
     algorithms = [a.strip() for a in args.algorithms.split(",") if a.strip()]
     for a in algorithms:
         if a not in ALGORITHMS:
             raise TampError(f"unknown algorithm '{a}'", expected="one of " + ", ".join(ALGORITHMS))
-    print(bench(folders, algorithms, range(args.seeds), args.max_time, args.csv, args.process_seeds, args.problem))
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
+    print(bench(sources, algorithms, seeds, args.max_time, args.csv, args.process_seeds, args.problem))
     return 0
 
 

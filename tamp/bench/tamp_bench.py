@@ -35,17 +35,48 @@ class Run:
     domain: tuple[tuple[str, object], ...] = ()  # problem.py's statistics() (robot domains: IK, motion)
 
 
-def problem_names(folder: Path) -> list[str | None]:
+@dataclass(frozen=True)
+class Source:
+    """Where a benchmarked domain's files are: usually one folder, or a problem.py folder solved
+    with domain and stream files kept elsewhere (another project's, read unchanged)."""
+
+    folder: Path
+    domain: Path
+    stream: Path | None
+
+    @staticmethod
+    def of(folder: Path, domain: Path | None = None, stream: Path | None = None) -> "Source":
+        own = folder / "stream.pddl"
+        return Source(folder, domain or folder / "domain.pddl", stream or (own if own.is_file() else None))
+
+    @property
+    def label(self) -> str:
+        """The folder's name, and the domain file's when it is not the folder's own domain.pddl."""
+        own = self.domain.resolve() == (self.folder / "domain.pddl").resolve()
+        return self.folder.name if own else f"{self.folder.name}[{self.domain.stem}]"
+
+    @property
+    def problem(self) -> Path:
+        return self.folder / "problem.py"
+
+    def files(self) -> list[str]:
+        return [str(self.domain)] + ([str(self.stream)] if self.stream else []) + [str(self.problem)]
+
+
+def problem_names(source: "Source | Path") -> list[str | None]:
     """The named problems of a domain folder's problem.py, or [None] for its only problem."""
     from tamp.loading import run_problem_module
 
+    folder = source.folder if isinstance(source, Source) else source
     module = run_problem_module((folder / "problem.py").resolve())
     problems = module.get("problems")
     return list(problems) if isinstance(problems, dict) else [None]
 
 
-def run_one(folder: Path, name: str | None, algorithm: str, seed: int, max_time: float) -> Run:
-    problem = load(folder, name=name, seed=seed)
+def run_one(source: "Source | Path", name: str | None, algorithm: str, seed: int, max_time: float) -> Run:
+    source = source if isinstance(source, Source) else Source.of(source)
+    folder = source.folder
+    problem = load(domain=source.domain, stream=source.stream, problem=source.problem, name=name, seed=seed)
     function_names = {f.name for f in problem.streams.functions}
     start = time.perf_counter()
     s = solve(problem, Settings(algorithm=algorithm, max_time=max_time, seed=seed))
@@ -53,15 +84,17 @@ def run_one(folder: Path, name: str | None, algorithm: str, seed: int, max_time:
     streams = s.stats.get("streams", {})
     fcalls = sum(v["calls"] for k, v in streams.items() if k in function_names)
     scalls = sum(v["calls"] for k, v in streams.items() if k not in function_names)
-    label = f"{folder.name}/{name}" if name else folder.name
+    label = f"{source.label}/{name}" if name else source.label
     per_stream = tuple((k, v["calls"]) for k, v in streams.items())
     return Run(label, algorithm, seed, s.status.value, elapsed, scalls, fcalls, s.stats.get("search_calls", 0),
                s.cost, per_stream, tuple(s.stats.get("domain", {}).items()))
 
 
-def process_time(folder: Path, name: str | None, algorithm: str, seed: int) -> float:
+def process_time(source: "Source | Path", name: str | None, algorithm: str, seed: int) -> float:
     """Wall time of a whole ``tamp solve`` process (start-up and imports included)."""
-    cmd = [sys.executable, "-m", "tamp", "solve", str(folder), "--algorithm", algorithm, "--seed", str(seed), "-q"]
+    source = source if isinstance(source, Source) else Source.of(source)
+    cmd = [sys.executable, "-m", "tamp", "solve", *source.files(), "--algorithm", algorithm, "--seed", str(seed),
+           "-q"]
     if name:
         cmd += ["--problem", name]
     start = time.perf_counter()
@@ -73,7 +106,8 @@ def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | Non
     groups: dict[tuple[str, str], list[Run]] = {}
     for r in runs:
         groups.setdefault((r.problem, r.algorithm), []).append(r)
-    head = (f"{'problem':24} {'algorithm':11} {'solved':>7} {'median s':>9} {'max s':>8} {'samples+tests':>13} "
+    w = max([24] + [len(r.problem) for r in runs])
+    head = (f"{'problem':{w}} {'algorithm':11} {'solved':>7} {'median s':>9} {'max s':>8} {'samples+tests':>13} "
             f"{'functions':>9} {'searches':>8} {'cost':>8}")
     if process:
         head += f" {'process s':>9}"
@@ -82,7 +116,7 @@ def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | Non
         ok = [r for r in rs if r.status == "solved"]
         med = statistics.median(r.time for r in rs)
         costs = [r.cost for r in ok if r.cost is not None]
-        line = (f"{prob:24} {alg:11} {len(ok):>3}/{len(rs):<3} {med:9.3f} {max(r.time for r in rs):8.3f} "
+        line = (f"{prob:{w}} {alg:11} {len(ok):>3}/{len(rs):<3} {med:9.3f} {max(r.time for r in rs):8.3f} "
                 f"{statistics.median(r.sample_calls for r in rs):13.0f} {statistics.median(r.function_calls for r in rs):9.0f} "
                 f"{statistics.median(r.search_calls for r in rs):8.0f} "
                 f"{statistics.median(costs) if costs else float('nan'):8.1f}")
@@ -93,18 +127,18 @@ def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | Non
     names = list(dict.fromkeys(k for r in runs for k, _ in r.per_stream))
     if names:
         lines += ["", "median calls per stream:",
-                  f"{'problem':24} {'algorithm':11} " + " ".join(f"{n[:10]:>10}" for n in names)]
+                  f"{'problem':{w}} {'algorithm':11} " + " ".join(f"{n[:10]:>10}" for n in names)]
         for (prob, alg), rs in groups.items():
             cells = []
             for n in names:
                 calls = [dict(r.per_stream).get(n, 0) for r in rs]
                 cells.append(f"{statistics.median(calls):10.0f}")
-            lines.append(f"{prob:24} {alg:11} " + " ".join(cells))
+            lines.append(f"{prob:{w}} {alg:11} " + " ".join(cells))
     robot = [(key, rs) for key, rs in groups.items() if any(r.domain for r in rs)]
     if robot:
         lines += ["", "robot streams (all calls of all seeds; IK = the stream: approach and grasp IK and the "
                       "approach's collision checks; solve = one PandaIK.solve):",
-                  f"{'problem':24} {'algorithm':11} {'IK calls':>8} {'IK ok %':>8} {'IK ms med':>9} "
+                  f"{'problem':{w}} {'algorithm':11} {'IK calls':>8} {'IK ok %':>8} {'IK ms med':>9} "
                   f"{'IK ms p90':>9} {'solves':>7} {'solve ok %':>10} {'solve ms':>8} {'motions':>7} {'direct %':>8} "
                   f"{'motion ms med':>13} {'motion ms max':>13} {'checks':>8}"]
         for (prob, alg), rs in robot:
@@ -121,7 +155,7 @@ def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | Non
             solves = sum(x.get("ik_solver_calls", 0) for x in d)
             solves_ok = sum(x.get("ik_solver_solved", 0) for x in d)
             lines.append(
-                f"{prob:24} {alg:11} {calls:8d} {100 * solved / max(calls, 1):8.1f} "
+                f"{prob:{w}} {alg:11} {calls:8d} {100 * solved / max(calls, 1):8.1f} "
                 f"{1e3 * statistics.median(ik) if ik else float('nan'):9.2f} {1e3 * q:9.2f} {solves:7d} "
                 f"{100 * solves_ok / max(solves, 1):10.1f} "
                 f"{1e3 * statistics.median(solver) if solver else float('nan'):8.2f} {motions:7d} "
@@ -130,20 +164,23 @@ def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | Non
     return "\n".join(lines)
 
 
-def bench(folders: Sequence[Path], algorithms: Sequence[str], seeds: Sequence[int], max_time: float,
+def bench(folders: Sequence["Source | Path"], algorithms: Sequence[str], seeds: Sequence[int], max_time: float,
           csv_path: Path | None = None, process_seeds: int = 0, only: str | None = None) -> str:
+    """Solve every problem of ``folders`` with each algorithm and seed; the table as text."""
     runs: list[Run] = []
     process: dict[tuple[str, str], list[float]] = {}
-    for folder in folders:
-        for name in problem_names(folder):
+    for entry in folders:
+        source = entry if isinstance(entry, Source) else Source.of(entry)
+        folder = source.folder
+        for name in problem_names(source):
             if only and (name or folder.name) != only:
                 continue
             for alg in algorithms:
                 for seed in seeds:
-                    runs.append(run_one(folder, name, alg, seed, max_time))
+                    runs.append(run_one(source, name, alg, seed, max_time))
                 for seed in list(seeds)[:process_seeds]:
-                    label = f"{folder.name}/{name}" if name else folder.name
-                    process.setdefault((label, alg), []).append(process_time(folder, name, alg, seed))
+                    label = f"{source.label}/{name}" if name else source.label
+                    process.setdefault((label, alg), []).append(process_time(source, name, alg, seed))
     if csv_path is not None:
         with csv_path.open("w", newline="") as f:
             w = csv.writer(f)

@@ -97,3 +97,21 @@ def test_same_seed_same_plan(algorithm: str, name: str) -> None:
         plans.append([(st.action, [np.asarray(a).tolist() if not isinstance(a, str) else a for a in st.args])
                       for st in s.plan])
     assert plans[0] == plans[1]
+
+
+@pytest.mark.parametrize("name", sorted(GOALS))
+def test_forall_form_plans_like_the_derived_form(name: str) -> None:
+    """domain_forall.pddl says "no collision" with forall/imply, domain.pddl with a derived
+    UnsafePose: both compile to the same task, so the same seed gives the same plan and calls."""
+    derived = load(DOMAIN, name=name, seed=2)
+    forall = load(domain=DOMAIN / "domain_forall.pddl", stream=DOMAIN / "stream.pddl",
+                  problem=DOMAIN / "problem.py", name=name, seed=2)
+    a = solve(derived, seed=2, max_time=60)
+    b = solve(forall, seed=2, max_time=60)
+    assert a.status is b.status is Status.SOLVED, (a.message, b.message)
+    assert [str(s) for s in a.plan] == [str(s) for s in b.plan]
+    assert a.stats["stream_calls"] == b.stats["stream_calls"]
+    poses, held = simulate(b.plan, init_poses(name), MODULE["WIDTHS"], MODULE["START"])
+    assert held is None
+    for block, region in GOALS[name].items():
+        assert inside(poses[block], MODULE["WIDTHS"][block], MODULE["REGIONS"][region])
