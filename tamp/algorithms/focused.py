@@ -26,7 +26,7 @@ from tamp.algorithms.explain import explain_failure
 from tamp.algorithms.incremental import evaluate_single_calls
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import predicate_polarity
-from tamp.algorithms.runtime import SolveTimeout, StreamRuntime, time_limit
+from tamp.algorithms.runtime import SolveTimeout, StreamRuntime, substitute, time_limit
 from tamp.algorithms.task import plan_certificate, relied_atoms, TaskOutcome, build_problem, plan_steps, search_task
 from tamp.planners import Budget, SearchStatus
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX
@@ -246,9 +246,25 @@ class Optimistic:
                     visit(x)
             seen.add((decl, inputs))
             steps.append((decl, inputs))
+            require_domain(self.decls[decl], inputs)
+
+        def require_domain(decl: Any, inputs: tuple[str, ...]) -> None:
+            """Plan for the instance's :domain facts that only an assumed test gives (a test whose
+            fact no action uses but another stream's domain does): evaluate it in the binding."""
+            for fact in substitute(decl.domain, dict(zip(decl.params, inputs))):
+                origin = closure.test_origin.get(fact)
+                if origin is None or origin in tests or fact in self.runtime.facts:
+                    continue
+                tests.append(origin)
+                for x in origin[1]:
+                    if self.stand_ins.is_stand_in(x):
+                        visit(x)
+                require_domain(self.decls[origin[0]], origin[1])
 
         for name in needed:
             visit(name)
+        for decl_name, inputs in list(tests):
+            require_domain(self.decls[decl_name], inputs)
         key = (tuple(steps), tuple(tests))
         self.counts["skeletons"] += 1
         return Skeleton(key, steps, tests, created=self.counts["skeletons"])
@@ -271,17 +287,26 @@ class Optimistic:
         ('ok', {}) if none fails; ('failed', stand-ins) if one on values bound here fails (those
         values must be sampled afresh); ('dead', {}) if one on the problem's own objects fails.
         """
+        # every evaluable test is evaluated (not just up to the first false one): the next search
+        # then knows all the wrong assumptions this plan made, not one at a time
+        verdict, failed_roots = "ok", set()
         for decl_name, inputs in sk.tests:
             real_inputs = tuple(sk.binding.get(x, x) for x in inputs)
             if any(self.stand_ins.is_stand_in(x) for x in real_inputs):
                 continue
             inst = self.runtime.get_instance(self.decls[decl_name], real_inputs)
             if inst is not None and not inst.exhausted:
+                if not self.budget_ok():
+                    return "failed", set()
                 self.runtime.call(inst)
             if inst is None or not inst.truth:
                 roots = {x for x in inputs if x in sk.binding}
-                return ("failed", roots) if roots else ("dead", set())
-        return "ok", set()
+                if not roots:
+                    verdict = "dead"
+                elif verdict == "ok":
+                    verdict = "failed"
+                failed_roots |= roots
+        return verdict, (set() if verdict == "dead" else failed_roots)
 
     def bind(self, sk: Skeleton) -> str:
         """Call the skeleton's next unbound instances: 'bound', 'failed' (retry later) or 'dead'.

@@ -53,7 +53,11 @@ class Source:
     def label(self) -> str:
         """The folder's name, and the domain file's when it is not the folder's own domain.pddl."""
         own = self.domain.resolve() == (self.folder / "domain.pddl").resolve()
-        return self.folder.name if own else f"{self.folder.name}[{self.domain.stem}]"
+        if own:
+            return self.folder.name
+        where = self.domain.stem if self.domain.stem != "domain" else \
+            f"{self.domain.parent.parent.name}/{self.domain.parent.name}"
+        return f"{self.folder.name}[{where}]"
 
     @property
     def problem(self) -> Path:
