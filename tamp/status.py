@@ -10,6 +10,7 @@ class Status(str, enum.Enum):
     SOLVED = "solved"
     UNSOLVABLE = "unsolvable"      # proven: no plan exists (the reachable space was exhausted)
     TIMEOUT = "timeout"            # a budget ran out (time, iterations, expansions, stream calls)
+    FAILED = "failed"              # no plan, but not proven impossible: a stream raised or timed out
     INTERRUPTED = "interrupted"    # stopped by the user (Ctrl-C)
     ERROR = "error"                # bad input or a failure in user code
 
@@ -25,6 +26,7 @@ EXIT_CODES = {
     Status.UNSOLVABLE: 1,
     Status.ERROR: 2,
     Status.TIMEOUT: 3,
+    Status.FAILED: 4,
     Status.INTERRUPTED: 130,
 }
 EXIT_INTERNAL_ERROR = 70

@@ -379,7 +379,12 @@ class Optimistic:
         called once): optimistic stand-ins can never equal a specific value that a goal names,
         so this keeps the optimistic algorithms as complete as the incremental one.
         """
-        if closure is not None and not closure.pruned:
+        if closure is not None and not closure.pruned and not closure.incomplete:
+            errors = self.runtime.errors()
+            if errors:  # the streams that raised might have produced what is missing: no proof
+                return self.no_plan(Status.FAILED, "no plan found, and none can be proven impossible because "
+                                    "streams failed with errors: " + "; ".join(errors) + "; "
+                                    + explain_failure(self, proven=True))
             return self.no_plan(Status.UNSOLVABLE, explain_failure(self, proven=True))
         self.limit += 1
         self.fruitless += 1

@@ -118,6 +118,11 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
                 why = "every stream is exhausted and no plan exists over the facts they produced"
                 if last_unreachable:
                     why += "; unreachable goal facts: " + ", ".join(last_unreachable[:10])
+                errors = runtime.errors()
+                if errors:  # what the failed calls would have produced is unknown: no proof
+                    return Solution(Status.FAILED, None, None, stats(),
+                                    "no plan found, and none can be proven impossible because streams failed "
+                                    "with errors: " + "; ".join(errors) + "; " + why)
                 return Solution(Status.UNSOLVABLE, None, None, stats(), why)
 
     try:

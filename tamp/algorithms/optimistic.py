@@ -47,6 +47,9 @@ class Closure:
     pruned: bool
     instances: int
     test_origin: dict[GroundFact, tuple[str, tuple[str, ...]]]
+    incomplete: bool = False
+    """Some tests on stand-ins were not assumed (the sampler of their input certifies the same
+    predicate): then an empty closure proves nothing."""
 
 
 def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
@@ -61,6 +64,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
     done: set[tuple[str, tuple[str, ...]]] = set()
     test_origin: dict[GroundFact, tuple[str, tuple[str, ...]]] = {}
     pruned = False
+    incomplete = False
 
     def level(name: str) -> int:
         return complexity.get(name, runtime.complexity.get(name, 0))
@@ -102,6 +106,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                             stand_ins.is_stand_in(x) and certifies.get(stand_ins.origin[x][0], set())
                             & {a.predicate for a in decl.certified} for x in inputs):
                         done.add(key)
+                        incomplete = True  # not assumed: a plan needing this answer is not in the closure
                         continue
                     done.add(key)
                     changed = True
@@ -115,7 +120,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                             if not new[1]:
                                 test_origin[f] = key
         delta = fresh
-    return Closure(facts, values, complexity, pruned, len(done), test_origin)
+    return Closure(facts, values, complexity, pruned, len(done), test_origin, incomplete)
 
 
 def _new_bindings(atoms, index: FactIndex, delta: FactIndex | None):

@@ -38,6 +38,7 @@ class StreamStats:
     outputs: int = 0
     errors: int = 0
     time: float = 0.0
+    last_error: str = ""  # the message of the last call that raised or timed out
 
     def as_dict(self) -> dict[str, float]:
         return {"calls": self.calls, "successes": self.successes, "failures": self.failures,
@@ -253,6 +254,7 @@ class StreamRuntime:
             inst.exhausted = True  # a generator stopped mid-call cannot be resumed
             message = (f"stream '{inst.decl.name}' did not return within {limit:.3g}s on inputs "
                        f"{inst.describe(self.table)}")
+            stats.last_error = message
             if self.strict:
                 raise StreamError(message) from None
             log.warning("%s (stopped; treated as a failed sample)", message)
@@ -263,6 +265,7 @@ class StreamRuntime:
             inst.failures += 1
             inst.exhausted = True
             message = f"stream '{inst.decl.name}' raised {type(exc).__name__}: {exc} on inputs {inst.describe(self.table)}"
+            stats.last_error = message
             if self.strict:
                 raise StreamError(message) from exc
             log.warning("%s (treated as a failed sample)", message)
@@ -366,6 +369,11 @@ class StreamRuntime:
         self.stats[decl.name].outputs += 1
         b = dict(zip(decl.inputs, inst.inputs)) | dict(zip(decl.outputs, names))
         return [f for f in substitute(decl.certified, b) if self.facts.add(f)]
+
+    def errors(self) -> list[str]:
+        """One line per stream that raised or timed out: how often, and the last message."""
+        return [f"{name} raised or timed out in {s.errors} of {s.calls} call(s); last: {s.last_error}"
+                for name, s in self.stats.items() if s.errors]
 
     def stream_stats(self) -> dict[str, dict[str, float]]:
         return {name: s.as_dict() for name, s in self.stats.items()}

@@ -52,7 +52,7 @@ def test_a_hanging_stream_cannot_overrun_the_budget(algorithm, caplog) -> None:
         s = solve(problem, algorithm=algorithm, max_time=2.0)
     elapsed = time.perf_counter() - start
     assert elapsed < 2.0 * 1.1 + 1.0
-    assert s.status in (Status.TIMEOUT, Status.UNSOLVABLE)
+    assert s.status in (Status.TIMEOUT, Status.FAILED)  # never "unsolvable" after a stream timed out
     assert "stream 'next' did not return within" in caplog.text
     assert s.stats["streams"]["next"]["errors"] >= 1
 

@@ -202,3 +202,16 @@ def test_finite_unsolvable_problem_is_proven(algorithm: str) -> None:
     assert s.status is Status.UNSOLVABLE
     if algorithm != "incremental":
         assert "no action, stream or initial fact produces: goal" in s.message
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+def test_a_raising_stream_gives_failed_not_unsolvable(algorithm: str) -> None:
+    """A callable with the wrong number of parameters raises TypeError on every call: what it
+    would have produced is unknown, so no plan is 'failed' (naming it), never 'unsolvable'."""
+    def wrong_arity(x, y):  # `next` takes one input
+        yield (x + 1,)
+
+    s = solve(make({"next": wrong_arity}), algorithm=algorithm, max_time=30)
+    assert s.status is Status.FAILED, (s.status, s.message)
+    assert "next raised or timed out" in s.message and "TypeError" in s.message
+    assert Status.FAILED.exit_code == 4
