@@ -82,6 +82,16 @@ class ObjectTable:
         """The user's object for ``name`` (a symbol's original string)."""
         return self._values[name]
 
+    def describe(self, name: str, width: int = 40) -> str:
+        """``name`` with a short text of its value (``#3=[1.5 0]``), for messages; other names
+        (stand-ins) as they are."""
+        if name not in self._values or self.is_symbol(name):
+            return name
+        from tamp.solution import format_value
+
+        text = format_value(self._values[name])
+        return f"{name}={text if len(text) <= width else text[:width - 3] + '...'}"
+
     def is_symbol(self, name: str) -> bool:
         return not name.startswith("#")
 

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import io
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -137,7 +138,15 @@ def test_quiet_and_verbose() -> None:
     quiet = tamp("solve", str(BLOCKS2D), "--seed", "0", "-q")
     assert quiet.returncode == 0 and quiet.stderr == ""
     loud = tamp("solve", str(BLOCKS2D), "--seed", "0", "-v")
-    assert loud.returncode == 0 and "adaptive iteration" in loud.stderr and "solved:" in loud.stderr
+    assert loud.returncode == 0 and "solved:" in loud.stderr
+    # -v: each iteration's optimistic plan, the stream plan behind it, and how its binding ended
+    assert "iteration 1: optimistic plan: (empty: the goal holds if assumed tests hold)" in loud.stderr
+    assert re.search(r"iteration \d+: optimistic plan: \(move #\d+=\[0 5\] @\d+ @\d+\)", loud.stderr)
+    assert re.search(r"queued stream plan \d+: s-\S+\(", loud.stderr)
+    assert re.search(r"bind stream plan \d+ \(attempt \d+\): (bound|failed \(.+\)|dead \(.+\))", loud.stderr)
+    assert "call s-" not in loud.stderr
+    louder = tamp("solve", str(BLOCKS2D), "--seed", "0", "-vv")  # -vv: every stream call too
+    assert louder.returncode == 0 and re.search(r"call s-pose\(a, red\) -> 1 output", louder.stderr)
 
 
 def test_budget_options_end_with_timeout_and_say_which() -> None:

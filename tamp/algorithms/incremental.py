@@ -55,7 +55,7 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
     runtime = runtime or StreamRuntime(problem, strict=settings.strict, deadline=deadline,
                                        stream_timeout=settings.stream_timeout)
     progress = Progress(settings.progress)
-    search_calls, search_time, expanded = 0, 0.0, 0
+    search_calls, expanded = 0, 0
     iteration = 0
     last_unreachable: tuple[str, ...] = ()
 
@@ -67,14 +67,13 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
                 "weight": settings.weight, "iterations": iteration, "facts": len(runtime.facts),
                 "objects": len(runtime.table), "instances": len(runtime.instances),
                 "stream_calls": runtime.total_calls, "streams": runtime.stream_stats(),
-                "search_calls": search_calls, "search_time": round(search_time, 6), "expanded": expanded,
-                "total_time": round(time.perf_counter() - start, 6)}
+                "search_calls": search_calls, "expanded": expanded, **runtime.timers.stats()}
 
     def out_of_budget(what: str) -> Solution:
         return Solution(Status.TIMEOUT, None, None, stats(), f"out of budget ({what}) after {iteration} iteration(s)")
 
     def _levels() -> Solution:
-        nonlocal iteration, search_calls, search_time, expanded, last_unreachable
+        nonlocal iteration, search_calls, expanded, last_unreachable
         evaluate_single_calls(runtime, budget_ok)
         while True:
             if iteration >= settings.max_iterations:
@@ -98,10 +97,10 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
             evaluate_single_calls(runtime, budget_ok)
             # (2) search what is known
             budget = Budget(max_time=max(0.0, deadline - time.perf_counter()))
-            problem_now = build_problem(runtime)
+            with runtime.timers.phase("ground"):
+                problem_now = build_problem(runtime)
             outcome = search_task(problem_now, runtime, settings, budget)
             search_calls += 1
-            search_time += outcome.time
             expanded += outcome.expanded
             last_unreachable = outcome.unreachable_goals
             log.info("iteration %d: %d facts, %d stream calls, search %.3fs: %s", iteration, len(runtime.facts),
@@ -109,8 +108,9 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
             if outcome.status is SearchStatus.SOLVED:
                 assert outcome.operators is not None
                 steps = plan_steps(outcome.operators, runtime)
-                return Solution(Status.SOLVED, steps, outcome.cost, stats(),
-                                certificate=plan_certificate(outcome.operators, runtime, problem_now))
+                with runtime.timers.phase("validate"):
+                    certificate = plan_certificate(outcome.operators, runtime, problem_now)
+                return Solution(Status.SOLVED, steps, outcome.cost, stats(), certificate=certificate)
             if outcome.status is SearchStatus.TIMEOUT:
                 return out_of_budget("time")
             runtime.instantiate()

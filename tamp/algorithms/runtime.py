@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Iterator
 
 from tamp.algorithms.matching import FactIndex, GroundFact, bindings
+from tamp.algorithms.timing import Timers
 from tamp.errors import StreamError
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Atom, Formula
 from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl, StreamDecl
@@ -144,6 +145,7 @@ class StreamRuntime:
         self.complexity: dict[str, int] = {}
         self._typed_cache: dict[tuple, list[str]] = {}
         self._goal: Formula | None = None
+        self.timers = Timers()
         for c in problem.domain.constants:
             self.table.name(c)
         for fact in problem.init:
@@ -243,7 +245,7 @@ class StreamRuntime:
         outputs_before = len(inst.outputs)
         limit = min(self.stream_timeout, self.deadline + TIMEOUT_SLACK - start)
         try:
-            with time_limit(limit):
+            with time_limit(limit), self.timers.phase("sample"):
                 produced = self._invoke(inst, fn, args)
         except StreamError:
             raise
@@ -273,6 +275,10 @@ class StreamRuntime:
         finally:
             stats.time += time.perf_counter() - start
         success = len(inst.outputs) > outputs_before if inst.kind == "stream" else bool(produced) or inst.truth
+        if log.isEnabledFor(logging.DEBUG):
+            what = {"stream": f"{len(inst.outputs) - outputs_before} output(s)" + (", exhausted" if inst.exhausted else ""),
+                    "function": "a value"}.get(inst.kind, "true" if inst.truth else "false")
+            log.debug("call %s -> %s", self._short(inst), what)
         if success:
             stats.successes += 1
         else:
@@ -283,6 +289,9 @@ class StreamRuntime:
             for name in inst.outputs[-1]:
                 self.complexity.setdefault(name, level)
         return produced
+
+    def _short(self, inst: "Instance") -> str:
+        return f"{inst.decl.name}({', '.join(self.table.describe(x, 24) for x in inst.inputs)})"
 
     def instance_complexity(self, inst: "Instance") -> int:
         """How deep ``inst`` is: its inputs' complexity plus one, plus its calls so far (the backoff)."""

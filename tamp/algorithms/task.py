@@ -103,7 +103,8 @@ def search_task(problem: Problem, runtime: StreamRuntime, settings: Settings, bu
     """Ground and search ``problem``; the plan is replayed on the grounded task before it is returned."""
     start = time.perf_counter()
     try:
-        grounding = ground(normalize(runtime.problem.domain, problem))
+        with runtime.timers.phase("ground"):
+            grounding = ground(normalize(runtime.problem.domain, problem))
     except PDDLError as err:
         raise ProblemDefinitionError(
             f"{err.message} (an action uses a cost function outside the :domain of its declaration?)"
@@ -112,7 +113,8 @@ def search_task(problem: Problem, runtime: StreamRuntime, settings: Settings, bu
     if grounding.unreachable_goals:
         return TaskOutcome(SearchStatus.UNSOLVABLE, None, None, task, grounding.unreachable_goals,
                            time.perf_counter() - start, 0)
-    result = run_search(task, settings.search, settings.heuristic, settings.weight, budget)
+    with runtime.timers.phase("search"):
+        result = run_search(task, settings.search, settings.heuristic, settings.weight, budget)
     ops = None
     if result.plan is not None:
         problem_found = check_plan(task, result.plan)

@@ -79,7 +79,6 @@ def problem_names(source: "Source | Path") -> list[str | None]:
 
 def run_one(source: "Source | Path", name: str | None, algorithm: str, seed: int, max_time: float) -> Run:
     source = source if isinstance(source, Source) else Source.of(source)
-    folder = source.folder
     problem = load(domain=source.domain, stream=source.stream, problem=source.problem, name=name, seed=seed)
     function_names = {f.name for f in problem.streams.functions}
     start = time.perf_counter()

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from tamp.errors import Diagnostic, PDDLError, SourceLocation
+from tamp.errors import Diagnostic, SourceLocation
 from tamp.pddl.domain_parser import split_define
 from tamp.pddl.formulas import And, AndEffect, Atom, ForAllEffect, Formula, Literal, Truth, When
 from tamp.pddl.model import Domain, Function

@@ -215,3 +215,18 @@ def test_a_raising_stream_gives_failed_not_unsolvable(algorithm: str) -> None:
     assert s.status is Status.FAILED, (s.status, s.message)
     assert "next raised or timed out" in s.message and "TypeError" in s.message
     assert Status.FAILED.exit_code == 4
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+def test_time_statistics_add_up(algorithm: str) -> None:
+    """stats split the solve's time into grounding, search, closure, stream calls, validation and
+    the rest; the parts add up to total_time (within 5%, rounding aside)."""
+    s = solve(make(), algorithm=algorithm, max_time=60)
+    assert s.status is Status.SOLVED
+    parts = [s.stats[k] for k in ("ground_time", "search_time", "closure_time", "sample_time",
+                                  "validate_time", "other_time")]
+    assert all(p >= 0 for p in parts)
+    assert sum(parts) == pytest.approx(s.stats["total_time"], rel=0.05, abs=1e-4)
+    assert s.stats["ground_time"] > 0 and s.stats["search_time"] > 0 and s.stats["sample_time"] > 0
+    if algorithm != "incremental":
+        assert s.stats["closure_time"] > 0

@@ -1,0 +1,148 @@
+"""Binding a skeleton: call its stream instances on real inputs, one step after another.
+
+:meth:`Binder.bind` returns a :class:`BindResult`: ``bound`` (every stand-in has a real
+value and every assumed test held), ``failed`` (try again later: the values that failed are
+unbound so that they are sampled afresh) or ``dead`` (an instance or test on the problem's
+own objects failed for good), with the reason in words for ``-v``.
+"""
+from __future__ import annotations
+
+import enum
+import logging
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from tamp.algorithms.skeletons import Skeleton
+
+if TYPE_CHECKING:  # pragma: no cover
+    from tamp.algorithms.focused import Optimistic
+
+log = logging.getLogger("tamp.focused")
+
+#: after this many failures of a skeleton for the same reason, the inputs of the failing
+#: instance are sampled afresh too (the skeleton is not bound again unchanged)
+RESAMPLE_INPUTS_AFTER = 3
+
+
+class BindStatus(str, enum.Enum):
+    BOUND = "bound"
+    FAILED = "failed"
+    DEAD = "dead"
+
+
+@dataclass(frozen=True)
+class BindResult:
+    """How one binding attempt ended, and why (empty when bound)."""
+
+    status: BindStatus
+    reason: str = ""
+
+
+class Binder:
+    """Binds skeletons for one solve (the solve's runtime, stand-ins and budgets)."""
+
+    def __init__(self, state: "Optimistic") -> None:
+        self.state = state
+        self.runtime = state.runtime
+
+    def _call(self, decl_name: str, inputs: tuple[str, ...]) -> str:
+        return f"{decl_name}({', '.join(self.runtime.table.describe(x) for x in inputs)})"
+
+    def tests_hold(self, sk: Skeleton) -> tuple[BindStatus, set[str], str]:
+        """Evaluate the skeleton's assumed tests whose inputs are all bound (every one of them, not
+        just up to the first false one: the next search then knows all the wrong assumptions).
+
+        (BOUND, {}, '') if none fails; (FAILED, stand-ins, why) if one on values bound here fails
+        (those values must be sampled afresh); (DEAD, {}, why) if one on the problem's own objects fails.
+        """
+        state, verdict, failed_roots, why = self.state, BindStatus.BOUND, set(), ""
+        for decl_name, inputs in sk.tests:
+            real_inputs = tuple(sk.binding.get(x, x) for x in inputs)
+            if any(state.stand_ins.is_stand_in(x) for x in real_inputs):
+                continue
+            inst = self.runtime.get_instance(state.decls[decl_name], real_inputs)
+            if inst is not None and not inst.exhausted:
+                if not state.budget_ok():
+                    return BindStatus.FAILED, set(), "out of budget"
+                self.runtime.call(inst)
+            if inst is None or not inst.truth:
+                roots = {x for x in inputs if x in sk.binding}
+                text = f"test {self._call(decl_name, real_inputs)} said no" if inst is not None else \
+                    f"the domain of test {self._call(decl_name, real_inputs)} does not hold"
+                if not roots:
+                    verdict, why = BindStatus.DEAD, text
+                elif verdict is BindStatus.BOUND:
+                    verdict, why = BindStatus.FAILED, text
+                failed_roots |= roots
+        return verdict, (set() if verdict is BindStatus.DEAD else failed_roots), why
+
+    def bind(self, sk: Skeleton) -> BindResult:
+        """Call the skeleton's next unbound instances (see the module docstring).
+
+        When an instance on values bound earlier in the skeleton is out of outputs, or values
+        fail a test the plan needs, those values (and what was computed from them) are unbound
+        so that the next attempt samples them afresh; the rest of the binding is kept. Only
+        instances and tests on the problem's own objects can make the skeleton dead.
+        """
+        state = self.state
+        try:
+            verdict, roots, why = self.tests_hold(sk)
+            if verdict is not BindStatus.BOUND:
+                return self._unbind(sk, roots, verdict, why)
+            for decl_name, inputs in sk.steps:
+                decl = state.decls[decl_name]
+                outs = [state.stand_ins.names[(decl_name, inputs, i)] for i in range(len(decl.outputs))]
+                if all(o in sk.binding for o in outs):
+                    continue
+                real_inputs = tuple(sk.binding.get(x, x) for x in inputs)
+                if any(state.stand_ins.is_stand_in(x) for x in real_inputs):
+                    return BindResult(BindStatus.FAILED, f"inputs of {decl_name} are not bound")
+                bound_inputs = {x for x in inputs if x in sk.binding}
+                call = self._call(decl_name, real_inputs)
+                inst = self.runtime.get_instance(decl, real_inputs)
+                if inst is None or inst.exhausted:
+                    why = f"{call} is out of outputs" if inst is not None else f"the domain of {call} does not hold"
+                    return self._unbind(sk, bound_inputs, BindStatus.FAILED if bound_inputs else BindStatus.DEAD,
+                                        why)
+                if not state.budget_ok():
+                    return BindResult(BindStatus.FAILED, "out of budget")
+                before = len(inst.outputs)
+                self.runtime.call(inst)
+                state.counts["bindings"] += 1
+                if len(inst.outputs) == before:
+                    if inst.exhausted:
+                        return self._unbind(sk, bound_inputs,
+                                            BindStatus.FAILED if bound_inputs else BindStatus.DEAD,
+                                            f"{call} is out of outputs")
+                    why = f"{call} returned nothing"
+                    if self._repeated(sk, why):  # the same instance keeps failing: resample its inputs
+                        return self._unbind(sk, bound_inputs, BindStatus.FAILED, why)
+                    return BindResult(BindStatus.FAILED, why)
+                for o, real in zip(outs, inst.outputs[-1]):
+                    sk.binding[o] = real
+                verdict, roots, why = self.tests_hold(sk)
+                if verdict is not BindStatus.BOUND:
+                    inst.penalty += 1
+                    if inst.penalty % RESAMPLE_INPUTS_AFTER == 0:
+                        roots = roots | bound_inputs  # its inputs may be the trouble: sample them afresh too
+                    return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
+            return BindResult(BindStatus.BOUND)
+        finally:
+            # functions and negated tests on every new value, so that searches see their real answers
+            state.evaluate()
+
+    def _repeated(self, sk: Skeleton, reason: str) -> bool:
+        """Count ``reason``; True every :data:`RESAMPLE_INPUTS_AFTER` times it recurs."""
+        sk.failures[reason] = sk.failures.get(reason, 0) + 1
+        return sk.failures[reason] % RESAMPLE_INPUTS_AFTER == 0
+
+    def _unbind(self, sk: Skeleton, roots: set[str], verdict: BindStatus, why: str) -> BindResult:
+        """Forget the values of ``roots`` and of every stand-in computed from them."""
+        gone = set(roots)
+        for decl_name, inputs in sk.steps:
+            if any(x in gone for x in inputs):
+                decl = self.state.decls[decl_name]
+                gone |= {self.state.stand_ins.names[(decl_name, inputs, i)] for i in range(len(decl.outputs))}
+        for name in gone:
+            sk.binding.pop(name, None)
+        return BindResult(verdict, why)

@@ -1,0 +1,160 @@
+"""Stream plans (skeletons) of optimistic plans, and the adaptive algorithm's queue of them.
+
+An optimistic plan uses stand-ins for stream outputs; its *skeleton* is the stream
+instances that create those stand-ins (inputs before outputs), the tests the plan assumed
+true, and how far the skeleton is bound to real values. :func:`skeleton_of` extracts one;
+:class:`SkeletonQueue` holds the skeletons the adaptive algorithm alternates between.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, Iterator
+
+from tamp.algorithms.runtime import substitute
+from tamp.algorithms.task import relied_atoms
+from tamp.planners.task import Operator
+
+if TYPE_CHECKING:  # pragma: no cover
+    from tamp.algorithms.focused import Optimistic
+
+Step = tuple[str, tuple[str, ...]]  # (declaration name, inputs: real objects and stand-ins)
+
+
+@dataclass
+class Skeleton:
+    """A candidate plan's stream plan and how far it is bound to real values."""
+
+    key: tuple
+    steps: list[Step]                       # stream instances creating the stand-ins, dependency order
+    tests: list[Step] = field(default_factory=list)  # tests the plan (or a step's :domain) assumed true
+    binding: dict[str, str] = field(default_factory=dict)  # stand-in -> real object
+    attempts: int = 0
+    allowance: int = 0  # binding attempts granted so far (grows with every optimistic search)
+    created: int = 0
+    failures: dict[str, int] = field(default_factory=dict)  # reason -> how often a binding failed for it
+
+    def describe(self) -> str:
+        """The stream plan, one instance after another (tests after the samplers)."""
+        parts = [f"{d}({', '.join(i)})" for d, i in self.steps] + [f"{d}?({', '.join(i)})" for d, i in self.tests]
+        return " ".join(parts) or "(no streams)"
+
+
+def skeleton_of(state: "Optimistic", ops: tuple[Operator, ...], closure: Any, problem: Any) -> Skeleton | None:
+    """The stream plan of an optimistic plan: the creators of the stand-ins it uses (inputs before
+    outputs) and the unevaluated tests it assumed true, including the tests that only a step's
+    :domain needs; None if it relies on real facts only."""
+    stand_ins = state.stand_ins
+    with state.runtime.timers.phase("validate"):
+        relied = relied_atoms(state.problem.domain, problem, ops)
+    needed: list[str] = []
+    for o in ops:
+        needed += [a for a in o.args if stand_ins.is_stand_in(a)]
+    used = ancestors(state, needed)
+    tests: list[Step] = []
+    for atom, value in relied.items():
+        if value and atom in closure.facts:
+            # stand-ins that only an existential's failed candidates mention (another object's
+            # hypothetical pose, say) are not part of the plan: do not sample them
+            extra = [a for a in atom[1:] if stand_ins.is_stand_in(a) and a not in used]
+            if extra and used:
+                continue
+            needed += extra
+            origin = closure.test_origin.get(atom)
+            if origin is not None and origin not in tests:
+                tests.append(origin)
+        elif not value and atom[0] in state.negated_tests:
+            # the plan relies on a compiled negated test not having come back false
+            if any(stand_ins.is_stand_in(a) and a not in used for a in atom[1:]):
+                continue
+            for origin in state.negated_origins(atom):
+                if origin not in tests:
+                    tests.append(origin)
+    if not needed and not tests:
+        return None
+    steps: list[Step] = []
+    seen: set[Step] = set()
+
+    def visit(name: str) -> None:
+        decl, inputs, _ = stand_ins.origin[name]
+        if (decl, inputs) in seen:
+            return
+        for x in inputs:
+            if stand_ins.is_stand_in(x):
+                visit(x)
+        seen.add((decl, inputs))
+        steps.append((decl, inputs))
+        require_domain(decl, inputs)
+
+    def require_domain(decl_name: str, inputs: tuple[str, ...]) -> None:
+        """Plan for the instance's :domain facts that only an assumed test gives (a test whose
+        fact no action uses but another stream's domain does): evaluate it in the binding."""
+        decl = state.decls[decl_name]
+        for fact in substitute(decl.domain, dict(zip(decl.params, inputs))):
+            origin = closure.test_origin.get(fact)
+            if origin is None or origin in tests or fact in state.runtime.facts:
+                continue
+            tests.append(origin)
+            for x in origin[1]:
+                if stand_ins.is_stand_in(x):
+                    visit(x)
+            require_domain(*origin)
+
+    for name in needed:
+        visit(name)
+    for test in list(tests):
+        require_domain(*test)
+    state.counts["skeletons"] += 1
+    return Skeleton((tuple(steps), tuple(tests)), steps, tests, created=state.counts["skeletons"])
+
+
+def ancestors(state: "Optimistic", names: list[str]) -> set[str]:
+    """The stand-ins ``names`` and every stand-in their creating streams take as input."""
+    seen: set[str] = set()
+    todo = list(names)
+    while todo:
+        name = todo.pop()
+        if name in seen:
+            continue
+        seen.add(name)
+        todo += [x for x in state.stand_ins.origin[name][1] if state.stand_ins.is_stand_in(x)]
+    return seen
+
+
+class SkeletonQueue:
+    """The adaptive algorithm's skeletons: each gets binding attempts granted per optimistic
+    search (counted, not timed), and the least-visited eligible one is bound next."""
+
+    def __init__(self) -> None:
+        self.items: list[Skeleton] = []
+        self.known: set[tuple] = set()
+
+    def __len__(self) -> int:
+        return len(self.items)
+
+    def __iter__(self) -> Iterator[Skeleton]:
+        return iter(self.items)
+
+    def add(self, sk: Skeleton, allowance: int) -> bool:
+        """Queue ``sk`` unless a skeleton with the same stream plan was queued before."""
+        if sk.key in self.known:
+            return False
+        self.known.add(sk.key)
+        sk.allowance = allowance
+        self.items.append(sk)
+        return True
+
+    def grant(self, attempts: int) -> None:
+        """Give every queued skeleton ``attempts`` more binding attempts."""
+        for sk in self.items:
+            sk.allowance += attempts
+
+    def eligible(self) -> list[Skeleton]:
+        return [sk for sk in self.items if sk.attempts < sk.allowance]
+
+    def next(self) -> Skeleton | None:
+        """The eligible skeleton visited least (the oldest among equals), or None."""
+        ready = self.eligible()
+        return min(ready, key=lambda s: (s.attempts, s.created)) if ready else None
+
+    def drop(self, sk: Skeleton) -> None:
+        self.items.remove(sk)
