@@ -16,6 +16,7 @@ from typing import Any, Callable, Iterator
 
 from tamp.algorithms.matching import FactIndex, GroundFact, bindings
 from tamp.algorithms.timing import Timers
+from tamp.grounding.incremental import IncrementalGrounder
 from tamp.errors import StreamError
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Atom, Formula
 from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl, StreamDecl
@@ -146,6 +147,7 @@ class StreamRuntime:
         self._typed_cache: dict[tuple, list[str]] = {}
         self._goal: Formula | None = None
         self.timers = Timers()
+        self.grounder = IncrementalGrounder()  # one reachability for every search of this solve
         for c in problem.domain.constants:
             self.table.name(c)
         for fact in problem.init:

@@ -7,7 +7,7 @@ from typing import Any, Iterable
 
 from tamp.algorithms.runtime import StreamRuntime
 from tamp.errors import PDDLError, ProblemDefinitionError
-from tamp.grounding import ground, normalize
+from tamp.grounding import normalize
 from tamp.pddl.formulas import (
     NEGATED_TEST_PREFIX, And, AndEffect, Atom, Exists, ForAll, ForAllEffect, Formula, Imply, Increase, Not, Or,
     TypedVar, When,
@@ -104,7 +104,7 @@ def search_task(problem: Problem, runtime: StreamRuntime, settings: Settings, bu
     start = time.perf_counter()
     try:
         with runtime.timers.phase("ground"):
-            grounding = ground(normalize(runtime.problem.domain, problem))
+            grounding = runtime.grounder.ground(normalize(runtime.problem.domain, problem))
     except PDDLError as err:
         raise ProblemDefinitionError(
             f"{err.message} (an action uses a cost function outside the :domain of its declaration?)"

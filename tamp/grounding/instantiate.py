@@ -51,20 +51,14 @@ def stratify(task: NormalTask) -> dict[str, int]:
     return level
 
 
-def ground(task: NormalTask) -> Grounding:
-    """Instantiate the reachable part of ``task``."""
-    start = time.perf_counter()
+def make_rules(task: NormalTask) -> tuple[list[Rule], dict[int, list[int]]]:
+    """The reachability rules of ``task``'s actions, complex effects and axioms (keys ``("a", i)``,
+    ``("e", i, j)``, ``("x", i)``), and each action's complex effects."""
     variable_preds = task.fluent_predicates | task.derived_predicates
-    init = set(task.init)
-    for tpred, objs in task.objects_by_type.items():
-        init.update((tpred, o) for o in objs)
-
-    def is_fluent(lit: Lit) -> bool:
-        return lit.predicate in variable_preds
 
     def split(lits: tuple[Lit, ...]) -> tuple[tuple[Lit, ...], tuple[Lit, ...]]:
         body = tuple(l for l in lits if not l.negated and l.predicate != "=")
-        constraints = tuple(l for l in lits if l.predicate == "=" or (l.negated and not is_fluent(l)))
+        constraints = tuple(l for l in lits if l.predicate == "=" or (l.negated and l.predicate not in variable_preds))
         return body, constraints
 
     rules = []
@@ -83,7 +77,21 @@ def ground(task: NormalTask) -> Grounding:
     for xi, ax in enumerate(task.axioms):
         body, cons = split(ax.body)
         rules.append(Rule(("x", xi), ax.variables, body, cons, (ax.head,)))
+    return rules, complex_effects
 
+
+def ground(task: NormalTask) -> Grounding:
+    """Instantiate the reachable part of ``task``."""
+    start = time.perf_counter()
+    variable_preds = task.fluent_predicates | task.derived_predicates
+    init = set(task.init)
+    for tpred, objs in task.objects_by_type.items():
+        init.update((tpred, o) for o in objs)
+
+    def is_fluent(lit: Lit) -> bool:
+        return lit.predicate in variable_preds
+
+    rules, complex_effects = make_rules(task)
     reach = Reachability(rules, sorted(init), lambda atom: atom in init)  # sorted: same order in every process
     reach.run()
 
@@ -141,7 +149,7 @@ def ground(task: NormalTask) -> Grounding:
                 else:
                     conds.append(CondEffect(tuple(cpre), tuple(cneg), () if e.delete else (fid,),
                                             (fid,) if e.delete else ()))
-            cost = action_cost(a.costs, b, task) if task.metric else 1.0
+            cost = action_cost(a.costs, b, task.function_values) if task.metric else 1.0
             args = tuple(b[p] for p in a.params)
             op = Operator(a.name, args, tuple(pre), tuple(neg), tuple(sorted(add)),
                           tuple(sorted(delete)), merge_conditional(conds), cost)
@@ -213,14 +221,15 @@ def merge_conditional(conds: list[CondEffect]) -> tuple[CondEffect, ...]:
                  for (pre, neg), (a, d) in sorted(merged.items()))
 
 
-def action_cost(costs: tuple, b: dict[str, str], task: NormalTask) -> float:
+def action_cost(costs: tuple, b: dict[str, str], values: dict[tuple[str, ...], float]) -> float:
+    """The sum of an action's cost terms (numbers and function atoms) under binding ``b``."""
     total = 0.0
     for c in costs:
         if isinstance(c, float):
             total += c
         else:
             key = (c.predicate,) + tuple(b.get(x, x) for x in c.args)
-            value = task.function_values.get(key)
+            value = values.get(key)
             if value is None:
                 raise PDDLError(f"no value for {atom_name(key[0], key[1:])} in :init, but a reachable action uses it",
                                 c.loc, expected=f"(= {atom_name(key[0], key[1:])} NUMBER) in :init")

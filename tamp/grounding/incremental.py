@@ -1,0 +1,290 @@
+"""Grounding that grows with a solve: nothing is ground twice.
+
+A TAMP solve searches many tasks over one domain and one goal: the real facts only grow, and the
+optimistic ones come and go with the complexity limit. :class:`IncrementalGrounder` keeps one
+relaxed reachability over the *union* of every task's initial facts and extends it with each new
+task's new facts and objects (semi-naive: only new atoms trigger joins). Every instantiated
+operator and axiom rule remembers the static facts it needs (present and absent) and its cost
+terms; a task's :class:`~tamp.planners.task.GroundTask` is the instances whose static needs hold
+in that task, with costs from that task's function values.
+
+Fact ids are append-only, so instances built for an earlier task stay valid; every fluent atom
+an instance mentions gets an id (deletes and negated preconditions too, reachable or not yet),
+so that a later task's new atoms cannot change what an earlier-built instance means.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+from tamp.grounding.instantiate import Grounding, action_cost, atom_name, make_rules, merge_conditional, stratify
+from tamp.grounding.normalize import Lit, NormAction, NormalTask
+from tamp.grounding.reachability import Reachability
+from tamp.pddl.formulas import Atom
+from tamp.planners.task import AxiomRule, CondEffect, GroundTask, Operator
+
+GroundAtom = tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Needs:
+    """The static facts an instance needs true (``present``) and false (``absent``)."""
+
+    present: tuple[GroundAtom, ...] = ()
+    absent: tuple[GroundAtom, ...] = ()
+
+    def hold(self, statics: set[GroundAtom] | frozenset[GroundAtom]) -> bool:
+        return all(a in statics for a in self.present) and not any(a in statics for a in self.absent)
+
+
+@dataclass
+class OperatorEntry:
+    """One action binding: fluent ids, static needs, cost terms, conditional effects."""
+
+    order: tuple
+    name: str
+    args: tuple[str, ...]
+    pre: tuple[int, ...]
+    neg: tuple[int, ...]
+    add: frozenset[int]
+    delete: frozenset[int]
+    needs: Needs
+    costs: tuple  # floats and ground function keys
+    conds: list[tuple[tuple[int, ...], tuple[int, ...], int, bool, Needs]] = field(default_factory=list)
+    cache: dict = field(default_factory=dict)  # (active conditional effects, cost) -> Operator
+
+
+@dataclass(frozen=True)
+class AxiomEntry:
+    order: tuple
+    level: int
+    rule: AxiomRule
+    needs: Needs
+
+
+class IncrementalGrounder:
+    """Grounds the successive tasks of one solve (one domain, one goal), sharing the work."""
+
+    def __init__(self) -> None:
+        self.base: NormalTask | None = None
+        self.reach: Reachability | None = None
+        self.variable_preds: frozenset[str] = frozenset()
+        self.complex_effects: dict[int, list[int]] = {}
+        self.levels: dict[str, int] = {}
+        self.fact_id: dict[GroundAtom, int] = {}
+        self.facts: list[GroundAtom] = []
+        self.added: set[GroundAtom] = set()  # atoms given to the reachability so far
+        self.processed: dict = {}  # rule key -> bindings already turned into entries
+        self.operators: dict[tuple, OperatorEntry] = {}
+        self.axioms: dict[tuple, AxiomEntry] = {}
+        self.rounds = 0
+        self._order: list[tuple] | None = []  # the operator keys sorted (None: to be sorted again)
+
+    # -- ids ----------------------------------------------------------------
+    def intern(self, atom: GroundAtom) -> int:
+        fid = self.fact_id.get(atom)
+        if fid is None:
+            fid = self.fact_id[atom] = len(self.facts)
+            self.facts.append(atom)
+        return fid
+
+    def is_fluent(self, lit: Lit) -> bool:
+        return lit.predicate in self.variable_preds
+
+    # -- the union ------------------------------------------------------------
+    def _start(self, task: NormalTask) -> None:
+        self.base = task
+        self.variable_preds = task.fluent_predicates | task.derived_predicates
+        rules, self.complex_effects = make_rules(task)
+        self.levels = stratify(task)
+        # absent static facts are checked per task (a fact absent now may be present in the
+        # union): the union's reachability never blocks on them, only on (in)equality
+        self.reach = Reachability(rules, (), lambda atom: False)
+
+    def _compatible(self, task: NormalTask) -> bool:
+        base = self.base
+        assert base is not None
+        return (task.actions == base.actions and task.axioms == base.axioms and task.goal == base.goal
+                and task.fluent_predicates == base.fluent_predicates and task.metric == base.metric)
+
+    def _extend(self, atoms: set[GroundAtom]) -> None:
+        assert self.reach is not None
+        for atom in sorted(atoms - self.added):  # sorted: the same ids in every process
+            self.added.add(atom)
+            self.reach.add(atom)
+        self.reach.run()
+        for pred in sorted(self.variable_preds):
+            known = self.reach.atoms.get(pred, ())
+            for args in sorted(a for a in known if (pred,) + a not in self.fact_id):
+                self.intern((pred,) + args)
+        self._new_entries()
+
+    def _fresh(self, key: tuple) -> list[tuple[str, ...]]:
+        assert self.reach is not None
+        done = self.processed.setdefault(key, set())
+        new = sorted(self.reach.fired[key] - done)
+        done.update(new)
+        return new
+
+    def _split(self, lits: tuple[Lit, ...], b: dict[str, str]) -> tuple[list[int], list[int], Needs]:
+        pos, neg, present, absent = [], [], [], []
+        for lit in lits:
+            if lit.predicate == "=":
+                continue  # checked exactly by the reachability (it depends on the binding only)
+            atom = (lit.predicate,) + tuple(b.get(x, x) for x in lit.args)
+            if self.is_fluent(lit):
+                (neg if lit.negated else pos).append(self.intern(atom))
+            else:
+                (absent if lit.negated else present).append(atom)
+        return sorted(set(pos)), sorted(set(neg)), Needs(tuple(present), tuple(absent))
+
+    def _new_entries(self) -> None:
+        base = self.base
+        assert base is not None
+        for ai, a in enumerate(base.actions):
+            for values in self._fresh(("a", ai)):
+                self.operators[(ai, values)] = self._operator(ai, a, values)
+                self._order = None
+            for ei in self.complex_effects.get(ai, ()):
+                for evalues in self._fresh(("e", ai, ei)):
+                    entry = self.operators.get((ai, evalues[:len(a.variables)]))
+                    if entry is None:  # the effect fired before its action: join it when the action does
+                        self.processed[("e", ai, ei)].discard(evalues)
+                        continue
+                    self._add_conditional(entry, a, ei, evalues)
+        for xi, ax in enumerate(base.axioms):
+            for values in self._fresh(("x", xi)):
+                b = dict(zip(ax.variables, values))
+                head = self.intern((ax.head.predicate,) + tuple(b.get(x, x) for x in ax.head.args))
+                pre, neg, needs = self._split(ax.body, b)
+                self.axioms[(xi, values)] = AxiomEntry((xi, values), self.levels[ax.head.predicate],
+                                                       AxiomRule(head, tuple(pre), tuple(neg)), needs)
+
+    def _operator(self, ai: int, a: NormAction, values: tuple[str, ...]) -> OperatorEntry:
+        b = dict(zip(a.variables, values))
+        pre, neg, needs = self._split(a.precondition, b)
+        add, delete = set(), set()
+        for e in a.effects:
+            if not e.params and not e.condition:
+                fid = self.intern((e.atom.predicate,) + tuple(b.get(x, x) for x in e.atom.args))
+                (delete if e.delete else add).add(fid)
+        costs = tuple(c if isinstance(c, float) else (c.predicate,) + tuple(b.get(x, x) for x in c.args)
+                      for c in a.costs)
+        entry = OperatorEntry((ai, values), a.name, tuple(b[p] for p in a.params), tuple(pre), tuple(neg),
+                              frozenset(add), frozenset(delete), needs, costs)
+        return entry
+
+    def _add_conditional(self, entry: OperatorEntry, a: NormAction, ei: int, evalues: tuple[str, ...]) -> None:
+        e = a.effects[ei]
+        eb = dict(zip(a.variables + e.params, evalues))
+        fid = self.intern((e.atom.predicate,) + tuple(eb.get(x, x) for x in e.atom.args))
+        cpre, cneg, needs = self._split(e.condition, eb)
+        cpre = [f for f in cpre if f not in entry.pre]
+        entry.conds.append((tuple(cpre), tuple(cneg), fid, e.delete, needs))
+        entry.cache.clear()
+
+    # -- one task -----------------------------------------------------------
+    def ground(self, task: NormalTask) -> Grounding:
+        """The grounded ``task``; the union is extended by its new facts and objects first."""
+        start = time.perf_counter()
+        if self.base is None or not self._compatible(task):
+            self.__init__()  # type: ignore[misc]  # another domain or goal: start afresh
+            self._start(task)
+        self.rounds += 1
+        init = set(task.init)
+        for tpred, objs in task.objects_by_type.items():
+            init.update((tpred, o) for o in objs)
+        self._extend(init)
+        statics = {a for a in init if a[0] not in self.variable_preds}
+        operators = []
+        seen = set()
+        if self._order is None:
+            self._order = sorted(self.operators)
+        for key in self._order:
+            entry = self.operators[key]
+            if not entry.needs.hold(statics):
+                continue
+            op = self._build(entry, statics, task)
+            ident = (op.name, op.args, op.pre, op.neg, op.add, op.delete, op.cond)
+            if ident not in seen:
+                seen.add(ident)
+                operators.append(op)
+        nstrata = max(self.levels.values(), default=-1) + 1
+        strata: list[list[AxiomRule]] = [[] for _ in range(nstrata)]
+        seen_rules: set[AxiomRule] = set()
+        for key in sorted(self.axioms):
+            ax = self.axioms[key]
+            if ax.needs.hold(statics) and ax.rule not in seen_rules:
+                seen_rules.add(ax.rule)
+                strata[ax.level].append(ax.rule)
+        goal_pos, goal_neg, unreachable = [], [], []
+        for lit in task.goal:
+            atom = (lit.predicate,) + lit.args
+            if lit.predicate == "=":
+                if (lit.args[0] == lit.args[1]) == lit.negated:
+                    unreachable.append(atom_name("=", lit.args) if not lit.negated else f"(not {atom_name('=', lit.args)})")
+            elif not self.is_fluent(lit):
+                if (atom in statics) == lit.negated:
+                    unreachable.append(atom_name(*_split_name(atom)) if not lit.negated
+                                       else f"(not {atom_name(*_split_name(atom))})")
+            elif lit.negated:
+                goal_neg.append(self.intern(atom))
+            elif atom in self.fact_id and self._reached(atom):
+                goal_pos.append(self.fact_id[atom])
+            else:
+                unreachable.append(atom_name(*_split_name(atom)))
+        init_mask = 0
+        for atom in task.init:
+            if atom[0] in task.fluent_predicates:
+                init_mask |= 1 << self.intern(atom)
+        ground_task = GroundTask(
+            facts=tuple(atom_name(*_split_name(a)) for a in self.facts),
+            init=init_mask,
+            goal_pos=tuple(sorted(set(goal_pos))),
+            goal_neg=tuple(sorted(set(goal_neg))),
+            operators=tuple(operators),
+            strata=tuple(tuple(s) for s in strata if s),
+        )
+        reached = sum(len(v) for v in self.reach.atoms.values()) if self.reach else 0
+        return Grounding(ground_task, tuple(unreachable), reached, time.perf_counter() - start)
+
+    def _reached(self, atom: GroundAtom) -> bool:
+        assert self.reach is not None
+        return atom[1:] in self.reach.atoms.get(atom[0], ())
+
+    def _build(self, entry: OperatorEntry, statics: set[GroundAtom], task: NormalTask) -> Operator:
+        active = tuple(i for i, c in enumerate(entry.conds) if c[4].hold(statics))
+        cost = _cost(entry.costs, task) if task.metric else 1.0
+        found = entry.cache.get((active, cost))
+        if found is not None:
+            return found
+        add, delete = set(entry.add), set(entry.delete)
+        conds = []
+        for i in active:
+            cpre, cneg, fid, is_delete, _ = entry.conds[i]
+            if not cpre and not cneg:
+                (delete if is_delete else add).add(fid)
+            else:
+                conds.append(CondEffect(cpre, cneg, () if is_delete else (fid,), (fid,) if is_delete else ()))
+        op = Operator(entry.name, entry.args, entry.pre, entry.neg, tuple(sorted(add)), tuple(sorted(delete)),
+                      merge_conditional(conds), cost)
+        entry.cache[(active, cost)] = op
+        return op
+
+
+def _split_name(atom: GroundAtom) -> tuple[str, tuple[str, ...]]:
+    return atom[0], atom[1:]
+
+
+def _cost(terms: tuple, task: NormalTask) -> float:
+    """The cost of ground terms (numbers and function keys) under ``task``'s function values."""
+    total = 0.0
+    for t in terms:
+        if isinstance(t, float):
+            total += t
+            continue
+        value = task.function_values.get(t)
+        if value is None:  # the same error as a full grounding gives
+            return action_cost((Atom(t[0], t[1:]),), {}, task.function_values)
+        total += value
+    return total
