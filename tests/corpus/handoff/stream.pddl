@@ -1,0 +1,6 @@
+(define (stream handoff)
+  (:stream s-put :inputs (?i - item ?r - region) :outputs (?p)
+    :certified (and (Pose ?i ?p) (Within ?i ?p ?r)))
+  (:stream t-reach :inputs (?g - gripper ?i ?p) :domain (Pose ?i ?p) :certified (Reach ?g ?i ?p))
+  (:stream t-overlap :inputs (?i ?p ?j ?q) :domain (and (Pose ?i ?p) (Pose ?j ?q))
+    :certified (Overlap ?i ?p ?j ?q)))
