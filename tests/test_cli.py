@@ -106,3 +106,18 @@ def test_bench_prints_a_table() -> None:
     lines = r.stdout.splitlines()
     assert lines[0].split()[:3] == ["problem", "algorithm", "solved"]
     assert any(l.startswith("blocks2d/one") and "adaptive" in l and "2/2" in l for l in lines)
+
+
+def test_a_stream_that_raises_is_failed_with_exit_4_not_unsolvable(tmp_path) -> None:
+    """s-ik written with the wrong number of parameters raises TypeError on every call: the
+    solve cannot prove anything, so it says 'failed', names the stream and exits 4."""
+    text = (BLOCKS2D / "problem.py").read_text().replace("def inverse_kinematics(block, pose, grasp):",
+                                                         "def inverse_kinematics(block, pose):")
+    (tmp_path / "problem.py").write_text(text)
+    for name in ("domain.pddl", "stream.pddl"):
+        (tmp_path / name).write_text((BLOCKS2D / name).read_text())
+    r = tamp("solve", str(tmp_path), "--problem", "one", "--max-time", "20", "--json")
+    doc = json.loads(r.stdout)
+    assert r.returncode == 4 and doc["status"] == "failed", (r.returncode, doc["message"])
+    assert "s-ik raised on all" in doc["message"] and "TypeError" in doc["message"]
+    assert "Traceback" not in r.stderr

@@ -26,7 +26,7 @@ from tamp.algorithms.explain import explain_failure
 from tamp.algorithms.incremental import evaluate_single_calls
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import predicate_polarity
-from tamp.algorithms.runtime import SolveTimeout, StreamRuntime, time_limit
+from tamp.algorithms.runtime import BrokenStreams, SolveTimeout, StreamRuntime, time_limit
 from tamp.algorithms.skeletons import Skeleton, SkeletonQueue, skeleton_of
 from tamp.algorithms.task import TaskOutcome, build_problem, plan_certificate, plan_steps, relied_atoms, search_task
 from tamp.planners import Budget, SearchStatus
@@ -99,6 +99,9 @@ class Optimistic:
                 and self.runtime.total_calls < self.settings.max_stream_calls)
 
     def out_of_budget(self) -> str | None:
+        broken = self.runtime.broken()
+        if broken:
+            raise BrokenStreams(broken)
         if self.iterations >= self.settings.max_iterations:
             return "iterations"
         if time.perf_counter() >= self.deadline:
@@ -243,6 +246,8 @@ def solve_focused(problem: TampProblem, settings: Settings) -> Solution:
             return _adaptive(state)
     except SolveTimeout:
         return state.no_plan(Status.TIMEOUT, "out of budget (time, stopped mid-step); " + explain_failure(state))
+    except BrokenStreams as broken:
+        return state.no_plan(Status.FAILED, f"stopped: {broken}; " + explain_failure(state))
     except KeyboardInterrupt:
         return state.no_plan(Status.INTERRUPTED, "interrupted (Ctrl-C); no plan was found before")
     finally:

@@ -76,6 +76,9 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
         nonlocal iteration, search_calls, expanded, last_unreachable
         evaluate_single_calls(runtime, budget_ok)
         while True:
+            broken = runtime.broken()
+            if broken:
+                return Solution(Status.FAILED, None, None, stats(), f"stopped: {broken}")
             if iteration >= settings.max_iterations:
                 return out_of_budget("iterations")
             if time.perf_counter() >= deadline:

@@ -28,6 +28,9 @@ log = logging.getLogger("tamp.streams")
 
 Decl = StreamDecl | FunctionDecl | PredicateDecl
 
+#: a stream that raised or timed out on this many calls and never succeeded stops the solve
+BROKEN_AFTER = 10
+
 
 @dataclass
 class StreamStats:
@@ -89,6 +92,10 @@ def substitute(atoms: tuple[Atom, ...], b: dict[str, str]) -> list[GroundFact]:
 class StreamTimeout(BaseException):
     """Raised inside a stream call that ran past its time limit (a BaseException, so that the
     user's own ``except Exception`` cannot swallow it)."""
+
+
+class BrokenStreams(Exception):
+    """A stream raised on every one of many calls: the solve stops with status 'failed'."""
 
 
 class SolveTimeout(BaseException):
@@ -385,6 +392,13 @@ class StreamRuntime:
         """One line per stream that raised or timed out: how often, and the last message."""
         return [f"{name} raised or timed out in {s.errors} of {s.calls} call(s); last: {s.last_error}"
                 for name, s in self.stats.items() if s.errors]
+
+    def broken(self) -> str | None:
+        """A message if some stream raised or timed out on each of its first
+        :data:`BROKEN_AFTER` calls and never succeeded (a bug in it, not bad luck), else None."""
+        bad = [f"{name} raised on all {s.calls} of its calls; last: {s.last_error}"
+               for name, s in self.stats.items() if s.errors >= BROKEN_AFTER and s.successes == 0]
+        return "; ".join(bad) or None
 
     def stream_stats(self) -> dict[str, dict[str, float]]:
         return {name: s.as_dict() for name, s in self.stats.items()}

@@ -100,17 +100,27 @@ def test_same_seed_same_plan(algorithm: str, name: str) -> None:
 
 
 @pytest.mark.parametrize("name", sorted(GOALS))
-def test_forall_form_plans_like_the_derived_form(name: str) -> None:
+def test_forall_form_plans_like_the_derived_form(name: str, tmp_path) -> None:
     """domain_forall.pddl says "no collision" with forall/imply, domain.pddl with a derived
     UnsafePose: both compile to the same task, so the same seed gives the same plan and calls."""
     derived = load(DOMAIN, name=name, seed=2)
     forall = load(domain=DOMAIN / "domain_forall.pddl", stream=DOMAIN / "stream.pddl",
                   problem=DOMAIN / "problem.py", name=name, seed=2)
+    # and a third way: the derived predicate's body written inline as (not (exists ...))
+    text = (DOMAIN / "domain_forall.pddl").read_text()
+    start = text.index("(forall (?b2 - block ?p2)")
+    end = text.index("(CFree ?b ?p ?b2 ?p2))))", start) + len("(CFree ?b ?p ?b2 ?p2))))")
+    inline = text[:start] + ("(not (exists (?b2 - block ?p2) (and (Pose ?b2 ?p2) (AtPose ?b2 ?p2) "
+                             "(not (CFree ?b ?p ?b2 ?p2))))))") + text[end:]
+    (tmp_path / "domain.pddl").write_text(inline)
+    not_exists = load(domain=tmp_path / "domain.pddl", stream=DOMAIN / "stream.pddl",
+                      problem=DOMAIN / "problem.py", name=name, seed=2)
     a = solve(derived, seed=2, max_time=60)
     b = solve(forall, seed=2, max_time=60)
-    assert a.status is b.status is Status.SOLVED, (a.message, b.message)
-    assert [str(s) for s in a.plan] == [str(s) for s in b.plan]
-    assert a.stats["stream_calls"] == b.stats["stream_calls"]
+    c = solve(not_exists, seed=2, max_time=60)
+    assert a.status is b.status is c.status is Status.SOLVED, (a.message, b.message, c.message)
+    assert [str(s) for s in a.plan] == [str(s) for s in b.plan] == [str(s) for s in c.plan]
+    assert a.stats["stream_calls"] == b.stats["stream_calls"] == c.stats["stream_calls"]
     poses, held = simulate(b.plan, init_poses(name), MODULE["WIDTHS"], MODULE["START"])
     assert held is None
     for block, region in GOALS[name].items():
