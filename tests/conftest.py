@@ -2,13 +2,18 @@
 from __future__ import annotations
 
 import csv
+import os
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = Path(__file__).resolve().parent / "data"
-BENCHMARKS = ROOT.parent / "shared" / "benchmarks"
+#: the team's shared folder (benchmarks, PDDLStream's example files): beside the checkout, or
+#: wherever TAMP_SHARED says; tests that need it are skipped when it is absent
+SHARED = Path(os.environ.get("TAMP_SHARED", ROOT.parent / "shared"))
+BENCHMARKS = SHARED / "benchmarks"
+PDDLSTREAM = SHARED / "pddlstream"
 
 
 def benchmark_tasks() -> list[dict[str, str]]:

@@ -17,9 +17,10 @@ from tamp.solution import PlanStep
 from tamp.status import Status
 
 from .continuous_tamp_sim import PlanError, inside, simulate
+from tests.conftest import PDDLSTREAM as SHARED_PDDLSTREAM
 
 HERE = Path(__file__).resolve().parent
-PDDLSTREAM = HERE.parents[2] / "shared" / "pddlstream" / "continuous_tamp"
+PDDLSTREAM = SHARED_PDDLSTREAM / "continuous_tamp"
 PROBLEM = HERE / "continuous_tamp" / "problem.py"
 pytestmark = pytest.mark.skipif(not (PDDLSTREAM / "domain.pddl").exists(), reason="shared/pddlstream not present")
 

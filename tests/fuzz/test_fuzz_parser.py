@@ -10,9 +10,10 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from tamp.errors import PDDLError, TampError
 from tamp.pddl import parse_domain, parse_problem
 from tamp.pddl.stream_parser import parse_streams
+from tests.conftest import BENCHMARKS
 
 ROOT = Path(__file__).resolve().parents[2]
-BENCH = ROOT.parent / "shared" / "benchmarks"
+BENCH = BENCHMARKS
 SOURCES = [p for p in [BENCH / "blocks" / "domain.pddl", BENCH / "airport-adl" / "domain.pddl",
                        BENCH / "psr-middle" / "domain.pddl", BENCH / "elevators-opt08" / "p01-domain.pddl",
                        ROOT / "domains" / "blocks2d" / "domain.pddl"] if p.exists()]

@@ -13,9 +13,10 @@ from tamp.loading import load
 from tamp.pddl import parse_domain
 from tamp.pddl.problem_parser import parse_problem
 from tamp.status import Status
+from tests.conftest import PDDLSTREAM as SHARED_PDDLSTREAM
 
 ROOT = Path(__file__).resolve().parents[2]
-PDDLSTREAM = ROOT.parent / "shared" / "pddlstream" / "continuous_tamp"
+PDDLSTREAM = SHARED_PDDLSTREAM / "continuous_tamp"
 
 
 def semantics(task, within: set[str] | None = None):
