@@ -92,8 +92,9 @@ def all_errors(parse: Callable[[str], Any], text: str) -> tuple[list[TampError],
     return ordered(), None
 
 
-def check_files(roles: dict[str, Path]) -> CheckReport:
-    """Check a domain, its stream file, and a PDDL problem or a problem.py."""
+def check_files(roles: dict[str, Path], strict_pddl: bool = False) -> CheckReport:
+    """Check a domain, its stream file, and a PDDL problem or a problem.py (each optional but the
+    domain); warnings (leniencies PDDLStream shares) are listed apart, errors with ``strict_pddl``."""
     from tamp.loading import load, read_text
     from tamp.pddl import parse_domain
     from tamp.pddl.problem_parser import parse_problem
@@ -101,8 +102,11 @@ def check_files(roles: dict[str, Path]) -> CheckReport:
 
     report = CheckReport()
     dpath = roles["domain"]
-    errors, domain = all_errors(lambda t: parse_domain(t, str(dpath)), read_text(dpath, "domain file"))
+    errors, domain = all_errors(lambda t: parse_domain(t, str(dpath), strict=strict_pddl),
+                                read_text(dpath, "domain file"))
     report.errors += errors
+    if domain is not None:
+        report.warnings += domain.warnings
     if domain is not None and not errors:
         report.summary.append(f"{dpath}: domain {domain.name}: {len(domain.actions)} action(s), "
                               f"{len(domain.axioms)} derived predicate rule(s), {len(domain.predicates)} predicate(s)")
@@ -110,7 +114,8 @@ def check_files(roles: dict[str, Path]) -> CheckReport:
         return report
     spath = roles.get("stream")
     if spath is not None:
-        serrors, spec = all_errors(lambda t: parse_streams(t, domain, str(spath)), read_text(spath, "stream file"))
+        serrors, spec = all_errors(lambda t: parse_streams(t, domain, str(spath), strict=strict_pddl),
+                                   read_text(spath, "stream file"))
         report.errors += serrors
         if spec is not None:
             report.warnings += spec.warnings
@@ -128,7 +133,8 @@ def check_files(roles: dict[str, Path]) -> CheckReport:
                                   f"{len(problem.init)} initial fact(s)")
     elif "python" in roles and not report.errors:
         try:
-            tp = load(domain=dpath, stream=spath, problem=roles["python"])
+            tp = load(domain=dpath, stream=spath, problem=roles["python"], strict_pddl=strict_pddl)
+            report.warnings += [w for w in tp.warnings if w not in report.warnings]
             report.summary.append(f"{roles['python']}: {len(tp.init)} initial fact(s), "
                                   f"{len(tp.implementations)} implementation(s)")
         except TampError as err:

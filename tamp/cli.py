@@ -57,6 +57,8 @@ def build_parser() -> argparse.ArgumentParser:
     solve.add_argument("--max-facts", type=positive_float, default=math.inf, help="budget on known facts")
     solve.add_argument("--max-instances", type=positive_float, default=math.inf, help="budget on stream instances")
     solve.add_argument("--strict", action="store_true", help="a stream that raises stops the solve with an error")
+    solve.add_argument("--strict-pddl", action="store_true",
+                       help="what PDDLStream accepts leniently (each a warning) is an error")
     solve.add_argument("--search", default=DEFAULT_SEARCH, choices=sorted(SEARCHES), help="search algorithm")
     solve.add_argument("--heuristic", default=DEFAULT_HEURISTIC, choices=sorted(HEURISTICS), help="heuristic")
     solve.add_argument("--weight", type=positive_float, default=None, help="heuristic weight w (inf for greedy)")
@@ -78,7 +80,10 @@ def build_parser() -> argparse.ArgumentParser:
                            description="Parse and validate a domain, stream file and problem (DIR or the files) "
                                        "without solving. Every error is reported with file:line:col; the exit code "
                                        "is 2 if there is any.")
-    check.add_argument("files", nargs="*", help="DIR, or the files (.pddl and problem.py) in any order")
+    check.add_argument("files", nargs="*", help="DIR, or the files (.pddl and problem.py) in any order; "
+                                                "a lone domain, or a domain and a stream file, will do")
+    check.add_argument("--strict-pddl", action="store_true",
+                       help="what PDDLStream accepts leniently (each a warning) is an error")
     check.add_argument("-v", "--verbose", action="count", default=0)
     check.add_argument("-q", "--quiet", action="store_true")
     bench.add_argument("folders", nargs="*", help="domain folders (default: every folder in domains/ with a problem.py)")
@@ -222,8 +227,8 @@ def cmd_solve(args: argparse.Namespace) -> int:
         from tamp.loading import load
 
         problem = load(domain=roles["domain"], stream=roles.get("stream"), problem=roles["python"],
-                       name=args.problem, seed=args.seed)
-        for warning in problem.streams.warnings:
+                       name=args.problem, seed=args.seed, strict_pddl=args.strict_pddl)
+        for warning in problem.warnings:
             log.warning("%s", warning.format())
         settings = Settings(algorithm=args.algorithm or Settings().algorithm, search=args.search,
                             heuristic=args.heuristic, weight=args.weight, max_time=args.max_time,
@@ -271,7 +276,7 @@ def cmd_solve(args: argparse.Namespace) -> int:
 def cmd_check(args: argparse.Namespace) -> int:
     from tamp.check import check_files
 
-    report = check_files(resolve_files(args.files, need_problem=False))
+    report = check_files(resolve_files(args.files, need_problem=False), strict_pddl=args.strict_pddl)
     for warning in report.warnings:
         print(warning.format(), file=sys.stderr)
     for err in report.errors:

@@ -62,11 +62,12 @@ def run_problem_module(path: Path) -> dict[str, Any]:
 
 def load(directory: str | Path | None = None, *, domain: str | Path | None = None,
          stream: str | Path | None = None, problem: str | Path | None = None,
-         name: str | None = None, seed: int | None = None) -> TampProblem:
+         name: str | None = None, seed: int | None = None, strict_pddl: bool = False) -> TampProblem:
     """Load a TAMP problem from ``directory`` (or from explicit file paths).
 
     ``seed`` seeds ``random`` and NumPy before problem.py runs. ``name`` picks
-    an entry of problem.py's ``problems`` dict.
+    an entry of problem.py's ``problems`` dict. What PDDLStream accepts leniently is accepted
+    with a warning (``problem.warnings``); ``strict_pddl`` makes each such leniency an error.
     """
     folder = Path(directory) if directory is not None else None
     domain_path = Path(domain) if domain else (folder / "domain.pddl" if folder else None)
@@ -76,9 +77,9 @@ def load(directory: str | Path | None = None, *, domain: str | Path | None = Non
         raise TampError("need a folder, or the domain and problem.py paths")
     if folder is not None and not folder.is_dir():
         raise TampError(f"not a directory: {folder}")
-    d = parse_domain(read_text(domain_path, "domain file"), str(domain_path))
+    d = parse_domain(read_text(domain_path, "domain file"), str(domain_path), strict=strict_pddl)
     if stream_path is not None and stream_path.exists():
-        spec = parse_streams(read_text(stream_path, "stream file"), d, str(stream_path))
+        spec = parse_streams(read_text(stream_path, "stream file"), d, str(stream_path), strict=strict_pddl)
         d = spec.extend(d)
     elif stream:
         raise TampError(f"stream file not found: {stream_path}")
@@ -114,7 +115,7 @@ def load(directory: str | Path | None = None, *, domain: str | Path | None = Non
         raise ProblemDefinitionError(f"{source}: problem.py must define {', '.join(missing)} at module level",
                                      expected="init = [...], goal = (...), streams = {...} (or problems = {...} and default = \"NAME\")")
     problem = make_problem(d, spec, chosen["init"], chosen["goal"], chosen["streams"], chosen.get("objects", {}),
-                           name or problem_path.parent.name, source)
+                           name or problem_path.parent.name, source, strict=strict_pddl)
     hooks = {k: chosen[k] for k in HOOKS if callable(chosen.get(k))}
     return replace(problem, hooks=hooks) if hooks else problem
 

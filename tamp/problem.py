@@ -6,11 +6,14 @@ made, so that a solve starts from a consistent problem.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import difflib
+from dataclasses import dataclass, field, replace
 from typing import Any, Callable, Mapping, Sequence
 
-from tamp.errors import ProblemDefinitionError
+from tamp.errors import Diagnostic, ProblemDefinitionError
 from tamp.pddl import Domain, parse_domain
+from tamp.pddl.formulas import TypedVar
+from tamp.pddl.model import Predicate
 from tamp.pddl.stream_parser import StreamSpec, parse_streams
 
 Fact = tuple[Any, ...]
@@ -33,6 +36,12 @@ class TampProblem:
     hooks: Mapping[str, Callable[..., Any]] = field(default_factory=dict)
     """Optional functions from problem.py: ``check(plan) -> list[str]`` replays a plan and returns
     the problems found; ``render(plan, path) -> str`` draws it; ``statistics() -> dict``."""
+    init_warnings: tuple[Diagnostic, ...] = ()
+
+    @property
+    def warnings(self) -> tuple[Diagnostic, ...]:
+        """Every leniency of the domain, the stream file and problem.py, each with its location."""
+        return tuple(self.domain.warnings) + tuple(self.streams.warnings) + self.init_warnings
 
     @staticmethod
     def from_python(domain_pddl: str, stream_pddl: str, init: Sequence[Fact], goal: Any,
@@ -50,11 +59,16 @@ def empty_spec() -> StreamSpec:
 
 
 def make_problem(domain: Domain, spec: StreamSpec, init: Any, goal: Any, streams: Any,
-                 objects: Any, name: str, source: str) -> TampProblem:
-    """Check ``init``, ``goal``, ``streams`` and ``objects`` against the declarations."""
+                 objects: Any, name: str, source: str, strict: bool = False) -> TampProblem:
+    """Check ``init``, ``goal``, ``streams`` and ``objects`` against the declarations.
+
+    An initial fact of a predicate that nothing declares is accepted as a static predicate with a
+    warning, as PDDLStream accepts it (an error with ``strict``)."""
     where = f"{source}: "
     if not isinstance(init, (list, tuple)):
         raise ProblemDefinitionError(f"{where}'init' must be a list of fact tuples, got {type(init).__name__}")
+    domain, init_warnings = declare_init_predicates(domain, init, where, strict)
+    refuse_unevaluable(domain, spec, where)
     facts = []
     for i, fact in enumerate(init):
         facts.append(check_fact(domain, fact, f"{where}init[{i}]", allow_function=True))
@@ -89,7 +103,68 @@ def make_problem(domain: Domain, spec: StreamSpec, init: Any, goal: Any, streams
             raise ProblemDefinitionError(f"{where}objects: type '{tname}' of '{sym}' is not declared in the domain",
                                          expected="a type from the domain's :types")
         types[sym.lower()] = tname.lower()
-    return TampProblem(domain, spec, tuple(facts), goal, impls, types, name, source)
+    return TampProblem(domain, spec, tuple(facts), goal, impls, types, name, source, init_warnings=init_warnings)
+
+
+def declare_init_predicates(domain: Domain, init: Any, where: str, strict: bool) -> tuple[Domain, tuple[Diagnostic, ...]]:
+    """``domain`` with a static predicate for each undeclared predicate of an initial fact."""
+    added: dict[str, int] = {}
+    warnings = []
+    for i, fact in enumerate(init):
+        if not isinstance(fact, tuple) or not fact or not isinstance(fact[0], str) or fact[0] == "=":
+            continue
+        head = fact[0].lower()
+        if head in domain.predicates or head in added:
+            continue
+        if strict:
+            raise ProblemDefinitionError(f"{where}init[{i}]: predicate '{fact[0]}' is not declared in the domain",
+                                         expected="one of " + ", ".join(sorted(domain.predicates)))
+        added[head] = len(fact) - 1
+        near = difflib.get_close_matches(head, list(domain.predicates), n=1)
+        hint = f"; did you mean '{near[0]}'?" if near else ""
+        warnings.append(Diagnostic(f"{where}init[{i}]: predicate '{fact[0]}' is not declared in the domain; "
+                                   f"it is a static predicate (accepted, as PDDLStream does){hint}"))
+    if not added:
+        return domain, ()
+    predicates = dict(domain.predicates)
+    for head, arity in added.items():
+        predicates[head] = Predicate(head, tuple(TypedVar(f"?x{j}") for j in range(arity)))
+    return replace(domain, predicates=predicates), tuple(warnings)
+
+
+def refuse_unevaluable(domain: Domain, spec: StreamSpec, where: str) -> None:
+    """A predicate or function declared with no domain can never be evaluated: refuse the problem
+    if the domain's conditions or costs use it (its facts would silently never hold)."""
+    if not spec.unevaluable:
+        return
+    from tamp.algorithms.polarity import predicate_polarity
+
+    used = set(predicate_polarity(domain)) | cost_functions(domain)
+    for name in spec.unevaluable:
+        if name in used:
+            raise ProblemDefinitionError(
+                f"{where}'{name}' is declared in {spec.filename} with no domain, so it can never be evaluated, "
+                "but the domain uses it", expected=f"a domain for '{name}' in {spec.filename}: "
+                                                   f"(:predicate ({name} ?x ...) (and (Type ?x) ...))")
+
+
+def cost_functions(domain: Domain) -> set[str]:
+    """The functions that actions' ``increase`` effects use."""
+    from tamp.pddl.formulas import AndEffect, ForAllEffect, Increase, When
+    out: set[str] = set()
+
+    def walk(e: Any) -> None:
+        if isinstance(e, AndEffect):
+            for p in e.parts:
+                walk(p)
+        elif isinstance(e, (When, ForAllEffect)):
+            walk(e.effect)
+        elif isinstance(e, Increase) and not isinstance(e.amount, (int, float)):
+            out.add(e.amount.predicate)
+
+    for a in domain.actions:
+        walk(a.effect)
+    return out
 
 
 def check_fact(domain: Domain, fact: Any, where: str, allow_function: bool = False, in_goal: bool = False) -> Fact:

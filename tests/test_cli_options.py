@@ -44,9 +44,13 @@ def test_check_reports_every_error_with_its_location(tmp_path) -> None:
         f"{domain}:20:12: error: expected a variable or object name",
         f"{domain}:29:44: error: unknown variable '?q3'",
         f"{domain}:33:24: error: wrong arity: 'Kin' takes 4 argument(s), got 3",
-        f"{stream}:12:17: error: undeclared predicate 'Grap'",
     ]
-    assert "tamp check: 4 error(s)" in r.stderr and "Traceback" not in r.stderr
+    # an undeclared predicate in a stream file is a static predicate for PDDLStream: a warning, with a hint
+    assert (f"{stream}:12:17: warning: predicate 'Grap' is not declared in the domain; it is a static "
+            "predicate; did you mean 'grasp'?") in r.stderr
+    assert "tamp check: 3 error(s)" in r.stderr and "Traceback" not in r.stderr
+    strict = tamp("check", "--strict-pddl", str(folder))
+    assert f"{stream}:12:17: error: predicate 'Grap' is not declared in the domain" in strict.stderr
 
 
 def test_check_passes_good_problems_and_solves_nothing() -> None:

@@ -41,6 +41,10 @@ from tamp.status import Status
 
 log = logging.getLogger("tamp.focused")
 
+
+class OutOfBudget(Exception):
+    """The budget ran out while new values were being evaluated: the solve ends with 'timeout'."""
+
 #: optimistic searches in a row without a plan before one incremental level is sampled
 FRUITLESS_LIMITS = 4
 ATTEMPTS_PER_ROUND = 1  # binding attempts each queued skeleton gets per optimistic search, at least
@@ -87,7 +91,7 @@ class Optimistic:
     def eager(self, inst: Any) -> bool:
         """Evaluate functions and tests used under a negation on every value (closed world stays sound);
         tests used only positively stay lazy: a plan needs them true, so they are checked per skeleton."""
-        if inst.kind == "function":
+        if inst.kind == "function" or getattr(inst.decl, "rule", False):  # rules cost nothing
             return True
         decl = inst.decl
         certified = [decl.name] if inst.kind == "predicate" else [a.predicate for a in decl.certified]
@@ -150,7 +154,10 @@ class Optimistic:
         return outcome, closure
 
     def evaluate(self) -> None:
-        evaluate_single_calls(self.runtime, self.budget_ok, self.eager)
+        """Functions, rules and tests used under a negation on every new value; raises
+        :class:`OutOfBudget` if the budget runs out first (a search could then meet a cost with no value)."""
+        if not evaluate_single_calls(self.runtime, self.budget_ok, self.eager):
+            raise OutOfBudget()
 
     def real_plan(self) -> Solution | None:
         """A plan over real values only, or None.
@@ -246,6 +253,9 @@ def solve_focused(problem: TampProblem, settings: Settings) -> Solution:
             return _adaptive(state)
     except SolveTimeout:
         return state.no_plan(Status.TIMEOUT, "out of budget (time, stopped mid-step); " + explain_failure(state))
+    except OutOfBudget:
+        why = state.out_of_budget() or "time"
+        return state.no_plan(Status.TIMEOUT, f"out of budget ({why}); " + explain_failure(state))
     except BrokenStreams as broken:
         return state.no_plan(Status.FAILED, f"stopped: {broken}; " + explain_failure(state))
     except KeyboardInterrupt:

@@ -27,10 +27,11 @@ log = logging.getLogger("tamp.incremental")
 SINGLE_CALL = ("test", "predicate", "function")
 
 
-def evaluate_single_calls(runtime: StreamRuntime, budget_ok, eager=None) -> None:  # type: ignore[no-untyped-def]
+def evaluate_single_calls(runtime: StreamRuntime, budget_ok, eager=None) -> bool:  # type: ignore[no-untyped-def]
     """Tests, predicates and functions on every instance, until no new instance appears.
 
-    ``eager``, if given, keeps only the instances it accepts (the others stay lazy).
+    ``eager``, if given, keeps only the instances it accepts (the others stay lazy). Returns False
+    if the budget ran out first: then a search could meet a cost with no value, so do not search.
     """
     def wanted(decl) -> bool:  # type: ignore[no-untyped-def]
         if decl_kind(decl) not in SINGLE_CALL:
@@ -41,10 +42,10 @@ def evaluate_single_calls(runtime: StreamRuntime, budget_ok, eager=None) -> None
         runtime.instantiate(wanted)
         todo = [i for i in runtime.pending(SINGLE_CALL) if eager is None or eager(i)]
         if not todo:
-            return
+            return True
         for inst in todo:
             if not budget_ok():
-                return
+                return False
             runtime.call(inst)
 
 
@@ -74,7 +75,8 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
 
     def _levels() -> Solution:
         nonlocal iteration, search_calls, expanded, last_unreachable
-        evaluate_single_calls(runtime, budget_ok)
+        if not evaluate_single_calls(runtime, budget_ok):
+            return out_of_budget("time" if time.perf_counter() >= deadline else "stream calls")
         while True:
             broken = runtime.broken()
             if broken:
@@ -97,7 +99,8 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
                 if not budget_ok():
                     break
                 runtime.call(inst)
-            evaluate_single_calls(runtime, budget_ok)
+            if not evaluate_single_calls(runtime, budget_ok):
+                return out_of_budget("time" if time.perf_counter() >= deadline else "stream calls")
             # (2) search what is known
             budget = Budget(max_time=max(0.0, deadline - time.perf_counter()))
             with runtime.timers.phase("ground"):

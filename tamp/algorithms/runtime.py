@@ -244,6 +244,10 @@ class StreamRuntime:
     # -- calls ----------------------------------------------------------------
     def call(self, inst: Instance) -> list[GroundFact]:
         """Call ``inst`` once; returns the new facts it certifies (empty on failure)."""
+        if isinstance(inst.decl, StreamDecl) and inst.decl.rule:  # a rule: no callable, always true
+            inst.exhausted = inst.truth = True
+            return [f for f in substitute(inst.decl.certified, dict(zip(inst.decl.inputs, inst.inputs)))
+                    if self.facts.add(f)]
         fn: Callable[..., Any] = self.problem.implementations[inst.decl.name]
         args = [self.table.value(n) for n in inst.inputs]
         stats = self.stats[inst.decl.name]

@@ -1,8 +1,8 @@
 """Parse a PDDL domain into a :class:`~tamp.pddl.model.Domain`."""
 from __future__ import annotations
 
-from tamp.errors import PDDLError, UnsupportedFeatureError
-from tamp.pddl.formulas import AndEffect, Truth, TypedVar
+from tamp.errors import Diagnostic, PDDLError, UnsupportedFeatureError
+from tamp.pddl.formulas import AndEffect, Exists, Truth, TypedVar, free_variables
 from tamp.pddl.model import Action, Axiom, Domain, Function, Predicate, TypeHierarchy
 from tamp.pddl.sexpr import Atom as SAtom, SExpr, SList, parse_sexprs, short
 from tamp.pddl.syntax import (
@@ -32,9 +32,21 @@ def split_define(exprs: list[SExpr], kind: str, filename: str) -> tuple[str, SLi
     return expect_name(top[1][1], f"a {kind} name"), top
 
 
-def parse_domain(text: str, filename: str = "<domain>") -> Domain:
-    """Parse domain text; errors name ``filename:line:col``."""
+def parse_domain(text: str, filename: str = "<domain>", strict: bool = False) -> Domain:
+    """Parse domain text; errors name ``filename:line:col``.
+
+    What PDDLStream accepts is accepted with a warning (``Domain.warnings``): a predicate declared
+    twice with the same arity, a cost function used in ``increase`` but not declared, a derived
+    predicate missing from ``:predicates``. With ``strict`` they are errors."""
     name, top = split_define(parse_sexprs(text, filename), "domain", filename)
+    warnings: list[Diagnostic] = []
+
+    def lenient(message: str, tok: SExpr, expected: str) -> bool:
+        if strict:
+            raise fail(message, tok, expected=expected)
+        warnings.append(Diagnostic(message + " (accepted, as PDDLStream does)", tok.loc))
+        return True
+
     requirements: set[str] = set()
     parents: dict[str, tuple[str, ...]] = {}
     constants: dict[str, str] = {}
@@ -92,10 +104,14 @@ def parse_domain(text: str, filename: str = "<domain>") -> Domain:
                 pname = expect_name(pl[0], "a predicate name") if len(pl) else None
                 if pname is None:
                     raise fail("empty predicate declaration", pl, expected="(name ?x ...)")
-                if pname in predicates:
-                    raise fail(f"predicate '{pname}' declared twice", pl[0], expected="a new predicate name")
                 params = tuple(TypedVar(n, t) for n, t, _ in
                                parse_typed_list(SList(pl.items[1:], pl.loc), True, "variable", declared.__contains__))
+                if pname in predicates:
+                    if predicates[pname].arity != len(params):  # which one is meant? an error, always
+                        raise fail(f"predicate '{pname}' declared twice, with {predicates[pname].arity} and "
+                                   f"{len(params)} argument(s)", pl[0], expected="a new predicate name")
+                    lenient(f"predicate '{pname}' declared twice", pl[0], expected="a new predicate name")
+                    continue
                 predicates[pname] = Predicate(pname, params)
         elif key == ":functions":
             items = list(body)
@@ -128,14 +144,40 @@ def parse_domain(text: str, filename: str = "<domain>") -> Domain:
         types=lambda t: t in types,
         functions={n: len(f.params) for n, f in functions.items()},
     )
+
+    in_axiom: list[bool] = [False]
+
+    def undeclared(kind: str, what: str, arity: int, tok: SExpr) -> bool:
+        if kind == "variable":  # free in a derived predicate's body: existential, as in FD's translator
+            return in_axiom[0] and lenient(f"variable '{what}' is not bound in this derived predicate",
+                                           tok, expected="a parameter of the derived predicate or quantifier")
+        if kind != "function":
+            return False  # an undeclared predicate in the domain is most likely a typo: an error
+        lenient(f"cost function '{what}' is not declared in :functions", tok,
+                expected="a function declared in :functions")
+        functions[what] = Function(what, tuple(TypedVar(f"?x{i}") for i in range(arity)))
+        return True
+
+    reader.lenient = undeclared
+    for aexpr in axiom_exprs:  # derived predicates missing from :predicates (PDDLStream declares them)
+        head = aexpr[1] if len(aexpr) == 3 and isinstance(aexpr[1], SList) and len(aexpr[1]) else None
+        hname = head_name(head) if head is not None else None
+        if hname is not None and hname not in predicates and not hname.startswith((":", "?")):
+            lenient(f"derived predicate '{short(head)}' is not declared in :predicates", head,
+                    expected="a predicate declared in :predicates")
+            predicates[hname] = Predicate(hname, tuple(TypedVar(n, t) for n, t, _ in parse_typed_list(
+                SList(head.items[1:], head.loc), True, "variable", declared.__contains__)))
+            reader.predicates[hname] = predicates[hname].arity
     actions = tuple(parse_action(a, reader) for a in action_exprs)
     names = [a.name for a in actions]
     for a, expr in zip(actions, action_exprs):
         if names.count(a.name) > 1:
             raise fail(f"action '{a.name}' defined twice", expr[1], expected="a unique action name")
+    in_axiom[0] = True
     axioms = tuple(parse_axiom(a, reader, predicates) for a in axiom_exprs)
+    in_axiom[0] = False
     return Domain(name, frozenset(requirements), types, constants, predicates, functions,
-                  actions, axioms, filename)
+                  actions, axioms, filename, tuple(warnings))
 
 
 def parse_action(expr: SList, reader: FormulaReader) -> Action:
@@ -172,4 +214,7 @@ def parse_axiom(expr: SList, reader: FormulaReader, predicates: dict[str, Predic
         params = tuple(p if p.types != ("object",) else TypedVar(p.name, predicates[hname].params[i].types)
                        for i, p in enumerate(params))
     body = reader.condition(expr[2], {p.name for p in params})
+    free = sorted(free_variables(body) - {p.name for p in params})
+    if free:  # accepted leniently (a warning was given): they are existentially quantified
+        body = Exists(tuple(TypedVar(v) for v in free), body)
     return Axiom(hname, params, body)

@@ -4,6 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Mapping
 
+from tamp.errors import Diagnostic
 from tamp.pddl.formulas import Atom, Effect, Formula, TypedVar
 
 
@@ -75,6 +76,8 @@ class Domain:
     actions: tuple[Action, ...]
     axioms: tuple[Axiom, ...]
     filename: str = "<domain>"
+    warnings: tuple[Diagnostic, ...] = field(default=(), compare=False)
+    """What was accepted leniently, as PDDLStream accepts it (each with its location)."""
 
     @property
     def derived(self) -> frozenset[str]:

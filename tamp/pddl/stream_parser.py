@@ -10,12 +10,13 @@
 """
 from __future__ import annotations
 
+import difflib
 from dataclasses import dataclass, replace
 
 from tamp.errors import Diagnostic, SourceLocation
 from tamp.pddl.domain_parser import split_define
 from tamp.pddl.formulas import And, AndEffect, Atom, ForAllEffect, Formula, Literal, Truth, When
-from tamp.pddl.model import Domain, Function
+from tamp.pddl.model import Domain, Function, Predicate
 from tamp.pddl.formulas import TypedVar
 from tamp.pddl.sexpr import Atom as SAtom, SExpr, SList, parse_sexprs, short
 from tamp.pddl.syntax import FormulaReader, expect_list, fail, head_name, keyword_fields, parse_typed_list
@@ -32,6 +33,10 @@ class StreamDecl:
     certified: tuple[Atom, ...]
     loc: SourceLocation | None = None
     input_types: tuple[tuple[str, ...], ...] = ()
+    fluents: tuple[str, ...] = ()
+    """``:fluents``: predicates of the state the callable also receives (``fluents=[...]``)."""
+    rule: bool = False
+    """A ``:rule``: no callable; the certified facts hold wherever the domain does."""
 
     @property
     def params(self) -> tuple[str, ...]:
@@ -78,23 +83,37 @@ class StreamSpec:
     """What was accepted leniently, as PDDLStream would (each with its location)."""
     extra_functions: tuple[str, ...] = ()
     """``:function`` names that the domain's ``:functions`` does not list (added by :meth:`extend`)."""
+    extra_predicates: tuple[tuple[str, int], ...] = ()
+    """Predicates this file uses that the domain does not declare: static ones (see :meth:`extend`)."""
+    unevaluable: tuple[str, ...] = ()
+    """Functions and predicates declared with no domain: never evaluated (a solve needing them is refused)."""
 
     def extend(self, domain: Domain) -> Domain:
-        """``domain`` with the functions this file declares and the domain does not."""
-        if not self.extra_functions:
+        """``domain`` with the functions and (static) predicates this file declares and the domain does not."""
+        if not self.extra_functions and not self.extra_predicates:
             return domain
         functions = dict(domain.functions)
         for f in self.functions:
             if f.name in self.extra_functions:
                 functions[f.name] = Function(f.name, tuple(TypedVar(p, t) for p, t in zip(f.params, f.param_types)))
-        return replace(domain, functions=functions)
+        predicates = dict(domain.predicates)
+        for name, arity in self.extra_predicates:
+            predicates.setdefault(name, Predicate(name, tuple(TypedVar(f"?x{i}") for i in range(arity))))
+        return replace(domain, functions=functions, predicates=predicates)
 
     def names(self) -> list[str]:
-        """Every declared name, in file order."""
-        return [s.name for s in self.streams] + [f.name for f in self.functions] + [p.name for p in self.predicates]
+        """Every name that needs a callable, in file order (rules have none)."""
+        return ([s.name for s in self.streams if not s.rule] + [f.name for f in self.functions]
+                + [p.name for p in self.predicates])
 
 
-STREAM_KEYS = (":inputs", ":domain", ":outputs", ":certified")
+STREAM_KEYS = (":inputs", ":domain", ":fluents", ":outputs", ":certified")
+RULE_KEYS = (":inputs", ":domain", ":certified")
+#: PDDLStream declarations tamp does not support, refused by name
+UNSUPPORTED_DECLARATIONS = {
+    ":optimizer": "PDDLStream optimizers (:optimizer with :variable, :constraint, :objective) are not supported",
+    ":wild-stream": "wild streams (streams that certify facts beyond their :certified) are not supported",
+}
 
 
 def conjunction(f: Formula, expr: SExpr, what: str) -> tuple[Atom, ...]:
@@ -132,6 +151,7 @@ def parse_streams(text: str, domain: Domain, filename: str = "<stream>", strict:
     funcs = {n: len(f.params) for n, f in domain.functions.items()}
     reader = FormulaReader(preds, objects=lambda o: o in domain.constants,
                            types=domain.types.__contains__, functions=funcs)
+    extra_predicates: list[tuple[str, int]] = []
     effect_preds = effect_predicates(domain)
     streams: list[StreamDecl] = []
     functions: list[FunctionDecl] = []
@@ -145,20 +165,47 @@ def parse_streams(text: str, domain: Domain, filename: str = "<stream>", strict:
             raise fail(message, tok, expected=expected)
         warnings.append(Diagnostic(message + " (accepted, as PDDLStream does)", tok.loc))
 
+    def undeclared(kind: str, name: str, arity: int, tok: SExpr) -> bool:
+        if kind == "empty":
+            lenient(f"stream '{name}' has no :certified facts, so it can never matter", tok,
+                    expected=":certified (and ...)")
+            return True
+        if kind != "predicate":
+            return False
+        near = difflib.get_close_matches(name, list(domain.predicates), n=1)
+        hint = f"; did you mean '{near[0]}'?" if near else ""
+        lenient(f"predicate '{tok}' is not declared in the domain; it is a static predicate{hint}", tok,
+                expected="a predicate declared in domain.pddl (:predicates ...)")
+        extra_predicates.append((name, arity))
+        return True
+
+    reader.lenient = undeclared
+
     def claim(n: str, tok: SExpr) -> None:
         if n in seen:
             raise fail(f"'{n}' is declared twice", tok, expected="a unique stream, function or predicate name")
         seen[n] = tok
 
+    unevaluable: list[str] = []
     for section in top.items[2:]:
+        if isinstance(section, SAtom):  # stray text (a ':' typed for ';', say): PDDLStream skips it
+            lenient(f"stray text '{section}' between declarations is ignored", section,
+                    expected="a declaration such as (:stream ...), or a comment after ';'")
+            continue
         sec = expect_list(section, "a declaration such as (:stream ...)")
         key = head_name(sec)
         if key == ":stream":
-            decl = parse_stream(sec, reader, domain)
+            decl = parse_stream(sec, reader, domain, effect_preds)
             claim(decl.name, sec[1])
             streams.append(decl)
+        elif key == ":rule":
+            decl = parse_rule(sec, reader, domain, len(streams))
+            streams.append(decl)
+        elif key in UNSUPPORTED_DECLARATIONS:
+            raise fail(UNSUPPORTED_DECLARATIONS[key], sec[0],
+                       expected="(:stream ...), (:rule ...), (:function ...) or (:predicate ...)")
         elif key in (":function", ":predicate"):
-            if len(sec) != 3 or not isinstance(sec[1], SList) or not len(sec[1]) or head_name(sec[1]) is None:
+            if len(sec) not in (2, 3) or not isinstance(sec[1], SList) or not len(sec[1]) or head_name(sec[1]) is None:
                 raise fail(f"expected ({key} (Head ?x ...) DOMAIN)", sec, expected=f"({key} (Head ?x ...) (and ...))")
             head = sec[1]
             hname = head_name(head)
@@ -185,8 +232,14 @@ def parse_streams(text: str, domain: Domain, filename: str = "<stream>", strict:
                 if hname in effect_preds or hname in domain.derived:
                     raise fail(f"'{head[0]}' is changed by actions or derived, so it cannot be an external predicate",
                                head[0], expected="a predicate no action changes")
-            dom = conjunction(reader.condition(sec[2], set(params)), sec[2], "the domain")
-            check_bound(params, ptypes, dom, hname, sec)
+            dom = conjunction(reader.condition(sec[2], set(params)), sec[2], "the domain") if len(sec) == 3 else ()
+            if len(sec) == 2 and params and any(t == ("object",) for t in ptypes):
+                # PDDLStream never instantiates it either; a solve that needs it is refused (problem.py)
+                lenient(f"{key} '{head[0]}' has no domain, so it can never be evaluated; a problem whose "
+                        "conditions use it is refused", sec, expected=f"({key} (Head ?x ...) (and (Type ?x) ...))")
+                unevaluable.append(hname)
+            else:
+                check_bound(params, ptypes, dom, hname, sec)
             claim(hname, head[0])
             if key == ":function":
                 functions.append(FunctionDecl(hname, params, dom, sec.loc, ptypes))
@@ -194,16 +247,42 @@ def parse_streams(text: str, domain: Domain, filename: str = "<stream>", strict:
                 predicates.append(PredicateDecl(hname, params, dom, sec.loc, ptypes))
         else:
             raise fail(f"unknown declaration '{short(sec[0]) if len(sec) else '()'}'", sec[0] if len(sec) else sec,
-                       expected="(:stream ...), (:function ...) or (:predicate ...)")
+                       expected="(:stream ...), (:rule ...), (:function ...) or (:predicate ...)")
     return StreamSpec(name, tuple(streams), tuple(functions), tuple(predicates), filename, tuple(warnings),
-                      tuple(extra_functions))
+                      tuple(extra_functions), tuple(dict.fromkeys(extra_predicates)), tuple(unevaluable))
 
 
-def parse_stream(sec: SList, reader: FormulaReader, domain: Domain) -> StreamDecl:
+def parse_rule(sec: SList, reader: FormulaReader, domain: Domain, index: int) -> StreamDecl:
+    """``(:rule :inputs (...) :domain (...) :certified (...))``: the certified facts hold wherever
+    the domain does; no callable."""
+    fields = keyword_fields(sec.items[1:], RULE_KEYS, "a rule")
+    name = f"rule@{index}"
+    inputs, itypes = variable_list(fields[":inputs"], "the inputs of a rule", domain) if ":inputs" in fields else ((), ())
+    dom = conjunction(reader.condition(fields[":domain"], set(inputs)), fields[":domain"], "the domain") \
+        if ":domain" in fields else ()
+    if ":certified" not in fields:
+        raise fail("a rule has no :certified facts", sec, expected=":certified (and ...)")
+    cert = conjunction(reader.condition(fields[":certified"], set(inputs)), fields[":certified"], "the certified facts")
+    check_bound(inputs, itypes, dom, "a rule", sec)
+    return StreamDecl(name, inputs, dom, (), cert, sec.loc, itypes, rule=True)
+
+
+def parse_stream(sec: SList, reader: FormulaReader, domain: Domain, effect_preds: set[str] | None = None) -> StreamDecl:
     if len(sec) < 2 or not isinstance(sec[1], SAtom) or sec[1].name.startswith((":", "?")):
         raise fail("a stream needs a name", sec[1] if len(sec) > 1 else sec, expected="(:stream NAME :inputs ...)")
     name = sec[1].name
     fields = keyword_fields(sec.items[2:], STREAM_KEYS, f"stream '{name}'")
+    fluents: tuple[str, ...] = ()
+    if ":fluents" in fields:
+        flist = expect_list(fields[":fluents"], "a list of fluent predicates, such as (AtPose AtGrasp)")
+        names = []
+        for tok in flist.items:
+            if not isinstance(tok, SAtom) or tok.name.startswith(("?", ":")):
+                raise fail("expected a predicate name", tok, expected="(AtPose AtGrasp ...)")
+            if tok.name not in domain.predicates:
+                raise fail(f"undeclared predicate '{tok}' in :fluents", tok, expected="a predicate of the domain")
+            names.append(tok.name)
+        fluents = tuple(names)
     inputs, itypes = variable_list(fields[":inputs"], f"the inputs of '{name}'", domain) if ":inputs" in fields else ((), ())
     outputs, _ = variable_list(fields[":outputs"], f"the outputs of '{name}'", domain) if ":outputs" in fields else ((), ())
     for out in outputs:
@@ -214,8 +293,12 @@ def parse_stream(sec: SList, reader: FormulaReader, domain: Domain) -> StreamDec
     dom = ()
     if ":domain" in fields:
         dom = conjunction(reader.condition(fields[":domain"], set(inputs)), fields[":domain"], "the domain")
-    if ":certified" not in fields:
+    if ":certified" not in fields and outputs:
         raise fail(f"stream '{name}' has no :certified facts", sec, expected=":certified (and ...)")
+    if ":certified" not in fields:  # a test that certifies nothing: PDDLStream accepts it
+        if reader.lenient is not None:
+            reader.lenient("empty", name, 0, sec)
+        return StreamDecl(name, inputs, dom, outputs, (), sec.loc, itypes, fluents)
     cert = conjunction(reader.condition(fields[":certified"], set(inputs) | set(outputs)), fields[":certified"],
                        "the certified facts")
     for atom in cert:
@@ -227,7 +310,7 @@ def parse_stream(sec: SList, reader: FormulaReader, domain: Domain) -> StreamDec
             raise fail(f"output '{out}' of stream '{name}' appears in no certified fact", fields[":certified"],
                        expected=f"a certified fact that mentions {out}")
     check_bound(inputs, itypes, dom, name, sec)
-    return StreamDecl(name, inputs, dom, outputs, cert, sec.loc, itypes)
+    return StreamDecl(name, inputs, dom, outputs, cert, sec.loc, itypes, fluents)
 
 
 def check_bound(params: tuple[str, ...], types: tuple[tuple[str, ...], ...], dom: tuple[Atom, ...],

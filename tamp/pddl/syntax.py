@@ -127,6 +127,9 @@ class FormulaReader:
         functions: dict[str, int] | None = None,
     ) -> None:
         self.predicates = predicates
+        #: called for an undeclared predicate or function ('predicate'/'function', name, arity, token);
+        #: returning True declares it (as PDDLStream would), False keeps the error
+        self.lenient: Callable[[str, str, int, SExpr], bool] | None = None
         self.is_object = objects
         self.is_type = types
         self.functions = functions or {}
@@ -188,6 +191,8 @@ class FormulaReader:
                 raise fail(f"'=' takes 2 arguments, got {len(args)}", expr, expected="(= a b)")
         else:
             arity = self.predicates.get(head)
+            if arity is None and self.lenient is not None and self.lenient("predicate", head, len(args), expr[0]):
+                arity = self.predicates[head] = len(args)
             if arity is None:
                 raise fail(f"undeclared predicate '{expr[0]}'", expr[0], expected="a predicate declared in :predicates")
             if arity != len(args):
@@ -200,7 +205,7 @@ class FormulaReader:
             raise fail("expected a variable or object name", tok, expected="?var or an object name")
         name = tok.name
         if name.startswith("?"):
-            if name not in scope:
+            if name not in scope and not (self.lenient is not None and self.lenient("variable", name, 0, tok)):
                 raise fail(f"unknown variable '{tok}'", tok, expected="a parameter of the enclosing action or quantifier")
         elif name.startswith(":"):
             raise fail(f"unexpected keyword '{tok}'", tok, expected="?var or an object name")
@@ -263,6 +268,9 @@ class FormulaReader:
                 raise fail("action costs must not be negative", amount, expected="a number >= 0")
             return Increase(value)
         fname = head_name(amount)
+        if (fname is not None and fname not in self.functions and fname != "total-cost" and self.lenient is not None
+                and self.lenient("function", fname, len(amount) - 1, amount)):
+            self.functions[fname] = len(amount) - 1
         if fname is None or fname not in self.functions or fname == "total-cost":
             raise fail(f"undeclared function '{short(amount)}'", amount, expected="a function declared in :functions")
         if self.functions[fname] != len(amount) - 1:

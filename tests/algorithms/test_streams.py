@@ -115,8 +115,17 @@ def test_missing_and_extra_stream_functions_are_listed() -> None:
     assert "with no declaration in <stream>: lenght" in text
 
 
+def test_undeclared_init_predicate_is_static_with_a_hint() -> None:
+    """PDDLStream takes an initial fact of an undeclared predicate as a static fact: so does tamp,
+    with a warning that suggests the near-miss name."""
+    problem = make(init=init_facts() + [("Numb", 0)])
+    [warning] = problem.warnings
+    assert "init[2]: predicate 'Numb' is not declared in the domain" in warning.message
+    assert "did you mean 'num'?" in warning.message
+    assert "numb" in problem.domain.predicates
+
+
 @pytest.mark.parametrize("fact,fragment", [
-    (("Numb", 0), "predicate 'Numb' is not declared"),
     (("Num", 0, 1), "'Num' takes 1 argument(s), got 2"),
     ("Num", "a fact must be a tuple"),
 ])
@@ -146,7 +155,7 @@ def test_undeclared_function_is_a_warning_or_a_strict_error() -> None:
     ("(define (stream s) (:stream a :inputs (?x) :domain (Num ?x) :outputs (?y ?y) :certified (Num ?y)))",
      "variable '?y' appears twice", 1, 74),
     ("(define (stream s)\n (:stream a :inputs (?x) :domain (Number ?x) :outputs (?y) :certified (Num ?y)))",
-     "undeclared predicate 'Number'", 2, 35),
+     "predicate 'Number' is not declared in the domain", 2, 35),
     ("(define (stream s) (:stream a :inputs (?x) :domain (Num ?x) :outputs (?y) :certified (Step ?y)))",
      "wrong arity: 'Step' takes 2 argument(s), got 1", 1, 86),
     ("(define (stream s) (:stream a :inputs (?x) :domain (Num ?x) :outputs (?y) :certified (Step ?x ?z)))",
@@ -159,7 +168,7 @@ def test_undeclared_function_is_a_warning_or_a_strict_error() -> None:
 def test_stream_file_errors(text, fragment, line, col) -> None:
     domain = parse_domain(DOMAIN)
     with pytest.raises(PDDLError) as info:
-        parse_streams(text, domain, "stream.pddl")
+        parse_streams(text, domain, "stream.pddl", strict=True)  # leniencies are errors when strict
     err = info.value
     assert fragment in err.message
     assert (err.location.file, err.location.line, err.location.column) == ("stream.pddl", line, col)

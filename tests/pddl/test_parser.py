@@ -81,9 +81,8 @@ def test_untyped_and_missing_requirements() -> None:
 @pytest.mark.parametrize("text,fragment", [
     ("(define (domain g) (:predicates (p ?x)) (:action a :parameters (?x) :precondition (< (f) 1) :effect (p ?x)))",
      "numeric comparisons are not supported"),
-    ("(define (domain g) (:predicates (p ?x) (p ?y)))", "predicate 'p' declared twice"),
+    ("(define (domain g) (:predicates (p ?x) (p ?x ?y)))", "predicate 'p' declared twice, with 1 and 2 argument(s)"),
     ("(define (domain g) (:predicates (p ?x)) (:action a :parameters (?x ?x) :effect (p ?x)))", "parameter '?x' appears twice"),
-    ("(define (domain g) (:predicates (p ?x)) (:derived (q ?x) (p ?x)))", "undeclared derived predicate"),
     ("(define (problem g))", "expected (domain NAME)"),
 ])
 def test_errors(text: str, fragment: str) -> None:

@@ -1,0 +1,130 @@
+"""PDDLStream's language as PDDLStream accepts it: its example files read unchanged, each
+leniency a warning with file:line:col (an error with --strict-pddl), rules, stream options."""
+from __future__ import annotations
+
+import pytest
+
+from tamp.api import solve
+from tamp.cli import main
+from tamp.errors import PDDLError, ProblemDefinitionError
+from tamp.pddl import parse_domain
+from tamp.pddl.stream_parser import parse_streams
+from tamp.problem import TampProblem
+from tamp.status import Status
+from tests.conftest import PDDLSTREAM
+
+PAIRS = sorted(p.parent.name for p in PDDLSTREAM.glob("*/stream.pddl")) if PDDLSTREAM.exists() else []
+
+
+@pytest.mark.skipif(not PAIRS, reason="shared/pddlstream not present")
+@pytest.mark.parametrize("name", PAIRS)
+def test_tamp_check_accepts_every_pddlstream_example(name: str, capsys) -> None:
+    folder = PDDLSTREAM / name
+    code = main(["check", str(folder / "domain.pddl"), str(folder / "stream.pddl")])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    assert "tamp check: no errors" in out
+    for line in err.splitlines():  # every warning names its place
+        if "warning:" in line:
+            assert line.startswith(str(folder)) and ":" in line.split("warning:")[0]
+
+
+@pytest.mark.skipif(not PAIRS, reason="shared/pddlstream not present")
+def test_strict_pddl_turns_the_warnings_into_errors(capsys) -> None:
+    folder = PDDLSTREAM / "pybullet_kuka"
+    assert main(["check", str(folder / "domain.pddl"), str(folder / "stream.pddl")]) == 0
+    capsys.readouterr()
+    assert main(["check", "--strict-pddl", str(folder / "domain.pddl"), str(folder / "stream.pddl")]) == 2
+    _, err = capsys.readouterr()
+    assert "is not declared in the domain" in err and "error:" in err
+
+
+def test_check_takes_a_lone_domain(tmp_path, capsys) -> None:
+    (tmp_path / "d.pddl").write_text("(define (domain d) (:predicates (p ?x) (p ?y)) (:action a :parameters (?x) "
+                                     ":precondition (p ?x) :effect (not (p ?x))))")
+    assert main(["check", str(tmp_path / "d.pddl")]) == 0
+    out, err = capsys.readouterr()
+    assert f"{tmp_path / 'd.pddl'}:1:41: warning: predicate 'p' declared twice" in err
+    assert "no errors, 1 warning(s)" in out
+
+
+DOMAIN = """(define (domain d) (:requirements :strips)
+  (:predicates (Kin ?q ?p) (At ?q) (Conf ?q) (Pose ?p) (Done ?p) (Safe ?p))
+  (:action go :parameters (?q1 ?q2) :precondition (and (At ?q1) (Conf ?q2)) :effect (and (At ?q2) (not (At ?q1))))
+  (:action work :parameters (?q ?p) :precondition (and (At ?q) (Kin ?q ?p) (Pose ?p)) :effect (Done ?p)))"""
+
+
+@pytest.mark.parametrize("text,fragment,line,col", [
+    ("(define (domain d) (:predicates (p ?x) (p ?y)))", "predicate 'p' declared twice", 1, 41),
+    ("(define (domain d) (:predicates (p ?x)) (:action a :parameters (?x) :precondition (p ?x) "
+     ":effect (increase (total-cost) (Dist ?x))))", "cost function 'dist' is not declared in :functions", 1, 121),
+    ("(define (domain d) (:predicates (p ?x)) (:derived (q ?x) (p ?x)))",
+     "derived predicate '(q ?x)' is not declared in :predicates", 1, 51),
+    ("(define (domain d) (:predicates (p ?x) (q ?x)) (:derived (q ?x) (and (p ?x) (p ?y))))",
+     "variable '?y' is not bound in this derived predicate", 1, 80),
+])
+def test_domain_leniencies_warn_or_fail_when_strict(text, fragment, line, col) -> None:
+    domain = parse_domain(text, "d.pddl")
+    [warning] = domain.warnings
+    assert fragment in warning.message and "as PDDLStream does" in warning.message
+    assert (warning.location.line, warning.location.column) == (line, col)
+    with pytest.raises(PDDLError, match=fragment.replace("(", r"\(").replace(")", r"\)").replace("?", r"\?")):
+        parse_domain(text, "d.pddl", strict=True)
+
+
+def test_free_variable_of_a_derived_predicate_is_existential() -> None:
+    domain = parse_domain("(define (domain d) (:predicates (p ?x) (q ?x)) (:derived (q ?x) (and (p ?x) (p ?y))))")
+    assert type(domain.axioms[0].body).__name__ == "Exists"
+
+
+@pytest.mark.parametrize("text,fragment", [
+    ("(define (stream s) (:stream a :inputs (?p) :domain (Graspable ?p) :outputs (?q) :certified (Kin ?q ?p)))",
+     "predicate 'Graspable' is not declared in the domain; it is a static predicate"),
+    ("(define (stream s) (:function (Duration ?t) (Conf ?t)))", "function 'Duration' is not declared"),
+    ("(define (stream s) (:stream t :inputs (?q) :domain (Conf ?q)))", "stream 't' has no :certified facts"),
+    ("(define (stream s) (:predicate (Safe ?a)) : a comment typed with a colon)", ":predicate 'Safe' has no domain"),
+    ("(define (stream s) (:predicate (Safe ?a) (Pose ?a)) : a comment typed with a colon)",
+     "stray text ':' between declarations is ignored"),
+])
+def test_stream_leniencies_warn_or_fail_when_strict(text, fragment) -> None:
+    domain = parse_domain(DOMAIN)
+    spec = parse_streams(text, domain, "s.pddl")
+    assert any(fragment in w.message and w.location is not None for w in spec.warnings), spec.warnings
+    with pytest.raises(PDDLError, match=fragment.split(";")[0].replace("(", r"\(").replace(")", r"\)")):
+        parse_streams(text, domain, "s.pddl", strict=True)
+
+
+def test_unsupported_pddlstream_declarations_are_refused_by_name() -> None:
+    with pytest.raises(PDDLError, match="PDDLStream optimizers .* are not supported") as info:
+        parse_streams("(define (stream s)\n  (:optimizer gurobi (:variable ?p)))", parse_domain(DOMAIN), "s.pddl")
+    assert (info.value.location.line, info.value.location.column) == (2, 4)
+
+
+RULES = """(define (stream s)
+  (:rule :inputs (?q ?p) :domain (Kin ?q ?p) :certified (and (Conf ?q) (Pose ?p)))
+  (:stream ik :inputs (?p) :domain (Safe ?p) :outputs (?q) :certified (Kin ?q ?p)))"""
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+def test_rules_derive_static_facts_without_a_callable(algorithm: str) -> None:
+    """The rule says every IK output is a Conf and its input a Pose: `go` and `work` need both,
+    and only the rule certifies them. Rules need no entry in 'streams'."""
+    calls = []
+
+    def ik(p):
+        calls.append(p)
+        yield (p * 10,)
+
+    problem = TampProblem.from_python(DOMAIN, RULES, [("At", 0), ("Safe", 3)], ("Done", 3), {"ik": ik})
+    s = solve(problem, algorithm=algorithm, max_time=30)
+    assert s.status is Status.SOLVED, s.message
+    assert [(st.action, st.args) for st in s.plan] == [("go", (0, 30)), ("work", (30, 3))]
+    assert calls == [3]
+
+
+def test_a_solve_that_needs_an_unevaluable_predicate_is_refused() -> None:
+    domain = DOMAIN.replace("(Pose ?p) (Done ?p) (Safe ?p))", "(Pose ?p) (Done ?p) (Safe ?p) (Blocked ?q))").replace(
+        ":precondition (and (At ?q1) (Conf ?q2))", ":precondition (and (At ?q1) (Conf ?q2) (not (Blocked ?q2)))")
+    stream = "(define (stream s) (:predicate (Blocked ?q)))"
+    with pytest.raises(ProblemDefinitionError, match="'blocked' is declared in <stream> with no domain"):
+        TampProblem.from_python(domain, stream, [("At", 0)], ("At", 1), {"Blocked": lambda q: False})
