@@ -244,3 +244,30 @@ def validate_plan(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Se
     if not _Evaluator(domain, problem, state, observe, cache).holds(problem.goal, {}):
         return Validation(False, total, None, "the goal does not hold at the end of the plan")
     return Validation(True, total)
+
+
+def states_along(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Sequence[str]]]
+                 ) -> tuple[list[frozenset[GroundAtom]], list[float]]:
+    """The basic state before each step of ``plan`` and after the last, and each step's cost
+    (effects applied with PDDL semantics; preconditions are not checked: :func:`validate_plan`
+    does that; a cost term with no value counts 0 here)."""
+    actions = {a.name: a for a in domain.actions}
+    cache: dict = {}
+    state = frozenset((a.predicate,) + a.args for a in problem.init)
+    states = [state]
+    step_costs: list[float] = []
+    for name, args in plan:
+        action = actions[name.lower()]
+        ev = _Evaluator(domain, problem, state, None, cache)
+        b = dict(zip((p.name for p in action.params), args))
+        adds: set[GroundAtom] = set()
+        dels: set[GroundAtom] = set()
+        costs: list[float] = []
+        try:
+            _effects(ev, action.effect, b, adds, dels, costs)
+        except KeyError:
+            pass  # a cost with no value changes no fact
+        step_costs.append(sum(costs) if problem.metric else 1.0)
+        state = frozenset((state - dels) | adds)
+        states.append(state)
+    return states, step_costs

@@ -60,7 +60,7 @@ class Binder:
             real_inputs = tuple(sk.binding.get(x, x) for x in inputs)
             if any(state.stand_ins.is_stand_in(x) for x in real_inputs):
                 continue
-            inst = self.runtime.get_instance(state.decls[decl_name], real_inputs)
+            inst = self.runtime.get_instance(state.decls[decl_name], real_inputs, sk.local_facts())
             if inst is not None and not inst.exhausted:
                 if not state.budget_ok():
                     return BindStatus.FAILED, set(), "out of budget"
@@ -99,8 +99,29 @@ class Binder:
                     return BindResult(BindStatus.FAILED, f"inputs of {decl_name} are not bound")
                 bound_inputs = {x for x in inputs if x in sk.binding}
                 call = self._call(decl_name, real_inputs)
-                inst = self.runtime.get_instance(decl, real_inputs)
+                context = None
+                if (decl_name, inputs) in sk.fluent_steps:
+                    context = state.fluent_context(sk, (decl_name, inputs))
+                    if context is None:
+                        return BindResult(BindStatus.FAILED, f"the state {call} is planned in is not bound yet")
+                inst = self.runtime.get_instance(decl, real_inputs, sk.local_facts(), context)
+                if context is not None:  # the values its state depends on are its inputs too
+                    bound_inputs |= state.context_roots(sk, (decl_name, inputs))
+                key = (decl_name, real_inputs, context)
+                used = sk.used.get(key, 0)
+                if context is not None and inst is not None and used < len(inst.outputs):
+                    # a fluent stream's outputs are facts of its state only, never real facts that
+                    # later searches could use: this skeleton tries those it has not tried yet (made
+                    # for another skeleton, or before an unbinding) before asking for more
+                    sk.used[key] = used + 1
+                    self._bind_outputs(sk, outs, inst.outputs[used], (decl_name, inputs), inst, context)
+                    verdict, roots, why = self.tests_hold(sk)
+                    if verdict is not BindStatus.BOUND:
+                        return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
+                    continue
                 if inst is None or inst.exhausted:
+                    if inst is not None and context is not None:  # the closure's backoff for it grows
+                        self.runtime.fluent_failed(inst)
                     why = f"{call} is out of outputs" if inst is not None else f"the domain of {call} does not hold"
                     return self._unbind(sk, bound_inputs, BindStatus.FAILED if bound_inputs else BindStatus.DEAD,
                                         why)
@@ -118,8 +139,8 @@ class Binder:
                     if self._repeated(sk, why):  # the same instance keeps failing: resample its inputs
                         return self._unbind(sk, bound_inputs, BindStatus.FAILED, why)
                     return BindResult(BindStatus.FAILED, why)
-                for o, real in zip(outs, inst.outputs[-1]):
-                    sk.binding[o] = real
+                sk.used[key] = len(inst.outputs)
+                self._bind_outputs(sk, outs, inst.outputs[-1], (decl_name, inputs), inst, context)
                 verdict, roots, why = self.tests_hold(sk)
                 if verdict is not BindStatus.BOUND:
                     inst.penalty += 1
@@ -130,6 +151,14 @@ class Binder:
         finally:
             # functions and negated tests on every new value, so that searches see their real answers
             state.evaluate()
+
+    @staticmethod
+    def _bind_outputs(sk: Skeleton, outs: list[str], values: tuple[str, ...], step: tuple, inst: object,
+                      context: object) -> None:
+        for o, real in zip(outs, values):
+            sk.binding[o] = real
+        if context is not None:  # its facts hold in this plan's state: the skeleton keeps them
+            sk.fluent_instances[step] = inst
 
     def _repeated(self, sk: Skeleton, reason: str) -> bool:
         """Count ``reason``; True every :data:`RESAMPLE_INPUTS_AFTER` times it recurs."""
@@ -145,4 +174,7 @@ class Binder:
                 gone |= {self.state.stand_ins.names[(decl_name, inputs, i)] for i in range(len(decl.outputs))}
         for name in gone:
             sk.binding.pop(name, None)
+        for step in [s for s in sk.fluent_instances if any(
+                self.state.stand_ins.names[(s[0], s[1], i)] in gone for i in range(len(self.state.decls[s[0]].outputs)))]:
+            del sk.fluent_instances[step]
         return BindResult(verdict, why)

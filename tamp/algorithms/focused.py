@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import logging
 import time
+from dataclasses import dataclass
 from typing import Any
 
 from tamp.algorithms.binding import Binder, BindStatus
@@ -36,10 +37,19 @@ from tamp.planners.task import Operator
 from tamp.problem import TampProblem
 from tamp.progress import Progress
 from tamp.settings import TIMEOUT_SLACK, Settings
-from tamp.solution import Solution
+from tamp.solution import PlanStep, Solution
+from tamp.validate import states_along, validate_plan
 from tamp.status import Status
 
 log = logging.getLogger("tamp.focused")
+
+
+@dataclass(frozen=True)
+class PlanRef:
+    """An action over PDDL names (what the validator and the certificate read of an operator)."""
+
+    name: str
+    args: tuple[str, ...]
 
 
 class OutOfBudget(Exception):
@@ -178,6 +188,50 @@ class Optimistic:
                 return Solution(Status.SOLVED, plan_steps(outcome.operators, self.runtime), outcome.cost,
                                 self.stats(), certificate=certificate)
 
+    def fluent_context(self, sk: Skeleton, step: tuple[str, tuple[str, ...]]) -> tuple | None:
+        """The facts over a fluent stream's ``:fluents`` predicates in the state where the plan
+        first uses the step's outputs; None while a stand-in in those facts is not bound."""
+        decl = self.decls[step[0]]
+        outs = {self.stand_ins.names[(step[0], step[1], i)] for i in range(len(decl.outputs))}
+        k = next((i for i, o in enumerate(sk.ops) if outs & set(o.args)), 0)
+        plan = [(o.name, tuple(sk.binding.get(a, a) for a in o.args)) for o in sk.ops[:k]]
+        with self.runtime.timers.phase("validate"):
+            states, _ = states_along(self.problem.domain, build_problem(self.runtime), plan)
+        facts = tuple(sorted(f for f in states[k] if f[0] in decl.fluents))
+        if any(self.stand_ins.is_stand_in(a) for f in facts for a in f[1:]):
+            return None
+        return facts
+
+    def context_roots(self, sk: Skeleton, step: tuple[str, tuple[str, ...]]) -> set[str]:
+        """The bound stand-ins of the plan steps before a fluent step's state: the values its
+        state depends on (sampled afresh when the fluent stream runs out in that state)."""
+        decl = self.decls[step[0]]
+        outs = {self.stand_ins.names[(step[0], step[1], i)] for i in range(len(decl.outputs))}
+        k = next((i for i, o in enumerate(sk.ops) if outs & set(o.args)), 0)
+        return {a for o in sk.ops[:k] for a in o.args if a in sk.binding}
+
+    def bound_plan(self, sk: Skeleton) -> Solution | None:
+        """The skeleton's optimistic plan over its bound values, if it is valid there: the plan
+        of a problem with fluent streams, whose facts hold only in the states they were made for."""
+        local = sk.local_facts()
+        self.runtime.evaluate_functions(local)
+        steps = [PlanRef(o.name, tuple(sk.binding.get(a, a) for a in o.args)) for o in sk.ops]
+        with self.runtime.timers.phase("validate"):
+            problem = build_problem(self.runtime, frozenset(local))
+            result = validate_plan(self.problem.domain, problem, [(s.name, s.args) for s in steps])
+        if not result.valid:
+            log.info("  the bound plan is not valid: %s", result.message)
+            return None
+        if not self.negated_tests_hold(tuple(steps), problem):  # type: ignore[arg-type]
+            log.info("  the bound plan relies on a test that came back false")
+            return None
+        with self.runtime.timers.phase("validate"):
+            _, costs = states_along(self.problem.domain, problem, [(s.name, s.args) for s in steps])
+            certificate = plan_certificate(tuple(steps), self.runtime, problem)  # type: ignore[arg-type]
+        table = self.runtime.table
+        plan = tuple(PlanStep(s.name, tuple(table.value(a) for a in s.args), c) for s, c in zip(steps, costs))
+        return Solution(Status.SOLVED, plan, result.cost, self.stats(), certificate=certificate)
+
     def negated_tests_hold(self, ops: tuple[Operator, ...], problem: Any) -> bool:
         """Evaluate the negated-only tests ``ops`` relies on; False if one came back false."""
         if not self.negated_tests:
@@ -291,7 +345,8 @@ def _focused(state: Optimistic) -> Solution:
             state.report_bind(sk, result.status, result.reason)
             bound = result.status is BindStatus.BOUND
         if bound:
-            found = state.real_plan()
+            found = state.bound_plan(sk) if sk is not None and sk.fluent_steps else None
+            found = found or state.real_plan()
             if found is not None:
                 return found
             log.info("  no real plan over the bound values yet")
@@ -348,11 +403,11 @@ def _adaptive(state: Optimistic) -> Solution:
         log.info("iteration %d: bind stream plan %d (attempt %d): %s%s", state.iterations, sk.created,
                  sk.attempts + 1, result.status.value, f" ({result.reason})" if result.reason else "")
         if result.status is BindStatus.BOUND:
-            found = state.real_plan()
+            found = (state.bound_plan(sk) if sk.fluent_steps else None) or state.real_plan()
             if found is not None:
                 return found
             log.info("  no real plan over the bound values: sampling afresh")
-            sk.binding.clear()  # the values did not work together: sample afresh next time
+            sk.reset()  # the values did not work together: sample afresh next time
             sk.attempts += 1
         elif result.status is BindStatus.DEAD:
             queue.drop(sk)

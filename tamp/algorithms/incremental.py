@@ -16,6 +16,7 @@ from typing import Any
 from tamp.algorithms.runtime import Instance, SolveTimeout, StreamRuntime, decl_kind, time_limit
 from tamp.algorithms.task import plan_certificate, build_problem, plan_steps, search_task
 from tamp.planners import Budget, SearchStatus
+from tamp.errors import TampError
 from tamp.problem import TampProblem
 from tamp.progress import Progress
 from tamp.settings import TIMEOUT_SLACK, Settings
@@ -51,6 +52,11 @@ def evaluate_single_calls(runtime: StreamRuntime, budget_ok, eager=None) -> bool
 
 def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamRuntime | None = None) -> Solution:
     """Solve ``problem`` with the incremental algorithm."""
+    fluent = [s.name for s in problem.streams.streams if s.fluents]
+    if fluent:
+        raise TampError(f"the incremental algorithm cannot evaluate fluent streams ({', '.join(fluent)}): a "
+                        "fluent stream is called for a state of a candidate plan",
+                        expected="--algorithm adaptive (the default) or focused")
     start = time.perf_counter()
     deadline = start + settings.max_time
     runtime = runtime or StreamRuntime(problem, strict=settings.strict, deadline=deadline,

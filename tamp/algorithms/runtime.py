@@ -64,6 +64,10 @@ class Instance:
     penalty: int = 0  # outputs that a test the plan needed rejected (a backoff for optimistic planning)
     outputs: list[tuple[str, ...]] = field(default_factory=list)
     truth: bool = False  # a test's or predicate's answer, once evaluated
+    context: tuple[GroundFact, ...] | None = None
+    """For a fluent stream (``:fluents``): the state's facts over the listed predicates it is called for."""
+    local: list[GroundFact] = field(default_factory=list)
+    """A fluent stream's certified facts: valid in its context only, so kept out of the fact base."""
 
     @property
     def kind(self) -> str:
@@ -153,6 +157,8 @@ class StreamRuntime:
         self.complexity: dict[str, int] = {}
         self._typed_cache: dict[tuple, list[str]] = {}
         self._goal: Formula | None = None
+        #: (fluent stream, inputs) -> the states in which it gave no output (an optimistic backoff)
+        self.fluent_failures: dict[tuple[str, tuple[str, ...]], set] = {}
         self.timers = Timers()
         self.grounder = IncrementalGrounder()  # one reachability for every search of this solve
         for c in problem.domain.constants:
@@ -194,6 +200,8 @@ class StreamRuntime:
         for decl in self.decls:
             if which is not None and not which(decl):
                 continue
+            if getattr(decl, "fluents", ()):
+                continue  # fluent streams are instantiated for a state of a plan (see get_instance)
             params = decl.params
             types = decl.param_types or tuple(("object",) for _ in params)
             for b in list(bindings(decl.domain, self.facts)):
@@ -297,6 +305,8 @@ class StreamRuntime:
         else:
             stats.failures += 1
             inst.failures += 1
+            if inst.context is not None:
+                self.fluent_failed(inst)
         if inst.kind == "stream" and len(inst.outputs) > outputs_before:
             level = self.instance_complexity(inst)
             for name in inst.outputs[-1]:
@@ -306,25 +316,52 @@ class StreamRuntime:
     def _short(self, inst: "Instance") -> str:
         return f"{inst.decl.name}({', '.join(self.table.describe(x, 24) for x in inst.inputs)})"
 
+    def fluent_failed(self, inst: "Instance") -> None:
+        """Note that a fluent stream's instance gave nothing in its state."""
+        self.fluent_failures.setdefault((inst.decl.name, inst.inputs), set()).add(inst.context)
+
+    def fluent_backoff(self, key: tuple[str, tuple[str, ...]]) -> int:
+        """How many states a fluent stream instance has failed in (its optimistic backoff)."""
+        return len(self.fluent_failures.get(key, ()))
+
     def instance_complexity(self, inst: "Instance") -> int:
         """How deep ``inst`` is: its inputs' complexity plus one, plus its calls so far (the backoff)."""
         base = max((self.complexity.get(n, 0) for n in inst.inputs), default=0)
         return base + 1 + inst.calls + inst.penalty
 
-    def get_instance(self, decl: Decl, inputs: tuple[str, ...]) -> Instance | None:
-        """The instance of ``decl`` on ``inputs`` if its domain facts hold now (created if new)."""
-        key = (decl.name, inputs)
+    def get_instance(self, decl: Decl, inputs: tuple[str, ...], extra: Any = (),
+                     context: tuple[GroundFact, ...] | None = None) -> Instance | None:
+        """The instance of ``decl`` on ``inputs`` if its domain facts hold now, or in ``extra`` (a
+        skeleton's fluent-stream facts); created if new. A fluent stream's instance is one per
+        ``context`` (the state facts it is called for)."""
+        fluent = bool(getattr(decl, "fluents", ()))
+        key = (decl.name, inputs, context) if fluent else (decl.name, inputs)
         inst = self.instances.get(key)
         if inst is not None:
             return inst
         b = dict(zip(decl.params, inputs))
-        if not all(f in self.facts for f in substitute(decl.domain, b)):
+        if not all(f in self.facts or f in extra for f in substitute(decl.domain, b)):
             return None
         if not self.typed_completions(decl.params, decl.param_types, b):
             return None
-        inst = Instance(decl, inputs)
+        inst = Instance(decl, inputs, context=context if fluent else None)
         self.instances[key] = inst
         return inst
+
+    def evaluate_functions(self, extra: Any) -> None:
+        """Cost functions whose domain holds with the facts ``extra`` (a skeleton's fluent-stream
+        facts) added: evaluated, so that the plan using those facts has its costs."""
+        index = FactIndex()
+        for f in list(self.facts) + list(extra):
+            index.add(f)
+        for decl in self.decls:
+            if not isinstance(decl, FunctionDecl):
+                continue
+            for b in list(bindings(decl.domain, index)):
+                for full in self.typed_completions(decl.params, decl.param_types, b):
+                    inst = self.get_instance(decl, tuple(full[p] for p in decl.params), extra)
+                    if inst is not None and not inst.exhausted:
+                        self.call(inst)
 
     def _invoke(self, inst: Instance, fn: Callable[..., Any], args: list[Any]) -> list[GroundFact]:
         decl = inst.decl
@@ -359,7 +396,11 @@ class StreamRuntime:
             return [f for f in substitute(decl.certified, b) if self.facts.add(f)]
         if not inst.started:
             inst.started = True
-            result = fn(*args)
+            if inst.context is not None:  # a fluent stream: also the facts of its state, as PDDLStream passes them
+                fluents = [(f[0],) + tuple(self.table.value(a) for a in f[1:]) for f in inst.context]
+                result = fn(*args, fluents=fluents)
+            else:
+                result = fn(*args)
             if result is None:
                 inst.exhausted = True
                 return []
@@ -390,6 +431,10 @@ class StreamRuntime:
         inst.outputs.append(tuple(names))
         self.stats[decl.name].outputs += 1
         b = dict(zip(decl.inputs, inst.inputs)) | dict(zip(decl.outputs, names))
+        if inst.context is not None:  # valid in its state only: the skeleton keeps them
+            facts = substitute(decl.certified, b)
+            inst.local.extend(facts)
+            return facts
         return [f for f in substitute(decl.certified, b) if self.facts.add(f)]
 
     def errors(self) -> list[str]:

@@ -32,6 +32,20 @@ class Skeleton:
     allowance: int = 0  # binding attempts granted so far (grows with every optimistic search)
     created: int = 0
     failures: dict[str, int] = field(default_factory=dict)  # reason -> how often a binding failed for it
+    ops: tuple[Operator, ...] = ()  # the optimistic plan (fluent streams are bound in its states)
+    fluent_steps: frozenset[Step] = frozenset()  # steps of streams with :fluents
+    fluent_instances: dict[Step, Any] = field(default_factory=dict)  # bound fluent step -> its instance
+    used: dict[tuple, int] = field(default_factory=dict)  # (stream, real inputs, state) -> its outputs tried here
+
+    def reset(self) -> None:
+        """Forget every bound value (the next attempt samples afresh)."""
+        self.binding.clear()
+        self.fluent_instances.clear()
+        self.used.clear()
+
+    def local_facts(self) -> set[tuple[str, ...]]:
+        """The facts the bound fluent-stream instances certified: valid in this plan's states only."""
+        return {f for inst in self.fluent_instances.values() for f in inst.local}
 
     def describe(self) -> str:
         """The stream plan, one instance after another (tests after the samplers)."""
@@ -103,8 +117,16 @@ def skeleton_of(state: "Optimistic", ops: tuple[Operator, ...], closure: Any, pr
         visit(name)
     for test in list(tests):
         require_domain(*test)
+    fluent = frozenset(s for s in steps if getattr(state.decls[s[0]], "fluents", ()))
+    if fluent:  # bind fluent streams last: their state needs the other values (a stable topological order)
+        late = set(fluent)
+        for step in steps:
+            if any(stand_ins.is_stand_in(x) and stand_ins.origin[x][:2] in late for x in step[1]):
+                late.add(step)
+        steps = [s for s in steps if s not in late] + [s for s in steps if s in late]
     state.counts["skeletons"] += 1
-    return Skeleton((tuple(steps), tuple(tests)), steps, tests, created=state.counts["skeletons"])
+    return Skeleton((tuple(steps), tuple(tests)), steps, tests, created=state.counts["skeletons"], ops=tuple(ops),
+                    fluent_steps=fluent)
 
 
 def ancestors(state: "Optimistic", names: list[str]) -> set[str]:
@@ -157,4 +179,7 @@ class SkeletonQueue:
         return min(ready, key=lambda s: (s.attempts, s.created)) if ready else None
 
     def drop(self, sk: Skeleton) -> None:
+        """Remove a dead skeleton; the same stream plan may be queued again later (when a search
+        proposes it again, something it depends on has changed, e.g. a fluent stream's state)."""
         self.items.remove(sk)
+        self.known.discard(sk.key)
