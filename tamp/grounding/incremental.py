@@ -17,7 +17,9 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
-from tamp.grounding.instantiate import Grounding, action_cost, atom_name, make_rules, merge_conditional, stratify
+from tamp.grounding.instantiate import (
+    Grounding, action_cost, atom_name, goal_ids, make_rules, merge_conditional, stratify,
+)
 from tamp.grounding.normalize import Lit, NormAction, NormalTask
 from tamp.grounding.reachability import Reachability
 from tamp.pddl.formulas import Atom
@@ -217,22 +219,9 @@ class IncrementalGrounder:
             if ax.needs.hold(statics) and ax.rule not in seen_rules:
                 seen_rules.add(ax.rule)
                 strata[ax.level].append(ax.rule)
-        goal_pos, goal_neg, unreachable = [], [], []
-        for lit in task.goal:
-            atom = (lit.predicate,) + lit.args
-            if lit.predicate == "=":
-                if (lit.args[0] == lit.args[1]) == lit.negated:
-                    unreachable.append(atom_name("=", lit.args) if not lit.negated else f"(not {atom_name('=', lit.args)})")
-            elif not self.is_fluent(lit):
-                if (atom in statics) == lit.negated:
-                    unreachable.append(atom_name(*_split_name(atom)) if not lit.negated
-                                       else f"(not {atom_name(*_split_name(atom))})")
-            elif lit.negated:
-                goal_neg.append(self.intern(atom))
-            elif atom in self.fact_id and self._reached(atom):
-                goal_pos.append(self.fact_id[atom])
-            else:
-                unreachable.append(atom_name(*_split_name(atom)))
+        goal_pos, goal_neg, unreachable = goal_ids(
+            task.goal, self.is_fluent, statics,
+            lambda atom: self.fact_id[atom] if atom in self.fact_id and self._reached(atom) else None, self.intern)
         init_mask = 0
         for atom in task.init:
             if atom[0] in task.fluent_predicates:

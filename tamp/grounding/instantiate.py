@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import Callable, Container
 
 from tamp.errors import PDDLError
 from tamp.grounding.normalize import GOAL_PREDICATE, Lit, NormalTask
@@ -172,26 +173,7 @@ def ground(task: NormalTask) -> Grounding:
                 seen_rules.add(rule)
                 strata[levels[ax.head.predicate]].append(rule)
 
-    goal_pos, goal_neg, unreachable = [], [], []
-    for lit in task.goal:
-        atom = (lit.predicate,) + lit.args
-        if lit.predicate == "=":
-            if (lit.args[0] == lit.args[1]) == lit.negated:
-                unreachable.append(atom_name("=", lit.args) if not lit.negated else f"(not {atom_name('=', lit.args)})")
-            continue
-        if not is_fluent(lit):
-            if (atom in init) == lit.negated:
-                unreachable.append(atom_name(lit.predicate, lit.args) if not lit.negated
-                                   else f"(not {atom_name(lit.predicate, lit.args)})")
-            continue
-        fid = fact_id.get(atom)
-        if lit.negated:
-            if fid is not None:
-                goal_neg.append(fid)
-        elif fid is None:
-            unreachable.append(atom_name(lit.predicate, lit.args))
-        else:
-            goal_pos.append(fid)
+    goal_pos, goal_neg, unreachable = goal_ids(task.goal, is_fluent, init, fact_id.get, fact_id.get)
 
     init_mask = 0
     for atom in task.init:
@@ -208,6 +190,34 @@ def ground(task: NormalTask) -> Grounding:
     )
     total = sum(len(v) for v in reach.atoms.values())
     return Grounding(ground_task, tuple(unreachable), total, time.perf_counter() - start)
+
+
+def goal_ids(goal: tuple[Lit, ...], is_fluent: Callable[[Lit], bool], statics: Container[tuple[str, ...]],
+             positive: Callable[[tuple[str, ...]], int | None], negative: Callable[[tuple[str, ...]], int | None]
+             ) -> tuple[list[int], list[int], list[str]]:
+    """The goal's fluent atoms as fact ids (``positive``/``negative`` give an atom's id, or None if
+    it cannot hold), and the goal literals that cannot hold (static ones are checked here)."""
+    goal_pos, goal_neg, unreachable = [], [], []
+    for lit in goal:
+        atom = (lit.predicate,) + lit.args
+        if lit.predicate == "=":
+            if (lit.args[0] == lit.args[1]) == lit.negated:
+                unreachable.append(atom_name("=", lit.args) if not lit.negated else f"(not {atom_name('=', lit.args)})")
+            continue
+        if not is_fluent(lit):
+            if (atom in statics) == lit.negated:
+                unreachable.append(atom_name(lit.predicate, lit.args) if not lit.negated
+                                   else f"(not {atom_name(lit.predicate, lit.args)})")
+            continue
+        fid = negative(atom) if lit.negated else positive(atom)
+        if lit.negated:
+            if fid is not None:
+                goal_neg.append(fid)
+        elif fid is None:
+            unreachable.append(atom_name(lit.predicate, lit.args))
+        else:
+            goal_pos.append(fid)
+    return goal_pos, goal_neg, unreachable
 
 
 def merge_conditional(conds: list[CondEffect]) -> tuple[CondEffect, ...]:
