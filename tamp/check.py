@@ -92,9 +92,10 @@ def all_errors(parse: Callable[[str], Any], text: str) -> tuple[list[TampError],
     return ordered(), None
 
 
-def check_files(roles: dict[str, Path], strict_pddl: bool = False) -> CheckReport:
+def check_files(roles: dict[str, Path], strict_pddl: bool = False, only: str | None = None) -> CheckReport:
     """Check a domain, its stream file, and a PDDL problem or a problem.py (each optional but the
-    domain); warnings (leniencies PDDLStream shares) are listed apart, errors with ``strict_pddl``."""
+    domain); warnings (leniencies PDDLStream shares) are listed apart, errors with ``strict_pddl``.
+    Every problem of a problem.py is loaded and checked, or only the one named ``only``."""
     from tamp.loading import load, read_text
     from tamp.pddl import parse_domain
     from tamp.pddl.problem_parser import parse_problem
@@ -132,11 +133,20 @@ def check_files(roles: dict[str, Path], strict_pddl: bool = False) -> CheckRepor
             report.summary.append(f"{ppath}: problem {problem.name}: {len(problem.objects)} object(s), "
                                   f"{len(problem.init)} initial fact(s)")
     elif "python" in roles and not report.errors:
+        from tamp.loading import list_problems
+
         try:
-            tp = load(domain=dpath, stream=spath, problem=roles["python"], strict_pddl=strict_pddl)
-            report.warnings += [w for w in tp.warnings if w not in report.warnings]
-            report.summary.append(f"{roles['python']}: {len(tp.init)} initial fact(s), "
-                                  f"{len(tp.implementations)} implementation(s)")
+            names = [only] if only is not None else [n or None for n, _ in list_problems(roles["python"])]
         except TampError as err:
             report.errors.append(err)
+            names = []
+        for name in names:  # every problem of the file (or the one asked for)
+            try:
+                tp = load(domain=dpath, stream=spath, problem=roles["python"], name=name, strict_pddl=strict_pddl)
+                report.warnings += [w for w in tp.warnings if w not in report.warnings]
+                label = f" problem '{name}':" if name else ""
+                report.summary.append(f"{roles['python']}:{label} {len(tp.init)} initial fact(s), "
+                                      f"{len(tp.implementations)} implementation(s)")
+            except TampError as err:
+                report.errors.append(err)
     return report

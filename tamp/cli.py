@@ -84,6 +84,11 @@ def build_parser() -> argparse.ArgumentParser:
                                                 "a lone domain, or a domain and a stream file, will do")
     check.add_argument("--strict-pddl", action="store_true",
                        help="what PDDLStream accepts leniently (each a warning) is an error")
+    check.add_argument("--problem", default=None, help="check only this problem of problem.py (default: every one)")
+    problems = sub.add_parser("problems", help="list the problems of a problem.py with their descriptions",
+                              description="List the problems a problem.py defines (its 'problems' dict), each with "
+                                          "the first line of its docstring.")
+    problems.add_argument("files", nargs="*", help="DIR, or a problem.py")
     check.add_argument("-v", "--verbose", action="count", default=0)
     check.add_argument("-q", "--quiet", action="store_true")
     bench.add_argument("folders", nargs="*", help="domain folders (default: every folder in domains/ with a problem.py)")
@@ -276,7 +281,8 @@ def cmd_solve(args: argparse.Namespace) -> int:
 def cmd_check(args: argparse.Namespace) -> int:
     from tamp.check import check_files
 
-    report = check_files(resolve_files(args.files, need_problem=False), strict_pddl=args.strict_pddl)
+    report = check_files(resolve_files(args.files, need_problem=False), strict_pddl=args.strict_pddl,
+                         only=args.problem)
     for warning in report.warnings:
         print(warning.format(), file=sys.stderr)
     for err in report.errors:
@@ -288,6 +294,18 @@ def cmd_check(args: argparse.Namespace) -> int:
     for line in report.summary:
         print(line)
     print(f"tamp check: no errors, {len(report.warnings)} warning(s)" if report.warnings else "tamp check: no errors")
+    return 0
+
+
+def cmd_problems(args: argparse.Namespace) -> int:
+    from tamp.loading import list_problems
+
+    files = args.files or [str(DEFAULT_PROBLEM)]
+    path = Path(files[0])
+    path = path / "problem.py" if path.is_dir() else path
+    for name, doc in list_problems(path):
+        label = name or "(module-level problem)"
+        print(f"{label:20} {doc}".rstrip())
     return 0
 
 
@@ -312,6 +330,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return cmd_bench(args)
         if args.command == "check":
             return cmd_check(args)
+        if args.command == "problems":
+            return cmd_problems(args)
         return cmd_solve(args)
     except TampError as err:
         text = err.format()

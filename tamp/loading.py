@@ -121,3 +121,24 @@ def load(directory: str | Path | None = None, *, domain: str | Path | None = Non
 
 
 HOOKS = ("check", "render", "statistics")
+
+
+def list_problems(problem: str | Path) -> list[tuple[str, str]]:
+    """The problems a problem.py defines, as (name, first line of its docstring): the entries of
+    its ``problems`` dict, or ("", module docstring) for a module-level problem only."""
+    path = Path(problem)
+    if not path.is_file():
+        raise TampError(f"problem file not found: {path}")
+    module = run_problem_module(path.resolve())
+    problems = module.get("problems")
+    out = []
+    if isinstance(problems, dict):
+        for name, entry in problems.items():
+            doc = getattr(entry, "__doc__", None) if callable(entry) else (entry.get("doc") if isinstance(entry, dict) else None)
+            if callable(entry) and getattr(entry, "__name__", "") == "<lambda>":
+                doc = None
+            out.append((str(name), (doc or "").strip().splitlines()[0] if doc and doc.strip() else ""))
+    if "init" in module or not out:
+        doc = (module.get("__doc__") or "").strip()
+        out.insert(0, ("", doc.splitlines()[0] if doc else ""))
+    return out

@@ -7,6 +7,7 @@ made, so that a solve starts from a consistent problem.
 from __future__ import annotations
 
 import difflib
+import inspect
 from dataclasses import dataclass, field, replace
 from typing import Any, Callable, Mapping, Sequence
 
@@ -93,6 +94,8 @@ def make_problem(domain: Domain, spec: StreamSpec, init: Any, goal: Any, streams
             parts.append(f"functions in 'streams' with no declaration in {spec.filename}: {', '.join(extra)}")
         raise ProblemDefinitionError(f"{where}streams do not match their declarations: " + "; ".join(parts),
                                      expected=f"exactly the names declared: {', '.join(declared) or '(none)'}")
+    check_signatures(spec, impls, streams, where)
+    check_goal_symbols(domain, facts, goal, objects, where)
     if not isinstance(objects, Mapping):
         raise ProblemDefinitionError(f"{where}'objects' must be a dict from symbol to type name")
     types: dict[str, str] = {}
@@ -104,6 +107,63 @@ def make_problem(domain: Domain, spec: StreamSpec, init: Any, goal: Any, streams
                                          expected="a type from the domain's :types")
         types[sym.lower()] = tname.lower()
     return TampProblem(domain, spec, tuple(facts), goal, impls, types, name, source, init_warnings=init_warnings)
+
+
+def check_goal_symbols(domain: Domain, facts: list, goal: Any, objects: Any, where: str) -> None:
+    """Every symbol the goal names is an object of the problem: in an initial fact, in
+    ``objects`` or a domain constant (else the goal can never hold, and a solve would only say
+    'unsolvable')."""
+    known = {c.lower() for c in domain.constants}
+    known |= {k.lower() for k in objects} if isinstance(objects, Mapping) else set()
+    for fact in facts:
+        for part in (fact[1:] if fact[0] != "=" else fact[1][1:]):
+            if isinstance(part, str):
+                known.add(part.lower())
+
+    def walk(g: Any, path: str) -> None:
+        if not isinstance(g, tuple) or not g or not isinstance(g[0], str):
+            return
+        head = g[0].lower()
+        if head in ("and", "or", "not", "imply"):
+            for i, part in enumerate(g[1:]):
+                walk(part, f"{path}[{i + 1}]")
+        elif head in ("exists", "forall"):
+            walk(g[2], f"{path}[2]")
+        else:
+            for arg in g[1:]:
+                if isinstance(arg, str) and not arg.startswith("?") and arg.lower() not in known:
+                    near = difflib.get_close_matches(arg.lower(), sorted(known), n=1)
+                    raise ProblemDefinitionError(
+                        f"{where}{path}: the goal names '{arg}', which no initial fact, 'objects' entry or "
+                        "constant mentions" + (f"; did you mean '{near[0]}'?" if near else ""),
+                        expected="an object of the problem")
+
+    walk(goal, "goal")
+
+
+def check_signatures(spec: StreamSpec, impls: Mapping[str, Callable[..., Any]], given: Mapping[str, Any],
+                     where: str) -> None:
+    """Each callable must accept its declaration's inputs (and ``fluents=`` for a fluent stream):
+    a mismatch is found here, not as a TypeError on every call of a solve."""
+    original = {k.lower(): k for k in given}
+    for decl in [*spec.streams, *spec.functions, *spec.predicates]:
+        fn = impls.get(decl.name)
+        if fn is None:
+            continue
+        try:
+            signature = inspect.signature(fn)
+        except (TypeError, ValueError):  # a builtin or extension function: nothing to check
+            continue
+        params = decl.params
+        kwargs = {"fluents": []} if getattr(decl, "fluents", ()) else {}
+        try:
+            signature.bind(*params, **kwargs)
+        except TypeError as exc:
+            need = f"{len(params)} input(s) ({' '.join(params)})" + (" and fluents=" if kwargs else "")
+            raise ProblemDefinitionError(
+                f"{where}streams[{original.get(decl.name, decl.name)!r}] cannot take what '{decl.name}' passes it: "
+                f"{exc}", found=f"{getattr(fn, '__name__', 'the function')}{signature}",
+                expected=f"a callable taking {need}, as declared in {spec.filename}") from None
 
 
 def declare_init_predicates(domain: Domain, init: Any, where: str, strict: bool) -> tuple[Domain, tuple[Diagnostic, ...]]:

@@ -109,10 +109,11 @@ def test_bench_prints_a_table() -> None:
 
 
 def test_a_stream_that_raises_is_failed_with_exit_4_not_unsolvable(tmp_path) -> None:
-    """s-ik written with the wrong number of parameters raises TypeError on every call: the
-    solve cannot prove anything, so it says 'failed', names the stream and exits 4."""
-    text = (BLOCKS2D / "problem.py").read_text().replace("def inverse_kinematics(block, pose, grasp):",
-                                                         "def inverse_kinematics(block, pose):")
+    """s-ik raises TypeError on every call: the solve cannot prove anything, so it says 'failed',
+    names the stream and exits 4. (A callable with the wrong parameters is refused at load: exit 2.)"""
+    text = (BLOCKS2D / "problem.py").read_text().replace(
+        "def inverse_kinematics(block, pose, grasp):\n", "def inverse_kinematics(block, pose, grasp):\n"
+        "    raise TypeError(f'no IK for {block}')\n")
     (tmp_path / "problem.py").write_text(text)
     for name in ("domain.pddl", "stream.pddl"):
         (tmp_path / name).write_text((BLOCKS2D / name).read_text())
@@ -121,3 +122,9 @@ def test_a_stream_that_raises_is_failed_with_exit_4_not_unsolvable(tmp_path) -> 
     assert r.returncode == 4 and doc["status"] == "failed", (r.returncode, doc["message"])
     assert "s-ik raised on all" in doc["message"] and "TypeError" in doc["message"]
     assert "Traceback" not in r.stderr
+    wrong = (BLOCKS2D / "problem.py").read_text().replace("def inverse_kinematics(block, pose, grasp):",
+                                                          "def inverse_kinematics(block, pose):")
+    (tmp_path / "problem.py").write_text(wrong)
+    r = tamp("check", str(tmp_path))
+    assert r.returncode == 2 and "streams['s-ik'] cannot take what 's-ik' passes it" in r.stderr
+    assert "inverse_kinematics(block, pose)" in r.stderr and "3 input(s) (?b ?p ?g)" in r.stderr

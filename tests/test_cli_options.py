@@ -172,3 +172,27 @@ def test_no_validate_and_stream_timeout_options() -> None:
     assert r.returncode == 0 and json.loads(r.stdout)["status"] == "solved"
     r = tamp("solve", str(BLOCKS2D), "--stream-timeout", "-1")
     assert r.returncode == 2
+
+
+def test_problems_lists_names_and_docstrings() -> None:
+    r = tamp("problems", str(ROOT / "tests" / "corpus" / "continuous_tamp"))
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert lines[0].split()[0] == "tight" and "Blocks A at 0 and B at -3" in lines[0]
+    assert [l.split()[0] for l in lines] == ["tight", "blocked", "blocked_cost", "dual", "mirror"]
+
+
+def test_check_loads_every_problem_and_finds_the_broken_one(tmp_path) -> None:
+    """An error in a problem other than the default is found; --problem checks only one; a goal
+    naming an object nothing mentions is an error with a hint."""
+    for name in ("domain.pddl", "stream.pddl"):
+        (tmp_path / name).write_text((BLOCKS2D / name).read_text())
+    text = (BLOCKS2D / "problem.py").read_text().replace('"goal": ("and", ("In", "a", "blue"), ("In", "b", "blue"))',
+                                                         '"goal": ("and", ("In", "a", "blue"), ("In", "b", "bleu"))')
+    (tmp_path / "problem.py").write_text(text)
+    r = tamp("check", str(tmp_path))
+    assert r.returncode == 2
+    assert "goal[2]: the goal names 'bleu', which no initial fact, 'objects' entry or constant mentions; " \
+           "did you mean 'blue'?" in r.stderr
+    ok = tamp("check", str(tmp_path), "--problem", "tight")
+    assert ok.returncode == 0 and "problem 'tight': 8 initial fact(s)" in ok.stdout

@@ -248,6 +248,7 @@ def parse_streams(text: str, domain: Domain, filename: str = "<stream>", strict:
         else:
             raise fail(f"unknown declaration '{short(sec[0]) if len(sec) else '()'}'", sec[0] if len(sec) else sec,
                        expected="(:stream ...), (:rule ...), (:function ...) or (:predicate ...)")
+    warnings += typed_list_slips([*streams, *functions, *predicates])
     return StreamSpec(name, tuple(streams), tuple(functions), tuple(predicates), filename, tuple(warnings),
                       tuple(extra_functions), tuple(dict.fromkeys(extra_predicates)), tuple(unevaluable))
 
@@ -311,6 +312,35 @@ def parse_stream(sec: SList, reader: FormulaReader, domain: Domain, effect_preds
                        expected=f"a certified fact that mentions {out}")
     check_bound(inputs, itypes, dom, name, sec)
     return StreamDecl(name, inputs, dom, outputs, cert, sec.loc, itypes, fluents)
+
+
+def typed_list_slips(decls: list) -> list[Diagnostic]:
+    """Inputs typed with a symbol type where the :domain puts them at a place that only holds
+    sampled values (which have no type): ``(?q ?r - room)`` types ?q as a room too, and the
+    declaration can then never be instantiated on the sampled ?q."""
+    sampled: dict[tuple[str, int], str] = {}  # (predicate, position) -> a stream whose outputs land there
+    for d in decls:
+        if isinstance(d, StreamDecl):
+            for atom in d.certified:
+                for i, a in enumerate(atom.args):
+                    if a in d.outputs:
+                        sampled.setdefault((atom.predicate, i), d.name)
+    out = []
+    for d in decls:
+        for p, t in zip(d.params, d.param_types):
+            if t == ("object",):
+                continue
+            for atom in d.domain:
+                hit = next(((atom.predicate, i) for i, a in enumerate(atom.args)
+                            if a == p and (atom.predicate, i) in sampled), None)
+                if hit is not None:
+                    out.append(Diagnostic(
+                        f"input '{p}' of '{d.name}' has type '{'/'.join(t)}', but its domain fact ({atom.predicate} ...) "
+                        f"holds values that '{sampled[hit]}' samples there, and sampled values have no type: "
+                        f"'{d.name}' can never be instantiated on them (in a typed list every name before "
+                        f"'- {t[0]}' gets that type; write '{p} - object' if that was not meant)", d.loc))
+                    break
+    return out
 
 
 def check_bound(params: tuple[str, ...], types: tuple[tuple[str, ...], ...], dom: tuple[Atom, ...],

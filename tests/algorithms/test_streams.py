@@ -215,12 +215,13 @@ def test_finite_unsolvable_problem_is_proven(algorithm: str) -> None:
 
 @pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
 def test_a_raising_stream_gives_failed_not_unsolvable(algorithm: str) -> None:
-    """A callable with the wrong number of parameters raises TypeError on every call: what it
-    would have produced is unknown, so no plan is 'failed' (naming it), never 'unsolvable'."""
-    def wrong_arity(x, y):  # `next` takes one input
-        yield (x + 1,)
+    """A stream that raises TypeError on every call: what it would have produced is unknown, so
+    no plan is 'failed' (naming it), never 'unsolvable'."""
+    def broken(x):
+        raise TypeError(f"cannot step from {x}")
+        yield  # a generator
 
-    s = solve(make({"next": wrong_arity}), algorithm=algorithm, max_time=30)
+    s = solve(make({"next": broken}), algorithm=algorithm, max_time=30)
     assert s.status is Status.FAILED, (s.status, s.message)
     assert "next raised or timed out" in s.message and "TypeError" in s.message
     assert Status.FAILED.exit_code == 4
@@ -239,3 +240,12 @@ def test_time_statistics_add_up(algorithm: str) -> None:
     assert s.stats["ground_time"] > 0 and s.stats["search_time"] > 0 and s.stats["sample_time"] > 0
     if algorithm != "incremental":
         assert s.stats["closure_time"] > 0
+
+
+def test_a_callable_that_cannot_take_its_inputs_is_refused_at_load() -> None:
+    def wrong_arity(x, y):  # `next` takes one input
+        yield (x + 1,)
+
+    with pytest.raises(ProblemDefinitionError, match=r"streams\['next'\] cannot take what 'next' passes it") as info:
+        make({"next": wrong_arity})
+    assert "a callable taking 1 input(s) (?x)" in info.value.format()
