@@ -33,7 +33,7 @@ def with_domain_statistics(problem: TampProblem, solution: Solution) -> Solution
     hook = problem.hooks.get("statistics")
     if hook is None:
         return solution
-    return replace(solution, stats={**solution.stats, "domain": hook()})
+    return replace(solution, stats={**solution.stats, "domain": call_hook(problem, "statistics")})
 
 
 def check_plan(problem: TampProblem, solution: Solution) -> list[str]:
@@ -45,7 +45,10 @@ def check_plan(problem: TampProblem, solution: Solution) -> list[str]:
         raise TampError(f"problem '{problem.name}' has no check(plan) function in its problem.py")
     if solution.plan is None:
         raise TampError("the solution has no plan to check")
-    return list(hook(solution.plan))
+    found = call_hook(problem, "check", solution.plan)
+    if not isinstance(found, (list, tuple)):
+        raise TampError(f"problem.py's check(plan) returned {type(found).__name__}; expected a list of problems found")
+    return [str(f) for f in found]
 
 
 def render_plan(problem: TampProblem, solution: Solution, path: str) -> str:
@@ -55,4 +58,17 @@ def render_plan(problem: TampProblem, solution: Solution, path: str) -> str:
         raise TampError(f"problem '{problem.name}' has no render(plan, path) function in its problem.py")
     if solution.plan is None:
         raise TampError("the solution has no plan to draw")
-    return str(hook(solution.plan, path))
+    written = call_hook(problem, "render", solution.plan, path)
+    if written is None:
+        raise TampError("problem.py's render(plan, path) returned None; expected the path of the file it wrote")
+    return str(written)
+
+
+def call_hook(problem: TampProblem, name: str, *args: Any) -> Any:
+    """Call one of problem.py's hooks; what it raises is the user's fault, reported as such."""
+    try:
+        return problem.hooks[name](*args)
+    except TampError:
+        raise
+    except Exception as exc:
+        raise TampError(f"problem.py's {name}() raised {type(exc).__name__}: {exc}") from None

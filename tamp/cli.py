@@ -10,6 +10,7 @@ import argparse
 import json
 import logging
 import math
+import os
 import re
 import sys
 import traceback
@@ -214,10 +215,17 @@ def unused_name(name: str) -> Path:
 
 
 def guard_outputs(args: argparse.Namespace, roles: dict[str, Path]) -> None:
-    """Never write over an input file."""
-    inputs = {p.resolve() for p in roles.values()}
-    for out in (args.output, args.render):
-        if out is not None and out.resolve() in inputs:
+    """Never write over an input file (by path, or by another name of the same file, a hard
+    link say). Output paths are made absolute now, so that a problem.py that changes the working
+    directory cannot turn a relative --output into the path of an input."""
+    inputs = [p.resolve() for p in roles.values()]
+    for attr in ("output", "render"):
+        out = getattr(args, attr)
+        if out is None:
+            continue
+        out = out.resolve()
+        setattr(args, attr, out)
+        if out in inputs or (out.exists() and any(i.exists() and os.path.samefile(out, i) for i in inputs)):
             raise TampError(f"refusing to write {out}: it is one of the input files")
 
 
@@ -233,6 +241,8 @@ def cmd_solve(args: argparse.Namespace) -> int:
 
         problem = load(domain=roles["domain"], stream=roles.get("stream"), problem=roles["python"],
                        name=args.problem, seed=args.seed, strict_pddl=args.strict_pddl)
+        if args.render is not None and "render" not in problem.hooks:  # say so before solving, not after
+            raise TampError(f"--render: problem '{problem.name}' has no render(plan, path) function in its problem.py")
         for warning in problem.warnings:
             log.warning("%s", warning.format())
         settings = Settings(algorithm=args.algorithm or Settings().algorithm, search=args.search,
@@ -260,6 +270,22 @@ def cmd_solve(args: argparse.Namespace) -> int:
         else:
             log.info("replay check: the plan is collision-free and reaches the goal")
     emit(result, args.json)
+    try:  # after the result is out: a failure here is said on stderr, never as a second JSON object
+        write_outputs(args, result, problem, default, log)
+    except (TampError, OSError) as err:
+        text = err.format() if isinstance(err, TampError) else f"cannot write: {err}"
+        print(f"tamp: {text}", file=sys.stderr)
+        return Status.ERROR.exit_code
+    if result.status is not Status.SOLVED:
+        log.warning("%s: %s", result.status.value, result.message)
+    else:
+        log.info("solved: %d steps, cost %s, %.3fs", len(result.plan), format_number(result.cost),
+                 result.stats.get("total_time", 0))
+    return result.status.exit_code
+
+
+def write_outputs(args: argparse.Namespace, result: Any, problem: Any, default: bool, log: logging.Logger) -> None:
+    """--output (the JSON document) and --render (or the default problem's GIF)."""
     if args.output is not None:
         args.output.write_text(json.dumps(result.to_json(), indent=1) + "\n")
         log.info("wrote %s", args.output)
@@ -269,13 +295,8 @@ def cmd_solve(args: argparse.Namespace) -> int:
         from tamp.api import render_plan
 
         written = render_plan(problem, result, str(picture))
-        print(f"tamp: picture of the plan: {written}", file=sys.stderr)
-    if result.status is not Status.SOLVED:
-        log.warning("%s: %s", result.status.value, result.message)
-    else:
-        log.info("solved: %d steps, cost %s, %.3fs", len(result.plan), format_number(result.cost),
-                 result.stats.get("total_time", 0))
-    return result.status.exit_code
+        if not args.quiet:
+            print(f"tamp: picture of the plan: {written}", file=sys.stderr)
 
 
 def cmd_check(args: argparse.Namespace) -> int:
@@ -340,6 +361,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             print(json.dumps({"status": Status.ERROR.value, "plan": None, "cost": None, "stats": {},
                               "message": err.format()}))
         return Status.ERROR.exit_code
+    except BrokenPipeError:  # `tamp solve ... | head -1`: the reader has gone; nothing more to say
+        try:
+            sys.stdout = open(os.devnull, "w")
+        except OSError:
+            pass
+        return 0
     except KeyboardInterrupt:
         print("tamp: interrupted", file=sys.stderr)
         if as_json:

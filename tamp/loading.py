@@ -41,7 +41,8 @@ def seed_everything(seed: int | None) -> None:
 
 def read_text(path: Path, what: str) -> str:
     try:
-        return path.read_text()
+        text = path.read_text(encoding="utf-8")
+        return text[1:] if text.startswith("\ufeff") else text  # a byte-order mark is not PDDL
     except FileNotFoundError:
         raise TampError(f"{what} not found: {path}") from None
     except (OSError, UnicodeDecodeError) as exc:

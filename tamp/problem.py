@@ -7,6 +7,7 @@ made, so that a solve starts from a consistent problem.
 from __future__ import annotations
 
 import difflib
+import math
 import inspect
 from dataclasses import dataclass, field, replace
 from typing import Any, Callable, Mapping, Sequence
@@ -242,6 +243,9 @@ def check_fact(domain: Domain, fact: Any, where: str, allow_function: bool = Fal
                                          f"argument(s), got {len(fact[1]) - 1}")
         if isinstance(fact[2], bool) or not isinstance(fact[2], (int, float)):
             raise ProblemDefinitionError(f"{where}: the value of {fact[1]!r} must be a number, got {fact[2]!r}")
+        if not math.isfinite(fact[2]) or fact[2] < 0:
+            raise ProblemDefinitionError(f"{where}: the value of {fact[1]!r} is {fact[2]}",
+                                         expected="a finite number >= 0 (costs must not shrink a plan's cost)")
         return fact
     pred = domain.predicates.get(head)
     if pred is None:

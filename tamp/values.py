@@ -55,6 +55,10 @@ def value_key(value: Any) -> Hashable:
     return ("obj", type(value).__qualname__, value)
 
 
+#: first characters of tamp's internal names; no symbol may start with them
+RESERVED = ("#", "@", "~")
+
+
 class ObjectTable:
     """Names for values, and values for names. One table per problem: no global state."""
 
@@ -65,11 +69,19 @@ class ObjectTable:
 
     def name(self, value: Any) -> str:
         """The PDDL name of ``value`` (created on first use)."""
-        key = value_key(value)
-        found = self._names.get(key)
+        try:
+            key = value_key(value)
+            found = self._names.get(key)
+        except UnhashableValue:
+            raise
+        except Exception as exc:  # the user's __hash__ or __eq__ raised
+            raise UnhashableValue(f"hashing it raised {type(exc).__name__}: {exc}") from None
         if found is not None:
             return found
         if isinstance(value, str):
+            if value[:1] in RESERVED:
+                raise UnhashableValue(f"the symbol {value!r} starts with {value[0]!r}, which tamp keeps for its own "
+                                      "names (sampled values #N, stand-ins @N, false test answers ~P)")
             name = value.lower()
         else:
             name = f"#{self._count}"

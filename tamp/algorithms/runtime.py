@@ -28,6 +28,9 @@ log = logging.getLogger("tamp.streams")
 
 Decl = StreamDecl | FunctionDecl | PredicateDecl
 
+#: time limits longer than this (about 3 years) are no limit: setitimer cannot take them
+MAX_TIMER = 1e8
+
 #: a stream that raised or timed out on this many calls and never succeeded stops the solve
 BROKEN_AFTER = 10
 
@@ -114,7 +117,8 @@ def time_limit(seconds: float, error: type[BaseException] = StreamTimeout) -> It
     it ends. Python code is interrupted between bytecodes; a C extension that holds the
     interpreter (one OMPL solve, say) is interrupted when it returns.
     """
-    usable = (math.isfinite(seconds) and hasattr(signal, "setitimer")
+    seconds = min(seconds, MAX_TIMER) if math.isfinite(seconds) else seconds  # setitimer overflows beyond
+    usable = (math.isfinite(seconds) and seconds < MAX_TIMER and hasattr(signal, "setitimer")
               and threading.current_thread() is threading.main_thread())
     if not usable:
         yield
@@ -282,7 +286,7 @@ class StreamRuntime:
                 raise StreamError(message) from None
             log.warning("%s (stopped; treated as a failed sample)", message)
             return []
-        except Exception as exc:  # the user's code failed: a failed sample unless strict
+        except (Exception, GeneratorExit) as exc:  # the user's code failed: a failed sample unless strict
             stats.errors += 1
             stats.failures += 1
             inst.failures += 1
@@ -372,12 +376,16 @@ class StreamRuntime:
             except Exception as exc:  # a cost cannot fail like a sample: stop with the reason
                 raise StreamError(f"function '{decl.name}' raised {type(exc).__name__}: {exc} on "
                                   f"{inst.describe(self.table)}") from exc
-            if isinstance(value, bool) or not isinstance(value, (int, float)) and not hasattr(value, "__float__"):
-                raise StreamError(f"function '{decl.name}' returned {value!r} on {inst.describe(self.table)}; "
-                                  "expected a number")
-            number = float(value)
-            if math.isnan(number):
-                raise StreamError(f"function '{decl.name}' returned NaN on {inst.describe(self.table)}")
+            try:
+                if isinstance(value, (bool, str)) or getattr(value, "ndim", 0):
+                    raise TypeError
+                number = float(value)
+            except (TypeError, ValueError):
+                raise StreamError(f"function '{decl.name}' returned {short_repr(value)} on {inst.describe(self.table)}; "
+                                  "expected a number") from None
+            if not math.isfinite(number) or number < 0:
+                raise StreamError(f"function '{decl.name}' returned {number} on {inst.describe(self.table)}; "
+                                  "expected a finite number >= 0 (a plan's cost must not shrink)")
             self.function_values[(decl.name,) + inst.inputs] = number
             return [("=", decl.name) + inst.inputs]
         if isinstance(decl, PredicateDecl) or decl.is_test:
@@ -457,9 +465,16 @@ def truth(value: Any, name: str) -> bool:
     """The truth of a test's result; a generator counts as true when it yields something."""
     if value is None or isinstance(value, bool):
         return bool(value)
+    if isinstance(value, str) or (isinstance(value, float) and math.isnan(value)):
+        raise StreamError(f"test '{name}' returned {value!r}; expected True or False")
     if hasattr(value, "__next__"):
         return next(iter(value), None) is not None
     try:
         return bool(value)
     except Exception as exc:  # e.g. a numpy array of several values
         raise StreamError(f"test '{name}' returned {type(value).__name__}, which has no truth value: {exc}") from None
+
+
+def short_repr(value: Any, width: int = 60) -> str:
+    text = repr(value)
+    return text if len(text) <= width else text[:width - 3] + "..."

@@ -1,0 +1,136 @@
+"""Hostile input and user code (issue: nothing overwritten, one JSON object, clear errors)."""
+from __future__ import annotations
+
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tamp.api import solve
+from tamp.errors import ProblemDefinitionError, StreamError, TampError
+from tamp.pddl import parse_domain
+from tests.algorithms.test_streams import make
+
+ROOT = Path(__file__).resolve().parent.parent
+BLOCKS2D = ROOT / "domains" / "blocks2d"
+
+
+def tamp(*args: str, cwd=None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "tamp", *args], capture_output=True, text=True, timeout=120, cwd=cwd)
+
+
+def copy_blocks2d(tmp_path: Path, replace: tuple[str, str] | None = None, extra: str = "") -> Path:
+    for name in ("domain.pddl", "stream.pddl"):
+        (tmp_path / name).write_text((BLOCKS2D / name).read_text())
+    text = (BLOCKS2D / "problem.py").read_text()
+    if replace:
+        assert replace[0] in text
+        text = text.replace(*replace)
+    (tmp_path / "problem.py").write_text(text + extra)
+    return tmp_path
+
+
+@pytest.mark.parametrize("value,fragment", [(-5.0, "returned -5.0"), (math.nan, "returned nan"),
+                                            (np.array([1.0, 2.0]), "returned array")])
+def test_bad_cost_function_values_are_named(value, fragment) -> None:
+    with pytest.raises(StreamError, match=r"function 'len' " + fragment.replace("(", r"\(")):
+        solve(make({"len": lambda x, y: value}), algorithm="incremental", max_time=10)
+
+
+@pytest.mark.parametrize("answer", ["False", math.nan])
+def test_a_test_must_answer_true_or_false(answer) -> None:
+    with pytest.raises(StreamError, match="test 'bad' returned"):
+        solve(make({"Bad": lambda x: answer}), algorithm="incremental", max_time=10)
+
+
+@pytest.mark.parametrize("value", [math.nan, math.inf, -1.0])
+def test_static_costs_must_be_finite_and_non_negative(value) -> None:
+    with pytest.raises(ProblemDefinitionError, match="a finite number >= 0"):
+        make(init=[("Num", 0), ("At", 0), ("=", ("Len", 0, 1), value)])
+
+
+def test_reserved_symbols_and_unhashable_values_are_refused() -> None:
+    with pytest.raises(TampError, match="starts with '#', which tamp keeps for its own names"):
+        solve(make(init=[("Num", 0), ("At", 0), ("Num", "#0")]), algorithm="incremental")
+
+    class Bad:
+        def __hash__(self):
+            raise RuntimeError("no hash")
+
+    with pytest.raises(TampError, match="hashing it raised RuntimeError: no hash"):
+        solve(make(init=[("Num", 0), ("At", 0), ("Num", Bad())]), algorithm="incremental")
+
+
+def test_a_stream_raising_generator_exit_is_a_failed_sample() -> None:
+    def closing(x):
+        raise GeneratorExit()
+        yield
+
+    s = solve(make({"next": closing}), algorithm="incremental", max_time=10)
+    assert s.status.value == "failed" and "GeneratorExit" in s.message
+
+
+def test_byte_order_mark_is_skipped(tmp_path) -> None:
+    from tamp.loading import read_text
+
+    path = tmp_path / "d.pddl"
+    path.write_bytes("\ufeff(define (domain d) (:predicates (p)))".encode("utf-8"))
+    assert "p" in parse_domain(read_text(path, "domain file"), str(path)).predicates
+
+
+def test_huge_max_time_is_no_limit() -> None:
+    r = tamp("solve", str(BLOCKS2D), "--problem", "one", "--max-time", "1e20", "--json")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["status"] == "solved"
+
+
+def test_render_without_a_hook_fails_before_solving(tmp_path) -> None:
+    folder = copy_blocks2d(tmp_path, ("def render(plan, path):", "def _no_render(plan, path):"))
+    r = tamp("solve", str(folder), "--problem", "one", "--render", str(tmp_path / "x.png"), "--json")
+    assert r.returncode == 2 and "has no render(plan, path) function" in r.stderr
+    doc = json.loads(r.stdout)  # exactly one JSON object
+    assert doc["status"] == "error" and doc["stats"] == {}
+
+
+def test_render_hook_returning_none_is_one_error_after_one_result(tmp_path) -> None:
+    folder = copy_blocks2d(tmp_path, ("    return str(path)\n", "    return None\n"))
+    r = tamp("solve", str(folder), "--problem", "one", "--render", str(tmp_path / "x.png"), "--json")
+    assert r.returncode == 2 and "render(plan, path) returned None" in r.stderr
+    assert json.loads(r.stdout)["status"] == "solved"  # one object: the result
+
+
+def test_a_raising_statistics_hook_is_the_users_fault(tmp_path) -> None:
+    folder = copy_blocks2d(tmp_path, extra="\n\ndef statistics():\n    raise KeyError('ik')\n")
+    r = tamp("solve", str(folder), "--problem", "one")
+    assert r.returncode == 2 and "problem.py's statistics() raised KeyError" in r.stderr
+    assert "internal error" not in r.stderr
+
+
+def test_output_never_overwrites_an_input(tmp_path) -> None:
+    (tmp_path / "d").mkdir()
+    folder = copy_blocks2d(tmp_path / "d")
+    before = (folder / "domain.pddl").read_text()
+    os.link(folder / "domain.pddl", tmp_path / "alias.pddl")
+    r = tamp("solve", str(folder), "--problem", "one", "--output", str(tmp_path / "alias.pddl"))
+    assert r.returncode == 2 and "it is one of the input files" in r.stderr
+    # a problem.py that changes directory cannot turn a relative --output into an input
+    (folder / "problem.py").write_text((folder / "problem.py").read_text() + f"\nimport os\nos.chdir({str(folder)!r})\n")
+    r = tamp("solve", str(folder), "--problem", "one", "--output", "domain.pddl", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert (folder / "domain.pddl").read_text() == before
+    assert json.loads((tmp_path / "domain.pddl").read_text())["status"] == "solved"
+
+
+def test_a_closed_pipe_ends_quietly() -> None:
+    proc = subprocess.Popen([sys.executable, "-m", "tamp", "solve", str(ROOT / "domains" / "blocksworld")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc.stdout.close()  # the reader is gone before the plan is printed
+    err = proc.stderr.read().decode()
+    code = proc.wait(timeout=60)
+    assert "Traceback" not in err and "BrokenPipeError" not in err and "internal error" not in err
+    assert code == 0
