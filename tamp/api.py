@@ -1,12 +1,15 @@
 """The public Python API: :func:`solve` a problem, :func:`plan` a classical PDDL task."""
 from __future__ import annotations
 
+import logging
+import math
+import threading
 from dataclasses import replace
 from typing import Any
 
 from tamp.errors import TampError
 from tamp.algorithms.incremental import solve_incremental
-from tamp.loading import seed_everything
+from tamp.loading import SOLVES, seed_everything
 from tamp.problem import TampProblem
 from tamp.settings import Settings
 from tamp.solution import Solution
@@ -19,6 +22,17 @@ def solve(problem: TampProblem, settings: Settings | None = None, **options: Any
     values, its cost and the statistics; bad input raises :class:`TampError`.
     """
     settings = (settings or Settings()).with_(**options) if options else (settings or Settings())
+    if threading.current_thread() is not threading.main_thread() and math.isfinite(settings.max_time):
+        log.warning("solving outside the main thread: max_time is checked between stream calls, but a "
+                    "stream call that hangs cannot be stopped there (run tamp in the main thread or a process)")
+    with SOLVES:  # user streams share Python's global random: solves in threads run one at a time
+        return _solve(problem, settings)
+
+
+log = logging.getLogger("tamp")
+
+
+def _solve(problem: TampProblem, settings: Settings) -> Solution:
     seed_everything(settings.seed)
     if settings.algorithm == "incremental":
         return with_domain_statistics(problem, solve_incremental(problem, settings))

@@ -7,6 +7,7 @@ and errors to stderr.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import logging
 import math
@@ -194,14 +195,16 @@ def format_number(x: float | None) -> str:
     return str(int(x)) if float(x).is_integer() else f"{x:g}"
 
 
-def emit(result: Any, as_json: bool) -> None:
+def emit(result: Any, as_json: bool, out: Any = None) -> None:
+    """The result on ``out`` (stdout): one JSON object, or the plan and its cost."""
+    out = out if out is not None else sys.stdout
     if as_json:
-        print(json.dumps(result.to_json()))
+        print(json.dumps(result.to_json()), file=out, flush=True)
         return
     if result.plan is not None:
         for step in result.plan:
-            print(step)
-        print(f"; cost = {format_number(result.cost)}")
+            print(step, file=out)
+        print(f"; cost = {format_number(result.cost)}", file=out)
 
 
 def unused_name(name: str) -> Path:
@@ -230,6 +233,14 @@ def guard_outputs(args: argparse.Namespace, roles: dict[str, Path]) -> None:
 
 
 def cmd_solve(args: argparse.Namespace) -> int:
+    if args.json:  # the user's code may print: keep stdout for the one JSON object
+        out = sys.stdout
+        with contextlib.redirect_stdout(sys.stderr):
+            return solve_command(args, out)
+    return solve_command(args, sys.stdout)
+
+
+def solve_command(args: argparse.Namespace, out: Any) -> int:
     default = not args.files
     roles = resolve_files(args.files)
     guard_outputs(args, roles)
@@ -269,7 +280,7 @@ def cmd_solve(args: argparse.Namespace) -> int:
                              message="the plan failed the domain's replay check: " + "; ".join(found[:5]))
         else:
             log.info("replay check: the plan is collision-free and reaches the goal")
-    emit(result, args.json)
+    emit(result, args.json, out)
     try:  # after the result is out: a failure here is said on stderr, never as a second JSON object
         write_outputs(args, result, problem, default, log)
     except (TampError, OSError) as err:
@@ -343,7 +354,14 @@ def setup_logging(verbose: int, quiet: bool) -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``tamp`` console script; returns the exit code."""
     parser = build_parser()
-    args = parser.parse_args(argv)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # a usage error: with --json, still one JSON object on stdout
+        if exc.code not in (0, None) and "--json" in argv:
+            print(json.dumps({"status": Status.ERROR.value, "plan": None, "cost": None, "stats": {},
+                              "message": "bad command-line options (see the usage on stderr)"}))
+        return int(exc.code or 0) if isinstance(exc.code, int) else 2
     setup_logging(getattr(args, "verbose", 0), getattr(args, "quiet", False))
     as_json = getattr(args, "json", False)
     try:
@@ -367,6 +385,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         except OSError:
             pass
         return 0
+    except RecursionError:  # formulas nested hundreds deep: say so, do not crash
+        message = "the input is nested too deeply to read (formulas nested hundreds of levels deep?)"
+        print(f"tamp: error: {message}", file=sys.stderr)
+        if as_json:
+            print(json.dumps({"status": Status.ERROR.value, "plan": None, "cost": None, "stats": {}, "message": message}))
+        return Status.ERROR.exit_code
     except KeyboardInterrupt:
         print("tamp: interrupted", file=sys.stderr)
         if as_json:

@@ -17,6 +17,7 @@ from __future__ import annotations
 import random
 from dataclasses import replace
 import runpy
+import threading
 import traceback
 from pathlib import Path
 from typing import Any
@@ -25,6 +26,12 @@ from tamp.errors import ProblemDefinitionError, TampError
 from tamp.pddl import parse_domain
 from tamp.pddl.stream_parser import parse_streams
 from tamp.problem import TampProblem, empty_spec, make_problem
+
+
+#: loads and solves started from several threads run one after the other, each seeded afresh:
+#: user code shares Python's and NumPy's global generators, so this keeps "same seed, same plan"
+#: however the threads are scheduled (a lock, not state: nothing is kept between solves)
+SOLVES = threading.RLock()
 
 
 def seed_everything(seed: int | None) -> None:
@@ -55,7 +62,7 @@ def run_problem_module(path: Path) -> dict[str, Any]:
         return runpy.run_path(str(path), run_name="__tamp_problem__")
     except SyntaxError as exc:
         raise ProblemDefinitionError(f"{exc.filename}:{exc.lineno}:{exc.offset or 1}: syntax error: {exc.msg}") from None
-    except Exception as exc:
+    except (Exception, SystemExit) as exc:  # sys.exit() in problem.py is its error too, not the end of tamp
         frames = [f for f in traceback.extract_tb(exc.__traceback__) if Path(f.filename) == path]
         where = f"{path}:{frames[-1].lineno}: " if frames else f"{path}: "
         raise ProblemDefinitionError(f"{where}loading the problem raised {type(exc).__name__}: {exc}") from None
@@ -88,6 +95,12 @@ def load(directory: str | Path | None = None, *, domain: str | Path | None = Non
         spec = empty_spec()
     if not problem_path.is_file():
         raise TampError(f"problem file not found: {problem_path}")
+    with SOLVES:
+        return _load_module(domain_path, problem_path, d, spec, name, seed, strict_pddl)
+
+
+def _load_module(domain_path: Path, problem_path: Path, d: Any, spec: Any, name: str | None, seed: int | None,
+                 strict_pddl: bool) -> TampProblem:
     seed_everything(seed)
     module = run_problem_module(problem_path.resolve())
     source = str(problem_path)

@@ -278,6 +278,11 @@ def check_goal(domain: Domain, goal: Any, where: str, scope: set[str]) -> None:
         if len(goal) != 3 or not isinstance(goal[1], tuple) or not all(
                 isinstance(v, str) and v.startswith("?") for v in goal[1]):
             raise ProblemDefinitionError(f"{where}: expected ('{head}', ('?x', ...), formula), got {goal!r}")
+        for v in goal[1]:
+            tname = v.partition(" - ")[2].strip().lower()
+            if tname and tname not in domain.types:
+                raise ProblemDefinitionError(f"{where}: type '{tname}' of {v.split(' - ')[0].strip()} is not declared "
+                                             "in the domain", expected="a type from the domain's :types")
         check_goal(domain, goal[2], f"{where}[2]", scope | {v.split(" - ")[0].strip().lower() for v in goal[1]})
     elif head == "=":
         if len(goal) != 3:

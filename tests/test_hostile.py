@@ -134,3 +134,50 @@ def test_a_closed_pipe_ends_quietly() -> None:
     code = proc.wait(timeout=60)
     assert "Traceback" not in err and "BrokenPipeError" not in err and "internal error" not in err
     assert code == 0
+
+
+def test_json_is_one_object_whatever_user_code_prints_or_does(tmp_path) -> None:
+    folder = copy_blocks2d(tmp_path, ("def sample_grasp(block):\n", "def sample_grasp(block):\n    print('hello')\n"),
+                           extra="\nprint('loading')\n")
+    r = tamp("solve", str(folder), "--problem", "one", "--json")
+    assert r.returncode == 0 and json.loads(r.stdout)["status"] == "solved"
+    assert "hello" in r.stderr and "loading" in r.stderr
+    (folder / "problem.py").write_text((folder / "problem.py").read_text() + "\nimport sys\nsys.exit()\n")
+    r = tamp("solve", str(folder), "--problem", "one", "--json")
+    assert r.returncode == 2 and json.loads(r.stdout)["status"] == "error"
+    assert "loading the problem raised SystemExit" in r.stderr
+    for bad in (["--max-time", "abc"], ["--seed", "abc"], ["--no-such-option"]):
+        r = tamp("solve", str(BLOCKS2D), "--json", *bad)
+        assert r.returncode == 2 and json.loads(r.stdout)["status"] == "error", bad
+
+
+def test_type_cycles_and_undeclared_goal_types_are_errors() -> None:
+    with pytest.raises(TampError, match="type 'a' is its own ancestor"):
+        parse_domain("(define (domain d) (:types a - b b - a) (:predicates (p)))")
+    with pytest.raises(ProblemDefinitionError, match="type 'vehicle' of \\?x is not declared"):
+        make(goal=("forall", ("?x - vehicle",), ("At", "?x")))
+
+
+def test_deeply_nested_formulas_are_an_error_not_a_crash(tmp_path) -> None:
+    deep = "(and " * 2000 + "(p)" + ")" * 2000
+    (tmp_path / "domain.pddl").write_text(f"(define (domain d) (:predicates (p)) (:action a :parameters () "
+                                          f":precondition {deep} :effect (p)))")
+    (tmp_path / "problem.pddl").write_text("(define (problem q) (:domain d) (:init) (:goal (p)))")
+    r = tamp("solve", str(tmp_path), "--json")
+    assert r.returncode == 2 and "nested too deeply" in r.stderr and "Traceback" not in r.stderr
+    assert json.loads(r.stdout)["status"] == "error"
+
+
+def test_solves_in_threads_give_the_plans_of_solves_in_sequence() -> None:
+    from concurrent.futures import ThreadPoolExecutor
+
+    from tamp.loading import load
+
+    def one(seed: int):
+        s = solve(load(BLOCKS2D, name="blocked", seed=seed), seed=seed, max_time=60)
+        return [str(step) for step in s.plan]
+
+    alone = [one(seed) for seed in range(4)]
+    with ThreadPoolExecutor(4) as pool:
+        together = list(pool.map(one, range(4)))
+    assert together == alone

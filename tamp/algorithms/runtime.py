@@ -286,7 +286,7 @@ class StreamRuntime:
                 raise StreamError(message) from None
             log.warning("%s (stopped; treated as a failed sample)", message)
             return []
-        except (Exception, GeneratorExit) as exc:  # the user's code failed: a failed sample unless strict
+        except (Exception, GeneratorExit, SystemExit) as exc:  # the user's code failed: a failed sample unless strict
             stats.errors += 1
             stats.failures += 1
             inst.failures += 1

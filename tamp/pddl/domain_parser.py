@@ -137,6 +137,11 @@ def parse_domain(text: str, filename: str = "<domain>", strict: bool = False) ->
             axiom_exprs.append(sec)
 
     types = TypeHierarchy(parents)
+    for tname in parents:  # a type may not be its own ancestor
+        if any(tname in types.ancestors(p) for p in parents[tname] if p != tname) or tname in parents[tname]:
+            section = next(sec for sec in top.items[2:] if isinstance(sec, SList) and head_name(sec) == ":types")
+            raise fail(f"type '{tname}' is its own ancestor (a cycle in :types)", section,
+                       expected="a type hierarchy without cycles")
 
     reader = FormulaReader(
         {n: p.arity for n, p in predicates.items()},
