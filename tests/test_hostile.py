@@ -181,3 +181,14 @@ def test_solves_in_threads_give_the_plans_of_solves_in_sequence() -> None:
     with ThreadPoolExecutor(4) as pool:
         together = list(pool.map(one, range(4)))
     assert together == alone
+
+
+@pytest.mark.parametrize("value", ["-5", "nan", "inf"])
+def test_pddl_static_costs_must_be_finite_and_non_negative(value) -> None:
+    from tamp.pddl.problem_parser import parse_problem
+
+    d = parse_domain("(define (domain d) (:requirements :action-costs) (:predicates (p)) (:functions (total-cost) (c))"
+                     " (:action a :parameters () :precondition () :effect (and (p) (increase (total-cost) (c)))))")
+    with pytest.raises(TampError, match=f"the cost {value} is not a finite number >= 0") as info:
+        parse_problem(f"(define (problem q) (:domain d) (:init (= (c) {value})) (:goal (p)))", d, "q.pddl")
+    assert (info.value.location.line, info.value.location.column) == (1, 47)

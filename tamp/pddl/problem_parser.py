@@ -1,6 +1,8 @@
 """Parse a PDDL problem against its domain into a :class:`~tamp.pddl.model.Problem`."""
 from __future__ import annotations
 
+import math
+
 from tamp.errors import UnsupportedFeatureError
 from tamp.pddl.domain_parser import split_define
 from tamp.pddl.formulas import And, Atom, Truth
@@ -68,9 +70,13 @@ def parse_problem(text: str, domain: Domain, filename: str = "<problem>") -> Pro
                                expected=f"{len(domain.functions[fname].params)} argument(s)")
                 args = tuple(reader.term(t, set()) for t in fexpr.items[1:])
                 try:
-                    values[(fname,) + args] = float(fl[2].name)
+                    number = float(fl[2].name)
                 except ValueError:
                     raise fail("expected a number", fl[2], expected="a number") from None
+                if not math.isfinite(number) or number < 0:  # a search with them may never end
+                    raise fail(f"the cost {fl[2].name} is not a finite number >= 0", fl[2],
+                               expected="a finite number >= 0")
+                values[(fname,) + args] = number
                 continue
             if head == "not":
                 raise fail("'not' is not allowed in :init (facts not listed are false)", fl, expected="a ground atom")
