@@ -2,9 +2,11 @@
 
 RRTConnect by default; RRT, RRT*, PRM and BIT* by name. The collision checker
 is the validity function. Each query first tries the straight line (checked
-at the fine step), then runs the planner within its time budget, simplifies
-the path, and rechecks it at the fine step: a path that fails the recheck is
-not returned. A failed query returns None.
+at the fine step), then runs the planner within its budget of validity checks
+(counted work, not seconds: the same seed gives the same path on a loaded
+machine; a wall-clock limit is only a safety net), simplifies the path, and
+rechecks it at the fine step: a path that fails the recheck is not returned.
+A failed query returns None.
 """
 from __future__ import annotations
 
@@ -90,12 +92,18 @@ class MotionPlanner:
     """Plans collision-free paths for ``checker``'s robot."""
 
     def __init__(self, checker: CollisionChecker, *, planner: str = "rrtconnect", time_limit: float = 1.0,
-                 resolution: float = 0.005, step: float = 0.01, seed: int = 1) -> None:
+                 resolution: float = 0.005, step: float = 0.01, seed: int = 1, max_checks: int = 20000,
+                 safety_factor: float = 10.0) -> None:
+        """``max_checks``: validity checks a query may make (its budget: counted work, so the same
+        seed gives the same paths on a loaded machine); ``time_limit`` x ``safety_factor``
+        seconds is only a safety net against a pathological query."""
         if planner not in PLANNERS:
             raise TampError(f"unknown motion planner '{planner}'", expected=" | ".join(PLANNERS))
         self.checker = checker
         self.planner = planner
         self.time_limit = time_limit
+        self.max_checks = max_checks
+        self.safety = time_limit * safety_factor
         self.resolution = resolution
         self.step = step
         self.stats = MotionStats()
@@ -130,17 +138,23 @@ class MotionPlanner:
             self.stats.direct += 1
             return [start, goal]
 
+        checks = [0]
+
         def valid(state) -> bool:
+            checks[0] += 1
             return not checker.colliding(Conf(tuple(state[i] for i in range(7))), obstacles, attachment)
 
-        deadline = time.perf_counter() + self.time_limit
+        deadline = time.perf_counter() + self.safety
+
+        def stop() -> bool:  # the budget is work done; the clock only guards against a runaway query
+            return checks[0] >= self.max_checks or time.perf_counter() >= deadline
+
         # a coarse validity resolution first (fast); if the path fails the fine recheck, once more
-        # at a fine resolution with the time left
+        # at a fine resolution with the budget left
         for resolution in (self.resolution, self.resolution / 2.5):
-            left = deadline - time.perf_counter()
-            if left <= 0:
+            if stop():
                 return None
-            path = self._query(start, goal, valid, resolution, left)
+            path = self._query(start, goal, valid, resolution, stop)
             if path is None:
                 return None
             if not checker.path_colliding(path, obstacles, attachment, self.step):
@@ -148,7 +162,7 @@ class MotionPlanner:
             log.debug("motion: path failed the fine recheck at resolution %g", resolution)
         return None
 
-    def _query(self, start: Conf, goal: Conf, valid, resolution: float, seconds: float) -> list[Conf] | None:
+    def _query(self, start: Conf, goal: Conf, valid, resolution: float, stop) -> list[Conf] | None:
         """One OMPL query: a simplified path from ``start`` to ``goal``, or None."""
         setup = og.SimpleSetup(self.space)
         setup.setStateValidityChecker(valid)
@@ -163,7 +177,7 @@ class MotionPlanner:
             objective.setCostThreshold(ob.Cost(float("inf")))
             setup.setOptimizationObjective(objective)
         setup.setPlanner(PLANNERS[self.planner](setup.getSpaceInformation()))
-        if not setup.solve(seconds) or not setup.haveExactSolutionPath():
+        if not setup.solve(ob.PlannerTerminationCondition(stop)) or not setup.haveExactSolutionPath():
             return None
         setup.simplifySolution()
         path = [Conf(tuple(st[i] for i in range(7))) for st in setup.getSolutionPath().getStates()]

@@ -196,6 +196,34 @@ def test_every_named_planner_finds_a_checked_path(scene, name) -> None:
     assert not checker.path_colliding(list(t.path), fixed, step=0.005)
 
 
+def test_motion_budget_is_work_not_seconds(scene) -> None:
+    """A query is stopped by the number of validity checks, not by the clock: a machine that is
+    slower by far (here every check sleeps 2 ms) finds the same kind of path, and a small check
+    budget fails however much time there is. So the same seed gives the same plan under load."""
+    import time as clock
+
+    world, robot = scene
+    checker = CollisionChecker(robot)
+    checker.mount = {world.uid("table")}
+    fixed = checker.ids(["table", "wall"])
+    q1 = Conf((-1.2, 0.3, 0.0, -1.8, 0.0, 2.1, 0.8))
+    q2 = Conf((1.2, 0.3, 0.0, -1.8, 0.0, 2.1, 0.8))
+    fast = checker.colliding
+
+    def slow(*args, **kwargs):
+        clock.sleep(0.002)
+        return fast(*args, **kwargs)
+
+    checker.colliding = slow  # type: ignore[method-assign]
+    try:
+        began = clock.perf_counter()
+        t = MotionPlanner(checker, time_limit=0.2, safety_factor=100).plan(q1, q2, fixed)
+        assert t is not None and clock.perf_counter() - began > 0.2  # longer than time_limit: not stopped by it
+        assert MotionPlanner(checker, time_limit=100.0, max_checks=5).plan(q1, q2, fixed) is None
+    finally:
+        checker.colliding = fast  # type: ignore[method-assign]
+
+
 def test_unknown_planner_is_a_clear_error(scene) -> None:
     from tamp import TampError
 
