@@ -181,14 +181,18 @@ def test_replay_reports_collisions_and_broken_chains(scene) -> None:
     assert not failed_goal.ok and not failed_goal.problems
 
 
-@pytest.mark.parametrize("name", ["rrtconnect", "rrt", "rrtstar", "prm", "bitstar"])
-def test_every_named_planner_finds_a_checked_path(scene, name) -> None:
+def around_the_wall(scene):
+    """A checker of the scene, its fixed obstacles, and two confs the wall separates."""
     world, robot = scene
     checker = CollisionChecker(robot)
     checker.mount = {world.uid("table")}
     fixed = checker.ids(["table", "wall"])
-    q1 = Conf((-1.2, 0.3, 0.0, -1.8, 0.0, 2.1, 0.8))
-    q2 = Conf((1.2, 0.3, 0.0, -1.8, 0.0, 2.1, 0.8))
+    return checker, fixed, Conf((-1.2, 0.3, 0.0, -1.8, 0.0, 2.1, 0.8)), Conf((1.2, 0.3, 0.0, -1.8, 0.0, 2.1, 0.8))
+
+
+@pytest.mark.parametrize("name", ["rrtconnect", "rrt", "rrtstar", "prm", "bitstar"])
+def test_every_named_planner_finds_a_checked_path(scene, name) -> None:
+    checker, fixed, q1, q2 = around_the_wall(scene)
     assert not checker.colliding(q1, fixed) and not checker.colliding(q2, fixed)
     assert checker.path_colliding([q1, q2], fixed)  # the wall is in the way of the straight line
     t = MotionPlanner(checker, planner=name, time_limit=1.0).plan(q1, q2, fixed)
@@ -202,12 +206,7 @@ def test_motion_budget_is_work_not_seconds(scene) -> None:
     budget fails however much time there is. So the same seed gives the same plan under load."""
     import time as clock
 
-    world, robot = scene
-    checker = CollisionChecker(robot)
-    checker.mount = {world.uid("table")}
-    fixed = checker.ids(["table", "wall"])
-    q1 = Conf((-1.2, 0.3, 0.0, -1.8, 0.0, 2.1, 0.8))
-    q2 = Conf((1.2, 0.3, 0.0, -1.8, 0.0, 2.1, 0.8))
+    checker, fixed, q1, q2 = around_the_wall(scene)
     fast = checker.colliding
 
     def slow(*args, **kwargs):
