@@ -287,12 +287,27 @@ def solve_command(args: argparse.Namespace, out: Any) -> int:
         text = err.format() if isinstance(err, TampError) else f"cannot write: {err}"
         print(f"tamp: {text}", file=sys.stderr)
         return Status.ERROR.exit_code
+    if problem is not None and not args.quiet and "total_time" in result.stats:
+        print(f"tamp: {time_summary(result.stats)}", file=sys.stderr)
     if result.status is not Status.SOLVED:
         log.warning("%s: %s", result.status.value, result.message)
     else:
         log.info("solved: %d steps, cost %s, %.3fs", len(result.plan), format_number(result.cost),
                  result.stats.get("total_time", 0))
     return result.status.exit_code
+
+
+def time_summary(stats: dict[str, Any], most: int = 3) -> str:
+    """One line: where the solve's time went, and the streams that took most of it."""
+    parts = [f"{stats['total_time']:.2f} s"]
+    for key, label in (("ground_time", "grounding"), ("search_time", "search"), ("closure_time", "closure"),
+                       ("sample_time", "streams"), ("validate_time", "validation")):
+        if stats.get(key):
+            parts.append(f"{label} {stats[key]:.2f}")
+    streams = sorted(((v.get("time", 0.0), k, v.get("calls", 0)) for k, v in stats.get("streams", {}).items()),
+                     reverse=True)
+    top = ", ".join(f"{k} {t:.2f} s in {n} call(s)" for t, k, n in streams[:most] if n)
+    return "time " + ", ".join(parts) + (f"; slowest streams: {top}" if top else "")
 
 
 def write_outputs(args: argparse.Namespace, result: Any, problem: Any, default: bool, log: logging.Logger) -> None:

@@ -196,3 +196,23 @@ def test_check_loads_every_problem_and_finds_the_broken_one(tmp_path) -> None:
            "did you mean 'blue'?" in r.stderr
     ok = tamp("check", str(tmp_path), "--problem", "tight")
     assert ok.returncode == 0 and "problem 'tight': 8 initial fact(s)" in ok.stdout
+
+
+def test_end_of_run_time_summary_and_bench_shows_proofs_apart(tmp_path) -> None:
+    r = tamp("solve", str(BLOCKS2D), "--problem", "one")
+    assert r.returncode == 0
+    assert re.search(r"tamp: time [\d.]+ s, grounding [\d.]+, search [\d.]+.*; slowest streams: \S+ [\d.]+ s in \d+ "
+                     r"call\(s\)", r.stderr)
+    from tests.algorithms.tiny import DOMAIN, STREAMS
+
+    (tmp_path / "domain.pddl").write_text(DOMAIN)
+    (tmp_path / "stream.pddl").write_text(STREAMS)
+    (tmp_path / "problem.py").write_text(
+        "def nxt(x):\n    if x < 2:\n        yield (x + 1,)\n\n"
+        "streams = {'next': nxt, 'Bad': lambda x: False, 'len': lambda x, y: 1.0}\n"
+        "init = [('Num', 0), ('At', 0)]\ngoal = ('exists', ('?x',), ('and', ('At', '?x'), ('Goal', '?x')))\n")
+    b = tamp("bench", str(tmp_path), "--algorithms", "adaptive", "--seeds", "2", "-q")
+    assert b.returncode == 0, b.stderr
+    header, _, row = b.stdout.splitlines()[:3]
+    assert header.split()[2:4] == ["solved", "proven"]
+    assert row.split()[2:4] == ["0/2", "2"]  # no plan, and proven so: not a failure

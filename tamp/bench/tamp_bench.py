@@ -110,7 +110,7 @@ def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | Non
     for r in runs:
         groups.setdefault((r.problem, r.algorithm), []).append(r)
     w = max([24] + [len(r.problem) for r in runs])
-    head = (f"{'problem':{w}} {'algorithm':11} {'solved':>7} {'median s':>9} {'max s':>8} {'samples+tests':>13} "
+    head = (f"{'problem':{w}} {'algorithm':11} {'solved':>7} {'proven':>6} {'median s':>9} {'max s':>8} {'samples+tests':>13} "
             f"{'functions':>9} {'searches':>8} {'cost':>8}")
     if process:
         head += f" {'process s':>9}"
@@ -119,7 +119,8 @@ def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | Non
         ok = [r for r in rs if r.status == "solved"]
         med = statistics.median(r.time for r in rs)
         costs = [r.cost for r in ok if r.cost is not None]
-        line = (f"{prob:{w}} {alg:11} {len(ok):>3}/{len(rs):<3} {med:9.3f} {max(r.time for r in rs):8.3f} "
+        proven = sum(1 for r in rs if r.status == "unsolvable")  # proven to have no plan: not a failure
+        line = (f"{prob:{w}} {alg:11} {len(ok):>3}/{len(rs):<3} {proven:>6} {med:9.3f} {max(r.time for r in rs):8.3f} "
                 f"{statistics.median(r.sample_calls for r in rs):13.0f} {statistics.median(r.function_calls for r in rs):9.0f} "
                 f"{statistics.median(r.search_calls for r in rs):8.0f} "
                 f"{statistics.median(costs) if costs else float('nan'):8.1f}")
