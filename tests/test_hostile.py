@@ -192,3 +192,12 @@ def test_pddl_static_costs_must_be_finite_and_non_negative(value) -> None:
     with pytest.raises(TampError, match=f"the cost {value} is not a finite number >= 0") as info:
         parse_problem(f"(define (problem q) (:domain d) (:init (= (c) {value})) (:goal (p)))", d, "q.pddl")
     assert (info.value.location.line, info.value.location.column) == (1, 47)
+
+
+def test_unstratified_derived_predicates_are_refused_at_their_rule() -> None:
+    text = ("(define (domain d) (:predicates (p ?x) (q ?x) (r ?x))\n"
+            "  (:derived (p ?x) (and (r ?x) (not (q ?x))))\n  (:derived (q ?x) (p ?x)))")
+    with pytest.raises(TampError, match="'p' depends on its own negation") as info:
+        parse_domain(text, "d.pddl")
+    assert (info.value.location.line, info.value.location.column) == (2, 3)
+    parse_domain(text.replace("(:derived (q ?x) (p ?x))", "(:derived (q ?x) (r ?x))"))  # stratified: fine

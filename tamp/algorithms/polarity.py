@@ -9,27 +9,13 @@ from __future__ import annotations
 
 from typing import Any
 
-from tamp.pddl.formulas import (
-    And, AndEffect, Atom, Exists, ForAll, ForAllEffect, Formula, Imply, Not, Or, Truth, When,
-)
+from tamp.pddl.formulas import AndEffect, ForAllEffect, Formula, When, signed_atoms
 from tamp.pddl.model import Domain
 
 
 def _walk(f: Formula, sign: bool, out: dict[str, set[bool]]) -> None:
-    if isinstance(f, Atom):
-        out.setdefault(f.predicate, set()).add(sign)
-    elif isinstance(f, Truth):
-        return
-    elif isinstance(f, Not):
-        _walk(f.part, not sign, out)
-    elif isinstance(f, (And, Or)):
-        for p in f.parts:
-            _walk(p, sign, out)
-    elif isinstance(f, Imply):
-        _walk(f.antecedent, not sign, out)
-        _walk(f.consequent, sign, out)
-    elif isinstance(f, (Exists, ForAll)):
-        _walk(f.body, sign, out)
+    for atom, positive in signed_atoms(f, sign):
+        out.setdefault(atom.predicate, set()).add(positive)
 
 
 def effect_conditions(e: Any, out: list[Formula]) -> None:

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from tamp.errors import Diagnostic, PDDLError, UnsupportedFeatureError
-from tamp.pddl.formulas import AndEffect, Exists, Truth, TypedVar, free_variables
+from tamp.pddl.formulas import AndEffect, Exists, Truth, TypedVar, free_variables, signed_atoms
 from tamp.pddl.model import Action, Axiom, Domain, Function, Predicate, TypeHierarchy
 from tamp.pddl.sexpr import Atom as SAtom, SExpr, SList, parse_sexprs, short
 from tamp.pddl.syntax import (
@@ -181,6 +181,7 @@ def parse_domain(text: str, filename: str = "<domain>", strict: bool = False) ->
     in_axiom[0] = True
     axioms = tuple(parse_axiom(a, reader, predicates) for a in axiom_exprs)
     in_axiom[0] = False
+    check_stratified(axioms, axiom_exprs)
     return Domain(name, frozenset(requirements), types, constants, predicates, functions,
                   actions, axioms, filename, tuple(warnings))
 
@@ -202,6 +203,38 @@ def parse_action(expr: SList, reader: FormulaReader) -> Action:
     pre = reader.condition(fields[":precondition"], scope) if ":precondition" in fields else Truth()
     eff = reader.effect(fields[":effect"], scope) if ":effect" in fields else AndEffect(())
     return Action(name, params, pre, eff)
+
+
+def check_stratified(axioms: tuple[Axiom, ...], exprs: list[SList]) -> None:
+    """A derived predicate may not depend on its own negation (through other derived ones): the
+    error points at the rule with the negative dependency."""
+    heads = {ax.head for ax in axioms}
+    edges: dict[str, set[str]] = {}
+    negative: list[tuple[str, str, SList]] = []
+
+    for ax, expr in zip(axioms, exprs):
+        for atom, positive in signed_atoms(ax.body, universal_negates=True):
+            if atom.predicate in heads:
+                edges.setdefault(ax.head, set()).add(atom.predicate)
+                if not positive:
+                    negative.append((ax.head, atom.predicate, expr))
+
+    def reaches(start: str, goal: str) -> bool:
+        seen, todo = set(), [start]
+        while todo:
+            p = todo.pop()
+            if p == goal:
+                return True
+            if p not in seen:
+                seen.add(p)
+                todo.extend(edges.get(p, ()))
+        return False
+
+    for head, dep, expr in negative:
+        if reaches(dep, head):
+            raise fail(f"derived predicates are not stratified: '{head}' depends on its own negation "
+                       f"(through the negation of '{dep}')", expr, expected="derived predicates whose negations do "
+                       "not depend back on them")
 
 
 def parse_axiom(expr: SList, reader: FormulaReader, predicates: dict[str, Predicate]) -> Axiom:

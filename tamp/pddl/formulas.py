@@ -145,3 +145,25 @@ def atoms_of(formula: Formula) -> list[Atom]:
     if isinstance(formula, (Exists, ForAll)):
         return atoms_of(formula.body)
     raise TypeError(formula)
+
+
+def signed_atoms(formula: Formula, positive: bool = True, universal_negates: bool = False):
+    """Every atom of ``formula`` with its polarity (True where it occurs positively): under
+    ``not`` and in an ``imply``'s antecedent the polarity flips; with ``universal_negates`` an
+    atom inside a ``forall`` counts as negative too (``forall`` is a negated existential of a
+    negation, which is what stratification must see)."""
+    if isinstance(formula, Atom):
+        yield formula, positive
+    elif isinstance(formula, Not):
+        yield from signed_atoms(formula.part, not positive, universal_negates)
+    elif isinstance(formula, (And, Or)):
+        for part in formula.parts:
+            yield from signed_atoms(part, positive, universal_negates)
+    elif isinstance(formula, Imply):
+        yield from signed_atoms(formula.antecedent, not positive, universal_negates)
+        yield from signed_atoms(formula.consequent, positive, universal_negates)
+    elif isinstance(formula, ForAll) and universal_negates:
+        for atom, _ in signed_atoms(formula.body, positive, universal_negates):
+            yield atom, False
+    elif isinstance(formula, (Exists, ForAll)):
+        yield from signed_atoms(formula.body, positive, universal_negates)
