@@ -14,6 +14,7 @@ when none is chosen.
 """
 from __future__ import annotations
 
+import difflib
 import random
 from dataclasses import replace
 import runpy
@@ -111,7 +112,9 @@ def _load_module(domain_path: Path, problem_path: Path, d: Any, spec: Any, name:
         problems = module.get("problems")
         if not isinstance(problems, dict) or name not in problems:
             known = ", ".join(problems) if isinstance(problems, dict) else "(problem.py defines no 'problems' dict)"
-            raise ProblemDefinitionError(f"{source}: no problem named '{name}'", expected=f"one of {known}")
+            near = difflib.get_close_matches(name, list(problems), n=1) if isinstance(problems, dict) else []
+            hint = f"; did you mean '{near[0]}'?" if near else ""
+            raise ProblemDefinitionError(f"{source}: no problem named '{name}'{hint}", expected=f"one of {known}")
         entry = problems[name]
         if callable(entry):  # a function building the problem: heavy setup runs only when chosen
             try:

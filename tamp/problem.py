@@ -93,6 +93,10 @@ def make_problem(domain: Domain, spec: StreamSpec, init: Any, goal: Any, streams
             parts.append(f"declared in {spec.filename} but with no function in 'streams': {', '.join(missing)}")
         if extra:
             parts.append(f"functions in 'streams' with no declaration in {spec.filename}: {', '.join(extra)}")
+        hints = [f"'{k}' for '{near[0]}'" for k in extra
+                 for near in [difflib.get_close_matches(k.lower(), missing, n=1)] if near]
+        if hints:
+            parts.append("did you mean " + ", ".join(hints) + "?")
         raise ProblemDefinitionError(f"{where}streams do not match their declarations: " + "; ".join(parts),
                                      expected=f"exactly the names declared: {', '.join(declared) or '(none)'}")
     check_signatures(spec, impls, streams, where)

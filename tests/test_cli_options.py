@@ -136,6 +136,8 @@ def test_search_heuristic_weight_and_problem_options() -> None:
     assert [s["action"] for s in doc["plan"]] == ["move", "pick", "move", "place"]  # only block a exists
     r = tamp("solve", str(BLOCKS2D), "--problem", "nope")
     assert r.returncode == 2 and "no problem named 'nope'" in r.stderr
+    r = tamp("solve", str(BLOCKS2D), "--problem", "tigth")
+    assert r.returncode == 2 and "no problem named 'tigth'; did you mean 'tight'?" in r.stderr
 
 
 def test_quiet_and_verbose() -> None:

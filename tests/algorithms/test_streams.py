@@ -113,6 +113,7 @@ def test_missing_and_extra_stream_functions_are_listed() -> None:
     text = info.value.format()
     assert "with no function in 'streams': len" in text
     assert "with no declaration in <stream>: lenght" in text
+    assert "did you mean 'lenght' for 'len'?" in text
 
 
 def test_undeclared_init_predicate_is_static_with_a_hint() -> None:
