@@ -45,8 +45,6 @@ class Binder:
         self.state = state
         self.runtime = state.runtime
 
-    def _call(self, decl_name: str, inputs: tuple[str, ...]) -> str:
-        return f"{decl_name}({', '.join(self.runtime.table.describe(x) for x in inputs)})"
 
     def tests_hold(self, sk: Skeleton) -> tuple[BindStatus, set[str], str]:
         """Evaluate the skeleton's assumed tests whose inputs are all bound (every one of them, not
@@ -67,8 +65,8 @@ class Binder:
                 self.runtime.call(inst)
             if inst is None or not inst.truth:
                 roots = {x for x in inputs if x in sk.binding}
-                text = f"test {self._call(decl_name, real_inputs)} said no" if inst is not None else \
-                    f"the domain of test {self._call(decl_name, real_inputs)} does not hold"
+                text = f"test {self.runtime.call_text(decl_name, real_inputs)} said no" if inst is not None else \
+                    f"the domain of test {self.runtime.call_text(decl_name, real_inputs)} does not hold"
                 if not roots:
                     verdict, why = BindStatus.DEAD, text
                 elif verdict is BindStatus.BOUND:
@@ -98,7 +96,7 @@ class Binder:
                 if any(state.stand_ins.is_stand_in(x) for x in real_inputs):
                     return BindResult(BindStatus.FAILED, f"inputs of {decl_name} are not bound")
                 bound_inputs = {x for x in inputs if x in sk.binding}
-                call = self._call(decl_name, real_inputs)
+                call = self.runtime.call_text(decl_name, real_inputs)
                 context = None
                 if (decl_name, inputs) in sk.fluent_steps:
                     context = state.fluent_context(sk, (decl_name, inputs))

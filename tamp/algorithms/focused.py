@@ -192,8 +192,7 @@ class Optimistic:
         """The facts over a fluent stream's ``:fluents`` predicates in the state where the plan
         first uses the step's outputs; None while a stand-in in those facts is not bound."""
         decl = self.decls[step[0]]
-        outs = {self.stand_ins.names[(step[0], step[1], i)] for i in range(len(decl.outputs))}
-        k = next((i for i, o in enumerate(sk.ops) if outs & set(o.args)), 0)
+        k = self.first_use(sk, step)
         plan = [(o.name, tuple(sk.binding.get(a, a) for a in o.args)) for o in sk.ops[:k]]
         with self.runtime.timers.phase("validate"):
             states, _ = states_along(self.problem.domain, build_problem(self.runtime), plan)
@@ -205,10 +204,13 @@ class Optimistic:
     def context_roots(self, sk: Skeleton, step: tuple[str, tuple[str, ...]]) -> set[str]:
         """The bound stand-ins of the plan steps before a fluent step's state: the values its
         state depends on (sampled afresh when the fluent stream runs out in that state)."""
-        decl = self.decls[step[0]]
-        outs = {self.stand_ins.names[(step[0], step[1], i)] for i in range(len(decl.outputs))}
-        k = next((i for i, o in enumerate(sk.ops) if outs & set(o.args)), 0)
-        return {a for o in sk.ops[:k] for a in o.args if a in sk.binding}
+        return {a for o in sk.ops[:self.first_use(sk, step)] for a in o.args if a in sk.binding}
+
+    def first_use(self, sk: Skeleton, step: tuple[str, tuple[str, ...]]) -> int:
+        """The index of the first action of the skeleton's plan that takes one of ``step``'s
+        outputs (0 if none does): the state a fluent stream is called for is the one before it."""
+        outs = {self.stand_ins.names[(step[0], step[1], i)] for i in range(len(self.decls[step[0]].outputs))}
+        return next((i for i, o in enumerate(sk.ops) if outs & set(o.args)), 0)
 
     def bound_plan(self, sk: Skeleton) -> Solution | None:
         """The skeleton's optimistic plan over its bound values, if it is valid there: the plan

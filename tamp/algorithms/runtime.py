@@ -303,7 +303,7 @@ class StreamRuntime:
         if log.isEnabledFor(logging.DEBUG):
             what = {"stream": f"{len(inst.outputs) - outputs_before} output(s)" + (", exhausted" if inst.exhausted else ""),
                     "function": "a value"}.get(inst.kind, "true" if inst.truth else "false")
-            log.debug("call %s -> %s", self._short(inst), what)
+            log.debug("call %s -> %s", self.call_text(inst.decl.name, inst.inputs), what)
         if success:
             stats.successes += 1
         else:
@@ -317,8 +317,9 @@ class StreamRuntime:
                 self.complexity.setdefault(name, level)
         return produced
 
-    def _short(self, inst: "Instance") -> str:
-        return f"{inst.decl.name}({', '.join(self.table.describe(x, 24) for x in inst.inputs)})"
+    def call_text(self, name: str, inputs: tuple[str, ...]) -> str:
+        """``name(inputs)`` with short texts of the inputs' values, for messages and logs."""
+        return f"{name}({', '.join(self.table.describe(x, 24) for x in inputs)})"
 
     def fluent_failed(self, inst: "Instance") -> None:
         """Note that a fluent stream's instance gave nothing in its state."""

@@ -81,6 +81,7 @@ class IncrementalGrounder:
         self.axioms: dict[tuple, AxiomEntry] = {}
         self.rounds = 0
         self._order: list[tuple] | None = []  # the operator keys sorted (None: to be sorted again)
+        self._axiom_order: list[tuple] | None = []  # the same for axiom rules
 
     # -- ids ----------------------------------------------------------------
     def intern(self, atom: GroundAtom) -> int:
@@ -161,6 +162,7 @@ class IncrementalGrounder:
                 pre, neg, needs = self._split(ax.body, b)
                 self.axioms[(xi, values)] = AxiomEntry((xi, values), self.levels[ax.head.predicate],
                                                        AxiomRule(head, tuple(pre), tuple(neg)), needs)
+                self._axiom_order = None
 
     def _operator(self, ai: int, a: NormAction, values: tuple[str, ...]) -> OperatorEntry:
         b = dict(zip(a.variables, values))
@@ -214,7 +216,9 @@ class IncrementalGrounder:
         nstrata = max(self.levels.values(), default=-1) + 1
         strata: list[list[AxiomRule]] = [[] for _ in range(nstrata)]
         seen_rules: set[AxiomRule] = set()
-        for key in sorted(self.axioms):
+        if self._axiom_order is None:
+            self._axiom_order = sorted(self.axioms)
+        for key in self._axiom_order:
             ax = self.axioms[key]
             if ax.needs.hold(statics) and ax.rule not in seen_rules:
                 seen_rules.add(ax.rule)
