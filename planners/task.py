@@ -17,7 +17,7 @@ def mask_of(facts) -> int:  # type: ignore[no-untyped-def]
     return m
 
 
-def facts_of(mask: int) -> list[int]:
+def mask_facts(mask: int) -> list[int]:
     """The fact ids set in ``mask``, ascending."""
     out = []
     i = 0
@@ -168,10 +168,10 @@ class GroundTask:
         return self.derive(self.init)
 
     def fact_names(self, state: int) -> list[str]:
-        return [self.facts[i] for i in facts_of(state)]
+        return [self.facts[i] for i in mask_facts(state)]
 
 
-def check_plan(task: GroundTask, plan: tuple[int, ...]) -> str | None:
+def replay_plan(task: GroundTask, plan: tuple[int, ...]) -> str | None:
     """Replay ``plan`` on ``task``: None if every step applies and the goal holds, else why not."""
     state = task.initial_state()
     for step, i in enumerate(plan):

@@ -1,4 +1,5 @@
-"""The public Python API: :func:`solve` a problem, :func:`plan` a classical PDDL task."""
+"""The public Python API: :func:`solve` a TAMP problem, :func:`check_plan` and :func:`render_plan` with
+problem.py's hooks (classical PDDL planning is :func:`tamp.planning.plan_pddl`)."""
 from __future__ import annotations
 
 import logging

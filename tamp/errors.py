@@ -40,8 +40,6 @@ class Diagnostic:
 class TampError(Exception):
     """Root of every error raised by tamp on bad input or bad user code."""
 
-    exit_code = 3
-
     def __init__(
         self,
         message: str,
@@ -75,6 +73,10 @@ class TampError(Exception):
 
 class PDDLError(TampError):
     """A syntax or semantic error in a PDDL domain, problem or stream file."""
+
+
+class MissingValueError(PDDLError):
+    """A reachable action's cost term has no value (no ``(= (f ...) v)`` in :init)."""
 
 
 class UnsupportedFeatureError(PDDLError):

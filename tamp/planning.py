@@ -11,7 +11,7 @@ from tamp.errors import TampError
 from tamp.grounding import ground, normalize
 from tamp.pddl import Domain, Problem, parse_domain, parse_problem
 from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, Budget, SearchStatus, run_search
-from tamp.planners.task import check_plan
+from tamp.planners.task import replay_plan
 from tamp.settings import Settings
 from tamp.solution import PlanStep, Solution
 from tamp.status import Status
@@ -96,7 +96,7 @@ def plan_pddl(
     if result.status is SearchStatus.TIMEOUT:
         return Solution(Status.TIMEOUT, None, None, stats, "out of budget before a plan was found")
     assert result.plan is not None
-    problem_found = check_plan(task, result.plan)
+    problem_found = replay_plan(task, result.plan)
     if problem_found is not None:
         raise AssertionError(f"internal error: the plan found fails on the grounded task: {problem_found}")
     ops = [task.operators[i] for i in result.plan]

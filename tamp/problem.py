@@ -20,7 +20,6 @@ from tamp.pddl.stream_parser import StreamSpec, parse_streams
 
 Fact = tuple[Any, ...]
 
-GOAL_CONNECTIVES = ("and", "or", "not", "exists", "forall", "imply")
 
 
 @dataclass(frozen=True)

@@ -105,7 +105,7 @@ class _Evaluator:
         types = {p.name: p.types for p in f.params}
 
         def generate() -> Iterable[dict[str, str]]:
-            for fact in self.facts_of(anchor.predicate):
+            for fact in self.atoms_with(anchor.predicate):
                 nb = dict(outer)
                 for a, v in zip(anchor.args, fact[1:]):
                     if a in names:
@@ -119,7 +119,7 @@ class _Evaluator:
                         yield {**nb, **dict(zip((p.name for p in rest), combo))}
         return generate()
 
-    def facts_of(self, predicate: str) -> list[GroundAtom]:
+    def atoms_with(self, predicate: str) -> list[GroundAtom]:
         """The state's atoms of ``predicate``, sorted (the same order in every process)."""
         index = self._index
         if index is None:

@@ -196,11 +196,11 @@ class RelaxedHeuristic:
         self.eff_op = np.array([r for _, r in pairs], dtype=np.int64)
         if pairs:
             change = np.flatnonzero(np.diff(self.eff_fact)) + 1
-            self.gstarts = np.concatenate(([0], change)).astype(np.int64)
+            self.group_starts = np.concatenate(([0], change)).astype(np.int64)
         else:
-            self.gstarts = np.zeros(0, dtype=np.int64)
-        self.gfacts = self.eff_fact[self.gstarts] if pairs else np.zeros(0, dtype=np.int64)
-        self.gsizes = np.diff(np.concatenate((self.gstarts, [len(pairs)]))) if pairs else np.zeros(0, dtype=np.int64)
+            self.group_starts = np.zeros(0, dtype=np.int64)
+        self.group_facts = self.eff_fact[self.group_starts] if pairs else np.zeros(0, dtype=np.int64)
+        self.group_sizes = np.diff(np.concatenate((self.group_starts, [len(pairs)]))) if pairs else np.zeros(0, dtype=np.int64)
         self.goal_facts = tuple(task.goal_pos) + tuple(neg_of[f] for f in task.goal_neg)
         self.goal = np.array(self.goal_facts, dtype=np.int64)
         self.neg_base = np.array(negated.facts, dtype=np.int64)
@@ -219,15 +219,15 @@ class RelaxedHeuristic:
         if not self.has_ops:
             return h, np.zeros(0)
         reduce, flat, starts, costs = self.reduce, self.flat, self.starts, self.costs
-        eff_op, gstarts, gfacts = self.eff_op, self.gstarts, self.gfacts
+        eff_op, group_starts, group_facts = self.eff_op, self.group_starts, self.group_facts
         while True:
-            rc = reduce(h[flat], starts) + costs
-            m = np.minimum.reduceat(rc[eff_op], gstarts)
-            cur = h[gfacts]
+            op_costs = reduce(h[flat], starts) + costs
+            m = np.minimum.reduceat(op_costs[eff_op], group_starts)
+            cur = h[group_facts]
             better = m < cur
             if not better.any():
-                return h, rc
-            h[gfacts[better]] = m[better]
+                return h, op_costs
+            h[group_facts[better]] = m[better]
 
     def value(self, h: np.ndarray) -> float:
         if not len(self.goal):
@@ -261,22 +261,22 @@ class HFF(RelaxedHeuristic):
     combine = "add"
 
     def evaluate(self, state: int, preferred: bool = False) -> tuple[float, tuple[int, ...]]:
-        h, rc = self.costs_in(state)
+        h, op_costs = self.costs_in(state)
         if self.value(h) == INF:
             return INF, ()
         if not len(self.goal):
             return 0.0, ()
-        hl = h.tolist()
-        ec = rc[self.eff_op]
-        best = np.repeat(np.minimum.reduceat(ec, self.gstarts), self.gsizes)
+        fact_cost = h.tolist()
+        ec = op_costs[self.eff_op]
+        best = np.repeat(np.minimum.reduceat(ec, self.group_starts), self.group_sizes)
         idx = np.where(ec <= best, np.arange(len(ec)), len(ec))
-        first = np.minimum.reduceat(idx, self.gstarts)
-        supporter = dict(zip(self.gfacts.tolist(), self.eff_op[first].tolist()))
+        first = np.minimum.reduceat(idx, self.group_starts)
+        supporter = dict(zip(self.group_facts.tolist(), self.eff_op[first].tolist()))
         pres, owner, op_costs = self.pres, self.owner, self.op_costs
         marked: set[int] = set()
         ops: set[int] = set()
         pref: list[int] = []
-        stack = [f for f in self.goal_facts if hl[f] > 0]
+        stack = [f for f in self.goal_facts if fact_cost[f] > 0]
         while stack:
             f = stack.pop()
             if f in marked:
@@ -287,7 +287,7 @@ class HFF(RelaxedHeuristic):
             pre = pres[r]
             if o >= 0 and o not in ops:
                 ops.add(o)
-                if preferred and all(hl[p] == 0 for p in pre):
+                if preferred and all(fact_cost[p] == 0 for p in pre):
                     pref.append(o)
-            stack.extend(p for p in pre if hl[p] > 0 and p not in marked)
+            stack.extend(p for p in pre if fact_cost[p] > 0 and p not in marked)
         return float(sum(op_costs[o] for o in ops)), tuple(pref)

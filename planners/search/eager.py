@@ -2,8 +2,7 @@
 
 ``weight=1`` is A*, ``weight=0`` uniform-cost search, ``weight=inf`` greedy
 best-first search. Ties on f are broken by lower h, then first in, first out.
-With ``preferred=True`` the preferred operators' successors go to a second
-open list that is taken from in alternation (FD's dual queue).
+(Preferred operators are used by the lazy search, ``lazy.py``.)
 """
 from __future__ import annotations
 

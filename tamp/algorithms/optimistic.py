@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from tamp.algorithms.matching import FactIndex, GroundFact, bindings
-from tamp.algorithms.runtime import Decl, StreamRuntime, substitute
+from tamp.algorithms.runtime import Decl, StreamRuntime, ground_atoms
 from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl, StreamDecl
 
 StandIn = tuple[str, tuple[str, ...], int]  # (declaration, inputs, output index)
@@ -43,9 +43,7 @@ class Closure:
 
     facts: set[GroundFact]
     values: dict[tuple[str, ...], float]
-    complexity: dict[str, int]
     pruned: bool
-    instances: int
     test_origin: dict[GroundFact, tuple[str, tuple[str, ...]]]
     incomplete: bool = False
     """Some tests on stand-ins were not assumed (the sampler of their input certifies the same
@@ -120,7 +118,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                             if not new[1]:
                                 test_origin[f] = key
         delta = fresh
-    return Closure(facts, values, complexity, pruned, len(done), test_origin, incomplete)
+    return Closure(facts, values, pruned, test_origin, incomplete)
 
 
 def _new_bindings(atoms, index: FactIndex, delta: FactIndex | None):
@@ -146,11 +144,11 @@ def assume(decl: Decl, inputs: tuple[str, ...], b: dict[str, str], stand_ins: St
     if isinstance(decl, PredicateDecl):
         return ([(decl.name,) + inputs] if helpful_true(decl.name, polarity) else []), []
     if decl.is_test:
-        certified = substitute(decl.certified, b)
+        certified = ground_atoms(decl.certified, b)
         return [f for f in certified if helpful_true(f[0], polarity)], []
     outs = [stand_ins.name((decl.name, inputs, i)) for i in range(len(decl.outputs))]
     full = dict(b) | dict(zip(decl.outputs, outs))
-    return substitute(decl.certified, full), outs
+    return ground_atoms(decl.certified, full), outs
 
 
 def helpful_true(predicate: str, polarity: dict[str, set[bool]]) -> bool:

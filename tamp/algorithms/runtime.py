@@ -42,7 +42,6 @@ class StreamStats:
     calls: int = 0
     successes: int = 0
     failures: int = 0
-    penalty: int = 0  # outputs that a test the plan needed rejected (a backoff for optimistic planning)
     outputs: int = 0
     errors: int = 0
     time: float = 0.0
@@ -90,7 +89,7 @@ def decl_kind(decl: Decl) -> str:
     return "test" if decl.is_test else "stream"
 
 
-def substitute(atoms: tuple[Atom, ...], b: dict[str, str]) -> list[GroundFact]:
+def ground_atoms(atoms: tuple[Atom, ...], b: dict[str, str]) -> list[GroundFact]:
     return [(a.predicate,) + tuple(b.get(x, x) for x in a.args) for a in atoms]
 
 
@@ -258,7 +257,7 @@ class StreamRuntime:
         """Call ``inst`` once; returns the new facts it certifies (empty on failure)."""
         if isinstance(inst.decl, StreamDecl) and inst.decl.rule:  # a rule: no callable, always true
             inst.exhausted = inst.truth = True
-            return [f for f in substitute(inst.decl.certified, dict(zip(inst.decl.inputs, inst.inputs)))
+            return [f for f in ground_atoms(inst.decl.certified, dict(zip(inst.decl.inputs, inst.inputs)))
                     if self.facts.add(f)]
         fn: Callable[..., Any] = self.problem.implementations[inst.decl.name]
         args = [self.table.value(n) for n in inst.inputs]
@@ -345,7 +344,7 @@ class StreamRuntime:
         if inst is not None:
             return inst
         b = dict(zip(decl.params, inputs))
-        if not all(f in self.facts or f in extra for f in substitute(decl.domain, b)):
+        if not all(f in self.facts or f in extra for f in ground_atoms(decl.domain, b)):
             return None
         if not self.typed_completions(decl.params, decl.param_types, b):
             return None
@@ -396,13 +395,13 @@ class StreamRuntime:
                 if isinstance(decl, PredicateDecl) or not self.negated:
                     return []
                 b = dict(zip(decl.inputs, inst.inputs))
-                return [(NEGATED_TEST_PREFIX + f[0],) + f[1:] for f in substitute(decl.certified, b)
+                return [(NEGATED_TEST_PREFIX + f[0],) + f[1:] for f in ground_atoms(decl.certified, b)
                         if f[0] in self.negated and self.facts.add((NEGATED_TEST_PREFIX + f[0],) + f[1:])]
             if isinstance(decl, PredicateDecl):
                 fact = (decl.name,) + inst.inputs
                 return [fact] if self.facts.add(fact) else []
             b = dict(zip(decl.inputs, inst.inputs))
-            return [f for f in substitute(decl.certified, b) if self.facts.add(f)]
+            return [f for f in ground_atoms(decl.certified, b) if self.facts.add(f)]
         if not inst.started:
             inst.started = True
             if inst.context is not None:  # a fluent stream: also the facts of its state, as PDDLStream passes them
@@ -441,10 +440,10 @@ class StreamRuntime:
         self.stats[decl.name].outputs += 1
         b = dict(zip(decl.inputs, inst.inputs)) | dict(zip(decl.outputs, names))
         if inst.context is not None:  # valid in its state only: the skeleton keeps them
-            facts = substitute(decl.certified, b)
+            facts = ground_atoms(decl.certified, b)
             inst.local.extend(facts)
             return facts
-        return [f for f in substitute(decl.certified, b) if self.facts.add(f)]
+        return [f for f in ground_atoms(decl.certified, b) if self.facts.add(f)]
 
     def errors(self) -> list[str]:
         """One line per stream that raised or timed out: how often, and the last message."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Iterator
 
-from tamp.algorithms.runtime import substitute
+from tamp.algorithms.runtime import ground_atoms
 from tamp.algorithms.task import relied_atoms
 from tamp.planners.task import Operator
 
@@ -103,7 +103,7 @@ def skeleton_of(state: "Optimistic", ops: tuple[Operator, ...], closure: Any, pr
         """Plan for the instance's :domain facts that only an assumed test gives (a test whose
         fact no action uses but another stream's domain does): evaluate it in the binding."""
         decl = state.decls[decl_name]
-        for fact in substitute(decl.domain, dict(zip(decl.params, inputs))):
+        for fact in ground_atoms(decl.domain, dict(zip(decl.params, inputs))):
             origin = closure.test_origin.get(fact)
             if origin is None or origin in tests or fact in state.runtime.facts:
                 continue

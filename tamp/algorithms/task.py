@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from typing import Any, Iterable
 
 from tamp.algorithms.runtime import StreamRuntime
-from tamp.errors import PDDLError, ProblemDefinitionError
+from tamp.errors import MissingValueError, PDDLError, ProblemDefinitionError
 from tamp.grounding import normalize
 from tamp.pddl.formulas import (
     NEGATED_TEST_PREFIX, And, AndEffect, Atom, Exists, ForAll, ForAllEffect, Formula, Imply, Increase, Not, Or,
@@ -15,7 +15,7 @@ from tamp.pddl.formulas import (
 from tamp.pddl.model import Problem
 from tamp.pddl.stream_parser import effect_predicates
 from tamp.planners import Budget, SearchStatus, run_search
-from tamp.planners.task import GroundTask, Operator, check_plan
+from tamp.planners.task import GroundTask, Operator, replay_plan
 from tamp.settings import Settings
 from tamp.solution import PlanStep
 from tamp.validate import validate_plan
@@ -105,10 +105,11 @@ def search_task(problem: Problem, runtime: StreamRuntime, settings: Settings, bu
     try:
         with runtime.timers.phase("ground"):
             grounding = runtime.grounder.ground(normalize(runtime.problem.domain, problem))
-    except PDDLError as err:
+    except MissingValueError as err:
         raise ProblemDefinitionError(
-            f"{err.message} (an action uses a cost function outside the :domain of its declaration?)"
-            if "no value for" in err.message else err.message) from None
+            f"{err.message} (an action uses a cost function outside the :domain of its declaration?)") from None
+    except PDDLError as err:
+        raise ProblemDefinitionError(err.message) from None
     task = grounding.task
     if grounding.unreachable_goals:
         return TaskOutcome(SearchStatus.UNSOLVABLE, None, None, task, grounding.unreachable_goals,
@@ -117,7 +118,7 @@ def search_task(problem: Problem, runtime: StreamRuntime, settings: Settings, bu
         result = run_search(task, settings.search, settings.heuristic, settings.weight, budget)
     ops = None
     if result.plan is not None:
-        problem_found = check_plan(task, result.plan)
+        problem_found = replay_plan(task, result.plan)
         if problem_found is not None:
             raise AssertionError(f"internal error: plan fails on the grounded task: {problem_found}")
         ops = tuple(task.operators[i] for i in result.plan)

@@ -10,7 +10,7 @@ import time
 from dataclasses import dataclass
 from typing import Callable, Container
 
-from tamp.errors import PDDLError
+from tamp.errors import MissingValueError, PDDLError
 from tamp.grounding.normalize import GOAL_PREDICATE, Lit, NormalTask
 from tamp.grounding.reachability import Reachability, Rule
 from tamp.planners.task import AxiomRule, CondEffect, GroundTask, Operator
@@ -241,7 +241,7 @@ def action_cost(costs: tuple, b: dict[str, str], values: dict[tuple[str, ...], f
             key = (c.predicate,) + tuple(b.get(x, x) for x in c.args)
             value = values.get(key)
             if value is None:
-                raise PDDLError(f"no value for {atom_name(key[0], key[1:])} in :init, but a reachable action uses it",
+                raise MissingValueError(f"no value for {atom_name(key[0], key[1:])} in :init, but a reachable action uses it",
                                 c.loc, expected=f"(= {atom_name(key[0], key[1:])} NUMBER) in :init")
             total += value
     return total

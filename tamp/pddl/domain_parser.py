@@ -4,7 +4,7 @@ from __future__ import annotations
 from tamp.errors import Diagnostic, PDDLError, UnsupportedFeatureError
 from tamp.pddl.formulas import AndEffect, Exists, Truth, TypedVar, free_variables, signed_atoms
 from tamp.pddl.model import Action, Axiom, Domain, Function, Predicate, TypeHierarchy
-from tamp.pddl.sexpr import Atom as SAtom, SExpr, SList, parse_sexprs, short
+from tamp.pddl.sexpr import Symbol, SExpr, SList, parse_sexprs, short
 from tamp.pddl.syntax import (
     KNOWN_UNSUPPORTED, SUPPORTED_REQUIREMENTS, FormulaReader, expect_list,
     expect_name, fail, head_name, keyword_fields, parse_typed_list,
@@ -80,7 +80,7 @@ def parse_domain(text: str, filename: str = "<domain>", strict: bool = False) ->
         body = sec.items[1:]
         if key == ":requirements":
             for req in body:
-                if not isinstance(req, SAtom) or not req.name.startswith(":"):
+                if not isinstance(req, Symbol) or not req.name.startswith(":"):
                     raise fail("expected a requirement keyword", req, expected="a requirement such as :strips")
                 if req.name in KNOWN_UNSUPPORTED:
                     raise UnsupportedFeatureError(
@@ -125,8 +125,8 @@ def parse_domain(text: str, filename: str = "<domain>", strict: bool = False) ->
                                parse_typed_list(SList(fexpr.items[1:], fexpr.loc), True, "variable", declared.__contains__))
                 functions[fname] = Function(fname, params)
                 i += 1
-                if i < len(items) and isinstance(items[i], SAtom) and items[i].name == "-":
-                    if i + 1 >= len(items) or not isinstance(items[i + 1], SAtom) or items[i + 1].name != "number":
+                if i < len(items) and isinstance(items[i], Symbol) and items[i].name == "-":
+                    if i + 1 >= len(items) or not isinstance(items[i + 1], Symbol) or items[i + 1].name != "number":
                         raise UnsupportedFeatureError(
                             "only numeric functions are supported", items[i].loc,
                             found=short(items[i + 1]) if i + 1 < len(items) else "-", expected="- number")

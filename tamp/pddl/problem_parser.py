@@ -7,7 +7,7 @@ from tamp.errors import UnsupportedFeatureError
 from tamp.pddl.domain_parser import split_define
 from tamp.pddl.formulas import And, Atom, Truth
 from tamp.pddl.model import Domain, Problem
-from tamp.pddl.sexpr import Atom as SAtom, SList, parse_sexprs, short
+from tamp.pddl.sexpr import Symbol, SList, parse_sexprs, short
 from tamp.pddl.syntax import FormulaReader, expect_list, expect_name, fail, head_name, parse_typed_list
 
 PROBLEM_SECTIONS = (":domain", ":requirements", ":objects", ":init", ":goal", ":metric")
@@ -59,7 +59,7 @@ def parse_problem(text: str, domain: Domain, filename: str = "<problem>") -> Pro
             fl = expect_list(fact, "an initial fact such as (on a b)")
             head = head_name(fl)
             if head == "=":
-                if len(fl) != 3 or not isinstance(fl[1], SList) or not isinstance(fl[2], SAtom):
+                if len(fl) != 3 or not isinstance(fl[1], SList) or not isinstance(fl[2], Symbol):
                     raise fail("expected (= (function args) NUMBER)", fl, expected="(= (f a b) 3)")
                 fexpr = fl[1]
                 fname = head_name(fexpr)
@@ -100,7 +100,7 @@ def parse_problem(text: str, domain: Domain, filename: str = "<problem>") -> Pro
     goal = reader.condition(gsec[1], set())
     if ":metric" in sections:
         msec = sections[":metric"]
-        ok = (len(msec) == 3 and isinstance(msec[1], SAtom) and msec[1].name == "minimize"
+        ok = (len(msec) == 3 and isinstance(msec[1], Symbol) and msec[1].name == "minimize"
               and isinstance(msec[2], SList) and len(msec[2]) == 1 and head_name(msec[2]) == "total-cost")
         if not ok:
             raise UnsupportedFeatureError("only (:metric minimize (total-cost)) is supported", msec.loc,

@@ -8,7 +8,7 @@ from tamp.errors import PDDLError, SourceLocation
 
 
 @dataclass(frozen=True)
-class Atom:
+class Symbol:
     """A symbol token, lower-cased (PDDL names are case-insensitive)."""
 
     name: str
@@ -40,7 +40,7 @@ class SList:
         return "(" + " ".join(str(i) for i in self.items) + ")"
 
 
-SExpr = Union[Atom, SList]
+SExpr = Union[Symbol, SList]
 
 
 def short(expr: SExpr, limit: int = 60) -> str:
@@ -98,7 +98,7 @@ def parse_sexprs(text: str, filename: str = "<string>") -> list[SExpr]:
         while j < n and text[j] not in " \t\r\n\f\v();":
             j += 1
         raw = text[i:j]
-        node = Atom(raw.lower(), loc(line, col), raw)
+        node = Symbol(raw.lower(), loc(line, col), raw)
         (stack[-1][1] if stack else top).append(node)
         col += j - i
         i = j
@@ -130,7 +130,7 @@ def find_misplaced_section(items: list[SExpr]) -> tuple[SList, SList] | None:
         parent = todo.pop(0)
         for child in parent.items[1:]:
             if isinstance(child, SList):
-                if child.items and isinstance(child[0], Atom) and child[0].name in SECTION_KEYWORDS:
+                if child.items and isinstance(child[0], Symbol) and child[0].name in SECTION_KEYWORDS:
                     return parent, child
                 todo.append(child)
     return None

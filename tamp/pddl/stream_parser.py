@@ -6,7 +6,7 @@
       (:stream t-cfree :inputs (?b ?p ?b2 ?p2) :domain (and (Pose ?b ?p) (Pose ?b2 ?p2))
                        :certified (CFree ?b ?p ?b2 ?p2))          ; a test: no outputs
       (:function (Dist ?q1 ?q2) (and (Conf ?q1) (Conf ?q2)))     ; a cost term
-      (:predicate (Collides ?t ?p) (and (Traj ?t) (Pose ?b ?p)))) ; an external boolean test
+      (:predicate (Collides ?t ?b ?p) (and (Traj ?t) (Pose ?b ?p)))) ; an external boolean test
 """
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ from tamp.pddl.domain_parser import split_define
 from tamp.pddl.formulas import And, AndEffect, Atom, ForAllEffect, Formula, Literal, Truth, When
 from tamp.pddl.model import Domain, Function, Predicate
 from tamp.pddl.formulas import TypedVar
-from tamp.pddl.sexpr import Atom as SAtom, SExpr, SList, parse_sexprs, short
+from tamp.pddl.sexpr import Symbol, SExpr, SList, parse_sexprs, short
 from tamp.pddl.syntax import FormulaReader, expect_list, fail, head_name, keyword_fields, parse_typed_list
 
 
@@ -188,7 +188,7 @@ def parse_streams(text: str, domain: Domain, filename: str = "<stream>", strict:
 
     unevaluable: list[str] = []
     for section in top.items[2:]:
-        if isinstance(section, SAtom):  # stray text (a ':' typed for ';', say): PDDLStream skips it
+        if isinstance(section, Symbol):  # stray text (a ':' typed for ';', say): PDDLStream skips it
             lenient(f"stray text '{section}' between declarations is ignored", section,
                     expected="a declaration such as (:stream ...), or a comment after ';'")
             continue
@@ -269,7 +269,7 @@ def parse_rule(sec: SList, reader: FormulaReader, domain: Domain, index: int) ->
 
 
 def parse_stream(sec: SList, reader: FormulaReader, domain: Domain, effect_preds: set[str] | None = None) -> StreamDecl:
-    if len(sec) < 2 or not isinstance(sec[1], SAtom) or sec[1].name.startswith((":", "?")):
+    if len(sec) < 2 or not isinstance(sec[1], Symbol) or sec[1].name.startswith((":", "?")):
         raise fail("a stream needs a name", sec[1] if len(sec) > 1 else sec, expected="(:stream NAME :inputs ...)")
     name = sec[1].name
     fields = keyword_fields(sec.items[2:], STREAM_KEYS, f"stream '{name}'")
@@ -278,7 +278,7 @@ def parse_stream(sec: SList, reader: FormulaReader, domain: Domain, effect_preds
         flist = expect_list(fields[":fluents"], "a list of fluent predicates, such as (AtPose AtGrasp)")
         names = []
         for tok in flist.items:
-            if not isinstance(tok, SAtom) or tok.name.startswith(("?", ":")):
+            if not isinstance(tok, Symbol) or tok.name.startswith(("?", ":")):
                 raise fail("expected a predicate name", tok, expected="(AtPose AtGrasp ...)")
             if tok.name not in domain.predicates:
                 raise fail(f"undeclared predicate '{tok}' in :fluents", tok, expected="a predicate of the domain")
@@ -288,7 +288,7 @@ def parse_stream(sec: SList, reader: FormulaReader, domain: Domain, effect_preds
     outputs, _ = variable_list(fields[":outputs"], f"the outputs of '{name}'", domain) if ":outputs" in fields else ((), ())
     for out in outputs:
         if out in inputs:
-            tok = next(t for t in fields[":outputs"] if isinstance(t, SAtom) and t.name == out)
+            tok = next(t for t in fields[":outputs"] if isinstance(t, Symbol) and t.name == out)
             raise fail(f"output '{tok}' of stream '{name}' is also an input", tok,
                        expected="outputs that are new variables")
     dom = ()

@@ -8,7 +8,7 @@ from tamp.pddl.formulas import (
     And, Atom, Effect, AndEffect, Exists, ForAll, ForAllEffect, Formula, Imply, Increase,
     Literal, Not, Or, Truth, TypedVar, When,
 )
-from tamp.pddl.sexpr import Atom as SAtom, SExpr, SList, short
+from tamp.pddl.sexpr import Symbol, SExpr, SList, short
 
 SUPPORTED_REQUIREMENTS = frozenset({
     ":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions",
@@ -37,7 +37,7 @@ def expect_list(expr: SExpr, what: str) -> SList:
 
 
 def expect_name(expr: SExpr, what: str) -> str:
-    if not isinstance(expr, SAtom) or expr.name.startswith(("?", ":")):
+    if not isinstance(expr, Symbol) or expr.name.startswith(("?", ":")):
         raise fail(f"expected {what}", expr, expected=what)
     return expr.name
 
@@ -48,7 +48,7 @@ def keyword_fields(parts: tuple[SExpr, ...], allowed: tuple[str, ...], what: str
     i = 0
     while i < len(parts):
         key = parts[i]
-        if not isinstance(key, SAtom) or key.name not in allowed:
+        if not isinstance(key, Symbol) or key.name not in allowed:
             raise fail(f"unexpected '{short(key)}' in {what}", key, expected="one of " + ", ".join(allowed))
         if key.name in fields:
             raise fail(f"duplicate {key.name} in {what}", key, expected="each keyword once")
@@ -60,23 +60,23 @@ def keyword_fields(parts: tuple[SExpr, ...], allowed: tuple[str, ...], what: str
 
 
 def head_name(expr: SList) -> str | None:
-    return expr[0].name if len(expr) and isinstance(expr[0], SAtom) else None
+    return expr[0].name if len(expr) and isinstance(expr[0], Symbol) else None
 
 
 def parse_typed_list(
     expr: SList, variables: bool, what: str, is_type: Callable[[str], bool] | None = None,
-) -> list[tuple[str, tuple[str, ...], SAtom]]:
+) -> list[tuple[str, tuple[str, ...], Symbol]]:
     """``a b - t c - (either u v) d`` -> [(name, types, token)]; untyped names get ``object``.
 
     With ``is_type``, every type named must pass it (else an 'undeclared type' error).
     """
-    out: list[tuple[str, tuple[str, ...], SAtom]] = []
-    pending: list[SAtom] = []
+    out: list[tuple[str, tuple[str, ...], Symbol]] = []
+    pending: list[Symbol] = []
     items = list(expr)
     i = 0
     while i < len(items):
         tok = items[i]
-        if isinstance(tok, SAtom) and tok.name == "-":
+        if isinstance(tok, Symbol) and tok.name == "-":
             if not pending:
                 raise fail(f"'-' with no {what} before it", tok, expected=f"a {what} before '-'")
             if i + 1 >= len(items):
@@ -90,7 +90,7 @@ def parse_typed_list(
             pending = []
             i += 2
             continue
-        if not isinstance(tok, SAtom):
+        if not isinstance(tok, Symbol):
             raise fail(f"expected a {what}", tok, expected=f"a {what}" + (" (?name)" if variables else ""))
         if variables and not tok.name.startswith("?"):
             raise fail(f"expected a variable, found '{tok}'", tok, expected="a variable such as ?x")
@@ -103,7 +103,7 @@ def parse_typed_list(
 
 
 def parse_type_ref(expr: SExpr) -> tuple[str, ...]:
-    if isinstance(expr, SAtom):
+    if isinstance(expr, Symbol):
         if expr.name.startswith(("?", ":")):
             raise fail("expected a type name", expr, expected="a type name or (either ...)")
         return (expr.name,)
@@ -143,7 +143,7 @@ class FormulaReader:
         return tuple(out)
 
     def condition(self, expr: SExpr, scope: set[str]) -> Formula:
-        if isinstance(expr, SAtom):
+        if isinstance(expr, Symbol):
             raise fail("expected a condition in parentheses", expr, expected="(predicate ...) or (and ...)")
         if len(expr) == 0:
             return Truth()
@@ -201,7 +201,7 @@ class FormulaReader:
         return Atom(head, tuple(args), expr.loc)
 
     def term(self, tok: SExpr, scope: set[str]) -> str:
-        if not isinstance(tok, SAtom):
+        if not isinstance(tok, Symbol):
             raise fail("expected a variable or object name", tok, expected="?var or an object name")
         name = tok.name
         if name.startswith("?"):
@@ -215,7 +215,7 @@ class FormulaReader:
 
     # -- effects ----------------------------------------------------------
     def effect(self, expr: SExpr, scope: set[str]) -> Effect:
-        if isinstance(expr, SAtom):
+        if isinstance(expr, Symbol):
             raise fail("expected an effect in parentheses", expr, expected="(predicate ...) or (and ...)")
         if len(expr) == 0:
             return AndEffect(())
@@ -259,7 +259,7 @@ class FormulaReader:
                 "only (increase (total-cost) ...) is supported: numeric fluents beyond action costs",
                 target.loc, found=short(target), expected="(total-cost)")
         amount = expr[2]
-        if isinstance(amount, SAtom):
+        if isinstance(amount, Symbol):
             try:
                 value = float(amount.name)
             except ValueError:

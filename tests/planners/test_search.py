@@ -8,7 +8,7 @@ import pytest
 from tamp.grounding import ground, normalize
 from tamp.pddl import parse_domain, parse_problem
 from tamp.planners import HEURISTICS, SEARCHES, Budget, SearchStatus, make_heuristic, run_search
-from tamp.planners.task import check_plan
+from tamp.planners.task import replay_plan
 
 # A line of cities; driving costs its length; a shortcut that is cheaper in steps but dearer in cost.
 LINE = """(define (domain line) (:requirements :typing :action-costs) (:types city)
@@ -42,7 +42,7 @@ def test_uniform_cost_is_optimal(line_task) -> None:
 
 def test_greedy_may_take_the_shortcut(line_task) -> None:
     r = run_search(line_task, "gbfs", "goalcount")
-    assert r.status is SearchStatus.SOLVED and check_plan(line_task, r.plan) is None
+    assert r.status is SearchStatus.SOLVED and replay_plan(line_task, r.plan) is None
 
 
 def test_heuristic_values_in_the_initial_state(line_task) -> None:
@@ -71,7 +71,7 @@ def test_every_search_and_heuristic_solves(search: str, heuristic: str) -> None:
     t = ground(normalize(d, parse_problem(GRID_P, d))).task
     r = run_search(t, search, heuristic)
     assert r.status is SearchStatus.SOLVED
-    assert check_plan(t, r.plan) is None
+    assert replay_plan(t, r.plan) is None
     names = [str(t.operators[i]) for i in r.plan]
     assert "(take e)" in names and names[-1] == "(move c d)"
     if search in ("astar", "ucs") and heuristic in ("blind", "hmax"):
