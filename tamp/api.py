@@ -22,7 +22,7 @@ def solve(problem: TampProblem, settings: Settings | None = None, **options: Any
     Returns a :class:`Solution` with the status, the plan over the user's own
     values, its cost and the statistics; bad input raises :class:`TampError`.
     """
-    settings = (settings or Settings()).with_(**options) if options else (settings or Settings())
+    settings = Settings.of(settings, **options)
     if threading.current_thread() is not threading.main_thread() and math.isfinite(settings.max_time):
         log.warning("solving outside the main thread: max_time is checked between stream calls, but a "
                     "stream call that hangs cannot be stopped there (run tamp in the main thread or a process)")

@@ -256,21 +256,13 @@ def solve_command(args: argparse.Namespace, out: Any) -> int:
             raise TampError(f"--render: problem '{problem.name}' has no render(plan, path) function in its problem.py")
         for warning in problem.warnings:
             log.warning("%s", warning.format())
-        settings = Settings(algorithm=args.algorithm or Settings().algorithm, search=args.search,
-                            heuristic=args.heuristic, weight=args.weight, max_time=args.max_time,
-                            max_iterations=args.max_iterations, max_stream_calls=args.max_stream_calls,
-                            strict=args.strict, seed=args.seed, progress=not args.quiet,
-                            stream_timeout=args.stream_timeout, max_facts=args.max_facts,
-                            max_instances=args.max_instances)
-        result = solve(problem, settings)
+        result = solve(problem, settings_from(args))
     else:
         if args.render is not None:
             raise TampError("--render needs a TAMP problem (a problem.py with a render function)")
         from tamp.planning import plan_pddl
 
-        result = plan_pddl(roles["domain"], roles["problem"], search=args.search, heuristic=args.heuristic,
-                           weight=args.weight, max_time=args.max_time, max_expansions=args.max_expansions,
-                           validate=not args.no_validate)
+        result = plan_pddl(roles["domain"], roles["problem"], settings_from(args))
     if result.solved and problem is not None and not args.no_validate and "check" in problem.hooks:
         from tamp.api import check_plan
 
@@ -295,6 +287,16 @@ def solve_command(args: argparse.Namespace, out: Any) -> int:
         log.info("solved: %d steps, cost %s, %.3fs", len(result.plan), format_number(result.cost),
                  result.stats.get("total_time", 0))
     return result.status.exit_code
+
+
+def settings_from(args: argparse.Namespace) -> Settings:
+    """The one :class:`Settings` of a ``tamp solve`` command line (PDDL and TAMP alike)."""
+    return Settings(algorithm=args.algorithm or Settings().algorithm, search=args.search,
+                    heuristic=args.heuristic, weight=args.weight, max_time=args.max_time,
+                    max_expansions=args.max_expansions, max_iterations=args.max_iterations,
+                    max_stream_calls=args.max_stream_calls, strict=args.strict, seed=args.seed,
+                    progress=not args.quiet, stream_timeout=args.stream_timeout, max_facts=args.max_facts,
+                    max_instances=args.max_instances, validate=not args.no_validate)
 
 
 def time_summary(stats: dict[str, Any], most: int = 3) -> str:

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import logging
-import math
 import time
 from pathlib import Path
 from typing import Any
@@ -10,7 +9,7 @@ from typing import Any
 from tamp.errors import TampError
 from tamp.grounding import ground, normalize
 from tamp.pddl import Domain, Problem, parse_domain, parse_problem
-from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, Budget, SearchStatus, run_search
+from tamp.planners import Budget, SearchStatus, run_search
 from tamp.planners.task import replay_plan
 from tamp.settings import Settings
 from tamp.solution import PlanStep, Solution
@@ -41,30 +40,17 @@ def load_pddl(domain: str | Path, problem: str | Path) -> tuple[Domain, Problem]
     return d, parse_problem(ptext, d, pname)
 
 
-def check_options(search: str, heuristic: str, weight: float | None) -> None:
-    """Raise TampError on an unknown search or heuristic or a bad weight (the checks of Settings)."""
-    Settings(search=search, heuristic=heuristic, weight=weight)
-
-
-def plan_pddl(
-    domain: str | Path,
-    problem: str | Path,
-    *,
-    search: str = DEFAULT_SEARCH,
-    heuristic: str = DEFAULT_HEURISTIC,
-    weight: float | None = None,
-    max_time: float = math.inf,
-    max_expansions: float = math.inf,
-    validate: bool = True,
-) -> Solution:
+def plan_pddl(domain: str | Path, problem: str | Path, settings: Settings | None = None, **options: Any) -> Solution:
     """Plan for a PDDL ``problem`` of ``domain`` (paths or PDDL text).
 
-    Raises :class:`~tamp.errors.TampError` on bad input. The plan returned has
-    been replayed on the grounded task and, with ``validate``, checked by the
-    independent lifted validator.
+    ``options`` override fields of ``settings`` (see :class:`~tamp.settings.Settings`: ``search``,
+    ``heuristic``, ``weight``, ``max_time``, ``max_expansions``, ``validate``). Raises
+    :class:`~tamp.errors.TampError` on bad input. The plan returned has been replayed on the
+    grounded task and, with ``validate``, checked by the independent lifted validator.
     """
-    check_options(search, heuristic, weight)
-    budget = Budget(max_time=max_time, max_expansions=max_expansions)
+    settings = Settings.of(settings, **options)
+    search, heuristic, weight = settings.search, settings.heuristic, settings.weight
+    budget = Budget(max_time=settings.max_time, max_expansions=settings.max_expansions)
     t0 = time.perf_counter()
     d, p = load_pddl(domain, problem)
     t1 = time.perf_counter()
@@ -101,7 +87,7 @@ def plan_pddl(
         raise AssertionError(f"internal error: the plan found fails on the grounded task: {problem_found}")
     ops = [task.operators[i] for i in result.plan]
     steps = tuple(PlanStep(o.name, o.args, o.cost) for o in ops)
-    if validate:
+    if settings.validate:
         v = validate_plan(d, p, [(s.action, s.args) for s in steps])
         if not v.valid:
             raise AssertionError(f"internal error: the plan found fails validation: {v.message}")

@@ -1,8 +1,8 @@
-"""One settings object for a solve: algorithm, task planner and budgets."""
+"""One settings object for every solve, TAMP or classical: algorithm, task planner and budgets."""
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from typing import Any
 
 from tamp.errors import TampError
@@ -14,13 +14,20 @@ TIMEOUT_SLACK = 0.5  # seconds past max_time a stream call may run before it is 
 
 @dataclass(frozen=True)
 class Settings:
-    """How to solve. Budgets: ``max_time`` (s, wall clock), ``max_iterations``, ``max_stream_calls``."""
+    """How to solve, for :func:`tamp.solve` and :func:`tamp.planning.plan_pddl` alike.
+
+    Budgets: ``max_time`` (s, wall clock), ``max_expansions`` (search states expanded, summed
+    over every search of a solve), ``max_iterations`` and ``max_stream_calls`` (TAMP only),
+    ``max_facts`` and ``max_instances`` (TAMP only). ``validate`` checks a plan with the
+    independent validator (classical) or problem.py's replay hook (TAMP, in the CLI).
+    """
 
     algorithm: str = "adaptive"
     search: str = DEFAULT_SEARCH
     heuristic: str = DEFAULT_HEURISTIC
     weight: float | None = None
     max_time: float = math.inf
+    max_expansions: float = math.inf
     max_iterations: float = math.inf
     max_stream_calls: float = math.inf
     strict: bool = False
@@ -32,6 +39,7 @@ class Settings:
     max_instances: float = math.inf
     progress: bool = False
     """Report progress on stderr (one updating line on a terminal, plain lines otherwise)."""
+    validate: bool = True
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
@@ -40,7 +48,7 @@ class Settings:
             raise TampError(f"unknown search '{self.search}'", expected="one of " + ", ".join(SEARCHES))
         if self.heuristic not in HEURISTICS:
             raise TampError(f"unknown heuristic '{self.heuristic}'", expected="one of " + ", ".join(HEURISTICS))
-        for name in ("max_time", "max_iterations", "max_stream_calls", "stream_timeout", "max_facts",
+        for name in ("max_time", "max_expansions", "max_iterations", "max_stream_calls", "stream_timeout", "max_facts",
                      "max_instances"):
             value = getattr(self, name)
             if not isinstance(value, (int, float)) or math.isnan(value) or value < 0:
@@ -49,5 +57,15 @@ class Settings:
             raise TampError(f"weight must be >= 0 (or inf), got {self.weight}")
 
     def with_(self, **changes: Any) -> "Settings":
-        """A copy with ``changes`` applied (validated again)."""
+        """A copy with ``changes`` applied (validated again); an unknown name is a TampError."""
+        unknown = sorted(set(changes) - {f.name for f in fields(self)})
+        if unknown:
+            raise TampError(f"unknown option(s): {', '.join(unknown)}",
+                            expected="one of " + ", ".join(f.name for f in fields(self)))
         return replace(self, **changes)
+
+    @classmethod
+    def of(cls, settings: "Settings | None", **changes: Any) -> "Settings":
+        """``settings`` (default: the defaults) with ``changes`` applied."""
+        base = settings or cls()
+        return base.with_(**changes) if changes else base

@@ -18,7 +18,6 @@ attempt per skeleton per search round), not timed, so runs are reproducible.
 from __future__ import annotations
 
 import logging
-import time
 from dataclasses import dataclass
 from typing import Any
 
@@ -27,16 +26,17 @@ from tamp.algorithms.explain import explain_failure
 from tamp.algorithms.incremental import evaluate_single_calls
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import predicate_polarity
-from tamp.algorithms.runtime import BrokenStreams, SolveTimeout, StreamRuntime, time_limit
+from tamp.algorithms.runtime import StreamRuntime
+from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, guarded
 from tamp.algorithms.skeletons import Skeleton, SkeletonQueue, skeleton_of
 from tamp.algorithms.task import TaskOutcome, build_problem, plan_certificate, plan_steps, relied_atoms, search_task
-from tamp.planners import Budget, SearchStatus
+from tamp.planners import SearchStatus
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX
 from tamp.pddl.stream_parser import StreamDecl
 from tamp.planners.task import Operator
 from tamp.problem import TampProblem
 from tamp.progress import Progress
-from tamp.settings import TIMEOUT_SLACK, Settings
+from tamp.settings import Settings
 from tamp.solution import PlanStep, Solution
 from tamp.validate import states_along, validate_plan
 from tamp.status import Status
@@ -52,9 +52,6 @@ class PlanRef:
     args: tuple[str, ...]
 
 
-class OutOfBudget(Exception):
-    """The budget ran out while new values were being evaluated: the solve ends with 'timeout'."""
-
 #: optimistic searches in a row without a plan before one incremental level is sampled
 FRUITLESS_LIMITS = 4
 ATTEMPTS_PER_ROUND = 1  # binding attempts each queued skeleton gets per optimistic search, at least
@@ -67,9 +64,8 @@ class Optimistic:
 
     def __init__(self, problem: TampProblem, settings: Settings) -> None:
         self.settings = settings
-        self.start = time.perf_counter()
-        self.deadline = self.start + settings.max_time
-        self.runtime = StreamRuntime(problem, strict=settings.strict, deadline=self.deadline,
+        self.budget = SolveBudget(settings)
+        self.runtime = StreamRuntime(problem, strict=settings.strict, deadline=self.budget.deadline,
                                      stream_timeout=settings.stream_timeout)
         self.progress = Progress(settings.progress)
         self.problem = problem = self.runtime.problem  # with negated-only tests compiled (see negated.py)
@@ -89,11 +85,9 @@ class Optimistic:
         negative = {p for p, signs in self.polarity.items() if False in signs}
         self.eager_kinds = negative
 
-        self.iterations = 0
         self.counts = {"optimistic_searches": 0, "real_searches": 0, "skeletons": 0, "bindings": 0,
                        "incremental_levels": 0}
         self.fruitless = 0
-        self.expanded = 0
         self.last_optimistic: TaskOutcome | None = None
         self.last_problem: Any = None
         self.last_real: Any = None
@@ -108,41 +102,34 @@ class Optimistic:
         return any(p in self.eager_kinds for p in certified)
 
     # -- budget -------------------------------------------------------------
+    @property
+    def iterations(self) -> int:
+        return self.budget.iterations
+
+    @iterations.setter
+    def iterations(self, value: int) -> None:
+        self.budget.iterations = value
+
     def budget_ok(self) -> bool:
-        return (time.perf_counter() < self.deadline
-                and self.runtime.total_calls < self.settings.max_stream_calls)
+        return self.budget.calls_left(self.runtime)
 
     def out_of_budget(self) -> str | None:
-        broken = self.runtime.broken()
-        if broken:
-            raise BrokenStreams(broken)
-        if self.iterations >= self.settings.max_iterations:
-            return "iterations"
-        if time.perf_counter() >= self.deadline:
-            return "time"
-        if self.runtime.total_calls >= self.settings.max_stream_calls:
-            return "stream calls"
-        if len(self.runtime.facts) >= self.settings.max_facts:
-            return "facts"
-        if len(self.runtime.instances) >= self.settings.max_instances:
-            return "stream instances"
-        self.progress.update(self.iterations, len(self.runtime.facts), self.runtime.total_calls)
-        return None
+        """Which budget ran out, or None (and the progress line is updated)."""
+        why = self.budget.exceeded(self.runtime)
+        if why is None:
+            self.progress.update(self.iterations, len(self.runtime.facts), self.runtime.total_calls)
+        return why
 
     def stats(self) -> dict[str, Any]:
-        rt = self.runtime
-        return {"algorithm": self.settings.algorithm, "search": self.settings.search,
-                "heuristic": self.settings.heuristic, "weight": self.settings.weight, "iterations": self.iterations, "facts": len(rt.facts),
-                "objects": len(rt.table), "instances": len(rt.instances), "stream_calls": rt.total_calls,
-                "streams": rt.stream_stats(), "search_calls": self.counts["optimistic_searches"]
-                + self.counts["real_searches"], **self.counts, "complexity_limit": self.limit,
-                "expanded": self.expanded, **rt.timers.stats()}
+        searches = self.counts["optimistic_searches"] + self.counts["real_searches"]
+        return {**common_stats(self.settings, self.budget, self.runtime, searches), **self.counts,
+                "complexity_limit": self.limit}
 
     # -- searches -----------------------------------------------------------
     def search(self, optimistic: bool) -> tuple[TaskOutcome, Any]:
         """Ground and search the optimistic task (real facts plus the closure at the current
         limit) or the real one; returns the outcome and the closure (None for a real search)."""
-        budget = Budget(max_time=max(0.0, self.deadline - time.perf_counter()))
+        budget = self.budget.search_budget()
         closure = None
         timers = self.runtime.timers
         if optimistic:
@@ -158,7 +145,7 @@ class Optimistic:
             self.counts["real_searches"] += 1
             self.last_real = problem
         outcome = search_task(problem, self.runtime, self.settings, budget)
-        self.expanded += outcome.expanded
+        self.budget.searched(outcome.expanded)
         if optimistic:
             self.last_optimistic = outcome
         return outcome, closure
@@ -301,21 +288,14 @@ class Optimistic:
 def solve_focused(problem: TampProblem, settings: Settings) -> Solution:
     """Solve with ``settings.algorithm`` = 'focused' or 'adaptive'."""
     state = Optimistic(problem, settings)
+
+    def body() -> Solution:
+        state.evaluate()
+        return _focused(state) if settings.algorithm == "focused" else _adaptive(state)
+
     try:
-        with time_limit(settings.max_time + 2 * TIMEOUT_SLACK, SolveTimeout):
-            state.evaluate()
-            if settings.algorithm == "focused":
-                return _focused(state)
-            return _adaptive(state)
-    except SolveTimeout:
-        return state.no_plan(Status.TIMEOUT, "out of budget (time, stopped mid-step); " + explain_failure(state))
-    except OutOfBudget:
-        why = state.out_of_budget() or "time"
-        return state.no_plan(Status.TIMEOUT, f"out of budget ({why}); " + explain_failure(state))
-    except BrokenStreams as broken:
-        return state.no_plan(Status.FAILED, f"stopped: {broken}; " + explain_failure(state))
-    except KeyboardInterrupt:
-        return state.no_plan(Status.INTERRUPTED, "interrupted (Ctrl-C); no plan was found before")
+        return guarded(settings, body, state.no_plan, lambda: explain_failure(state),
+                       lambda: state.budget.exceeded(state.runtime))
     finally:
         state.progress.close()
 
@@ -330,7 +310,8 @@ def _focused(state: Optimistic) -> Solution:
         state.iterations += 1
         outcome, closure = state.search(optimistic=True)
         if outcome.status is SearchStatus.TIMEOUT:
-            return state.no_plan(Status.TIMEOUT, "out of budget (time); " + explain_failure(state))
+            return state.no_plan(Status.TIMEOUT, f"out of budget ({state.budget.search_stopped()}); "
+                                 + explain_failure(state))
         if outcome.status is not SearchStatus.SOLVED:
             log.info("iteration %d: no optimistic plan at complexity limit %d", state.iterations, state.limit)
             result = state.unsolvable_or_grow(closure)
@@ -378,7 +359,8 @@ def _adaptive(state: Optimistic) -> Solution:
             grant = min(MAX_ATTEMPTS_PER_ROUND, ATTEMPTS_PER_ROUND + work // WORK_PER_ATTEMPT)
             queue.grant(grant)
             if outcome.status is SearchStatus.TIMEOUT:
-                return state.no_plan(Status.TIMEOUT, "out of budget (time); " + explain_failure(state))
+                return state.no_plan(Status.TIMEOUT, f"out of budget ({state.budget.search_stopped()}); "
+                                 + explain_failure(state))
             if outcome.status is not SearchStatus.SOLVED:
                 log.info("iteration %d: no optimistic plan at complexity limit %d (%d skeleton(s) queued)",
                          state.iterations, state.limit, len(queue))

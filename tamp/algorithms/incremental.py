@@ -10,16 +10,16 @@ search fails, or when a budget runs out.
 from __future__ import annotations
 
 import logging
-import time
 from typing import Any
 
-from tamp.algorithms.runtime import Instance, SolveTimeout, StreamRuntime, decl_kind, time_limit
+from tamp.algorithms.runtime import Instance, StreamRuntime, decl_kind
+from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, guarded
 from tamp.algorithms.task import plan_certificate, build_problem, plan_steps, search_task
-from tamp.planners import Budget, SearchStatus
+from tamp.planners import SearchStatus
 from tamp.errors import TampError
 from tamp.problem import TampProblem
 from tamp.progress import Progress
-from tamp.settings import TIMEOUT_SLACK, Settings
+from tamp.settings import Settings
 from tamp.solution import Solution
 from tamp.status import Status
 
@@ -57,92 +57,85 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
         raise TampError(f"the incremental algorithm cannot evaluate fluent streams ({', '.join(fluent)}): a "
                         "fluent stream is called for a state of a candidate plan",
                         expected="--algorithm adaptive (the default) or focused")
-    start = time.perf_counter()
-    deadline = start + settings.max_time
-    runtime = runtime or StreamRuntime(problem, strict=settings.strict, deadline=deadline,
-                                       stream_timeout=settings.stream_timeout)
-    progress = Progress(settings.progress)
-    search_calls, expanded = 0, 0
-    iteration = 0
-    last_unreachable: tuple[str, ...] = ()
+    run = Levels(problem, settings, runtime)
+    try:
+        return guarded(settings, run.loop, run.no_plan, lambda: "", lambda: run.budget.exceeded(run.runtime))
+    finally:
+        run.progress.close()
 
-    def budget_ok() -> bool:
-        return time.perf_counter() < deadline and runtime.total_calls < settings.max_stream_calls
 
-    def stats() -> dict[str, Any]:
-        return {"algorithm": "incremental", "search": settings.search, "heuristic": settings.heuristic,
-                "weight": settings.weight, "iterations": iteration, "facts": len(runtime.facts),
-                "objects": len(runtime.table), "instances": len(runtime.instances),
-                "stream_calls": runtime.total_calls, "streams": runtime.stream_stats(),
-                "search_calls": search_calls, "expanded": expanded, **runtime.timers.stats()}
+class Levels:
+    """One incremental solve: sample a level, evaluate to a fixpoint, search; repeat."""
 
-    def out_of_budget(what: str) -> Solution:
-        return Solution(Status.TIMEOUT, None, None, stats(), f"out of budget ({what}) after {iteration} iteration(s)")
+    def __init__(self, problem: TampProblem, settings: Settings, runtime: StreamRuntime | None) -> None:
+        self.settings = settings
+        self.budget = SolveBudget(settings)
+        self.runtime = runtime or StreamRuntime(problem, strict=settings.strict, deadline=self.budget.deadline,
+                                                stream_timeout=settings.stream_timeout)
+        self.progress = Progress(settings.progress)
+        self.search_calls = 0
 
-    def _levels() -> Solution:
-        nonlocal iteration, search_calls, expanded, last_unreachable
-        if not evaluate_single_calls(runtime, budget_ok):
-            return out_of_budget("time" if time.perf_counter() >= deadline else "stream calls")
+    def budget_ok(self) -> bool:
+        return self.budget.calls_left(self.runtime)
+
+    def stats(self) -> dict[str, Any]:
+        return common_stats(self.settings, self.budget, self.runtime, self.search_calls)
+
+    def no_plan(self, status: Status, why: str) -> Solution:
+        return Solution(status, None, None, self.stats(), why)
+
+    def out_of_budget(self, what: str) -> Solution:
+        return self.no_plan(Status.TIMEOUT, f"out of budget ({what}) after {self.budget.iterations} iteration(s)")
+
+    def evaluate(self) -> None:
+        if not evaluate_single_calls(self.runtime, self.budget_ok):
+            raise OutOfBudget()
+
+    def loop(self) -> Solution:
+        runtime = self.runtime
+        self.evaluate()
         while True:
-            broken = runtime.broken()
-            if broken:
-                return Solution(Status.FAILED, None, None, stats(), f"stopped: {broken}")
-            if iteration >= settings.max_iterations:
-                return out_of_budget("iterations")
-            if time.perf_counter() >= deadline:
-                return out_of_budget("time")
-            if runtime.total_calls >= settings.max_stream_calls:
-                return out_of_budget("stream calls")
-            if len(runtime.facts) >= settings.max_facts:
-                return out_of_budget("facts")
-            if len(runtime.instances) >= settings.max_instances:
-                return out_of_budget("stream instances")
-            progress.update(iteration, len(runtime.facts), runtime.total_calls)
-            iteration += 1
-            # (1) one level of samples
-            runtime.instantiate()
+            why = self.budget.exceeded(runtime)
+            if why:
+                return self.out_of_budget(why)
+            self.progress.update(self.budget.iterations, len(runtime.facts), runtime.total_calls)
+            self.budget.iterations += 1
+            runtime.instantiate()  # (1) one level of samples
             for inst in runtime.pending(("stream",)):
-                if not budget_ok():
+                if not self.budget_ok():
                     break
                 runtime.call(inst)
-            if not evaluate_single_calls(runtime, budget_ok):
-                return out_of_budget("time" if time.perf_counter() >= deadline else "stream calls")
-            # (2) search what is known
-            budget = Budget(max_time=max(0.0, deadline - time.perf_counter()))
-            with runtime.timers.phase("ground"):
-                problem_now = build_problem(runtime)
-            outcome = search_task(problem_now, runtime, settings, budget)
-            search_calls += 1
-            expanded += outcome.expanded
-            last_unreachable = outcome.unreachable_goals
-            log.info("iteration %d: %d facts, %d stream calls, search %.3fs: %s", iteration, len(runtime.facts),
-                     runtime.total_calls, outcome.time, outcome.status.value)
-            if outcome.status is SearchStatus.SOLVED:
-                assert outcome.operators is not None
-                steps = plan_steps(outcome.operators, runtime)
-                with runtime.timers.phase("validate"):
-                    certificate = plan_certificate(outcome.operators, runtime, problem_now)
-                return Solution(Status.SOLVED, steps, outcome.cost, stats(), certificate=certificate)
-            if outcome.status is SearchStatus.TIMEOUT:
-                return out_of_budget("time")
-            runtime.instantiate()
-            if not runtime.pending(("stream",)) and not runtime.pending(SINGLE_CALL):
-                why = "every stream is exhausted and no plan exists over the facts they produced"
-                if last_unreachable:
-                    why += "; unreachable goal facts: " + ", ".join(last_unreachable[:10])
-                errors = runtime.errors()
-                if errors:  # what the failed calls would have produced is unknown: no proof
-                    return Solution(Status.FAILED, None, None, stats(),
-                                    "no plan found, and none can be proven impossible because streams failed "
-                                    "with errors: " + "; ".join(errors) + "; " + why)
-                return Solution(Status.UNSOLVABLE, None, None, stats(), why)
+            self.evaluate()
+            result = self.search()  # (2) search what is known
+            if result is not None:
+                return result
 
-    try:
-        with time_limit(settings.max_time + 2 * TIMEOUT_SLACK, SolveTimeout):
-            return _levels()
-    except SolveTimeout:
-        return out_of_budget("time, stopped mid-step")
-    except KeyboardInterrupt:
-        return Solution(Status.INTERRUPTED, None, None, stats(), "interrupted (Ctrl-C); no plan was found before")
-    finally:
-        progress.close()
+    def search(self) -> Solution | None:
+        """Search the facts known so far: a plan, a proof that none exists, or None (go on)."""
+        runtime = self.runtime
+        with runtime.timers.phase("ground"):
+            problem_now = build_problem(runtime)
+        outcome = search_task(problem_now, runtime, self.settings, self.budget.search_budget())
+        self.search_calls += 1
+        self.budget.searched(outcome.expanded)
+        log.info("iteration %d: %d facts, %d stream calls, search %.3fs: %s", self.budget.iterations,
+                 len(runtime.facts), runtime.total_calls, outcome.time, outcome.status.value)
+        if outcome.status is SearchStatus.SOLVED:
+            assert outcome.operators is not None
+            steps = plan_steps(outcome.operators, runtime)
+            with runtime.timers.phase("validate"):
+                certificate = plan_certificate(outcome.operators, runtime, problem_now)
+            return Solution(Status.SOLVED, steps, outcome.cost, self.stats(), certificate=certificate)
+        if outcome.status is SearchStatus.TIMEOUT:
+            return self.out_of_budget(self.budget.search_stopped())
+        runtime.instantiate()
+        if runtime.pending(("stream",)) or runtime.pending(SINGLE_CALL):
+            return None
+        why = "every stream is exhausted and no plan exists over the facts they produced"
+        if outcome.unreachable_goals:
+            why += "; unreachable goal facts: " + ", ".join(outcome.unreachable_goals[:10])
+        errors = runtime.errors()
+        if errors:  # what the failed calls would have produced is unknown: no proof
+            return self.no_plan(Status.FAILED, "no plan found, and none can be proven impossible because streams "
+                                "failed with errors: " + "; ".join(errors) + "; " + why)
+        return self.no_plan(Status.UNSOLVABLE, why)

@@ -12,7 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from tamp.algorithms.matching import FactIndex, GroundFact, bindings
-from tamp.algorithms.runtime import Decl, StreamRuntime, ground_atoms
+from tamp.algorithms.calls import ground_atoms
+from tamp.algorithms.runtime import Decl, StreamRuntime
 from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl, StreamDecl
 
 StandIn = tuple[str, tuple[str, ...], int]  # (declaration, inputs, output index)

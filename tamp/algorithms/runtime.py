@@ -7,18 +7,17 @@ from __future__ import annotations
 
 import logging
 import math
-import signal
-import threading
 import time
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterator
 
+from tamp.algorithms.calls import ground_atoms, invoke
+from tamp.algorithms.interrupt import StreamTimeout, time_limit
 from tamp.algorithms.matching import FactIndex, GroundFact, bindings
 from tamp.algorithms.timing import Timers
 from tamp.grounding.incremental import IncrementalGrounder
 from tamp.errors import StreamError
-from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Atom, Formula
+from tamp.pddl.formulas import Formula
 from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl, StreamDecl
 from tamp.problem import TampProblem
 from tamp.settings import TIMEOUT_SLACK
@@ -27,9 +26,6 @@ from tamp.values import ObjectTable, UnhashableValue
 log = logging.getLogger("tamp.streams")
 
 Decl = StreamDecl | FunctionDecl | PredicateDecl
-
-#: time limits longer than this (about 3 years) are no limit: setitimer cannot take them
-MAX_TIMER = 1e8
 
 #: a stream that raised or timed out on this many calls and never succeeded stops the solve
 BROKEN_AFTER = 10
@@ -89,53 +85,9 @@ def decl_kind(decl: Decl) -> str:
     return "test" if decl.is_test else "stream"
 
 
-def ground_atoms(atoms: tuple[Atom, ...], b: dict[str, str]) -> list[GroundFact]:
-    return [(a.predicate,) + tuple(b.get(x, x) for x in a.args) for a in atoms]
-
-
-
-
-class StreamTimeout(BaseException):
-    """Raised inside a stream call that ran past its time limit (a BaseException, so that the
-    user's own ``except Exception`` cannot swallow it)."""
-
-
 class BrokenStreams(Exception):
     """A stream raised on every one of many calls: the solve stops with status 'failed'."""
 
-
-class SolveTimeout(BaseException):
-    """Raised wherever a solve is when its whole time budget (plus slack) has run out."""
-
-
-@contextmanager
-def time_limit(seconds: float, error: type[BaseException] = StreamTimeout) -> Iterator[None]:
-    """Interrupt the block after ``seconds`` by raising ``error`` (SIGALRM; main thread only).
-
-    Limits nest: an inner limit (one stream call) restores the outer one (the whole solve) when
-    it ends. Python code is interrupted between bytecodes; a C extension that holds the
-    interpreter (one OMPL solve, say) is interrupted when it returns.
-    """
-    seconds = min(seconds, MAX_TIMER) if math.isfinite(seconds) else seconds  # setitimer overflows beyond
-    usable = (math.isfinite(seconds) and seconds < MAX_TIMER and hasattr(signal, "setitimer")
-              and threading.current_thread() is threading.main_thread())
-    if not usable:
-        yield
-        return
-
-    def expire(signum: int, frame: Any) -> None:
-        raise error()
-
-    began = time.perf_counter()
-    previous = signal.signal(signal.SIGALRM, expire)
-    outer, _ = signal.setitimer(signal.ITIMER_REAL, max(seconds, 1e-3))
-    try:
-        yield
-    finally:
-        signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, previous)
-        if outer > 0:  # give the enclosing limit back what is left of it
-            signal.setitimer(signal.ITIMER_REAL, max(outer - (time.perf_counter() - began), 1e-3))
 
 
 class StreamRuntime:
@@ -270,32 +222,17 @@ class StreamRuntime:
         limit = min(self.stream_timeout, self.deadline + TIMEOUT_SLACK - start)
         try:
             with time_limit(limit), self.timers.phase("sample"):
-                produced = self._invoke(inst, fn, args)
+                produced = invoke(self, inst, fn, args)
         except StreamError:
             raise
         except StreamTimeout:
-            stats.errors += 1
-            stats.failures += 1
-            inst.failures += 1
             inst.exhausted = True  # a generator stopped mid-call cannot be resumed
-            message = (f"stream '{inst.decl.name}' did not return within {limit:.3g}s on inputs "
-                       f"{inst.describe(self.table)}")
-            stats.last_error = message
-            if self.strict:
-                raise StreamError(message) from None
-            log.warning("%s (stopped; treated as a failed sample)", message)
-            return []
+            return self._failed(inst, f"stream '{inst.decl.name}' did not return within {limit:.3g}s on inputs "
+                                f"{inst.describe(self.table)}", "stopped; treated as a failed sample", None)
         except (Exception, GeneratorExit, SystemExit) as exc:  # the user's code failed: a failed sample unless strict
-            stats.errors += 1
-            stats.failures += 1
-            inst.failures += 1
             inst.exhausted = True
-            message = f"stream '{inst.decl.name}' raised {type(exc).__name__}: {exc} on inputs {inst.describe(self.table)}"
-            stats.last_error = message
-            if self.strict:
-                raise StreamError(message) from exc
-            log.warning("%s (treated as a failed sample)", message)
-            return []
+            return self._failed(inst, f"stream '{inst.decl.name}' raised {type(exc).__name__}: {exc} on inputs "
+                                f"{inst.describe(self.table)}", "treated as a failed sample", exc)
         finally:
             stats.time += time.perf_counter() - start
         success = len(inst.outputs) > outputs_before if inst.kind == "stream" else bool(produced) or inst.truth
@@ -315,6 +252,18 @@ class StreamRuntime:
             for name in inst.outputs[-1]:
                 self.complexity.setdefault(name, level)
         return produced
+
+    def _failed(self, inst: Instance, message: str, outcome: str, exc: BaseException | None) -> list[GroundFact]:
+        """Count a call that raised or timed out; under ``strict`` it stops the solve."""
+        stats = self.stats[inst.decl.name]
+        stats.errors += 1
+        stats.failures += 1
+        inst.failures += 1
+        stats.last_error = message
+        if self.strict:
+            raise StreamError(message) from exc
+        log.warning("%s (%s)", message, outcome)
+        return []
 
     def call_text(self, name: str, inputs: tuple[str, ...]) -> str:
         """``name(inputs)`` with short texts of the inputs' values, for messages and logs."""
@@ -367,84 +316,6 @@ class StreamRuntime:
                     if inst is not None and not inst.exhausted:
                         self.call(inst)
 
-    def _invoke(self, inst: Instance, fn: Callable[..., Any], args: list[Any]) -> list[GroundFact]:
-        decl = inst.decl
-        if isinstance(decl, FunctionDecl):
-            inst.exhausted = True
-            try:
-                value = fn(*args)
-            except Exception as exc:  # a cost cannot fail like a sample: stop with the reason
-                raise StreamError(f"function '{decl.name}' raised {type(exc).__name__}: {exc} on "
-                                  f"{inst.describe(self.table)}") from exc
-            try:
-                if isinstance(value, (bool, str)) or getattr(value, "ndim", 0):
-                    raise TypeError
-                number = float(value)
-            except (TypeError, ValueError):
-                raise StreamError(f"function '{decl.name}' returned {short_repr(value)} on {inst.describe(self.table)}; "
-                                  "expected a number") from None
-            if not math.isfinite(number) or number < 0:
-                raise StreamError(f"function '{decl.name}' returned {number} on {inst.describe(self.table)}; "
-                                  "expected a finite number >= 0 (a plan's cost must not shrink)")
-            self.function_values[(decl.name,) + inst.inputs] = number
-            return [("=", decl.name) + inst.inputs]
-        if isinstance(decl, PredicateDecl) or decl.is_test:
-            inst.exhausted = True
-            inst.truth = truth(fn(*args), decl.name)
-            if not inst.truth:
-                if isinstance(decl, PredicateDecl) or not self.negated:
-                    return []
-                b = dict(zip(decl.inputs, inst.inputs))
-                return [(NEGATED_TEST_PREFIX + f[0],) + f[1:] for f in ground_atoms(decl.certified, b)
-                        if f[0] in self.negated and self.facts.add((NEGATED_TEST_PREFIX + f[0],) + f[1:])]
-            if isinstance(decl, PredicateDecl):
-                fact = (decl.name,) + inst.inputs
-                return [fact] if self.facts.add(fact) else []
-            b = dict(zip(decl.inputs, inst.inputs))
-            return [f for f in ground_atoms(decl.certified, b) if self.facts.add(f)]
-        if not inst.started:
-            inst.started = True
-            if inst.context is not None:  # a fluent stream: also the facts of its state, as PDDLStream passes them
-                fluents = [(f[0],) + tuple(self.table.value(a) for a in f[1:]) for f in inst.context]
-                result = fn(*args, fluents=fluents)
-            else:
-                result = fn(*args)
-            if result is None:
-                inst.exhausted = True
-                return []
-            try:
-                inst.iterator = iter(result)
-            except TypeError:
-                raise StreamError(f"stream '{decl.name}' returned {type(result).__name__} on "
-                                  f"{inst.describe(self.table)}; expected an iterable of output tuples") from None
-        assert inst.iterator is not None
-        try:
-            output = next(inst.iterator)
-        except StopIteration:
-            inst.exhausted = True
-            return []
-        if output is None:
-            return []
-        if not isinstance(output, (tuple, list)) or len(output) != len(decl.outputs):
-            raise StreamError(
-                f"stream '{decl.name}' yielded {output!r} on {inst.describe(self.table)}; expected a tuple of "
-                f"{len(decl.outputs)} value(s) for {' '.join(decl.outputs)}")
-        names = []
-        for out, value in zip(decl.outputs, output):
-            try:
-                names.append(self.table.name(value))
-            except UnhashableValue as exc:
-                raise StreamError(f"stream '{decl.name}' yielded an unusable value for {out}: {exc} "
-                                  f"(on {inst.describe(self.table)})") from None
-        inst.outputs.append(tuple(names))
-        self.stats[decl.name].outputs += 1
-        b = dict(zip(decl.inputs, inst.inputs)) | dict(zip(decl.outputs, names))
-        if inst.context is not None:  # valid in its state only: the skeleton keeps them
-            facts = ground_atoms(decl.certified, b)
-            inst.local.extend(facts)
-            return facts
-        return [f for f in ground_atoms(decl.certified, b) if self.facts.add(f)]
-
     def errors(self) -> list[str]:
         """One line per stream that raised or timed out: how often, and the last message."""
         return [f"{name} raised or timed out in {s.errors} of {s.calls} call(s); last: {s.last_error}"
@@ -459,22 +330,3 @@ class StreamRuntime:
 
     def stream_stats(self) -> dict[str, dict[str, float]]:
         return {name: s.as_dict() for name, s in self.stats.items()}
-
-
-def truth(value: Any, name: str) -> bool:
-    """The truth of a test's result; a generator counts as true when it yields something."""
-    if value is None or isinstance(value, bool):
-        return bool(value)
-    if isinstance(value, str) or (isinstance(value, float) and math.isnan(value)):
-        raise StreamError(f"test '{name}' returned {value!r}; expected True or False")
-    if hasattr(value, "__next__"):
-        return next(iter(value), None) is not None
-    try:
-        return bool(value)
-    except Exception as exc:  # e.g. a numpy array of several values
-        raise StreamError(f"test '{name}' returned {type(value).__name__}, which has no truth value: {exc}") from None
-
-
-def short_repr(value: Any, width: int = 60) -> str:
-    text = repr(value)
-    return text if len(text) <= width else text[:width - 3] + "..."

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Iterator
 
-from tamp.algorithms.runtime import ground_atoms
+from tamp.algorithms.calls import ground_atoms
 from tamp.algorithms.task import relied_atoms
 from tamp.planners.task import Operator
 

@@ -1,0 +1,145 @@
+"""One call of a user's function for a stream instance: its result checked and turned into facts.
+
+:func:`invoke` dispatches on the declaration: a cost function gives a value, a test or an
+external predicate an answer, a stream its next output tuple. Each result is checked at the
+door (numbers finite and >= 0, answers bool-like, outputs of the declared arity and hashable);
+a bad one raises :class:`~tamp.errors.StreamError` naming the stream and its inputs.
+"""
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any, Callable
+
+from tamp.algorithms.matching import GroundFact
+from tamp.errors import StreamError
+from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Atom
+from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl
+from tamp.values import UnhashableValue
+
+if TYPE_CHECKING:
+    from tamp.algorithms.runtime import Instance, StreamRuntime
+
+
+def ground_atoms(atoms: tuple[Atom, ...], binding: dict[str, str]) -> list[GroundFact]:
+    """``atoms`` with their variables replaced by the names ``binding`` gives them."""
+    return [(a.predicate,) + tuple(binding.get(x, x) for x in a.args) for a in atoms]
+
+
+def invoke(runtime: "StreamRuntime", inst: "Instance", fn: Callable[..., Any], args: list[Any]) -> list[GroundFact]:
+    """Call ``fn`` once for ``inst``; returns the facts it certifies that are new."""
+    decl = inst.decl
+    if isinstance(decl, FunctionDecl):
+        return function_value(runtime, inst, fn, args)
+    if isinstance(decl, PredicateDecl) or decl.is_test:
+        return test_answer(runtime, inst, fn, args)
+    return next_output(runtime, inst, fn, args)
+
+
+def function_value(runtime: "StreamRuntime", inst: "Instance", fn: Callable[..., Any],
+                   args: list[Any]) -> list[GroundFact]:
+    """A cost function's value: a finite number >= 0, kept in the runtime's function values."""
+    decl = inst.decl
+    inst.exhausted = True
+    where = inst.describe(runtime.table)
+    try:
+        value = fn(*args)
+    except Exception as exc:  # a cost cannot fail like a sample: stop with the reason
+        raise StreamError(f"function '{decl.name}' raised {type(exc).__name__}: {exc} on {where}") from exc
+    try:
+        if isinstance(value, (bool, str)) or getattr(value, "ndim", 0):
+            raise TypeError
+        number = float(value)
+    except (TypeError, ValueError):
+        raise StreamError(f"function '{decl.name}' returned {short_repr(value)} on {where}; "
+                          "expected a number") from None
+    if not math.isfinite(number) or number < 0:
+        raise StreamError(f"function '{decl.name}' returned {number} on {where}; "
+                          "expected a finite number >= 0 (a plan's cost must not shrink)")
+    runtime.function_values[(decl.name,) + inst.inputs] = number
+    return [("=", decl.name) + inst.inputs]
+
+
+def test_answer(runtime: "StreamRuntime", inst: "Instance", fn: Callable[..., Any],
+                args: list[Any]) -> list[GroundFact]:
+    """A test's or external predicate's answer: true certifies its facts; false, for a test used
+    only negated, certifies the ``~P`` facts of its false answer (see negated.py)."""
+    decl = inst.decl
+    inst.exhausted = True
+    inst.truth = truth(fn(*args), decl.name)
+    facts = runtime.facts
+    if isinstance(decl, PredicateDecl):
+        fact = (decl.name,) + inst.inputs
+        return [fact] if inst.truth and facts.add(fact) else []
+    certified = ground_atoms(decl.certified, dict(zip(decl.inputs, inst.inputs)))
+    if inst.truth:
+        return [f for f in certified if facts.add(f)]
+    false = [(NEGATED_TEST_PREFIX + f[0],) + f[1:] for f in certified if f[0] in runtime.negated]
+    return [f for f in false if facts.add(f)]
+
+
+def next_output(runtime: "StreamRuntime", inst: "Instance", fn: Callable[..., Any],
+                args: list[Any]) -> list[GroundFact]:
+    """A stream's next output tuple (the generator is started on the first call), named in the
+    object table; a fluent stream's facts stay local to its instance (valid in its state only)."""
+    decl = inst.decl
+    table = runtime.table
+    if not inst.started:
+        inst.started = True
+        if inst.context is not None:  # a fluent stream: also the facts of its state, as PDDLStream passes them
+            fluents = [(f[0],) + tuple(table.value(a) for a in f[1:]) for f in inst.context]
+            result = fn(*args, fluents=fluents)
+        else:
+            result = fn(*args)
+        if result is None:
+            inst.exhausted = True
+            return []
+        try:
+            inst.iterator = iter(result)
+        except TypeError:
+            raise StreamError(f"stream '{decl.name}' returned {type(result).__name__} on "
+                              f"{inst.describe(table)}; expected an iterable of output tuples") from None
+    assert inst.iterator is not None
+    try:
+        output = next(inst.iterator)
+    except StopIteration:
+        inst.exhausted = True
+        return []
+    if output is None:
+        return []
+    if not isinstance(output, (tuple, list)) or len(output) != len(decl.outputs):
+        raise StreamError(
+            f"stream '{decl.name}' yielded {output!r} on {inst.describe(table)}; expected a tuple of "
+            f"{len(decl.outputs)} value(s) for {' '.join(decl.outputs)}")
+    names = []
+    for out, value in zip(decl.outputs, output):
+        try:
+            names.append(table.name(value))
+        except UnhashableValue as exc:
+            raise StreamError(f"stream '{decl.name}' yielded an unusable value for {out}: {exc} "
+                              f"(on {inst.describe(table)})") from None
+    inst.outputs.append(tuple(names))
+    runtime.stats[decl.name].outputs += 1
+    certified = ground_atoms(decl.certified, dict(zip(decl.inputs, inst.inputs)) | dict(zip(decl.outputs, names)))
+    if inst.context is not None:  # valid in its state only: the skeleton keeps them
+        inst.local.extend(certified)
+        return certified
+    return [f for f in certified if runtime.facts.add(f)]
+
+
+def truth(value: Any, name: str) -> bool:
+    """The truth of a test's result; a generator counts as true when it yields something."""
+    if value is None or isinstance(value, bool):
+        return bool(value)
+    if isinstance(value, str) or (isinstance(value, float) and math.isnan(value)):
+        raise StreamError(f"test '{name}' returned {value!r}; expected True or False")
+    if hasattr(value, "__next__"):
+        return next(iter(value), None) is not None
+    try:
+        return bool(value)
+    except Exception as exc:  # e.g. a numpy array of several values
+        raise StreamError(f"test '{name}' returned {type(value).__name__}, which has no truth value: {exc}") from None
+
+
+def short_repr(value: Any, width: int = 60) -> str:
+    text = repr(value)
+    return text if len(text) <= width else text[:width - 3] + "..."

@@ -1,0 +1,100 @@
+"""What every stream algorithm shares: the solve's budget, its statistics and the guarded run.
+
+One :class:`SolveBudget` per solve holds the deadline and the work done (iterations, search
+expansions); every algorithm asks it what is left and why it ran out, so a budget in
+:class:`~tamp.settings.Settings` means the same in each. :func:`guarded` runs an algorithm's
+loop under the whole-solve time limit and turns every way of stopping early into a
+:class:`~tamp.solution.Solution` with an honest status.
+"""
+from __future__ import annotations
+
+import time
+from typing import Any, Callable
+
+from tamp.algorithms.interrupt import SolveTimeout, time_limit
+from tamp.algorithms.runtime import BrokenStreams, StreamRuntime
+from tamp.planners import Budget
+from tamp.settings import TIMEOUT_SLACK, Settings
+from tamp.solution import Solution
+from tamp.status import Status
+
+
+class OutOfBudget(Exception):
+    """The budget ran out while new values were being evaluated: the solve ends with 'timeout'."""
+
+
+class SolveBudget:
+    """The budget of one solve: time from its start, iterations, stream calls, search
+    expansions (summed over all searches), facts and stream instances."""
+
+    def __init__(self, settings: Settings) -> None:
+        self.settings = settings
+        self.start = time.perf_counter()
+        self.deadline = self.start + settings.max_time
+        self.iterations = 0
+        self.expanded = 0
+
+    def time_left(self) -> bool:
+        return time.perf_counter() < self.deadline
+
+    def calls_left(self, runtime: StreamRuntime) -> bool:
+        """Time and stream calls both left: another stream call may be made."""
+        return self.time_left() and runtime.total_calls < self.settings.max_stream_calls
+
+    def search_budget(self) -> Budget:
+        """What one search may use: the time and the expansions left."""
+        return Budget(max_time=max(0.0, self.deadline - time.perf_counter()),
+                      max_expansions=max(0, self.settings.max_expansions - self.expanded))
+
+    def searched(self, expanded: int) -> None:
+        self.expanded += expanded
+
+    def exceeded(self, runtime: StreamRuntime) -> str | None:
+        """Which budget has run out ('iterations', 'time', ...), or None. Raises
+        :class:`BrokenStreams` if a stream failed on every one of its first calls."""
+        broken = runtime.broken()
+        if broken:
+            raise BrokenStreams(broken)
+        s = self.settings
+        checks = (("iterations", self.iterations >= s.max_iterations),
+                  ("expansions", self.expanded >= s.max_expansions),
+                  ("time", not self.time_left()),
+                  ("stream calls", runtime.total_calls >= s.max_stream_calls),
+                  ("facts", len(runtime.facts) >= s.max_facts),
+                  ("stream instances", len(runtime.instances) >= s.max_instances))
+        return next((name for name, out in checks if out), None)
+
+    def search_stopped(self) -> str:
+        """Why a search that ran out of budget stopped: its expansions or the time."""
+        return "expansions" if self.expanded >= self.settings.max_expansions else "time"
+
+
+def common_stats(settings: Settings, budget: SolveBudget, runtime: StreamRuntime, search_calls: int) -> dict[str, Any]:
+    """The statistics every algorithm reports (its own counts are added to these)."""
+    return {"algorithm": settings.algorithm, "search": settings.search, "heuristic": settings.heuristic,
+            "weight": settings.weight, "iterations": budget.iterations, "facts": len(runtime.facts),
+            "objects": len(runtime.table), "instances": len(runtime.instances),
+            "stream_calls": runtime.total_calls, "streams": runtime.stream_stats(),
+            "search_calls": search_calls, "expanded": budget.expanded, **runtime.timers.stats()}
+
+
+def guarded(settings: Settings, body: Callable[[], Solution], no_plan: Callable[[Status, str], Solution],
+            why_not: Callable[[], str], exceeded: Callable[[], str | None]) -> Solution:
+    """Run ``body`` under the whole-solve time limit; a timeout, a budget run out mid-step, broken
+    streams or Ctrl-C become ``no_plan(status, message)``; ``why_not()`` adds what is known of
+    why no plan was found, ``exceeded()`` which budget ran out."""
+    def tail() -> str:
+        text = why_not()
+        return f"; {text}" if text else ""
+
+    try:
+        with time_limit(settings.max_time + 2 * TIMEOUT_SLACK, SolveTimeout):
+            return body()
+    except SolveTimeout:
+        return no_plan(Status.TIMEOUT, "out of budget (time, stopped mid-step)" + tail())
+    except OutOfBudget:
+        return no_plan(Status.TIMEOUT, f"out of budget ({exceeded() or 'time'})" + tail())
+    except BrokenStreams as broken:
+        return no_plan(Status.FAILED, f"stopped: {broken}" + tail())
+    except KeyboardInterrupt:
+        return no_plan(Status.INTERRUPTED, "interrupted (Ctrl-C); no plan was found before")
