@@ -18,7 +18,7 @@ import time
 from dataclasses import dataclass, field
 
 from tamp.grounding.instantiate import (
-    Grounding, action_cost, atom_name, goal_ids, make_rules, merge_conditional, stratify,
+    Grounding, action_cost, atom_name, goal_ids, ground_lit, make_rules, merge_conditional, stratify,
 )
 from tamp.grounding.normalize import Lit, NormAction, NormalTask
 from tamp.grounding.reachability import Reachability
@@ -134,7 +134,7 @@ class IncrementalGrounder:
         for lit in lits:
             if lit.predicate == "=":
                 continue  # checked exactly by the reachability (it depends on the binding only)
-            atom = (lit.predicate,) + tuple(b.get(x, x) for x in lit.args)
+            atom = ground_lit(lit, b)
             if self.is_fluent(lit):
                 (neg if lit.negated else pos).append(self.intern(atom))
             else:
@@ -158,7 +158,7 @@ class IncrementalGrounder:
         for xi, ax in enumerate(base.axioms):
             for values in self._fresh(("x", xi)):
                 b = dict(zip(ax.variables, values))
-                head = self.intern((ax.head.predicate,) + tuple(b.get(x, x) for x in ax.head.args))
+                head = self.intern(ground_lit(ax.head, b))
                 pre, neg, needs = self._split(ax.body, b)
                 self.axioms[(xi, values)] = AxiomEntry((xi, values), self.levels[ax.head.predicate],
                                                        AxiomRule(head, tuple(pre), tuple(neg)), needs)
@@ -170,7 +170,7 @@ class IncrementalGrounder:
         add, delete = set(), set()
         for e in a.effects:
             if not e.params and not e.condition:
-                fid = self.intern((e.atom.predicate,) + tuple(b.get(x, x) for x in e.atom.args))
+                fid = self.intern(ground_lit(e.atom, b))
                 (delete if e.delete else add).add(fid)
         costs = tuple(c if isinstance(c, float) else (c.predicate,) + tuple(b.get(x, x) for x in c.args)
                       for c in a.costs)
@@ -181,7 +181,7 @@ class IncrementalGrounder:
     def _add_conditional(self, entry: OperatorEntry, a: NormAction, ei: int, evalues: tuple[str, ...]) -> None:
         e = a.effects[ei]
         eb = dict(zip(a.variables + e.params, evalues))
-        fid = self.intern((e.atom.predicate,) + tuple(eb.get(x, x) for x in e.atom.args))
+        fid = self.intern(ground_lit(e.atom, eb))
         cpre, cneg, needs = self._split(e.condition, eb)
         cpre = [f for f in cpre if f not in entry.pre]
         entry.conds.append((tuple(cpre), tuple(cneg), fid, e.delete, needs))

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from typing import Callable, Container
 
 from tamp.errors import MissingValueError, PDDLError
-from tamp.grounding.normalize import GOAL_PREDICATE, Lit, NormalTask
+from tamp.grounding.normalize import GOAL_PREDICATE, Lit, NormAction, NormalTask
 from tamp.grounding.reachability import Reachability, Rule
 from tamp.planners.task import AxiomRule, CondEffect, GroundTask, Operator
 
@@ -82,34 +82,57 @@ def make_rules(task: NormalTask) -> tuple[list[Rule], dict[int, list[int]]]:
 
 
 def ground(task: NormalTask) -> Grounding:
-    """Instantiate the reachable part of ``task``."""
+    """Instantiate the reachable part of ``task``: (1) relaxed reachability over the rules of
+    its actions, effects and axioms, (2) the reachable fluent atoms become fact ids, (3) the
+    fired rules become operators and axiom rules, (4) the goal and init become fact ids."""
     start = time.perf_counter()
-    variable_preds = task.fluent_predicates | task.derived_predicates
     init = set(task.init)
     for tpred, objs in task.objects_by_type.items():
         init.update((tpred, o) for o in objs)
-
-    def is_fluent(lit: Lit) -> bool:
-        return lit.predicate in variable_preds
-
     rules, complex_effects = make_rules(task)
     reach = Reachability(rules, sorted(init), lambda atom: atom in init)  # sorted: same order in every process
     reach.run()
+    made = _Instances(task, reach, init)
+    goal_pos, goal_neg, unreachable = goal_ids(task.goal, made.is_fluent, init, made.fact_id.get, made.fact_id.get)
+    init_mask = 0
+    for atom in task.init:
+        fid = made.fact_id.get(atom)
+        if fid is not None and atom[0] in task.fluent_predicates:
+            init_mask |= 1 << fid
+    ground_task = GroundTask(
+        facts=tuple(atom_name(a[0], a[1:]) for a in made.atoms),
+        init=init_mask,
+        goal_pos=tuple(sorted(set(goal_pos))),
+        goal_neg=tuple(sorted(set(goal_neg))),
+        operators=made.operators(complex_effects),
+        strata=made.strata(),
+    )
+    total = sum(len(v) for v in reach.atoms.values())
+    return Grounding(ground_task, tuple(unreachable), total, time.perf_counter() - start)
 
-    atoms = sorted((p,) + args for p in variable_preds for args in reach.atoms.get(p, ()))
-    fact_id = {a: i for i, a in enumerate(atoms)}
 
-    def ground_lit(lit: Lit, b: dict[str, str]) -> tuple[str, ...]:
-        return (lit.predicate,) + tuple(b.get(x, x) for x in lit.args)
+class _Instances:
+    """The fired rules of one reachability run, turned into operators and axiom rules."""
 
-    def ids(lits: tuple[Lit, ...], b: dict[str, str]) -> tuple[list[int], list[int]]:
+    def __init__(self, task: NormalTask, reach: Reachability, init: set[tuple[str, ...]]) -> None:
+        self.task = task
+        self.reach = reach
+        self.variable_preds = task.fluent_predicates | task.derived_predicates
+        self.atoms = sorted((p,) + args for p in self.variable_preds for args in reach.atoms.get(p, ()))
+        self.fact_id = {a: i for i, a in enumerate(self.atoms)}
+
+    def is_fluent(self, lit: Lit) -> bool:
+        return lit.predicate in self.variable_preds
+
+    def ids(self, lits: tuple[Lit, ...], b: dict[str, str]) -> tuple[list[int], list[int]]:
+        """The fluent literals of ``lits`` under ``b`` as (positive, negative) fact ids."""
         pos, neg = [], []
-        for l in lits:
-            if l.predicate == "=" or not is_fluent(l):
+        for lit in lits:
+            if lit.predicate == "=" or not self.is_fluent(lit):
                 continue
-            atom = ground_lit(l, b)
-            fid = fact_id.get(atom)
-            if l.negated:
+            atom = ground_lit(lit, b)
+            fid = self.fact_id.get(atom)
+            if lit.negated:
                 if fid is not None:
                     neg.append(fid)
             elif fid is None:
@@ -118,78 +141,71 @@ def ground(task: NormalTask) -> Grounding:
                 pos.append(fid)
         return sorted(set(pos)), sorted(set(neg))
 
-    operators = []
-    seen_ops = set()
-    for ai, a in enumerate(task.actions):
-        nvars = len(a.variables)
-        effect_bindings: dict[tuple[str, ...], list[tuple[int, tuple[str, ...]]]] = {}
-        for ei in complex_effects.get(ai, ()):
-            for values in reach.fired[("e", ai, ei)]:
-                effect_bindings.setdefault(values[:nvars], []).append((ei, values))
-        for values in sorted(reach.fired[("a", ai)]):
-            b = dict(zip(a.variables, values))
-            pre, neg = ids(a.precondition, b)
-            add, delete = set(), set()
-            conds = []
-            for e in a.effects:
-                if e.params or e.condition:
-                    continue
-                fid = fact_id.get(ground_lit(e.atom, b))
-                if fid is not None:
-                    (delete if e.delete else add).add(fid)
-            for ei, evalues in sorted(effect_bindings.get(values, ())):
-                e = a.effects[ei]
-                eb = dict(zip(a.variables + e.params, evalues))
-                fid = fact_id.get(ground_lit(e.atom, eb))
-                if fid is None:
-                    continue
-                cpre, cneg = ids(e.condition, eb)
-                cpre = [f for f in cpre if f not in pre]
-                if not cpre and not cneg:
-                    (delete if e.delete else add).add(fid)
-                else:
-                    conds.append(CondEffect(tuple(cpre), tuple(cneg), () if e.delete else (fid,),
-                                            (fid,) if e.delete else ()))
-            cost = action_cost(a.costs, b, task.function_values) if task.metric else 1.0
-            args = tuple(b[p] for p in a.params)
-            op = Operator(a.name, args, tuple(pre), tuple(neg), tuple(sorted(add)),
-                          tuple(sorted(delete)), merge_conditional(conds), cost)
-            key = (op.name, op.args, op.pre, op.neg, op.add, op.delete, op.cond)
-            if key not in seen_ops:
-                seen_ops.add(key)
-                operators.append(op)
+    def operators(self, complex_effects: dict[int, list[int]]) -> tuple[Operator, ...]:
+        """One operator per fired action binding (duplicates dropped), in a fixed order."""
+        operators, seen = [], set()
+        for ai, a in enumerate(self.task.actions):
+            nvars = len(a.variables)
+            effect_bindings: dict[tuple[str, ...], list[tuple[int, tuple[str, ...]]]] = {}
+            for ei in complex_effects.get(ai, ()):
+                for values in self.reach.fired[("e", ai, ei)]:
+                    effect_bindings.setdefault(values[:nvars], []).append((ei, values))
+            for values in sorted(self.reach.fired[("a", ai)]):
+                op = self.operator(a, values, sorted(effect_bindings.get(values, ())))
+                key = (op.name, op.args, op.pre, op.neg, op.add, op.delete, op.cond)
+                if key not in seen:
+                    seen.add(key)
+                    operators.append(op)
+        return tuple(operators)
 
-    levels = stratify(task)
-    nstrata = max(levels.values(), default=-1) + 1
-    strata: list[list[AxiomRule]] = [[] for _ in range(nstrata)]
-    seen_rules = set()
-    for xi, ax in enumerate(task.axioms):
-        for values in sorted(reach.fired[("x", xi)]):
-            b = dict(zip(ax.variables, values))
-            head = fact_id[ground_lit(ax.head, b)]
-            pre, neg = ids(ax.body, b)
-            rule = AxiomRule(head, tuple(pre), tuple(neg))
-            if rule not in seen_rules:
-                seen_rules.add(rule)
-                strata[levels[ax.head.predicate]].append(rule)
+    def operator(self, a: NormAction, values: tuple[str, ...], effect_bindings: list[tuple[int, tuple[str, ...]]]) -> Operator:
+        """Action ``a`` on ``values``, with the fired bindings of its quantified or conditional effects."""
+        b = dict(zip(a.variables, values))
+        pre, neg = self.ids(a.precondition, b)
+        add, delete = set(), set()
+        conds = []
+        for e in a.effects:
+            if e.params or e.condition:
+                continue
+            fid = self.fact_id.get(ground_lit(e.atom, b))
+            if fid is not None:
+                (delete if e.delete else add).add(fid)
+        for ei, evalues in effect_bindings:
+            e = a.effects[ei]
+            eb = dict(zip(a.variables + e.params, evalues))
+            fid = self.fact_id.get(ground_lit(e.atom, eb))
+            if fid is None:
+                continue
+            cpre, cneg = self.ids(e.condition, eb)
+            cpre = [f for f in cpre if f not in pre]
+            if not cpre and not cneg:
+                (delete if e.delete else add).add(fid)
+            else:
+                conds.append(CondEffect(tuple(cpre), tuple(cneg), () if e.delete else (fid,),
+                                        (fid,) if e.delete else ()))
+        cost = action_cost(a.costs, b, self.task.function_values) if self.task.metric else 1.0
+        return Operator(a.name, tuple(b[p] for p in a.params), tuple(pre), tuple(neg), tuple(sorted(add)),
+                        tuple(sorted(delete)), merge_conditional(conds), cost)
 
-    goal_pos, goal_neg, unreachable = goal_ids(task.goal, is_fluent, init, fact_id.get, fact_id.get)
+    def strata(self) -> tuple[tuple[AxiomRule, ...], ...]:
+        """The fired axiom bindings as rules, by stratum (empty strata dropped)."""
+        levels = stratify(self.task)
+        strata: list[list[AxiomRule]] = [[] for _ in range(max(levels.values(), default=-1) + 1)]
+        seen = set()
+        for xi, ax in enumerate(self.task.axioms):
+            for values in sorted(self.reach.fired[("x", xi)]):
+                b = dict(zip(ax.variables, values))
+                pre, neg = self.ids(ax.body, b)
+                rule = AxiomRule(self.fact_id[ground_lit(ax.head, b)], tuple(pre), tuple(neg))
+                if rule not in seen:
+                    seen.add(rule)
+                    strata[levels[ax.head.predicate]].append(rule)
+        return tuple(tuple(s) for s in strata if s)
 
-    init_mask = 0
-    for atom in task.init:
-        fid = fact_id.get(atom)
-        if fid is not None and atom[0] in task.fluent_predicates:
-            init_mask |= 1 << fid
-    ground_task = GroundTask(
-        facts=tuple(atom_name(a[0], a[1:]) for a in atoms),
-        init=init_mask,
-        goal_pos=tuple(sorted(set(goal_pos))),
-        goal_neg=tuple(sorted(set(goal_neg))),
-        operators=tuple(operators),
-        strata=tuple(tuple(s) for s in strata if s),
-    )
-    total = sum(len(v) for v in reach.atoms.values())
-    return Grounding(ground_task, tuple(unreachable), total, time.perf_counter() - start)
+
+def ground_lit(lit: Lit, b: dict[str, str]) -> tuple[str, ...]:
+    """``lit``'s atom with its variables replaced by the objects ``b`` gives them."""
+    return (lit.predicate,) + tuple(b.get(x, x) for x in lit.args)
 
 
 def goal_ids(goal: tuple[Lit, ...], is_fluent: Callable[[Lit], bool], statics: Container[tuple[str, ...]],
