@@ -19,7 +19,7 @@ from tamp.pddl.formulas import And, AndEffect, Atom, ForAllEffect, Formula, Lite
 from tamp.pddl.model import Domain, Function, Predicate
 from tamp.pddl.formulas import TypedVar
 from tamp.pddl.sexpr import Symbol, SExpr, SList, parse_sexprs, short
-from tamp.pddl.syntax import FormulaReader, expect_list, fail, head_name, keyword_fields, parse_typed_list
+from tamp.pddl.syntax import FormulaReader, Leniency, expect_list, fail, head_name, keyword_fields, parse_typed_list
 
 
 @dataclass(frozen=True)
@@ -147,110 +147,127 @@ def parse_streams(text: str, domain: Domain, filename: str = "<stream>", strict:
     What PDDLStream accepts and tamp reads leniently is in the result's ``warnings``;
     with ``strict`` each of them is an error instead."""
     name, top = split_define(parse_sexprs(text, filename), "stream", filename)
-    preds = {n: p.arity for n, p in domain.predicates.items()}
-    funcs = {n: len(f.params) for n, f in domain.functions.items()}
-    reader = FormulaReader(preds, objects=lambda o: o in domain.constants,
-                           types=domain.types.__contains__, functions=funcs)
-    extra_predicates: list[tuple[str, int]] = []
-    effect_preds = effect_predicates(domain)
-    streams: list[StreamDecl] = []
-    functions: list[FunctionDecl] = []
-    predicates: list[PredicateDecl] = []
-    seen: dict[str, SExpr] = {}
-    warnings: list[Diagnostic] = []
-    extra_functions: list[str] = []
+    reader = _StreamDeclarations(domain, strict)
+    for section in top.items[2:]:
+        reader.read(section)
+    return reader.spec(name, filename)
 
-    def lenient(message: str, tok: SExpr, expected: str) -> None:
-        if strict:
-            raise fail(message, tok, expected=expected)
-        warnings.append(Diagnostic(message + " (accepted, as PDDLStream does)", tok.loc))
 
-    def undeclared(kind: str, name: str, arity: int, tok: SExpr) -> bool:
+class _StreamDeclarations:
+    """The declarations of a stream file, read one at a time."""
+
+    def __init__(self, domain: Domain, strict: bool) -> None:
+        self.domain = domain
+        self.preds = {n: p.arity for n, p in domain.predicates.items()}
+        self.funcs = {n: len(f.params) for n, f in domain.functions.items()}
+        self.reader = FormulaReader(self.preds, objects=lambda o: o in domain.constants,
+                                    types=domain.types.__contains__, functions=self.funcs)
+        self.reader.lenient = self.undeclared
+        self.lenient = Leniency(strict)
+        self.effect_preds = effect_predicates(domain)
+        self.streams: list[StreamDecl] = []
+        self.functions: list[FunctionDecl] = []
+        self.predicates: list[PredicateDecl] = []
+        self.seen: dict[str, SExpr] = {}
+        self.extra_predicates: list[tuple[str, int]] = []
+        self.extra_functions: list[str] = []
+        self.unevaluable: list[str] = []
+
+    def undeclared(self, kind: str, name: str, arity: int, tok: SExpr) -> bool:
+        """The formula reader's question: accept this undeclared name (with a warning)?"""
         if kind == "empty":
-            lenient(f"stream '{name}' has no :certified facts, so it can never matter", tok,
-                    expected=":certified (and ...)")
-            return True
+            return self.lenient(f"stream '{name}' has no :certified facts, so it can never matter", tok,
+                                expected=":certified (and ...)")
         if kind != "predicate":
             return False
-        near = difflib.get_close_matches(name, list(domain.predicates), n=1)
+        near = difflib.get_close_matches(name, list(self.domain.predicates), n=1)
         hint = f"; did you mean '{near[0]}'?" if near else ""
-        lenient(f"predicate '{tok}' is not declared in the domain; it is a static predicate{hint}", tok,
-                expected="a predicate declared in domain.pddl (:predicates ...)")
-        extra_predicates.append((name, arity))
+        self.lenient(f"predicate '{tok}' is not declared in the domain; it is a static predicate{hint}", tok,
+                     expected="a predicate declared in domain.pddl (:predicates ...)")
+        self.extra_predicates.append((name, arity))
         return True
 
-    reader.lenient = undeclared
+    def claim(self, name: str, tok: SExpr) -> None:
+        if name in self.seen:
+            raise fail(f"'{name}' is declared twice", tok, expected="a unique stream, function or predicate name")
+        self.seen[name] = tok
 
-    def claim(n: str, tok: SExpr) -> None:
-        if n in seen:
-            raise fail(f"'{n}' is declared twice", tok, expected="a unique stream, function or predicate name")
-        seen[n] = tok
-
-    unevaluable: list[str] = []
-    for section in top.items[2:]:
+    def read(self, section: SExpr) -> None:
         if isinstance(section, Symbol):  # stray text (a ':' typed for ';', say): PDDLStream skips it
-            lenient(f"stray text '{section}' between declarations is ignored", section,
-                    expected="a declaration such as (:stream ...), or a comment after ';'")
-            continue
+            self.lenient(f"stray text '{section}' between declarations is ignored", section,
+                         expected="a declaration such as (:stream ...), or a comment after ';'")
+            return
         sec = expect_list(section, "a declaration such as (:stream ...)")
         key = head_name(sec)
         if key == ":stream":
-            decl = parse_stream(sec, reader, domain, effect_preds)
-            claim(decl.name, sec[1])
-            streams.append(decl)
+            decl = parse_stream(sec, self.reader, self.domain, self.effect_preds)
+            self.claim(decl.name, sec[1])
+            self.streams.append(decl)
         elif key == ":rule":
-            decl = parse_rule(sec, reader, domain, len(streams))
-            streams.append(decl)
+            self.streams.append(parse_rule(sec, self.reader, self.domain, len(self.streams)))
         elif key in UNSUPPORTED_DECLARATIONS:
             raise fail(UNSUPPORTED_DECLARATIONS[key], sec[0],
                        expected="(:stream ...), (:rule ...), (:function ...) or (:predicate ...)")
         elif key in (":function", ":predicate"):
-            if len(sec) not in (2, 3) or not isinstance(sec[1], SList) or not len(sec[1]) or head_name(sec[1]) is None:
-                raise fail(f"expected ({key} (Head ?x ...) DOMAIN)", sec, expected=f"({key} (Head ?x ...) (and ...))")
-            head = sec[1]
-            hname = head_name(head)
-            assert hname is not None
-            params, ptypes = variable_list(SList(head.items[1:], head.loc), hname, domain)
-            if key == ":function":
-                if hname == "total-cost":
-                    raise fail("'total-cost' is the plan's cost, not a stream function", head[0],
-                               expected="a cost function such as (Dist ?q1 ?q2)")
-                if hname not in funcs:
-                    lenient(f"function '{head[0]}' is not declared in the domain's :functions", head[0],
-                            expected="a function declared in domain.pddl (:functions ...)")
-                    extra_functions.append(hname)
-                elif funcs[hname] != len(params):
-                    raise fail(f"wrong arity: '{head[0]}' takes {funcs[hname]} argument(s), got {len(params)}",
-                               head, expected=f"{funcs[hname]} argument(s)")
-            else:
-                if hname not in preds:
-                    raise fail(f"predicate '{head[0]}' is not declared in the domain's :predicates", head[0],
-                               expected="a predicate declared in domain.pddl (:predicates ...)")
-                if preds[hname] != len(params):
-                    raise fail(f"wrong arity: '{head[0]}' takes {preds[hname]} argument(s), got {len(params)}",
-                               head, expected=f"{preds[hname]} argument(s)")
-                if hname in effect_preds or hname in domain.derived:
-                    raise fail(f"'{head[0]}' is changed by actions or derived, so it cannot be an external predicate",
-                               head[0], expected="a predicate no action changes")
-            dom = conjunction(reader.condition(sec[2], set(params)), sec[2], "the domain") if len(sec) == 3 else ()
-            if len(sec) == 2 and params and any(t == ("object",) for t in ptypes):
-                # PDDLStream never instantiates it either; a solve that needs it is refused (problem.py)
-                lenient(f"{key} '{head[0]}' has no domain, so it can never be evaluated; a problem whose "
-                        "conditions use it is refused", sec, expected=f"({key} (Head ?x ...) (and (Type ?x) ...))")
-                unevaluable.append(hname)
-            else:
-                check_bound(params, ptypes, dom, hname, sec)
-            claim(hname, head[0])
-            if key == ":function":
-                functions.append(FunctionDecl(hname, params, dom, sec.loc, ptypes))
-            else:
-                predicates.append(PredicateDecl(hname, params, dom, sec.loc, ptypes))
+            self.read_headed(key, sec)
         else:
             raise fail(f"unknown declaration '{short(sec[0]) if len(sec) else '()'}'", sec[0] if len(sec) else sec,
                        expected="(:stream ...), (:rule ...), (:function ...) or (:predicate ...)")
-    warnings += typed_list_slips([*streams, *functions, *predicates])
-    return StreamSpec(name, tuple(streams), tuple(functions), tuple(predicates), filename, tuple(warnings),
-                      tuple(extra_functions), tuple(dict.fromkeys(extra_predicates)), tuple(unevaluable))
+
+    def read_headed(self, key: str, sec: SList) -> None:
+        """``(:function (Head ?x ...) DOMAIN)`` or ``(:predicate (Head ?x ...) DOMAIN)``."""
+        if len(sec) not in (2, 3) or not isinstance(sec[1], SList) or not len(sec[1]) or head_name(sec[1]) is None:
+            raise fail(f"expected ({key} (Head ?x ...) DOMAIN)", sec, expected=f"({key} (Head ?x ...) (and ...))")
+        head = sec[1]
+        hname = head_name(head)
+        assert hname is not None
+        params, ptypes = variable_list(SList(head.items[1:], head.loc), hname, self.domain)
+        if key == ":function":
+            self.check_function_head(head, hname, len(params))
+        else:
+            self.check_predicate_head(head, hname, len(params))
+        dom = conjunction(self.reader.condition(sec[2], set(params)), sec[2], "the domain") if len(sec) == 3 else ()
+        if len(sec) == 2 and params and any(t == ("object",) for t in ptypes):
+            # PDDLStream never instantiates it either; a solve that needs it is refused (problem.py)
+            self.lenient(f"{key} '{head[0]}' has no domain, so it can never be evaluated; a problem whose "
+                         "conditions use it is refused", sec, expected=f"({key} (Head ?x ...) (and (Type ?x) ...))")
+            self.unevaluable.append(hname)
+        else:
+            check_bound(params, ptypes, dom, hname, sec)
+        self.claim(hname, head[0])
+        if key == ":function":
+            self.functions.append(FunctionDecl(hname, params, dom, sec.loc, ptypes))
+        else:
+            self.predicates.append(PredicateDecl(hname, params, dom, sec.loc, ptypes))
+
+    def check_function_head(self, head: SList, hname: str, arity: int) -> None:
+        if hname == "total-cost":
+            raise fail("'total-cost' is the plan's cost, not a stream function", head[0],
+                       expected="a cost function such as (Dist ?q1 ?q2)")
+        if hname not in self.funcs:
+            self.lenient(f"function '{head[0]}' is not declared in the domain's :functions", head[0],
+                         expected="a function declared in domain.pddl (:functions ...)")
+            self.extra_functions.append(hname)
+        elif self.funcs[hname] != arity:
+            raise fail(f"wrong arity: '{head[0]}' takes {self.funcs[hname]} argument(s), got {arity}",
+                       head, expected=f"{self.funcs[hname]} argument(s)")
+
+    def check_predicate_head(self, head: SList, hname: str, arity: int) -> None:
+        if hname not in self.preds:
+            raise fail(f"predicate '{head[0]}' is not declared in the domain's :predicates", head[0],
+                       expected="a predicate declared in domain.pddl (:predicates ...)")
+        if self.preds[hname] != arity:
+            raise fail(f"wrong arity: '{head[0]}' takes {self.preds[hname]} argument(s), got {arity}",
+                       head, expected=f"{self.preds[hname]} argument(s)")
+        if hname in self.effect_preds or hname in self.domain.derived:
+            raise fail(f"'{head[0]}' is changed by actions or derived, so it cannot be an external predicate",
+                       head[0], expected="a predicate no action changes")
+
+    def spec(self, name: str, filename: str) -> StreamSpec:
+        warnings = self.lenient.warnings + typed_list_slips([*self.streams, *self.functions, *self.predicates])
+        return StreamSpec(name, tuple(self.streams), tuple(self.functions), tuple(self.predicates), filename,
+                          tuple(warnings), tuple(self.extra_functions), tuple(dict.fromkeys(self.extra_predicates)),
+                          tuple(self.unevaluable))
 
 
 def parse_rule(sec: SList, reader: FormulaReader, domain: Domain, index: int) -> StreamDecl:

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Callable
 
-from tamp.errors import PDDLError, SourceLocation, UnsupportedFeatureError
+from tamp.errors import Diagnostic, PDDLError, SourceLocation, UnsupportedFeatureError
 from tamp.pddl.formulas import (
     And, Atom, Effect, AndEffect, Exists, ForAll, ForAllEffect, Formula, Imply, Increase,
     Literal, Not, Or, Truth, TypedVar, When,
@@ -28,6 +28,20 @@ def fail(message: str, expr: SExpr | SourceLocation, expected: str | None = None
     if isinstance(expr, SourceLocation):
         return PDDLError(message, expr, expected=expected)
     return PDDLError(message, expr.loc, found=short(expr), expected=expected)
+
+
+class Leniency:
+    """What PDDLStream accepts and tamp reads leniently: a warning each, or an error under ``strict``."""
+
+    def __init__(self, strict: bool) -> None:
+        self.strict = strict
+        self.warnings: list[Diagnostic] = []
+
+    def __call__(self, message: str, tok: SExpr, expected: str) -> bool:
+        if self.strict:
+            raise fail(message, tok, expected=expected)
+        self.warnings.append(Diagnostic(message + " (accepted, as PDDLStream does)", tok.loc))
+        return True
 
 
 def expect_list(expr: SExpr, what: str) -> SList:
