@@ -24,9 +24,19 @@ from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, HEURISTICS, SEARCHE
 from tamp.settings import ALGORITHMS, Settings
 from tamp.status import EXIT_INTERNAL_ERROR, Status
 
-DOMAINS_DIR = Path(__file__).resolve().parent.parent / "domains"
-DEFAULT_PROBLEM = DOMAINS_DIR / "panda_kitchen"
-DEFAULT_PICTURE = "tamp-kitchen.gif"
+PROJECT = Path(__file__).resolve().parent.parent
+
+
+def project_defaults() -> dict[str, str]:
+    """The project's ``[tool.tamp]`` table in pyproject.toml: the bundled default problem and picture."""
+    import tomllib
+
+    try:
+        table = tomllib.loads((PROJECT / "pyproject.toml").read_text()).get("tool", {}).get("tamp", {})
+    except (OSError, tomllib.TOMLDecodeError):
+        table = {}
+    return {"default-problem": str(PROJECT / table.get("default-problem", "domains/panda_kitchen")),
+            "default-picture": table.get("default-picture", "tamp-plan.gif")}
 
 
 def positive_float(text: str) -> float:
@@ -113,7 +123,7 @@ def build_parser() -> argparse.ArgumentParser:
 def cmd_bench(args: argparse.Namespace) -> int:
     from tamp.bench.tamp_bench import Source, bench
 
-    folders = [Path(f) for f in args.folders] or sorted(p.parent for p in DOMAINS_DIR.glob("*/problem.py"))
+    folders = [Path(f) for f in args.folders] or sorted(p.parent for p in (PROJECT / "domains").glob("*/problem.py"))
     sources = []
     for f in folders:
         if not (f / "problem.py").is_file():
@@ -152,7 +162,7 @@ def resolve_files(files: Sequence[str], need_problem: bool = True) -> dict[str, 
 
     With ``need_problem`` False (``tamp check``), a lone domain or a domain and stream file will do."""
     if not files:
-        files = [str(DEFAULT_PROBLEM)]
+        files = [project_defaults()["default-problem"]]
     if len(files) == 1 and Path(files[0]).is_dir():
         folder = Path(files[0])
         if (folder / "problem.py").is_file():
@@ -318,7 +328,7 @@ def write_outputs(args: argparse.Namespace, result: Any, problem: Any, default: 
         args.output.write_text(json.dumps(result.to_json(), indent=1) + "\n")
         log.info("wrote %s", args.output)
     picture = args.render if args.render is not None else (
-        unused_name(DEFAULT_PICTURE) if default and problem is not None and "render" in problem.hooks else None)
+        unused_name(project_defaults()["default-picture"]) if default and problem is not None and "render" in problem.hooks else None)
     if result.solved and picture is not None and problem is not None:
         from tamp.api import render_plan
 
@@ -349,7 +359,7 @@ def cmd_check(args: argparse.Namespace) -> int:
 def cmd_problems(args: argparse.Namespace) -> int:
     from tamp.loading import list_problems
 
-    files = args.files or [str(DEFAULT_PROBLEM)]
+    files = args.files or [project_defaults()["default-problem"]]
     path = Path(files[0])
     path = path / "problem.py" if path.is_dir() else path
     for name, doc in list_problems(path):

@@ -214,21 +214,10 @@ def refuse_unevaluable(domain: Domain, spec: StreamSpec, where: str) -> None:
 
 def cost_functions(domain: Domain) -> set[str]:
     """The functions that actions' ``increase`` effects use."""
-    from tamp.pddl.formulas import AndEffect, ForAllEffect, Increase, When
-    out: set[str] = set()
+    from tamp.pddl.formulas import Atom, Increase, walk
 
-    def walk(e: Any) -> None:
-        if isinstance(e, AndEffect):
-            for p in e.parts:
-                walk(p)
-        elif isinstance(e, (When, ForAllEffect)):
-            walk(e.effect)
-        elif isinstance(e, Increase) and not isinstance(e.amount, (int, float)):
-            out.add(e.amount.predicate)
-
-    for a in domain.actions:
-        walk(a.effect)
-    return out
+    return {n.amount.predicate for a in domain.actions for n in walk(a.effect)
+            if isinstance(n, Increase) and isinstance(n.amount, Atom)}
 
 
 def check_fact(domain: Domain, fact: Any, where: str, allow_function: bool = False, in_goal: bool = False) -> Fact:

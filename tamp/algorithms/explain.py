@@ -3,25 +3,15 @@ from __future__ import annotations
 
 from typing import Any
 
-from tamp.pddl.formulas import NEGATED_TEST_PREFIX, AndEffect, ForAllEffect, Literal, When, atoms_of
+from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Literal, atoms_of, walk
 
 
 def produced_predicates(runtime: Any) -> set[str]:
     """Predicates that an initial fact, an action effect, a stream or an external predicate can make true."""
     problem = runtime.problem
     out = {f[0] for f in runtime.facts}
-
-    def walk(e: Any) -> None:
-        if isinstance(e, AndEffect):
-            for p in e.parts:
-                walk(p)
-        elif isinstance(e, Literal) and not e.negated:
-            out.add(e.atom.predicate)
-        elif isinstance(e, (When, ForAllEffect)):
-            walk(e.effect)
-
-    for a in problem.domain.actions:
-        walk(a.effect)
+    out.update(n.atom.predicate for a in problem.domain.actions for n in walk(a.effect)
+               if isinstance(n, Literal) and not n.negated)
     for s in problem.streams.streams:
         out.update(a.predicate for a in s.certified)
     out.update(p.name for p in problem.streams.predicates)

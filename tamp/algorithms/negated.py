@@ -24,7 +24,7 @@ from typing import Any
 
 from tamp.algorithms.polarity import effect_conditions, predicate_polarity
 from tamp.pddl.formulas import (
-    NEGATED_TEST_PREFIX, And, AndEffect, Atom, Exists, ForAll, ForAllEffect, Formula, Imply, Not, Or, Truth, When,
+    NEGATED_TEST_PREFIX, And, Atom, Exists, ForAll, Formula, Imply, Not, Or, Truth, When, transform,
 )
 from tamp.pddl.model import Domain, Predicate
 from tamp.problem import TampProblem
@@ -60,13 +60,8 @@ def canonical(f: Formula, negate: bool = False) -> Formula:
 
 
 def _canonical_effect(e: Any) -> Any:
-    if isinstance(e, AndEffect):
-        return AndEffect(tuple(_canonical_effect(p) for p in e.parts))
-    if isinstance(e, When):
-        return When(canonical(e.condition), _canonical_effect(e.effect))
-    if isinstance(e, ForAllEffect):
-        return ForAllEffect(e.params, _canonical_effect(e.effect))
-    return e
+    """``e`` with the condition of every conditional effect in canonical form."""
+    return transform(e, lambda n: When(canonical(n.condition), n.effect) if isinstance(n, When) else n)
 
 
 def _count(f: Formula, tests: set[str], pos: set[str], neg: set[str]) -> None:
@@ -128,32 +123,18 @@ def negated_only(problem: TampProblem) -> frozenset[str]:
                      and signs.get(p) == {True})
 
 
-def _rewrite(f: Formula, preds: frozenset[str]) -> Formula:
-    if isinstance(f, Not) and isinstance(f.part, Atom) and f.part.predicate in preds:
-        return Atom(PREFIX + f.part.predicate, f.part.args, f.part.loc)
-    if isinstance(f, Not):
-        return Not(_rewrite(f.part, preds))
-    if isinstance(f, And):
-        return And(tuple(_rewrite(p, preds) for p in f.parts))
-    if isinstance(f, Or):
-        return Or(tuple(_rewrite(p, preds) for p in f.parts))
-    if isinstance(f, Imply):
-        return Imply(_rewrite(f.antecedent, preds), _rewrite(f.consequent, preds))
-    if isinstance(f, Exists):
-        return Exists(f.params, _rewrite(f.body, preds))
-    if isinstance(f, ForAll):
-        return ForAll(f.params, _rewrite(f.body, preds))
-    return f
+def _rewrite(f: Any, preds: frozenset[str]) -> Any:
+    """``(not (P ...))`` of a test used only negated becomes ``(~P ...)``, in a condition or in
+    the conditions of an effect."""
+    def one(n: Any) -> Any:
+        if isinstance(n, Not) and isinstance(n.part, Atom) and n.part.predicate in preds:
+            return Atom(PREFIX + n.part.predicate, n.part.args, n.part.loc)
+        return n
+
+    return transform(f, one)
 
 
-def _rewrite_effect(e: Any, preds: frozenset[str]) -> Any:
-    if isinstance(e, AndEffect):
-        return AndEffect(tuple(_rewrite_effect(p, preds) for p in e.parts))
-    if isinstance(e, When):
-        return When(_rewrite(e.condition, preds), _rewrite_effect(e.effect, preds))
-    if isinstance(e, ForAllEffect):
-        return ForAllEffect(e.params, _rewrite_effect(e.effect, preds))
-    return e
+_rewrite_effect = _rewrite
 
 
 def compile_condition(f: Formula, preds: frozenset[str]) -> Formula:

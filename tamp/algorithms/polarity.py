@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from tamp.pddl.formulas import AndEffect, ForAllEffect, Formula, When, signed_atoms
+from tamp.pddl.formulas import Formula, When, signed_atoms, walk
 from tamp.pddl.model import Domain
 
 
@@ -19,14 +19,8 @@ def _walk(f: Formula, sign: bool, out: dict[str, set[bool]]) -> None:
 
 
 def effect_conditions(e: Any, out: list[Formula]) -> None:
-    if isinstance(e, AndEffect):
-        for p in e.parts:
-            effect_conditions(p, out)
-    elif isinstance(e, When):
-        out.append(e.condition)
-        effect_conditions(e.effect, out)
-    elif isinstance(e, ForAllEffect):
-        effect_conditions(e.effect, out)
+    """Append the conditions of ``e``'s conditional effects to ``out``."""
+    out.extend(n.condition for n in walk(e) if isinstance(n, When))
 
 
 def predicate_polarity(domain: Domain, goal: Formula | None = None) -> dict[str, set[bool]]:

@@ -9,8 +9,7 @@ from tamp.algorithms.runtime import StreamRuntime
 from tamp.errors import MissingValueError, PDDLError, ProblemDefinitionError
 from tamp.grounding import normalize
 from tamp.pddl.formulas import (
-    NEGATED_TEST_PREFIX, And, AndEffect, Atom, Exists, ForAll, ForAllEffect, Formula, Imply, Increase, Not, Or,
-    TypedVar, When,
+    NEGATED_TEST_PREFIX, And, Atom, Exists, ForAll, Formula, Imply, Increase, Not, Or, TypedVar, walk,
 )
 from tamp.pddl.model import Problem
 from tamp.pddl.stream_parser import effect_predicates
@@ -62,13 +61,8 @@ def goal_formula(goal: Any, runtime: StreamRuntime, scope: frozenset[str] = froz
 
 
 def has_increase(effect: Any) -> bool:
-    if isinstance(effect, Increase):
-        return True
-    if isinstance(effect, AndEffect):
-        return any(has_increase(p) for p in effect.parts)
-    if isinstance(effect, (When, ForAllEffect)):
-        return has_increase(effect.effect)
-    return False
+    """Whether ``effect`` increases total-cost anywhere."""
+    return any(isinstance(n, Increase) for n in walk(effect))
 
 
 def uses_costs(runtime: StreamRuntime) -> bool:

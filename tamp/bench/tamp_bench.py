@@ -138,34 +138,40 @@ def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | Non
                 calls = [dict(r.per_stream).get(n, 0) for r in rs]
                 cells.append(f"{statistics.median(calls):10.0f}")
             lines.append(f"{prob:{w}} {alg:11} " + " ".join(cells))
-    robot = [(key, rs) for key, rs in groups.items() if any(r.domain for r in rs)]
-    if robot:
-        lines += ["", "robot streams (all calls of all seeds; IK = the stream: approach and grasp IK and the "
-                      "approach's collision checks; solve = one PandaIK.solve):",
-                  f"{'problem':{w}} {'algorithm':11} {'IK calls':>8} {'IK ok %':>8} {'IK ms med':>9} "
-                  f"{'IK ms p90':>9} {'solves':>7} {'solve ok %':>10} {'solve ms':>8} {'motions':>7} {'direct %':>8} "
-                  f"{'motion ms med':>13} {'motion ms max':>13} {'checks':>8}"]
-        for (prob, alg), rs in robot:
-            d = [dict(r.domain) for r in rs if r.domain]
-            ik = [t for x in d for t in x.get("ik_seconds", [])]
-            mo = [t for x in d for t in x.get("motion_seconds", [])]
-            calls = sum(x.get("ik_calls", 0) for x in d)
-            solved = sum(x.get("ik_solved", 0) for x in d)
-            motions = sum(x.get("motion_calls", 0) for x in d)
-            direct = sum(x.get("motion_direct", 0) for x in d)
-            checks = sum(x.get("collision_checks", 0) for x in d)
-            q = statistics.quantiles(ik, n=10)[-1] if len(ik) > 1 else float("nan")
-            solver = [t for x in d for t in x.get("ik_solver_seconds", [])]
-            solves = sum(x.get("ik_solver_calls", 0) for x in d)
-            solves_ok = sum(x.get("ik_solver_solved", 0) for x in d)
-            lines.append(
-                f"{prob:{w}} {alg:11} {calls:8d} {100 * solved / max(calls, 1):8.1f} "
-                f"{1e3 * statistics.median(ik) if ik else float('nan'):9.2f} {1e3 * q:9.2f} {solves:7d} "
-                f"{100 * solves_ok / max(solves, 1):10.1f} "
-                f"{1e3 * statistics.median(solver) if solver else float('nan'):8.2f} {motions:7d} "
-                f"{100 * direct / max(motions, 1):8.1f} {1e3 * statistics.median(mo) if mo else float('nan'):13.1f} "
-                f"{1e3 * max(mo) if mo else float('nan'):13.1f} {checks:8d}")
+    lines += domain_lines(groups, w)
     return "\n".join(lines)
+
+
+def domain_lines(groups: dict[tuple[str, str], list[Run]], w: int) -> list[str]:
+    """The domain's own statistics (problem.py's ``statistics()``) over all seeds of each group:
+    numbers summed, lists of numbers (timings, say) as median and max; whatever keys it returns."""
+    lines: list[str] = []
+    for (prob, alg), rs in groups.items():
+        merged: dict[str, list[float]] = {}
+        counts: dict[str, float] = {}
+        for r in rs:
+            for key, value in r.domain:
+                if isinstance(value, bool):
+                    continue
+                if isinstance(value, (int, float)):
+                    counts[key] = counts.get(key, 0) + value
+                elif isinstance(value, (list, tuple)) and all(isinstance(v, (int, float)) for v in value):
+                    merged.setdefault(key, []).extend(value)
+        if not counts and not merged:
+            continue
+        cells = [f"{k} {format_stat(v)}" for k, v in counts.items()]
+        cells += [f"{k} med {format_stat(statistics.median(v))} max {format_stat(max(v))}"
+                  for k, v in merged.items() if v]
+        if not lines:
+            lines += ["", "domain statistics (problem.py's statistics(), all seeds: totals; lists as median and max):"]
+        lines.append(f"{prob:{w}} {alg:11} " + " · ".join(cells))
+    return lines
+
+
+def format_stat(value: float) -> str:
+    if float(value).is_integer():
+        return str(int(value))
+    return f"{value:.4g}"
 
 
 def bench(folders: Sequence["Source | Path"], algorithms: Sequence[str], seeds: Sequence[int], max_time: float,

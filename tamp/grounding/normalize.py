@@ -14,7 +14,7 @@ from itertools import count, product
 from tamp.errors import PDDLError
 from tamp.pddl.formulas import (
     And, AndEffect, Atom, Effect, Exists, ForAll, ForAllEffect, Formula, Imply, Increase, Literal,
-    Not, Or, Truth, TypedVar, When, free_variables,
+    Not, Or, Truth, TypedVar, When, free_variables, rename,
 )
 from tamp.pddl.model import Domain, Problem
 
@@ -149,7 +149,7 @@ class Normalizer:
         if isinstance(f, ForAll):
             # forall x: phi  ==  not aux(free), with aux(free) :- exists x: not phi
             free = sorted(bound.get(v, v) for v in free_variables(f))
-            renamed = substitute(f, bound)
+            renamed = rename(f, bound)
             assert isinstance(renamed, ForAll)
             name = AUX_PREFIX + str(next(self.fresh))
             self.add_axiom(name, tuple(free), Exists(renamed.params, Not(renamed.body)))
@@ -173,7 +173,7 @@ class Normalizer:
         """A fresh derived predicate equivalent to ``f``, to keep DNFs small."""
         free = sorted(bound.get(v, v) for v in free_variables(f))
         name = AUX_PREFIX + str(next(self.fresh))
-        self.add_axiom(name, tuple(free), substitute(f, bound))
+        self.add_axiom(name, tuple(free), rename(f, bound))
         return ((), (Lit(name, tuple(free)),))
 
     def add_axiom(self, name: str, head_vars: tuple[str, ...], body: Formula) -> None:
@@ -211,7 +211,8 @@ class Normalizer:
             for v in fresh:
                 self.var_types[v.name] = v.types
             types = tuple(type_literal(v.types, v.name) for v in fresh)
-            self.effects(rename_effect(e.effect, mapping), params + fresh, cond + types, out, costs, conditional)
+            self.effects(rename(e.effect, mapping),  # type: ignore[arg-type]
+                         params + fresh, cond + types, out, costs, conditional)
         elif isinstance(e, Increase):
             if conditional:
                 raise PDDLError("conditional action costs are not supported", None,
@@ -268,43 +269,6 @@ class Normalizer:
                 members = name[len(TYPE_PREFIX):].split("|")
                 result[name] = tuple(dict.fromkeys(o for m in members for o in by_type.get(m, ())))
         return result
-
-
-def substitute(f: Formula, bound: dict[str, str]) -> Formula:
-    """``f`` with free variables renamed by ``bound``."""
-    if not bound:
-        return f
-    if isinstance(f, Atom):
-        return Atom(f.predicate, tuple(bound.get(a, a) for a in f.args), f.loc)
-    if isinstance(f, Truth):
-        return f
-    if isinstance(f, Not):
-        return Not(substitute(f.part, bound))
-    if isinstance(f, (And, Or)):
-        return type(f)(tuple(substitute(p, bound) for p in f.parts))
-    if isinstance(f, Imply):
-        return Imply(substitute(f.antecedent, bound), substitute(f.consequent, bound))
-    if isinstance(f, (Exists, ForAll)):
-        inner = {k: v for k, v in bound.items() if k not in {p.name for p in f.params}}
-        return type(f)(f.params, substitute(f.body, inner))
-    raise TypeError(f)
-
-
-def rename_effect(e: Effect, mapping: dict[str, str]) -> Effect:
-    if isinstance(e, AndEffect):
-        return AndEffect(tuple(rename_effect(p, mapping) for p in e.parts))
-    if isinstance(e, Literal):
-        return Literal(Atom(e.atom.predicate, tuple(mapping.get(a, a) for a in e.atom.args)), e.negated)
-    if isinstance(e, When):
-        return When(substitute(e.condition, mapping), rename_effect(e.effect, mapping))
-    if isinstance(e, ForAllEffect):
-        inner = {k: v for k, v in mapping.items() if k not in {p.name for p in e.params}}
-        return ForAllEffect(e.params, rename_effect(e.effect, inner))
-    if isinstance(e, Increase):
-        if isinstance(e.amount, Atom):
-            return Increase(Atom(e.amount.predicate, tuple(mapping.get(a, a) for a in e.amount.args)))
-        return e
-    raise TypeError(e)
 
 
 def normalize(domain: Domain, problem: Problem) -> NormalTask:

@@ -7,7 +7,7 @@ take no part in equality or hashing.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Union
+from typing import Callable, Iterator, Union
 
 from tamp.errors import SourceLocation
 
@@ -36,25 +36,55 @@ class Atom:
     def __str__(self) -> str:
         return "(" + " ".join((self.predicate,) + self.args) + ")"
 
+    def children(self) -> tuple["Node", ...]:
+        return ()
+
+    def with_children(self, children: tuple["Node", ...]) -> "Atom":
+        return self
+
 
 @dataclass(frozen=True)
 class Truth:
     """The empty conjunction."""
+
+    def children(self) -> tuple["Node", ...]:
+        return ()
+
+    def with_children(self, children: tuple["Node", ...]) -> "Truth":
+        return self
 
 
 @dataclass(frozen=True)
 class Not:
     part: "Formula"
 
+    def children(self) -> tuple["Node", ...]:
+        return (self.part,)
+
+    def with_children(self, children: tuple["Node", ...]) -> "Not":
+        return Not(children[0])
+
 
 @dataclass(frozen=True)
 class And:
     parts: tuple["Formula", ...]
 
+    def children(self) -> tuple["Node", ...]:
+        return self.parts
+
+    def with_children(self, children: tuple["Node", ...]) -> "And":
+        return And(children)
+
 
 @dataclass(frozen=True)
 class Or:
     parts: tuple["Formula", ...]
+
+    def children(self) -> tuple["Node", ...]:
+        return self.parts
+
+    def with_children(self, children: tuple["Node", ...]) -> "Or":
+        return Or(children)
 
 
 @dataclass(frozen=True)
@@ -62,17 +92,35 @@ class Imply:
     antecedent: "Formula"
     consequent: "Formula"
 
+    def children(self) -> tuple["Node", ...]:
+        return (self.antecedent, self.consequent)
+
+    def with_children(self, children: tuple["Node", ...]) -> "Imply":
+        return Imply(children[0], children[1])
+
 
 @dataclass(frozen=True)
 class Exists:
     params: tuple[TypedVar, ...]
     body: "Formula"
 
+    def children(self) -> tuple["Node", ...]:
+        return (self.body,)
+
+    def with_children(self, children: tuple["Node", ...]) -> "Exists":
+        return Exists(self.params, children[0])
+
 
 @dataclass(frozen=True)
 class ForAll:
     params: tuple[TypedVar, ...]
     body: "Formula"
+
+    def children(self) -> tuple["Node", ...]:
+        return (self.body,)
+
+    def with_children(self, children: tuple["Node", ...]) -> "ForAll":
+        return ForAll(self.params, children[0])
 
 
 Formula = Union[Atom, Truth, Not, And, Or, Imply, Exists, ForAll]
@@ -85,6 +133,12 @@ class Literal:
     atom: Atom
     negated: bool = False
 
+    def children(self) -> tuple["Node", ...]:
+        return (self.atom,)
+
+    def with_children(self, children: tuple["Node", ...]) -> "Literal":
+        return Literal(children[0], self.negated)  # type: ignore[arg-type]
+
 
 @dataclass(frozen=True)
 class Increase:
@@ -92,10 +146,22 @@ class Increase:
 
     amount: float | Atom
 
+    def children(self) -> tuple["Node", ...]:
+        return (self.amount,) if isinstance(self.amount, Atom) else ()
+
+    def with_children(self, children: tuple["Node", ...]) -> "Increase":
+        return Increase(children[0]) if children else self  # type: ignore[arg-type]
+
 
 @dataclass(frozen=True)
 class AndEffect:
     parts: tuple["Effect", ...]
+
+    def children(self) -> tuple["Node", ...]:
+        return self.parts
+
+    def with_children(self, children: tuple["Node", ...]) -> "AndEffect":
+        return AndEffect(children)  # type: ignore[arg-type]
 
 
 @dataclass(frozen=True)
@@ -103,67 +169,102 @@ class When:
     condition: Formula
     effect: "Effect"
 
+    def children(self) -> tuple["Node", ...]:
+        return (self.condition, self.effect)
+
+    def with_children(self, children: tuple["Node", ...]) -> "When":
+        return When(children[0], children[1])  # type: ignore[arg-type]
+
 
 @dataclass(frozen=True)
 class ForAllEffect:
     params: tuple[TypedVar, ...]
     effect: "Effect"
 
+    def children(self) -> tuple["Node", ...]:
+        return (self.effect,)
+
+    def with_children(self, children: tuple["Node", ...]) -> "ForAllEffect":
+        return ForAllEffect(self.params, children[0])  # type: ignore[arg-type]
+
 
 Effect = Union[Literal, Increase, AndEffect, When, ForAllEffect]
 
 
-def free_variables(formula: Formula) -> frozenset[str]:
+Node = Union[Formula, Effect]
+"""Every node of the AST has ``children()`` and ``with_children(children)``: the one traversal
+that every pass uses (:func:`walk`, :func:`transform`, :func:`rename`), so a new node type is
+added in one place. Passes with their own meaning per node (normal forms, evaluation) dispatch
+on the type in the pass itself."""
+
+QUANTIFIERS = (Exists, ForAll, ForAllEffect)
+
+
+def walk(node: Node) -> Iterator[Node]:
+    """Every node under ``node`` (itself included), parents before children, left to right.
+    Iterative: any nesting depth works."""
+    stack = [node]
+    while stack:
+        current = stack.pop()
+        yield current
+        stack.extend(reversed(current.children()))
+
+
+def transform(node: Node, fn: Callable[[Node], Node]) -> Node:
+    """``node`` rebuilt bottom-up: each node's children are transformed first, then ``fn`` is
+    applied to the node with its new children (``fn`` returns the node itself to keep it)."""
+    kids = node.children()
+    if kids:
+        new = tuple(transform(k, fn) for k in kids)
+        if new != kids:
+            node = node.with_children(new)
+    return fn(node)
+
+
+def bound_names(node: Node) -> frozenset[str]:
+    """The variables a quantifier node binds (none for other nodes)."""
+    return frozenset(p.name for p in node.params) if isinstance(node, QUANTIFIERS) else frozenset()
+
+
+def rename(node: Node, mapping: dict[str, str]) -> Node:
+    """``node`` with its free variables renamed by ``mapping`` (quantified ones are left alone)."""
+    if not mapping:
+        return node
+    if isinstance(node, Atom):
+        return Atom(node.predicate, tuple(mapping.get(a, a) for a in node.args), node.loc)
+    bound = bound_names(node)
+    inner = {k: v for k, v in mapping.items() if k not in bound} if bound else mapping
+    kids = node.children()
+    return node.with_children(tuple(rename(k, inner) for k in kids)) if kids else node
+
+
+def free_variables(formula: Node) -> frozenset[str]:
     """The variables of ``formula`` not bound by a quantifier inside it."""
     if isinstance(formula, Atom):
         return frozenset(a for a in formula.args if a.startswith("?"))
-    if isinstance(formula, Truth):
-        return frozenset()
-    if isinstance(formula, Not):
-        return free_variables(formula.part)
-    if isinstance(formula, (And, Or)):
-        return frozenset().union(*(free_variables(p) for p in formula.parts))
-    if isinstance(formula, Imply):
-        return free_variables(formula.antecedent) | free_variables(formula.consequent)
-    if isinstance(formula, (Exists, ForAll)):
-        return free_variables(formula.body) - {p.name for p in formula.params}
-    raise TypeError(formula)
+    inside = frozenset().union(*(free_variables(k) for k in formula.children()))
+    return inside - bound_names(formula)
 
 
-def atoms_of(formula: Formula) -> list[Atom]:
+def atoms_of(formula: Node) -> list[Atom]:
     """All atoms in ``formula``, in order."""
-    if isinstance(formula, Atom):
-        return [formula]
-    if isinstance(formula, Truth):
-        return []
-    if isinstance(formula, Not):
-        return atoms_of(formula.part)
-    if isinstance(formula, (And, Or)):
-        return [a for p in formula.parts for a in atoms_of(p)]
-    if isinstance(formula, Imply):
-        return atoms_of(formula.antecedent) + atoms_of(formula.consequent)
-    if isinstance(formula, (Exists, ForAll)):
-        return atoms_of(formula.body)
-    raise TypeError(formula)
+    return [n for n in walk(formula) if isinstance(n, Atom)]
 
 
-def signed_atoms(formula: Formula, positive: bool = True, universal_negates: bool = False):
+def signed_atoms(formula: Formula, positive: bool = True, universal_negates: bool = False
+                 ) -> Iterator[tuple[Atom, bool]]:
     """Every atom of ``formula`` with its polarity (True where it occurs positively): under
     ``not`` and in an ``imply``'s antecedent the polarity flips; with ``universal_negates`` an
     atom inside a ``forall`` counts as negative too (``forall`` is a negated existential of a
     negation, which is what stratification must see)."""
-    if isinstance(formula, Atom):
-        yield formula, positive
-    elif isinstance(formula, Not):
-        yield from signed_atoms(formula.part, not positive, universal_negates)
-    elif isinstance(formula, (And, Or)):
-        for part in formula.parts:
-            yield from signed_atoms(part, positive, universal_negates)
-    elif isinstance(formula, Imply):
-        yield from signed_atoms(formula.antecedent, not positive, universal_negates)
-        yield from signed_atoms(formula.consequent, positive, universal_negates)
-    elif isinstance(formula, ForAll) and universal_negates:
-        for atom, _ in signed_atoms(formula.body, positive, universal_negates):
-            yield atom, False
-    elif isinstance(formula, (Exists, ForAll)):
-        yield from signed_atoms(formula.body, positive, universal_negates)
+    stack: list[tuple[Node, bool, bool]] = [(formula, positive, False)]
+    while stack:
+        node, sign, under_forall = stack.pop()
+        if isinstance(node, Atom):
+            yield node, sign and not under_forall
+            continue
+        inner_forall = under_forall or (universal_negates and isinstance(node, ForAll))
+        kids = node.children()
+        for i in reversed(range(len(kids))):
+            flips = isinstance(node, Not) or (isinstance(node, Imply) and i == 0)
+            stack.append((kids[i], sign != flips, inner_forall))

@@ -15,9 +15,8 @@ from dataclasses import dataclass, replace
 
 from tamp.errors import Diagnostic, SourceLocation
 from tamp.pddl.domain_parser import split_define
-from tamp.pddl.formulas import And, AndEffect, Atom, ForAllEffect, Formula, Literal, Truth, When
+from tamp.pddl.formulas import And, Atom, Formula, Literal, Truth, TypedVar, walk
 from tamp.pddl.model import Domain, Function, Predicate
-from tamp.pddl.formulas import TypedVar
 from tamp.pddl.sexpr import Symbol, SExpr, SList, parse_sexprs, short
 from tamp.pddl.syntax import FormulaReader, Leniency, expect_list, fail, head_name, keyword_fields, parse_typed_list
 
@@ -372,20 +371,8 @@ def check_bound(params: tuple[str, ...], types: tuple[tuple[str, ...], ...], dom
 
 
 def effect_predicates(domain: Domain) -> set[str]:
-    out: set[str] = set()
-
-    def walk(e) -> None:  # type: ignore[no-untyped-def]
-        if isinstance(e, AndEffect):
-            for p in e.parts:
-                walk(p)
-        elif isinstance(e, Literal):
-            out.add(e.atom.predicate)
-        elif isinstance(e, (When, ForAllEffect)):
-            walk(e.effect)
-
-    for a in domain.actions:
-        walk(a.effect)
-    return out
+    """The predicates that some action adds or deletes."""
+    return {n.atom.predicate for a in domain.actions for n in walk(a.effect) if isinstance(n, Literal)}
 
 
 __all__ = ["FunctionDecl", "PredicateDecl", "StreamDecl", "StreamSpec", "parse_streams"]
