@@ -19,7 +19,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any, Sequence
 
-from tamp.errors import TampError
+from tamp.errors import SourceLocation, TampError
 from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, HEURISTICS, SEARCHES
 from tamp.settings import ALGORITHMS, Settings
 from tamp.status import EXIT_INTERNAL_ERROR, Status
@@ -378,6 +378,17 @@ def setup_logging(verbose: int, quiet: bool) -> None:
     root.propagate = False
 
 
+def emit_failure(status: Status, message: str, location: SourceLocation | None = None) -> None:
+    """The one JSON object of a run that ended before a result: the shape of a result, with the
+    error's location as data (``file``, ``line``, ``column``) when it has one."""
+    from tamp.solution import Solution
+
+    document = Solution(status, None, None, {}, message).to_json()
+    document["location"] = None if location is None else {
+        "file": location.file, "line": location.line, "column": location.column}
+    print(json.dumps(document), flush=True)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``tamp`` console script; returns the exit code."""
     parser = build_parser()
@@ -386,8 +397,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # a usage error: with --json, still one JSON object on stdout
         if exc.code not in (0, None) and "--json" in argv:
-            print(json.dumps({"status": Status.ERROR.value, "plan": None, "cost": None, "stats": {},
-                              "message": "bad command-line options (see the usage on stderr)"}))
+            emit_failure(Status.ERROR, "bad command-line options (see the usage on stderr)")
         return int(exc.code or 0) if isinstance(exc.code, int) else 2
     setup_logging(getattr(args, "verbose", 0), getattr(args, "quiet", False))
     as_json = getattr(args, "json", False)
@@ -403,8 +413,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         text = err.format()
         print(text if err.location else f"tamp: {text}", file=sys.stderr)
         if as_json:
-            print(json.dumps({"status": Status.ERROR.value, "plan": None, "cost": None, "stats": {},
-                              "message": err.format()}))
+            emit_failure(Status.ERROR, text, err.location)
         return Status.ERROR.exit_code
     except BrokenPipeError:  # `tamp solve ... | head -1`: the reader has gone; nothing more to say
         try:
@@ -416,21 +425,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         message = "the input is nested too deeply to read (formulas nested hundreds of levels deep?)"
         print(f"tamp: error: {message}", file=sys.stderr)
         if as_json:
-            print(json.dumps({"status": Status.ERROR.value, "plan": None, "cost": None, "stats": {}, "message": message}))
+            emit_failure(Status.ERROR, message)
         return Status.ERROR.exit_code
     except KeyboardInterrupt:
         print("tamp: interrupted", file=sys.stderr)
         if as_json:
-            print(json.dumps({"status": Status.INTERRUPTED.value, "plan": None, "cost": None, "stats": {},
-                              "message": "interrupted"}))
+            emit_failure(Status.INTERRUPTED, "interrupted")
         return Status.INTERRUPTED.exit_code
     except Exception as exc:  # a bug in tamp: say so plainly, keep the details for -v
         print(f"tamp: internal error: {type(exc).__name__}: {exc}", file=sys.stderr)
         if getattr(args, "verbose", 0):
             traceback.print_exc()
         if as_json:
-            print(json.dumps({"status": Status.ERROR.value, "plan": None, "cost": None, "stats": {},
-                              "message": f"internal error: {exc}"}))
+            emit_failure(Status.ERROR, f"internal error: {exc}")
         return EXIT_INTERNAL_ERROR
 
 

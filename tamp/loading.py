@@ -23,7 +23,7 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-from tamp.errors import ProblemDefinitionError, TampError
+from tamp.errors import ProblemDefinitionError, SourceLocation, TampError
 from tamp.pddl import parse_domain
 from tamp.pddl.stream_parser import parse_streams
 from tamp.problem import TampProblem, empty_spec, make_problem
@@ -62,11 +62,13 @@ def run_problem_module(path: Path) -> dict[str, Any]:
     try:
         return runpy.run_path(str(path), run_name="__tamp_problem__")
     except SyntaxError as exc:
-        raise ProblemDefinitionError(f"{exc.filename}:{exc.lineno}:{exc.offset or 1}: syntax error: {exc.msg}") from None
+        raise ProblemDefinitionError(f"syntax error: {exc.msg}", SourceLocation(
+            str(exc.filename), exc.lineno or 1, exc.offset or 1, exc.text or "")) from None
     except (Exception, SystemExit) as exc:  # sys.exit() in problem.py is its error too, not the end of tamp
         frames = [f for f in traceback.extract_tb(exc.__traceback__) if Path(f.filename) == path]
-        where = f"{path}:{frames[-1].lineno}: " if frames else f"{path}: "
-        raise ProblemDefinitionError(f"{where}loading the problem raised {type(exc).__name__}: {exc}") from None
+        where = SourceLocation(str(path), frames[-1].lineno or 1, 1, frames[-1].line or "") if frames else None
+        head = "" if where else f"{path}: "
+        raise ProblemDefinitionError(f"{head}loading the problem raised {type(exc).__name__}: {exc}", where) from None
 
 
 def load(directory: str | Path | None = None, *, domain: str | Path | None = None,

@@ -1,6 +1,7 @@
 """The example scripts run on the public API and print what they promise."""
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -16,7 +17,12 @@ def run(script: str, *args: str, cwd: Path) -> subprocess.CompletedProcess:
 def test_python_problem_without_files(tmp_path) -> None:
     r = run("python_problem.py", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    assert "solved" in r.stdout
+    match = re.fullmatch(r"solved \[([\d, ]+)\] cost (\S+)\n", r.stdout)
+    assert match, r.stdout
+    visited = [0] + [int(x) for x in match.group(1).split(",")]
+    # each step is a sampled +1 or +3, never onto a bad number (x % 5 == 4), ending at 7 or more
+    assert all(b - a in (1, 3) and b % 5 != 4 for a, b in zip(visited, visited[1:])) and visited[-1] >= 7
+    assert float(match.group(2)) == sum((b - a) ** 2 for a, b in zip(visited, visited[1:]))
 
 
 def test_read_json(tmp_path) -> None:

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Literal, atoms_of, walk
+from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Literal, atoms_of, signed_atoms, walk
 
 
 def produced_predicates(runtime: Any) -> set[str]:
@@ -20,26 +20,43 @@ def produced_predicates(runtime: Any) -> set[str]:
 
 
 def missing_producers(runtime: Any, goal_predicates: set[str]) -> list[str]:
-    """Basic predicates needed by the goal (through derived predicates) that nothing produces."""
+    """Basic predicates that the goal needs and nothing produces: through derived predicates
+    (any atom of their bodies) and through actions (a predicate that every action adding a
+    needed one requires, positively, and that nothing produces)."""
     domain = runtime.problem.domain
-    produced = produced_predicates(runtime)
+    produced = {f[0] for f in runtime.facts}
+    produced.update(a.predicate for s in runtime.problem.streams.streams for a in s.certified)
+    produced.update(p.name for p in runtime.problem.streams.predicates)
+    produced.update(NEGATED_TEST_PREFIX + p for p in runtime.negated)
     axioms: dict[str, list] = {}
     for ax in domain.axioms:
         axioms.setdefault(ax.head, []).append(ax)
-    seen: set[str] = set()
-    missing: list[str] = []
-    todo = sorted(goal_predicates)
-    while todo:
-        p = todo.pop()
-        if p in seen or p == "=":
-            continue
-        seen.add(p)
+    adders: dict[str, list] = {}
+    for act in domain.actions:
+        for n in walk(act.effect):
+            if isinstance(n, Literal) and not n.negated:
+                adders.setdefault(n.atom.predicate, []).append(act)
+    memo: dict[str, frozenset[str]] = {}
+
+    def missing(p: str, active: frozenset[str]) -> frozenset[str]:
+        if p == "=" or p in active or (p in produced and p not in adders):
+            return frozenset()
+        if p in memo:
+            return memo[p]
+        inner = active | {p}
         if p in axioms:
-            for ax in axioms[p]:
-                todo.extend(a.predicate for a in atoms_of(ax.body))
-        elif p not in produced:
-            missing.append(p)
-    return sorted(missing)
+            found = frozenset().union(*(missing(a.predicate, inner) for ax in axioms[p] for a in atoms_of(ax.body)))
+        elif p not in adders:
+            found = frozenset({p})
+        else:  # reached only by actions: blocked if each of them needs something never produced
+            per_action = [frozenset().union(*(missing(a.predicate, inner)
+                                              for a, positive in signed_atoms(act.precondition) if positive))
+                          for act in adders[p]]
+            found = frozenset().union(*per_action) if all(per_action) else frozenset()
+        memo[p] = found
+        return found
+
+    return sorted(frozenset().union(*(missing(p, frozenset()) for p in goal_predicates)))
 
 
 def failing_streams(runtime: Any) -> list[str]:

@@ -1,7 +1,7 @@
 """Parse a PDDL domain into a :class:`~tamp.pddl.model.Domain`."""
 from __future__ import annotations
 
-from tamp.errors import PDDLError, UnsupportedFeatureError
+from tamp.errors import PDDLError, SourceLocation, UnsupportedFeatureError
 from tamp.pddl.formulas import AndEffect, Exists, Truth, TypedVar, free_variables, signed_atoms
 from tamp.pddl.model import Action, Axiom, Domain, Function, Predicate, TypeHierarchy
 from tamp.pddl.sexpr import Symbol, SExpr, SList, parse_sexprs, short
@@ -20,7 +20,8 @@ UNSUPPORTED_SECTIONS = {
 def split_define(exprs: list[SExpr], kind: str, filename: str) -> tuple[str, SList]:
     """Check ``(define (KIND name) ...)`` and return the name and the define list."""
     if not exprs:
-        raise PDDLError(f"{filename}: empty file", None, expected=f"(define ({kind} NAME) ...)")
+        raise PDDLError("empty file: no definition in it", SourceLocation(filename, 1, 1),
+                        expected=f"(define ({kind} NAME) ...)")
     if len(exprs) > 1:
         raise fail("unexpected text after the end of the definition", exprs[1], expected="the end of the file")
     top = exprs[0]

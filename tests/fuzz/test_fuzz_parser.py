@@ -40,14 +40,16 @@ def mutate(text: str, ops: list[tuple[int, int, int]]) -> str:
 OPS = st.lists(st.tuples(st.integers(0, 2), st.integers(0, 10 ** 6), st.integers(0, 10 ** 6)), min_size=1, max_size=4)
 
 
-def check(call) -> None:  # type: ignore[no-untyped-def]
+def check(call, filename: str = "fuzz.pddl") -> None:  # type: ignore[no-untyped-def]
     try:
         call()
     except PDDLError as err:
-        assert err.location is not None or err.message, "an error without a location must still say what"
-        assert err.format()
+        # a PDDL error points at the text: file:line:col, and the line itself with a caret
+        assert err.location is not None and err.location.file in (filename, "p.pddl"), err.format()
+        assert err.location.line >= 1 and err.location.column >= 1 and err.message
+        assert err.format().startswith(f"{err.location}: error: ")
     except TampError as err:
-        assert err.format()
+        assert err.message and err.format()
 
 
 @pytest.mark.skipif(not SOURCES, reason="benchmark files not present")
@@ -63,7 +65,7 @@ def test_mutated_domains(which: int, ops) -> None:
 def test_mutated_stream_files(ops) -> None:
     domain = parse_domain((ROOT / "domains" / "blocks2d" / "domain.pddl").read_text())
     text = mutate(STREAM.read_text(), ops)
-    check(lambda: parse_streams(text, domain, "stream.pddl"))
+    check(lambda: parse_streams(text, domain, "stream.pddl"), "stream.pddl")
 
 
 @pytest.mark.skipif(not (BENCH / "blocks").exists(), reason="benchmark files not present")
@@ -101,7 +103,7 @@ def test_mutated_stream_files_of_every_domain(name, ops) -> None:
     folder = ROOT / "domains" / name
     domain = parse_domain((folder / "domain.pddl").read_text())
     text = mutate((folder / "stream.pddl").read_text(), ops)
-    check(lambda: parse_streams(text, domain, "stream.pddl"))
+    check(lambda: parse_streams(text, domain, "stream.pddl"), "stream.pddl")
 
 
 @settings(max_examples=120, deadline=None)

@@ -1,0 +1,58 @@
+"""Loading a problem.py (tamp/loading.py): seeds, names, its own errors at its own lines."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from tamp import TampError, load
+from tamp.loading import list_problems
+
+ROOT = Path(__file__).resolve().parents[1]
+BLOCKS2D = ROOT / "domains" / "blocks2d"
+
+
+def test_every_named_problem_loads_with_its_goal() -> None:
+    names = [n for n, _ in list_problems(BLOCKS2D / "problem.py") if n]
+    assert names == ["one", "blocked", "tight", "clear"]
+    for name in names:
+        problem = load(BLOCKS2D, name=name, seed=1)
+        assert problem.name.endswith(name) and problem.goal and problem.init
+
+
+def test_an_unknown_name_suggests_the_near_one() -> None:
+    with pytest.raises(TampError, match="did you mean 'blocked'"):
+        load(BLOCKS2D, name="blocekd")
+
+
+def test_the_seed_is_set_before_problem_py_runs(tmp_path) -> None:
+    folder = tmp_path / "rand"
+    folder.mkdir()
+    for f in ("domain.pddl", "stream.pddl"):
+        (folder / f).write_text((BLOCKS2D / f).read_text())
+    log = tmp_path / "draws.txt"
+    (folder / "problem.py").write_text((BLOCKS2D / "problem.py").read_text()
+                                       + f"\nimport random\nwith open({str(log)!r}, 'a') as f:\n"
+                                       "    f.write(repr(random.random()) + '\\n')\n")
+    for seed in (5, 5, 6):
+        load(folder, name="one", seed=seed)
+    draws = log.read_text().split()
+    assert len(draws) == 3 and draws[0] == draws[1] != draws[2]
+
+
+def test_errors_in_problem_py_point_at_its_line(tmp_path) -> None:
+    folder = tmp_path / "bad"
+    folder.mkdir()
+    for f in ("domain.pddl", "stream.pddl"):
+        (folder / f).write_text((BLOCKS2D / f).read_text())
+    (folder / "problem.py").write_text("x = 1\n\ny = {}['missing']\n")
+    with pytest.raises(TampError) as info:
+        load(folder)
+    err = info.value
+    assert err.location is not None and err.location.line == 3 and err.location.file.endswith("problem.py")
+    assert "loading the problem raised KeyError: 'missing'" in err.format()
+    (folder / "problem.py").write_text("def f(:\n")
+    with pytest.raises(TampError) as info:
+        load(folder)
+    assert info.value.location is not None and info.value.location.line == 1
+    assert "syntax error" in info.value.message

@@ -1,0 +1,57 @@
+"""The independent lifted plan validator (tamp/validate.py)."""
+from __future__ import annotations
+
+from tamp.planning import load_pddl
+from tamp.validate import states_along, validate_plan
+
+DOMAIN = """(define (domain doors) (:requirements :adl :derived-predicates :action-costs)
+  (:types room key)
+  (:predicates (at ?r - room) (door ?a ?b - room) (locked ?a ?b - room) (has ?k - key) (fits ?k - key ?a ?b - room)
+               (safe))
+  (:functions (total-cost) - number (len ?a ?b - room) - number)
+  (:derived (safe) (forall (?a ?b - room) (imply (locked ?a ?b) (not (at ?a)))))
+  (:action unlock :parameters (?k - key ?a ?b - room)
+    :precondition (and (at ?a) (has ?k) (fits ?k ?a ?b) (locked ?a ?b))
+    :effect (and (not (locked ?a ?b)) (increase (total-cost) 1)))
+  (:action go :parameters (?a ?b - room)
+    :precondition (and (at ?a) (door ?a ?b) (not (locked ?a ?b)))
+    :effect (and (at ?b) (not (at ?a)) (increase (total-cost) (len ?a ?b)))))"""
+PROBLEM = """(define (problem p) (:domain doors) (:objects r1 r2 r3 - room k - key)
+  (:init (at r1) (door r1 r2) (door r2 r3) (locked r2 r3) (has k) (fits k r2 r3)
+         (= (len r1 r2) 2) (= (len r2 r3) 5))
+  (:goal (and (at r3) (safe))) (:metric minimize (total-cost)))"""
+
+
+def test_a_good_plan_is_valid_with_its_cost() -> None:
+    d, p = load_pddl(DOMAIN, PROBLEM)
+    v = validate_plan(d, p, [("go", ("r1", "r2")), ("unlock", ("k", "r2", "r3")), ("go", ("r2", "r3"))])
+    assert v.valid and v.cost == 8.0
+
+
+def test_each_kind_of_fault_names_its_step() -> None:
+    d, p = load_pddl(DOMAIN, PROBLEM)
+    v = validate_plan(d, p, [("go", ("r1", "r2")), ("go", ("r2", "r3"))])
+    assert not v.valid and v.failed_step == 1 and v.message == "step 2: precondition of (go r2 r3) does not hold"
+    v = validate_plan(d, p, [("fly", ("r1", "r3"))])
+    assert v.message == "step 1: unknown action 'fly'"
+    v = validate_plan(d, p, [("go", ("k", "r2"))])
+    assert v.message == "step 1: 'k' is not an object of type room"
+    v = validate_plan(d, p, [("go", ("r1",))])
+    assert v.message == "step 1: (go) takes 2 arguments"
+    v = validate_plan(d, p, [("go", ("r1", "r2"))])
+    assert not v.valid and v.failed_step is None and "goal does not hold" in v.message
+
+
+def test_derived_forall_goal_is_evaluated_in_the_final_state() -> None:
+    d, p = load_pddl(DOMAIN, PROBLEM.replace("(at r3) (safe)", "(safe)"))
+    assert validate_plan(d, p, []).valid  # r2-r3 is locked, but the robot is in r1: safe
+    d2, p2 = load_pddl(DOMAIN, PROBLEM.replace("(at r1)", "(at r2)").replace("(at r3) (safe)", "(not (safe))"))
+    assert validate_plan(d2, p2, []).valid  # at r2 while r2-r3 is locked: not safe
+
+
+def test_states_along_applies_effects_and_costs() -> None:
+    d, p = load_pddl(DOMAIN, PROBLEM)
+    states, costs = states_along(d, p, [("go", ("r1", "r2")), ("unlock", ("k", "r2", "r3"))])
+    assert ("at", "r2") in states[1] and ("at", "r1") not in states[1]
+    assert ("locked", "r2", "r3") in states[1] and ("locked", "r2", "r3") not in states[2]
+    assert costs == [2.0, 1.0]
