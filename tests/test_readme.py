@@ -26,3 +26,15 @@ def test_tutorial_solves(tmp_path: Path) -> None:
     assert "b" in picks and picks[-1] == "a"
     final_a = [st.args[1] for st in s.plan if st.action == "place" and st.args[0] == "a"][-1]
     assert 6.0 <= final_a[0] <= 8.0  # inside red with its width
+
+
+def test_layout_names_every_module_and_only_modules_that_exist() -> None:
+    text = README.read_text()
+    layout = text[text.index("## Layout"):]
+    root = README.parent
+    named = set(re.findall(r"`([a-z_]+\.py)`", layout))
+    modules = {p.name for folder in ("tamp", "planners", "streams") for p in (root / folder).rglob("*.py")
+               if p.name != "__init__.py" and p.name != "__main__.py" and "bench" not in p.parts}
+    examples = {p.name for p in (root / "examples").glob("*.py")}
+    assert modules - named == set(), "modules the Layout does not describe"
+    assert named - modules - examples - {"problem.py"} == set(), "the Layout names modules that do not exist"
