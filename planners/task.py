@@ -29,6 +29,13 @@ def mask_facts(mask: int) -> list[int]:
     return out
 
 
+def set_masks(item: "CondEffect | Operator") -> None:
+    """Fill the bit masks of a frozen condition/effect record from its fact-id tuples."""
+    for mask, ids in (("pre_mask", item.pre), ("neg_mask", item.neg), ("add_mask", item.add),
+                      ("del_mask", item.delete)):
+        object.__setattr__(item, mask, mask_of(ids))
+
+
 @dataclass(frozen=True)
 class CondEffect:
     """Effect ``add``/``delete`` applied when ``pre`` holds and ``neg`` does not (in the old state)."""
@@ -43,10 +50,7 @@ class CondEffect:
     del_mask: int = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "pre_mask", mask_of(self.pre))
-        object.__setattr__(self, "neg_mask", mask_of(self.neg))
-        object.__setattr__(self, "add_mask", mask_of(self.add))
-        object.__setattr__(self, "del_mask", mask_of(self.delete))
+        set_masks(self)
 
 
 @dataclass(frozen=True)
@@ -67,10 +71,7 @@ class Operator:
     del_mask: int = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "pre_mask", mask_of(self.pre))
-        object.__setattr__(self, "neg_mask", mask_of(self.neg))
-        object.__setattr__(self, "add_mask", mask_of(self.add))
-        object.__setattr__(self, "del_mask", mask_of(self.delete))
+        set_masks(self)
 
     def applicable(self, state: int) -> bool:
         return state & self.pre_mask == self.pre_mask and not state & self.neg_mask

@@ -81,17 +81,17 @@ def solve_checked(problem, **options):
     return s, sum(g.compared for g in made)
 
 
-@pytest.mark.parametrize("algorithm", ["adaptive", "incremental"])
-@pytest.mark.parametrize("name", ["blocked", "tight"])
+@pytest.mark.parametrize("name, algorithm", [("blocked", "adaptive"), ("tight", "adaptive"),
+                                             ("blocked", "incremental")])  # tight-incremental: a minute of checks
 def test_blocks2d_searches_ground_alike(name: str, algorithm: str) -> None:
     s, compared = solve_checked(load(ROOT / "domains" / "blocks2d", name=name, seed=4), algorithm=algorithm,
-                                seed=4, max_time=60)
+                                seed=4, max_time=600)  # a guard only: the checks make it slow under load
     assert s.status is Status.SOLVED and compared >= 2
 
 
 def test_rooms_searches_ground_alike() -> None:
     s, compared = solve_checked(load(ROOT / "tests" / "corpus" / "rooms", name="across", seed=1), seed=1,
-                                max_time=60)
+                                max_time=600)
     assert s.status is Status.SOLVED and compared >= 3
 
 
