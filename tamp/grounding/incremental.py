@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from tamp.grounding.instantiate import (
     Grounding, action_cost, atom_name, goal_ids, ground_lit, make_rules, merge_conditional, stratify,
 )
-from tamp.grounding.normalize import Lit, NormAction, NormalTask
+from tamp.grounding.normalize import NormLiteral, NormAction, NormalTask
 from tamp.grounding.reachability import Reachability
 from tamp.pddl.formulas import Atom
 from tamp.planners.task import AxiomRule, CondEffect, GroundTask, Operator
@@ -91,7 +91,7 @@ class IncrementalGrounder:
             self.facts.append(atom)
         return fid
 
-    def is_fluent(self, lit: Lit) -> bool:
+    def is_fluent(self, lit: NormLiteral) -> bool:
         return lit.predicate in self.variable_preds
 
     # -- the union ------------------------------------------------------------
@@ -129,7 +129,7 @@ class IncrementalGrounder:
         done.update(new)
         return new
 
-    def _split(self, lits: tuple[Lit, ...], b: dict[str, str]) -> tuple[list[int], list[int], Needs]:
+    def _split(self, lits: tuple[NormLiteral, ...], b: dict[str, str]) -> tuple[list[int], list[int], Needs]:
         pos, neg, present, absent = [], [], [], []
         for lit in lits:
             if lit.predicate == "=":

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from typing import Callable, Container
 
 from tamp.errors import MissingValueError, PDDLError
-from tamp.grounding.normalize import GOAL_PREDICATE, Lit, NormAction, NormalTask
+from tamp.grounding.normalize import GOAL_PREDICATE, NormLiteral, NormAction, NormalTask
 from tamp.grounding.reachability import Reachability, Rule
 from tamp.planners.task import AxiomRule, CondEffect, GroundTask, Operator
 
@@ -57,7 +57,7 @@ def make_rules(task: NormalTask) -> tuple[list[Rule], dict[int, list[int]]]:
     ``("e", i, j)``, ``("x", i)``), and each action's complex effects."""
     variable_preds = task.fluent_predicates | task.derived_predicates
 
-    def split(lits: tuple[Lit, ...]) -> tuple[tuple[Lit, ...], tuple[Lit, ...]]:
+    def split(lits: tuple[NormLiteral, ...]) -> tuple[tuple[NormLiteral, ...], tuple[NormLiteral, ...]]:
         body = tuple(l for l in lits if not l.negated and l.predicate != "=")
         constraints = tuple(l for l in lits if l.predicate == "=" or (l.negated and l.predicate not in variable_preds))
         return body, constraints
@@ -121,10 +121,10 @@ class _Instances:
         self.atoms = sorted((p,) + args for p in self.variable_preds for args in reach.atoms.get(p, ()))
         self.fact_id = {a: i for i, a in enumerate(self.atoms)}
 
-    def is_fluent(self, lit: Lit) -> bool:
+    def is_fluent(self, lit: NormLiteral) -> bool:
         return lit.predicate in self.variable_preds
 
-    def ids(self, lits: tuple[Lit, ...], b: dict[str, str]) -> tuple[list[int], list[int]]:
+    def ids(self, lits: tuple[NormLiteral, ...], b: dict[str, str]) -> tuple[list[int], list[int]]:
         """The fluent literals of ``lits`` under ``b`` as (positive, negative) fact ids."""
         pos, neg = [], []
         for lit in lits:
@@ -203,12 +203,12 @@ class _Instances:
         return tuple(tuple(s) for s in strata if s)
 
 
-def ground_lit(lit: Lit, b: dict[str, str]) -> tuple[str, ...]:
+def ground_lit(lit: NormLiteral, b: dict[str, str]) -> tuple[str, ...]:
     """``lit``'s atom with its variables replaced by the objects ``b`` gives them."""
     return (lit.predicate,) + tuple(b.get(x, x) for x in lit.args)
 
 
-def goal_ids(goal: tuple[Lit, ...], is_fluent: Callable[[Lit], bool], statics: Container[tuple[str, ...]],
+def goal_ids(goal: tuple[NormLiteral, ...], is_fluent: Callable[[NormLiteral], bool], statics: Container[tuple[str, ...]],
              positive: Callable[[tuple[str, ...]], int | None], negative: Callable[[tuple[str, ...]], int | None]
              ) -> tuple[list[int], list[int], list[str]]:
     """The goal's fluent atoms as fact ids (``positive``/``negative`` give an atom's id, or None if

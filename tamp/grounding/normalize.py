@@ -26,7 +26,7 @@ GOAL_PREDICATE = "goal@"
 
 
 @dataclass(frozen=True)
-class Lit:
+class NormLiteral:
     """A literal in a normalized conjunction; ``predicate == '='`` is (in)equality."""
 
     predicate: str
@@ -37,8 +37,8 @@ class Lit:
 @dataclass(frozen=True)
 class NormEffect:
     params: tuple[str, ...]          # forall variables (beyond the action's)
-    condition: tuple[Lit, ...]
-    atom: Lit                        # positive atom; ``delete`` says which way
+    condition: tuple[NormLiteral, ...]
+    atom: NormLiteral                        # positive atom; ``delete`` says which way
     delete: bool
 
 
@@ -47,23 +47,23 @@ class NormAction:
     name: str
     params: tuple[str, ...]          # the action's own parameters, shown in plans
     variables: tuple[str, ...]       # params + variables from existential preconditions
-    precondition: tuple[Lit, ...]
+    precondition: tuple[NormLiteral, ...]
     effects: tuple[NormEffect, ...]
     costs: tuple[float | Atom, ...]
 
 
 @dataclass(frozen=True)
 class NormAxiom:
-    head: Lit
+    head: NormLiteral
     variables: tuple[str, ...]
-    body: tuple[Lit, ...]
+    body: tuple[NormLiteral, ...]
 
 
 @dataclass(frozen=True)
 class NormalTask:
     actions: tuple[NormAction, ...]
     axioms: tuple[NormAxiom, ...]
-    goal: tuple[Lit, ...]
+    goal: tuple[NormLiteral, ...]
     objects_by_type: dict[str, tuple[str, ...]]
     init: frozenset[tuple[str, ...]]
     function_values: dict[tuple[str, ...], float]
@@ -72,18 +72,18 @@ class NormalTask:
     metric: bool
 
 
-def drop_trivial_types(lits: tuple[Lit, ...]) -> tuple[Lit, ...]:
+def drop_trivial_types(lits: tuple[NormLiteral, ...]) -> tuple[NormLiteral, ...]:
     """Remove ``type@object`` literals of variables that another positive literal binds anyway."""
     bound = {a for l in lits if not l.negated and l.predicate != "=" and not l.predicate.startswith(TYPE_PREFIX)
              for a in l.args}
     return tuple(l for l in lits if not (l.predicate == TYPE_PREFIX + "object" and l.args[0] in bound))
 
 
-def type_literal(types: tuple[str, ...], var: str) -> Lit | None:
+def type_literal(types: tuple[str, ...], var: str) -> NormLiteral | None:
     """The static literal stating that ``var`` has one of ``types``."""
     if len(types) == 1:
-        return Lit(TYPE_PREFIX + types[0], (var,))
-    return Lit(TYPE_PREFIX + "|".join(sorted(types)), (var,))
+        return NormLiteral(TYPE_PREFIX + types[0], (var,))
+    return NormLiteral(TYPE_PREFIX + "|".join(sorted(types)), (var,))
 
 
 class Normalizer:
@@ -128,14 +128,14 @@ class Normalizer:
             fresh.append(TypedVar(new, p.types))
         return mapping, tuple(fresh)
 
-    def dnf(self, f: Formula, bound: dict[str, str]) -> list[tuple[tuple[TypedVar, ...], tuple[Lit, ...]]]:
+    def dnf(self, f: Formula, bound: dict[str, str]) -> list[tuple[tuple[TypedVar, ...], tuple[NormLiteral, ...]]]:
         """Disjuncts of an NNF formula: (extra variables, literals)."""
         if isinstance(f, Atom):
-            return [((), (Lit(f.predicate, tuple(bound.get(a, a) for a in f.args)),))]
+            return [((), (NormLiteral(f.predicate, tuple(bound.get(a, a) for a in f.args)),))]
         if isinstance(f, Not):
             a = f.part
             assert isinstance(a, Atom)
-            return [((), (Lit(a.predicate, tuple(bound.get(x, x) for x in a.args), True),))]
+            return [((), (NormLiteral(a.predicate, tuple(bound.get(x, x) for x in a.args), True),))]
         if isinstance(f, Or):
             out = []
             for p in f.parts:
@@ -153,7 +153,7 @@ class Normalizer:
             assert isinstance(renamed, ForAll)
             name = AUX_PREFIX + str(next(self.fresh))
             self.add_axiom(name, tuple(free), Exists(renamed.params, Not(renamed.body)))
-            return [((), (Lit(name, tuple(free), True),))]
+            return [((), (NormLiteral(name, tuple(free), True),))]
         if isinstance(f, And):
             parts = [self.dnf(p, bound) for p in f.parts]
             size = 1
@@ -169,12 +169,12 @@ class Normalizer:
             return out
         raise TypeError(f)
 
-    def aux_for(self, f: Formula, bound: dict[str, str]) -> tuple[tuple[TypedVar, ...], tuple[Lit, ...]]:
+    def aux_for(self, f: Formula, bound: dict[str, str]) -> tuple[tuple[TypedVar, ...], tuple[NormLiteral, ...]]:
         """A fresh derived predicate equivalent to ``f``, to keep DNFs small."""
         free = sorted(bound.get(v, v) for v in free_variables(f))
         name = AUX_PREFIX + str(next(self.fresh))
         self.add_axiom(name, tuple(free), rename(f, bound))
-        return ((), (Lit(name, tuple(free)),))
+        return ((), (NormLiteral(name, tuple(free)),))
 
     def add_axiom(self, name: str, head_vars: tuple[str, ...], body: Formula) -> None:
         """Add rules ``name(head_vars) :- body`` (body in NNF, free variables = head_vars)."""
@@ -182,10 +182,10 @@ class Normalizer:
         for extra, lits in self.dnf(self.nnf(body), {}):
             for v in extra:
                 self.var_types[v.name] = v.types
-            self.axioms.append(NormAxiom(Lit(name, head_vars), head_vars + tuple(v.name for v in extra),
+            self.axioms.append(NormAxiom(NormLiteral(name, head_vars), head_vars + tuple(v.name for v in extra),
                                          drop_trivial_types(types + lits)))
 
-    def conjunctions(self, f: Formula, params: tuple[TypedVar, ...]) -> list[tuple[tuple[TypedVar, ...], tuple[Lit, ...]]]:
+    def conjunctions(self, f: Formula, params: tuple[TypedVar, ...]) -> list[tuple[tuple[TypedVar, ...], tuple[NormLiteral, ...]]]:
         for p in params:
             self.var_types[p.name] = p.types
         out = self.dnf(self.nnf(f), {})
@@ -195,14 +195,14 @@ class Normalizer:
         return out
 
     # -- effects ----------------------------------------------------------
-    def effects(self, e: Effect, params: tuple[TypedVar, ...], cond: tuple[Lit, ...],
+    def effects(self, e: Effect, params: tuple[TypedVar, ...], cond: tuple[NormLiteral, ...],
                 out: list[NormEffect], costs: list[float | Atom], conditional: bool) -> None:
         if isinstance(e, AndEffect):
             for p in e.parts:
                 self.effects(p, params, cond, out, costs, conditional)
         elif isinstance(e, Literal):
             out.append(NormEffect(tuple(p.name for p in params), cond,
-                                  Lit(e.atom.predicate, e.atom.args), e.negated))
+                                  NormLiteral(e.atom.predicate, e.atom.args), e.negated))
         elif isinstance(e, When):
             for extra, lits in self.conjunctions(e.condition, params):
                 self.effects(e.effect, params + extra, cond + lits, out, costs, True)
@@ -247,7 +247,7 @@ class Normalizer:
             goal = goal_conj[0][1]
         else:
             self.add_axiom(GOAL_PREDICATE, (), p.goal)
-            goal = (Lit(GOAL_PREDICATE, ()),)
+            goal = (NormLiteral(GOAL_PREDICATE, ()),)
         used = {l.predicate for a in actions for l in a.precondition}
         used |= {l.predicate for a in actions for e in a.effects for l in e.condition}
         used |= {l.predicate for ax in self.axioms for l in ax.body}

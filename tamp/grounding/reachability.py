@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Hashable, Iterable
 
-from tamp.grounding.normalize import Lit
+from tamp.grounding.normalize import NormLiteral
 
 Binding = tuple[str, ...]
 
@@ -22,9 +22,9 @@ class Rule:
 
     key: Hashable
     variables: tuple[str, ...]
-    body: tuple[Lit, ...]
-    constraints: tuple[Lit, ...]
-    heads: tuple[Lit, ...]
+    body: tuple[NormLiteral, ...]
+    constraints: tuple[NormLiteral, ...]
+    heads: tuple[NormLiteral, ...]
 
 
 class Reachability:
@@ -78,7 +78,7 @@ class Reachability:
                     rest = [l for j, l in enumerate(rule.body) if j != i]
                     self.join(rule, rest, binding)
 
-    def join(self, rule: Rule, rest: list[Lit], binding: dict[str, str]) -> None:
+    def join(self, rule: Rule, rest: list[NormLiteral], binding: dict[str, str]) -> None:
         if not rest:
             self.fire(rule, binding)
             return
@@ -120,7 +120,7 @@ class Reachability:
             self.add((head.predicate,) + tuple(binding.get(a, a) for a in head.args))
 
 
-def unify(lit: Lit, args: tuple[str, ...], binding: dict[str, str]) -> dict[str, str] | None:
+def unify(lit: NormLiteral, args: tuple[str, ...], binding: dict[str, str]) -> dict[str, str] | None:
     """``binding`` extended so that ``lit`` matches ``args``, or None."""
     if len(lit.args) != len(args):
         return None
