@@ -117,7 +117,55 @@ def build_parser() -> argparse.ArgumentParser:
                        help="also time this many whole 'tamp solve' processes per row")
     bench.add_argument("-v", "--verbose", action="count", default=0)
     bench.add_argument("-q", "--quiet", action="store_true")
+    add_batch_parser(sub)
     return parser
+
+
+def add_batch_parser(sub: Any) -> None:
+    batch = sub.add_parser("batch", help="many (problem, seed) solves in worker processes -> a JSON-lines file",
+                           description="Solve every (problem, seed) of a domain, each in its own worker process "
+                                       "(a crash or hang loses that run only), appending one JSON record per "
+                                       "run to --out as it finishes. Run again with the same --out to resume: "
+                                       "only the missing runs are made. --summary FILE prints a table of a file.")
+    batch.add_argument("folder", nargs="?", help="the domain folder (domain.pddl, stream.pddl, problem.py)")
+    batch.add_argument("--problem", action="append", default=None,
+                       help="a problem of problem.py (repeat for several; default: every problem)")
+    batch.add_argument("--seeds", default="1..10", help="A..B (inclusive), N (1..N) or a list 1,5,9")
+    batch.add_argument("--algorithm", default=Settings().algorithm, choices=ALGORITHMS)
+    batch.add_argument("--max-time", type=positive_float, default=60.0, help="time budget per solve (s)")
+    batch.add_argument("--kill-after", type=positive_float, default=None,
+                       help="seconds after which a worker is killed (default: 1.1 x max-time + 30)")
+    batch.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="processes (or Ray CPUs) at a time")
+    batch.add_argument("--out", type=Path, default=None, help="the JSON-lines file to append to")
+    batch.add_argument("--ray", nargs="?", const="", default=None, metavar="ADDRESS",
+                       help="run the jobs as Ray tasks (a local Ray when no address is given)")
+    batch.add_argument("--domain", type=Path, default=None, help="a domain.pddl kept outside the folder")
+    batch.add_argument("--stream", type=Path, default=None, help="a stream.pddl kept outside the folder")
+    batch.add_argument("--summary", type=Path, default=None, metavar="FILE",
+                       help="print the table of a batch file (solved per problem, median and p90 time, calls)")
+    batch.add_argument("-v", "--verbose", action="count", default=0)
+    batch.add_argument("-q", "--quiet", action="store_true")
+
+
+def cmd_batch(args: argparse.Namespace) -> int:
+    from tamp.batch import parse_seeds, run_batch, summary
+
+    if args.summary is not None:
+        print(summary(args.summary))
+        return 0
+    if args.folder is None or args.out is None:
+        raise TampError("tamp batch needs a domain folder and --out FILE.jsonl (or --summary FILE)",
+                        expected="tamp batch DIR --seeds 1..10 --out runs.jsonl")
+    settings = Settings(algorithm=args.algorithm, max_time=args.max_time)
+    report = run_batch(args.folder, args.out, problems=args.problem, seeds=parse_seeds(args.seeds),
+                       settings=settings, workers=args.workers, use_ray=args.ray is not None,
+                       ray_address=args.ray or None, kill_after=args.kill_after, domain=args.domain,
+                       stream=args.stream, progress=not args.quiet,
+                       log_level=logging.WARNING if args.verbose else logging.ERROR)
+    counts = ", ".join(f"{k} {v}" for k, v in sorted(report.counts.items())) or "nothing to do"
+    print(f"tamp batch: {report.ran} run(s) in {report.seconds:.1f}s ({counts}); "
+          f"{report.skipped} already in {args.out}")
+    return 0
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
@@ -408,6 +456,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return cmd_check(args)
         if args.command == "problems":
             return cmd_problems(args)
+        if args.command == "batch":
+            return cmd_batch(args)
         return cmd_solve(args)
     except TampError as err:
         text = err.format()

@@ -20,15 +20,22 @@ class Progress:
 
     def update(self, iteration: int, facts: int, calls: int, best: float | None = None,
                force: bool = False) -> None:
+        """A solve's progress: iteration, facts, stream calls, best cost, elapsed time."""
+        cost = "-" if best is None else f"{best:g}"
+        self.show(f"tamp: iteration {iteration}, {facts} facts, {calls} stream calls, best cost {cost}, "
+                  f"{time.perf_counter() - self.start:.1f}s", force)
+
+    def show(self, line: str, force: bool = False) -> None:
+        """Report ``line`` (throttled unless ``force``)."""
         if not self.enabled:
             return
         now = time.perf_counter()
         if not force and now - self.last < self.every:
             return
         self.last = now
-        cost = "-" if best is None else f"{best:g}"
-        line = (f"tamp: iteration {iteration}, {facts} facts, {calls} stream calls, best cost {cost}, "
-                f"{now - self.start:.1f}s")
+        self.write(line)
+
+    def write(self, line: str) -> None:
         if self.tty:
             self.stream.write("\r" + line + "\x1b[K")
         else:

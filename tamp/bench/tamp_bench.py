@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Sequence
 
 from tamp.api import solve
-from tamp.loading import load
+from tamp.loading import Source, load, problem_names
 from tamp.settings import Settings
 
 
@@ -33,48 +33,6 @@ class Run:
     cost: float | None
     per_stream: tuple[tuple[str, int], ...] = ()
     domain: tuple[tuple[str, object], ...] = ()  # problem.py's statistics() (robot domains: IK, motion)
-
-
-@dataclass(frozen=True)
-class Source:
-    """Where a benchmarked domain's files are: usually one folder, or a problem.py folder solved
-    with domain and stream files kept elsewhere (another project's, read unchanged)."""
-
-    folder: Path
-    domain: Path
-    stream: Path | None
-
-    @staticmethod
-    def of(folder: Path, domain: Path | None = None, stream: Path | None = None) -> "Source":
-        own = folder / "stream.pddl"
-        return Source(folder, domain or folder / "domain.pddl", stream or (own if own.is_file() else None))
-
-    @property
-    def label(self) -> str:
-        """The folder's name, and the domain file's when it is not the folder's own domain.pddl."""
-        own = self.domain.resolve() == (self.folder / "domain.pddl").resolve()
-        if own:
-            return self.folder.name
-        where = self.domain.stem if self.domain.stem != "domain" else \
-            f"{self.domain.parent.parent.name}/{self.domain.parent.name}"
-        return f"{self.folder.name}[{where}]"
-
-    @property
-    def problem(self) -> Path:
-        return self.folder / "problem.py"
-
-    def files(self) -> list[str]:
-        return [str(self.domain)] + ([str(self.stream)] if self.stream else []) + [str(self.problem)]
-
-
-def problem_names(source: "Source | Path") -> list[str | None]:
-    """The named problems of a domain folder's problem.py, or [None] for its only problem."""
-    from tamp.loading import run_problem_module
-
-    folder = source.folder if isinstance(source, Source) else source
-    module = run_problem_module((folder / "problem.py").resolve())
-    problems = module.get("problems")
-    return list(problems) if isinstance(problems, dict) else [None]
 
 
 def run_one(source: "Source | Path", name: str | None, algorithm: str, seed: int, max_time: float) -> Run:

@@ -1,0 +1,165 @@
+"""One run of a batch: a (problem, seed) solve in a fresh worker process with a hard deadline.
+
+:func:`run_isolated` starts the worker, waits for its record and kills it past ``kill_after``
+seconds: a crash or a hang costs that run only, and is reported as such (status ``crashed`` or
+``killed``). Each run is a new process (forkserver children, or spawned ones), so nothing one
+run leaves behind (OMPL's process-wide generator, a stream's globals) reaches the next: the plan
+depends only on (problem, seed, options).
+"""
+from __future__ import annotations
+
+import contextlib
+import io
+import logging
+import multiprocessing
+from multiprocessing.connection import wait
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from tamp.settings import Settings
+from tamp.solution import to_jsonable
+
+#: statuses a batch record can have besides a solve's own (solved, unsolvable, timeout, ...)
+CRASHED = "crashed"  # the worker process died (a signal, os._exit, a fault in a C extension)
+KILLED = "killed"    # the worker ran past its deadline and was killed (a stream that swallowed signals)
+OUTPUT_KEPT = 4000   # characters of what user code printed that a record keeps
+
+
+@dataclass(frozen=True)
+class Job:
+    """One (problem, seed) of a batch; ``problem`` None is a problem.py's only problem."""
+
+    problem: str | None
+    seed: int
+
+    @property
+    def key(self) -> tuple[str, int]:
+        return (self.problem or "", self.seed)
+
+
+@dataclass(frozen=True)
+class Files:
+    """The files of the domain solved: domain.pddl, stream.pddl (or None), problem.py."""
+
+    domain: str
+    stream: str | None
+    problem: str
+
+
+def options_of(settings: Settings) -> dict[str, Any]:
+    """The options a record carries (and resuming compares): everything that can change a plan."""
+    chosen = {k: v for k, v in asdict(settings).items() if k not in ("seed", "progress")}
+    return to_jsonable(chosen)
+
+
+def solve_job(files: Files, job: Job, settings: Settings) -> dict[str, Any]:
+    """Load and solve one job in this process; its record (a solve's JSON document plus the job,
+    the options, the time, and the scene when problem.py has a ``scene()`` hook)."""
+    from tamp.api import call_hook, check_plan, solve
+    from tamp.errors import TampError
+    from tamp.loading import load
+    from tamp.solution import Solution
+    from tamp.status import Status
+
+    began = time.perf_counter()
+    printed = io.StringIO()
+    scene = None
+    with contextlib.redirect_stdout(printed):
+        try:
+            problem = load(domain=files.domain, stream=files.stream, problem=files.problem, name=job.problem,
+                           seed=job.seed)
+            result = solve(problem, settings.with_(seed=job.seed, progress=False))
+            if result.solved and settings.validate and "check" in problem.hooks:
+                found = check_plan(problem, result)
+                if found:
+                    result = Solution(Status.ERROR, result.plan, result.cost, result.stats,
+                                      "the plan failed the domain's replay check: " + "; ".join(found[:5]))
+            if "scene" in problem.hooks:
+                scene = to_jsonable(call_hook(problem, "scene"))
+            document = result.to_json()
+        except TampError as err:
+            document = Solution(Status.ERROR, None, None, {}, err.format()).to_json()
+    record = {"problem": job.problem, "seed": job.seed, **document, "scene": scene,
+              "options": options_of(settings), "time": round(time.perf_counter() - began, 6)}
+    if printed.getvalue():
+        record["stdout"] = printed.getvalue()[-OUTPUT_KEPT:]
+    return record
+
+
+def _worker(conn: Any, files: Files, job: Job, settings: Settings, log_level: int) -> None:
+    logging.basicConfig(level=log_level, format="tamp batch worker: %(message)s")
+    logging.getLogger("tamp").setLevel(log_level)
+    try:
+        record = solve_job(files, job, settings)
+    except BaseException as exc:  # a bug of ours, or user code raising past every guard
+        record = {"problem": job.problem, "seed": job.seed, "status": "error", "plan": None, "cost": None,
+                  "stats": {}, "message": f"the run raised {type(exc).__name__}: {exc}", "certificate": [],
+                  "scene": None, "options": options_of(settings), "time": None}
+    conn.send(record)
+    conn.close()
+
+
+def context() -> Any:
+    """forkserver where the platform has it (a fresh, cheap child per run), else spawn."""
+    methods = multiprocessing.get_all_start_methods()
+    return multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+
+
+def kill_after_default(settings: Settings) -> float:
+    """How long a worker may run: its time budget, a tenth more, and 30 s to start and load."""
+    return settings.max_time * 1.1 + 30.0
+
+
+def run_isolated(files: Files, job: Job, settings: Settings, kill_after: float | None = None,
+                 log_level: int = logging.ERROR) -> dict[str, Any]:
+    """Run one job in its own process; its record, or a ``crashed``/``killed`` record."""
+    limit = kill_after if kill_after is not None else kill_after_default(settings)
+    ctx = context()
+    receive, send = ctx.Pipe(duplex=False)
+    process = ctx.Process(target=_worker, args=(send, files, job, settings, log_level), daemon=True)
+    began = time.perf_counter()
+    process.start()
+    send.close()
+    record = None
+    deadline = began + limit
+    timed_out = False
+    try:
+        while record is None:
+            left = deadline - time.perf_counter()
+            if left <= 0:
+                timed_out = True
+                break
+            ready = wait([receive, process.sentinel], timeout=None if left == float("inf") else left)
+            if receive in ready or receive.poll():
+                record = receive.recv()
+            elif process.sentinel in ready:  # the worker exited without an answer
+                break
+    except EOFError:  # the worker died before it could answer
+        record = None
+    finally:
+        receive.close()
+    elapsed = time.perf_counter() - began
+    if record is not None:
+        process.join()
+        return record
+    if timed_out:
+        process.kill()
+        process.join()
+        status, message = KILLED, f"the worker ran past {limit:.4g}s and was killed"
+    else:
+        process.join()
+        status, message = CRASHED, f"the worker process died (exit code {process.exitcode})"
+    return {"problem": job.problem, "seed": job.seed, "status": status, "plan": None, "cost": None, "stats": {},
+            "message": message, "certificate": [], "scene": None, "options": options_of(settings),
+            "time": round(elapsed, 6)}
+
+
+def job_files(folder: Path, domain: Path | None = None, stream: Path | None = None) -> Files:
+    """The files of a domain folder (domain and stream files may be kept elsewhere)."""
+    from tamp.loading import Source
+
+    source = Source.of(folder, domain, stream)
+    return Files(str(source.domain.resolve()), str(source.stream.resolve()) if source.stream else None,
+                 str(source.problem.resolve()))

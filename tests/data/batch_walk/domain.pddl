@@ -1,0 +1,7 @@
+(define (domain walk)
+  (:requirements :strips :negative-preconditions :action-costs)
+  (:predicates (Num ?x) (Step ?x ?y) (At ?x) (Bad ?x))
+  (:functions (total-cost) - number (Len ?x ?y) - number)
+  (:action step :parameters (?x ?y)
+    :precondition (and (Step ?x ?y) (At ?x) (not (Bad ?y)))
+    :effect (and (At ?y) (not (At ?x)) (increase (total-cost) (Len ?x ?y)))))

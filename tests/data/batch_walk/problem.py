@@ -1,0 +1,53 @@
+"""Walk the number line by random steps (a batch test fixture): 'ok' solves, 'crash' kills its
+own process, 'hang' sleeps in a stream that swallows every signal."""
+import os
+import random
+import signal
+import time
+
+
+def steps(x):
+    while True:
+        yield (x + random.choice([1, 2, 3]),)
+
+
+def crashing(x):
+    os.kill(os.getpid(), signal.SIGKILL)
+    yield (x + 1,)
+
+
+def hanging(x):
+    while True:
+        try:
+            time.sleep(100)
+        except BaseException:
+            pass
+    yield (x + 1,)
+
+
+def make(sampler, goal):
+    return {"init": [("Num", 0), ("At", 0)], "goal": ("At", goal),
+            "streams": {"next": sampler, "Bad": lambda x: x % 5 == 4, "Len": lambda x, y: float(y - x) ** 2}}
+
+
+def ok():
+    """Reach 10 by random steps of 1 to 3."""
+    return make(steps, 10)
+
+
+def far():
+    """Reach 13 by random steps of 1 to 3."""
+    return make(steps, 13)
+
+
+def crash():
+    """The sampler kills its own process."""
+    return make(crashing, 3)
+
+
+def hang():
+    """The sampler sleeps and swallows every signal."""
+    return make(hanging, 3)
+
+
+problems = {"ok": ok, "far": far, "crash": crash, "hang": hang}
