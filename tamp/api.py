@@ -24,8 +24,8 @@ def solve(problem: TampProblem, settings: Settings | None = None, **options: Any
     """
     settings = Settings.of(settings, **options)
     if threading.current_thread() is not threading.main_thread() and math.isfinite(settings.max_time):
-        log.warning("solving outside the main thread: max_time is checked between stream calls, but a "
-                    "stream call that hangs cannot be stopped there (run tamp in the main thread or a process)")
+        log.info("solving outside the main thread: the budget interrupts Python code, but not a stream "
+                 "blocked inside C code (time.sleep, a C extension) until that call returns")
     with SOLVES:  # user streams share Python's global random: solves in threads run one at a time
         return _solve(problem, settings)
 

@@ -23,6 +23,7 @@ from tamp.errors import SourceLocation, TampError
 from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, HEURISTICS, SEARCHES
 from tamp.settings import ALGORITHMS, Settings
 from tamp.status import EXIT_INTERNAL_ERROR, Status
+from tamp.watchdog import hard_deadline, second_interrupt_exits
 
 PROJECT = Path(__file__).resolve().parent.parent
 
@@ -314,7 +315,15 @@ def solve_command(args: argparse.Namespace, out: Any) -> int:
             raise TampError(f"--render: problem '{problem.name}' has no render(plan, path) function in its problem.py")
         for warning in problem.warnings:
             log.warning("%s", warning.format())
-        result = solve(problem, settings_from(args))
+        settings = settings_from(args)
+
+        def on_stop(status: Status, message: str) -> None:  # user code held the process past its budget
+            print(f"tamp: {status.value}: {message}", file=sys.stderr, flush=True)
+            if args.json:
+                emit_failure(status, message, out=out)
+
+        with hard_deadline(settings.max_time, on_stop), second_interrupt_exits(on_stop):
+            result = solve(problem, settings)
     else:
         if args.render is not None:
             raise TampError("--render needs a TAMP problem (a problem.py with a render function)")
@@ -426,7 +435,7 @@ def setup_logging(verbose: int, quiet: bool) -> None:
     root.propagate = False
 
 
-def emit_failure(status: Status, message: str, location: SourceLocation | None = None) -> None:
+def emit_failure(status: Status, message: str, location: SourceLocation | None = None, out: Any = None) -> None:
     """The one JSON object of a run that ended before a result: the shape of a result, with the
     error's location as data (``file``, ``line``, ``column``) when it has one."""
     from tamp.solution import Solution
@@ -434,7 +443,7 @@ def emit_failure(status: Status, message: str, location: SourceLocation | None =
     document = Solution(status, None, None, {}, message).to_json()
     document["location"] = None if location is None else {
         "file": location.file, "line": location.line, "column": location.column}
-    print(json.dumps(document), flush=True)
+    print(json.dumps(document), file=out or sys.stdout, flush=True)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -201,3 +201,68 @@ def test_unstratified_derived_predicates_are_refused_at_their_rule() -> None:
         parse_domain(text, "d.pddl")
     assert (info.value.location.line, info.value.location.column) == (2, 3)
     parse_domain(text.replace("(:derived (q ?x) (p ?x))", "(:derived (q ?x) (r ?x))"))  # stratified: fine
+
+
+WALK = ROOT / "tests" / "data" / "batch_walk"
+
+
+def test_a_stream_that_swallows_every_signal_cannot_hold_the_budget() -> None:
+    import time
+
+    began = time.perf_counter()
+    r = tamp("solve", str(WALK), "--problem", "hang", "--max-time", "2", "--json")
+    took = time.perf_counter() - began
+    assert r.returncode == 3
+    doc = json.loads(r.stdout)  # exactly one JSON object
+    assert doc["status"] == "timeout" and "hanging() at " in doc["message"] and "problem.py:" in doc["message"]
+    assert "ignores interruptions" in r.stderr and "Traceback" not in r.stderr
+    assert took < 2 * 1.1 + 1 + 1.5  # the budget's 10% + 1 s, and the process's start and load
+
+
+def test_a_second_ctrl_c_ends_a_solve_whose_stream_swallows_the_first() -> None:
+    import signal
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "tamp", "solve", str(WALK), "--problem", "hang", "--json"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(3)  # loaded, and inside the hanging stream
+    proc.send_signal(signal.SIGINT)
+    time.sleep(0.5)
+    assert proc.poll() is None  # the stream swallowed it
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=10)
+    assert proc.returncode == 130
+    doc = json.loads(out)
+    assert doc["status"] == "interrupted" and "hanging() at " in doc["message"]
+
+
+def test_off_the_main_thread_the_budget_still_stops_python_code() -> None:
+    import threading
+    import time
+
+    def busy(x):
+        while True:
+            try:
+                sum(range(100))
+            except Exception:
+                pass
+        yield (x + 1,)
+
+    from tamp import TampProblem
+
+    problem = TampProblem.from_python((WALK / "domain.pddl").read_text(), (WALK / "stream.pddl").read_text(),
+                                      [("Num", 0), ("At", 0)], ("At", 3),
+                                      {"next": busy, "Bad": lambda x: False, "Len": lambda x, y: 1.0})
+    found = []
+
+    def run() -> None:
+        began = time.perf_counter()
+        found.append((solve(problem, max_time=2), time.perf_counter() - began))
+
+    worker = threading.Thread(target=run)
+    worker.start()
+    worker.join(30)
+    assert not worker.is_alive()
+    s, took = found[0]
+    assert s.status.value == "timeout" and took < 2 * 1.1 + 1
+    assert s.stats["streams"]["next"]["errors"] == 1  # the call was stopped, as on the main thread

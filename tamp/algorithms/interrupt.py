@@ -1,6 +1,7 @@
 """Interrupting a running block of code when its time is up (SIGALRM, main thread only)."""
 from __future__ import annotations
 
+import ctypes
 import math
 import signal
 import threading
@@ -23,17 +24,21 @@ class SolveTimeout(BaseException):
 
 @contextmanager
 def time_limit(seconds: float, error: type[BaseException] = StreamTimeout) -> Iterator[None]:
-    """Interrupt the block after ``seconds`` by raising ``error`` (SIGALRM; main thread only).
+    """Interrupt the block after ``seconds`` by raising ``error`` in it.
 
-    Limits nest: an inner limit (one stream call) restores the outer one (the whole solve) when
-    it ends. Python code is interrupted between bytecodes; a C extension that holds the
-    interpreter (one OMPL solve, say) is interrupted when it returns.
+    In the main thread by SIGALRM; in any other thread by an asynchronous exception set on that
+    thread from a timer. Limits nest: an inner limit (one stream call) restores the outer one (the
+    whole solve) when it ends. Python code is interrupted between bytecodes; a C extension that
+    holds the interpreter (one OMPL solve, say) is interrupted when it returns (in the main thread,
+    a blocking call such as ``time.sleep`` is cut short by the signal; in another thread it is not).
     """
     seconds = min(seconds, MAX_TIMER) if math.isfinite(seconds) else seconds  # setitimer overflows beyond
-    usable = (math.isfinite(seconds) and seconds < MAX_TIMER and hasattr(signal, "setitimer")
-              and threading.current_thread() is threading.main_thread())
-    if not usable:
+    if not math.isfinite(seconds) or seconds >= MAX_TIMER:
         yield
+        return
+    if threading.current_thread() is not threading.main_thread() or not hasattr(signal, "setitimer"):
+        with thread_limit(seconds, error):
+            yield
         return
 
     def expire(signum: int, frame: Any) -> None:
@@ -49,3 +54,30 @@ def time_limit(seconds: float, error: type[BaseException] = StreamTimeout) -> It
         signal.signal(signal.SIGALRM, previous)
         if outer > 0:  # give the enclosing limit back what is left of it
             signal.setitimer(signal.ITIMER_REAL, max(outer - (time.perf_counter() - began), 1e-3))
+
+
+@contextmanager
+def thread_limit(seconds: float, error: type[BaseException]) -> Iterator[None]:
+    """``time_limit`` off the main thread: a timer sets ``error`` as the thread's pending
+    asynchronous exception; leaving the block first cancels it (and clears one not yet raised)."""
+    target = ctypes.c_ulong(threading.get_ident())
+    guard = threading.Lock()
+    active, fired = [True], [False]
+
+    def expire() -> None:
+        with guard:
+            if active[0]:
+                fired[0] = True
+                ctypes.pythonapi.PyThreadState_SetAsyncExc(target, ctypes.py_object(error))
+
+    timer = threading.Timer(max(seconds, 1e-3), expire)
+    timer.daemon = True
+    timer.start()
+    try:
+        yield
+    finally:
+        with guard:
+            active[0] = False
+            if fired[0]:  # ours was set but may not be raised yet: clear it (an outer limit's is kept)
+                ctypes.pythonapi.PyThreadState_SetAsyncExc(target, None)
+        timer.cancel()
