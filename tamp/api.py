@@ -83,7 +83,7 @@ def call_hook(problem: TampProblem, name: str, *args: Any) -> Any:
     """Call one of problem.py's hooks; what it raises is the user's fault, reported as such."""
     try:
         return problem.hooks[name](*args)
-    except TampError:
+    except (TampError, KeyboardInterrupt):
         raise
-    except Exception as exc:
+    except BaseException as exc:  # sys.exit() or a BaseException of the user's is its error, not tamp's end
         raise TampError(f"problem.py's {name}() raised {type(exc).__name__}: {exc}") from None

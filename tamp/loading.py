@@ -64,7 +64,9 @@ def run_problem_module(path: Path) -> dict[str, Any]:
     except SyntaxError as exc:
         raise ProblemDefinitionError(f"syntax error: {exc.msg}", SourceLocation(
             str(exc.filename), exc.lineno or 1, exc.offset or 1, exc.text or "")) from None
-    except (Exception, SystemExit) as exc:  # sys.exit() in problem.py is its error too, not the end of tamp
+    except KeyboardInterrupt:
+        raise
+    except BaseException as exc:  # sys.exit() or any BaseException in problem.py is its error, not tamp's end
         frames = [f for f in traceback.extract_tb(exc.__traceback__) if Path(f.filename) == path]
         where = SourceLocation(str(path), frames[-1].lineno or 1, 1, frames[-1].line or "") if frames else None
         head = "" if where else f"{path}: "
@@ -121,7 +123,9 @@ def _load_module(domain_path: Path, problem_path: Path, d: Any, spec: Any, name:
         if callable(entry):  # a function building the problem: heavy setup runs only when chosen
             try:
                 entry = entry()
-            except Exception as exc:
+            except KeyboardInterrupt:
+                raise
+            except BaseException as exc:
                 raise ProblemDefinitionError(f"{source}: building problem '{name}' raised "
                                              f"{type(exc).__name__}: {exc}") from None
         if not isinstance(entry, dict):

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING, Any, Callable
 
+from tamp.algorithms.interrupt import PASS_THROUGH
 from tamp.algorithms.matching import GroundFact
 from tamp.errors import StreamError
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Atom
@@ -43,7 +44,9 @@ def function_value(runtime: "StreamRuntime", inst: "Instance", fn: Callable[...,
     where = inst.describe(runtime.table)
     try:
         value = fn(*args)
-    except Exception as exc:  # a cost cannot fail like a sample: stop with the reason
+    except PASS_THROUGH:
+        raise
+    except BaseException as exc:  # a cost cannot fail like a sample: stop with the reason
         raise StreamError(f"function '{decl.name}' raised {type(exc).__name__}: {exc} on {where}") from exc
     try:
         if isinstance(value, (bool, str)) or getattr(value, "ndim", 0):

@@ -22,6 +22,11 @@ class SolveTimeout(BaseException):
     """Raised wherever a solve is when its whole time budget (plus slack) has run out."""
 
 
+#: what may pass through user code's error handling: the user's Ctrl-C and tamp's own limits;
+#: anything else user code raises (BaseException subclasses included) is user code's failure
+PASS_THROUGH = (KeyboardInterrupt, SolveTimeout, StreamTimeout)
+
+
 @contextmanager
 def time_limit(seconds: float, error: type[BaseException] = StreamTimeout) -> Iterator[None]:
     """Interrupt the block after ``seconds`` by raising ``error`` in it.

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable, Iterator
 
 from tamp.algorithms.calls import ground_atoms, invoke
-from tamp.algorithms.interrupt import StreamTimeout, time_limit
+from tamp.algorithms.interrupt import PASS_THROUGH, StreamTimeout, time_limit
 from tamp.algorithms.matching import FactIndex, GroundFact, bindings
 from tamp.algorithms.timing import Timers
 from tamp.grounding.incremental import IncrementalGrounder
@@ -229,7 +229,9 @@ class StreamRuntime:
             inst.exhausted = True  # a generator stopped mid-call cannot be resumed
             return self._failed(inst, f"stream '{inst.decl.name}' did not return within {limit:.3g}s on inputs "
                                 f"{inst.describe(self.table)}", "stopped; treated as a failed sample", None)
-        except (Exception, GeneratorExit, SystemExit) as exc:  # the user's code failed: a failed sample unless strict
+        except PASS_THROUGH:
+            raise
+        except BaseException as exc:  # the user's code failed, whatever it raised: a failed sample unless strict
             inst.exhausted = True
             return self._failed(inst, f"stream '{inst.decl.name}' raised {type(exc).__name__}: {exc} on inputs "
                                 f"{inst.describe(self.table)}", "treated as a failed sample", exc)
