@@ -277,9 +277,10 @@ def unused_name(name: str) -> Path:
 
 
 def guard_outputs(args: argparse.Namespace, roles: dict[str, Path]) -> None:
-    """Never write over an input file (by path, or by another name of the same file, a hard
-    link say). Output paths are made absolute now, so that a problem.py that changes the working
-    directory cannot turn a relative --output into the path of an input."""
+    """Never write over an input file (by path, or by another name of the same file: a hard link
+    on the same device), into a directory, or where the user may not write. Output paths are made
+    absolute now, so that a problem.py that changes the working directory cannot turn a relative
+    --output into the path of an input; the check runs again after problem.py has run."""
     inputs = [p.resolve() for p in roles.values()]
     for attr in ("output", "render"):
         out = getattr(args, attr)
@@ -287,8 +288,27 @@ def guard_outputs(args: argparse.Namespace, roles: dict[str, Path]) -> None:
             continue
         out = out.resolve()
         setattr(args, attr, out)
-        if out in inputs or (out.exists() and any(i.exists() and os.path.samefile(out, i) for i in inputs)):
-            raise TampError(f"refusing to write {out}: it is one of the input files")
+        check_output_path(out, inputs, "--" + attr)
+
+
+def check_output_path(out: Path, inputs: list[Path], option: str) -> None:
+    """Raise TampError if writing ``out`` would hurt an input, or cannot succeed."""
+    def same(a: Path, b: Path) -> bool:
+        try:
+            sa, sb = a.stat(), b.stat()
+        except OSError:
+            return False
+        return (sa.st_dev, sa.st_ino) == (sb.st_dev, sb.st_ino)
+
+    if out in inputs or (out.exists() and any(same(out, i) for i in inputs)):
+        raise TampError(f"refusing to write {out}: it is one of the input files")
+    if out.is_dir():
+        raise TampError(f"{option} {out} is a directory", expected="a file path")
+    parent = out.parent
+    if not parent.is_dir():
+        raise TampError(f"{option} {out}: the folder {parent} does not exist")
+    if (out.exists() and not os.access(out, os.W_OK)) or (not out.exists() and not os.access(parent, os.W_OK)):
+        raise TampError(f"{option} {out}: not writable here", expected="a path you may write")
 
 
 def cmd_solve(args: argparse.Namespace) -> int:
@@ -311,6 +331,7 @@ def solve_command(args: argparse.Namespace, out: Any) -> int:
 
         problem = load(domain=roles["domain"], stream=roles.get("stream"), problem=roles["python"],
                        name=args.problem, seed=args.seed, strict_pddl=args.strict_pddl)
+        guard_outputs(args, roles)  # again: problem.py may have made a link to an input meanwhile
         if args.render is not None and "render" not in problem.hooks:  # say so before solving, not after
             raise TampError(f"--render: problem '{problem.name}' has no render(plan, path) function in its problem.py")
         for warning in problem.warnings:

@@ -25,6 +25,7 @@ def tamp(*args: str, cwd=None) -> subprocess.CompletedProcess:
 
 
 def copy_blocks2d(tmp_path: Path, replace: tuple[str, str] | None = None, extra: str = "") -> Path:
+    tmp_path.mkdir(parents=True, exist_ok=True)
     for name in ("domain.pddl", "stream.pddl"):
         (tmp_path / name).write_text((BLOCKS2D / name).read_text())
     text = (BLOCKS2D / "problem.py").read_text()
@@ -266,3 +267,28 @@ def test_off_the_main_thread_the_budget_still_stops_python_code() -> None:
     s, took = found[0]
     assert s.status.value == "timeout" and took < 2 * 1.1 + 1
     assert s.stats["streams"]["next"]["errors"] == 1  # the call was stopped, as on the main thread
+
+
+def test_outputs_are_checked_before_solving(tmp_path) -> None:
+    folder = copy_blocks2d(tmp_path / "d")
+    (tmp_path / "adir").mkdir()
+    r = tamp("solve", str(folder), "--problem", "one", "--output", str(tmp_path / "adir"), "--json")
+    assert r.returncode == 2 and "is a directory" in r.stderr and json.loads(r.stdout)["status"] == "error"
+    r = tamp("solve", str(folder), "--problem", "one", "--output", str(tmp_path / "nowhere" / "x.json"))
+    assert r.returncode == 2 and "does not exist" in r.stderr
+    locked = tmp_path / "locked.json"
+    locked.write_text("mine")
+    locked.chmod(0o444)
+    if not os.access(locked, os.W_OK):  # root may write anyway
+        r = tamp("solve", str(folder), "--problem", "one", "--output", str(locked))
+        assert r.returncode == 2 and "not writable" in r.stderr and locked.read_text() == "mine"
+
+
+def test_a_link_problem_py_makes_to_an_input_is_caught_after_it_ran(tmp_path) -> None:
+    target = tmp_path / "out.json"
+    folder = copy_blocks2d(tmp_path / "d", extra=f"\nimport os\nos.link(os.path.join(os.path.dirname(__file__), "
+                                                   f"'domain.pddl'), {str(target)!r})\n")
+    before = (folder / "domain.pddl").read_text()
+    r = tamp("solve", str(folder), "--problem", "one", "--output", str(target))
+    assert r.returncode == 2 and "one of the input files" in r.stderr
+    assert (folder / "domain.pddl").read_text() == before
