@@ -18,7 +18,7 @@ from tamp.streams.collision import Attachment, CollisionChecker, interpolate
 from tamp.streams.geometry import Pose
 from tamp.streams.grasps import Grasp
 from tamp.streams.motion import Trajectory
-from tamp.streams.robot import Conf, Panda
+from tamp.streams.robot import Conf, JointLimits, Panda
 from tamp.streams.world import World
 
 JOINT_TOLERANCE = 1e-6
@@ -134,8 +134,10 @@ def execute(robot: Panda, commands: Sequence[Command], step: float = 0.01) -> It
 
 
 def replay(world: World, robot_name: str, start: Conf, commands: Sequence[Command],
-           goal: Callable[[World], bool] = lambda w: True, step: float = 0.01) -> ReplayReport:
-    """Execute ``commands`` in a fresh copy of ``world`` and check every step for collisions.
+           goal: Callable[[World], bool] = lambda w: True, step: float = 0.01,
+           limits: JointLimits | None = None) -> ReplayReport:
+    """Execute ``commands`` in a fresh copy of ``world`` and check every step for collisions and
+    joint limits (``limits``, default Franka's datasheet limits).
 
     The arm and the held object are checked against every other body (fixed
     and movable, at their current poses) and against the arm itself; ``goal``
@@ -143,7 +145,7 @@ def replay(world: World, robot_name: str, start: Conf, commands: Sequence[Comman
     """
     fresh = world.clone()
     try:
-        robot = Panda.attach(fresh, robot_name)
+        robot = Panda.attach(fresh, robot_name, limits)
         robot.set_conf(start)
         checker = CollisionChecker(robot)
         checker.mount = {fresh.uid(n) for n in fresh.fixed() if n != robot_name}
@@ -152,6 +154,9 @@ def replay(world: World, robot_name: str, start: Conf, commands: Sequence[Comman
         try:
             for s in execute(robot, commands, step):
                 count += 1
+                outside = robot.limits.violations(s.conf.values)
+                if outside:
+                    problems.append(f"command {s.index}: joint limits: {', '.join(outside)}")
                 obstacles = checker.ids(n for n in fresh.bodies
                                         if n != robot_name and (s.held is None or n != s.held.body))
                 if checker.colliding(s.conf, obstacles, s.held):

@@ -13,7 +13,7 @@ import numpy as np
 import pinocchio as pin
 
 from tamp.streams.geometry import Pose
-from tamp.streams.robot import FINGER_OPEN, Conf
+from tamp.streams.robot import FINGER_OPEN, Conf, JointLimits
 
 TOOL_FRAME = "panda_grasptarget"
 
@@ -22,7 +22,10 @@ class PandaIK:
     """IK for a Panda whose base sits at ``base`` in the world."""
 
     def __init__(self, urdf: str, base: Pose = Pose(), *, rng: np.random.Generator | None = None,
-                 damping: float = 1e-3, tolerance: float = 1e-4, iterations: int = 60) -> None:
+                 damping: float = 1e-3, tolerance: float = 1e-4, iterations: int = 60,
+                 limits: JointLimits | None = None) -> None:
+        """``limits`` bound the solutions (default: the URDF's ``<limit>`` bounds as Pinocchio
+        reads them; a :class:`~tamp.streams.robot.Panda` passes its own)."""
         full = pin.buildModelFromUrdf(urdf)
         q_ref = pin.neutral(full)
         locked = []
@@ -33,8 +36,8 @@ class PandaIK:
         self.model = pin.buildReducedModel(full, locked, q_ref)
         self.data = self.model.createData()
         self.frame = self.model.getFrameId(TOOL_FRAME)
-        self.lower = self.model.lowerPositionLimit.copy()
-        self.upper = self.model.upperPositionLimit.copy()
+        self.lower = np.array(limits.lower) if limits else self.model.lowerPositionLimit.copy()
+        self.upper = np.array(limits.upper) if limits else self.model.upperPositionLimit.copy()
         self.base_inverse = base.inverse()
         self.rng = rng if rng is not None else np.random.default_rng(0)
         self.damping = damping

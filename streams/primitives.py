@@ -46,7 +46,7 @@ class PickPlaceStreams:
         self.world = world
         self.robot = robot
         self.rng = np.random.default_rng(seed)
-        self.ik = PandaIK(robot.urdf, robot.base, rng=np.random.default_rng(seed + 1))
+        self.ik = PandaIK(robot.urdf, robot.base, rng=np.random.default_rng(seed + 1), limits=robot.limits)
         self.checker = CollisionChecker(robot)
         self.checker.mount = {world.uid(n) for n in world.fixed() if n != robot.name}
         self.motion = MotionPlanner(self.checker, planner=motion_planner, time_limit=motion_time,

@@ -6,7 +6,9 @@ the hand and the fingers open along its y axis.
 """
 from __future__ import annotations
 
+import xml.etree.ElementTree as ET
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pybullet as p
@@ -22,6 +24,48 @@ TOOL_LINK = 11
 HAND_LINKS = (7, 8, 9, 10, 11)  # link8, hand, fingers, grasp target: rigid with the held object
 MAX_OPENING = 2 * FINGER_OPEN
 HOME = (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785)
+
+
+#: Franka's datasheet joint acceleration limits (rad/s^2); the URDF carries none
+PANDA_ACCELERATION = (15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0)
+ARM_JOINT_NAMES = tuple(f"panda_joint{i}" for i in range(1, 8))
+
+
+@dataclass(frozen=True)
+class JointLimits:
+    """Position (rad), velocity (rad/s) and acceleration (rad/s^2) limits of the seven arm joints."""
+
+    lower: tuple[float, ...]
+    upper: tuple[float, ...]
+    velocity: tuple[float, ...]
+    acceleration: tuple[float, ...] = PANDA_ACCELERATION
+
+    @staticmethod
+    def from_urdf(urdf: str | Path, soft: bool = True, joints: tuple[str, ...] = ARM_JOINT_NAMES) -> "JointLimits":
+        """The limits a URDF gives ``joints``: with ``soft`` (the default) the ``safety_controller``
+        soft limits, which for the Panda are Franka's datasheet limits (q2 within +-1.7628, say);
+        else the wider ``<limit>`` bounds. Velocities from ``<limit velocity=...>``."""
+        root = ET.parse(str(urdf)).getroot()
+        by_name = {j.get("name"): j for j in root.iter("joint")}
+        lower, upper, velocity = [], [], []
+        for name in joints:
+            joint = by_name[name]
+            limit = joint.find("limit")
+            safety = joint.find("safety_controller")
+            if soft and safety is not None and safety.get("soft_lower_limit") is not None:
+                lo, hi = float(safety.get("soft_lower_limit")), float(safety.get("soft_upper_limit"))
+            else:
+                lo, hi = float(limit.get("lower")), float(limit.get("upper"))
+            lower.append(lo)
+            upper.append(hi)
+            velocity.append(float(limit.get("velocity", "inf")))
+        return JointLimits(tuple(lower), tuple(upper), tuple(velocity))
+
+    def violations(self, values, tolerance: float = 1e-6) -> list[str]:
+        """One line per joint of ``values`` outside its position limits."""
+        return [f"q{i + 1} = {v:.4f} outside [{lo:.4f}, {hi:.4f}]"
+                for i, (v, lo, hi) in enumerate(zip(values, self.lower, self.upper))
+                if v < lo - tolerance or v > hi + tolerance]
 
 
 @dataclass(frozen=True)
@@ -48,31 +92,36 @@ class Conf:
 
 
 class Panda:
-    """A Panda loaded into ``world`` at ``base`` with self-collision enabled and the fingers open."""
+    """A Panda loaded into ``world`` at ``base`` with self-collision enabled and the fingers open.
 
-    def __init__(self, world: World, name: str = "panda", base: Pose = Pose()) -> None:
+    ``limits`` (default: Franka's datasheet limits, the URDF's soft limits) bound every
+    configuration the streams sample, solve for or plan through, and the replay checks them."""
+
+    def __init__(self, world: World, name: str = "panda", base: Pose = Pose(),
+                 limits: JointLimits | None = None) -> None:
         self.world = world
         self.name = name
         self.base = base
         self.urdf = data_path(PANDA_URDF)
         self.uid = world.load_urdf(name, PANDA_URDF, base, fixed=True, self_collision=True)
-        self._setup()
+        self._setup(limits)
 
     @classmethod
-    def attach(cls, world: World, name: str = "panda") -> "Panda":
+    def attach(cls, world: World, name: str = "panda", limits: JointLimits | None = None) -> "Panda":
         """Wrap a Panda the world already holds (e.g. in a :meth:`World.clone`)."""
         robot = cls.__new__(cls)
         robot.world, robot.name, robot.urdf = world, name, data_path(PANDA_URDF)
         robot.uid = world.uid(name)
         robot.base = world.pose(name)
-        robot._setup()
+        robot._setup(limits)
         return robot
 
-    def _setup(self) -> None:
+    def _setup(self, limits: JointLimits | None) -> None:
         world = self.world
         client = world.client
-        self.lower = np.array([p.getJointInfo(self.uid, j, physicsClientId=client)[8] for j in ARM_JOINTS])
-        self.upper = np.array([p.getJointInfo(self.uid, j, physicsClientId=client)[9] for j in ARM_JOINTS])
+        self.limits = limits or JointLimits.from_urdf(self.urdf)
+        self.lower = np.array(self.limits.lower)
+        self.upper = np.array(self.limits.upper)
         for j in FINGER_JOINTS:
             p.resetJointState(self.uid, j, FINGER_OPEN, physicsClientId=client)
         self.parents = {j: p.getJointInfo(self.uid, j, physicsClientId=client)[16]
@@ -96,6 +145,6 @@ class Panda:
         return Pose.of(state[4], state[5])
 
     def within_limits(self, conf: Conf) -> bool:
-        """True when every joint of ``conf`` is inside its URDF limits."""
+        """True when every joint of ``conf`` is inside the arm's limits (:attr:`limits`)."""
         q = conf.array()
         return bool(np.all(q >= self.lower - 1e-9) and np.all(q <= self.upper + 1e-9))

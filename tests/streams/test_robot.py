@@ -69,7 +69,7 @@ def test_pinocchio_forward_kinematics_matches_pybullet(scene) -> None:
 
 def test_ik_reaches_reachable_targets_within_limits(scene) -> None:
     _, robot = scene
-    ik = PandaIK(robot.urdf, robot.base, rng=np.random.default_rng(0))
+    ik = PandaIK(robot.urdf, robot.base, rng=np.random.default_rng(0), limits=robot.limits)
     rng = np.random.default_rng(1)
     solved = 0
     for _ in range(40):
@@ -229,3 +229,19 @@ def test_unknown_planner_is_a_clear_error(scene) -> None:
     _, robot = scene
     with pytest.raises(TampError, match="unknown motion planner 'astar'"):
         MotionPlanner(CollisionChecker(robot), planner="astar")
+
+
+def test_default_limits_are_the_datasheet_soft_limits(scene) -> None:
+    from tamp.streams.robot import JointLimits
+
+    _, robot = scene
+    limits = robot.limits
+    assert limits.lower[1] == -1.7628 and limits.upper[1] == 1.7628  # not the URDF's 1.8326
+    assert limits.lower[3] == -3.0718 and limits.upper[3] == -0.0698
+    assert limits.lower[5] == -0.0175 and limits.upper[5] == 3.7525
+    assert limits.velocity == (2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61)
+    hard = JointLimits.from_urdf(robot.urdf, soft=False)
+    assert hard.upper[1] == 1.8326
+    assert limits.violations((0, 1.8, 0, -2, 0, 1, 0)) == ["q2 = 1.8000 outside [-1.7628, 1.7628]"]
+    assert robot.within_limits(Conf.of((0, 1.76, 0, -2, 0, 1, 0)))
+    assert not robot.within_limits(Conf.of((0, 1.8, 0, -2, 0, 1, 0)))
