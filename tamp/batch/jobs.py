@@ -2,17 +2,17 @@
 
 :func:`run_isolated` starts the worker, waits for its record and kills it past ``kill_after``
 seconds: a crash or a hang costs that run only, and is reported as such (status ``crashed`` or
-``killed``). Each run is a new process (forkserver children, or spawned ones), so nothing one
-run leaves behind (OMPL's process-wide generator, a stream's globals) reaches the next: the plan
-depends only on (problem, seed, options).
+``killed``). Each run is a fresh Python process (``python -m tamp.batch.jobs``, the job as JSON
+on its stdin), so nothing one run leaves behind (OMPL's process-wide generator, a stream's
+globals) reaches the next, and the caller's own script is never re-imported: the plan depends
+only on (problem, seed, options). The price is the interpreter's start and imports, about 0.7 s
+a run on this machine.
 """
 from __future__ import annotations
 
 import contextlib
 import io
 import logging
-import multiprocessing
-from multiprocessing.connection import wait
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -88,23 +88,30 @@ def solve_job(files: Files, job: Job, settings: Settings) -> dict[str, Any]:
     return record
 
 
-def _worker(conn: Any, files: Files, job: Job, settings: Settings, log_level: int) -> None:
-    logging.basicConfig(level=log_level, format="tamp batch worker: %(message)s")
-    logging.getLogger("tamp").setLevel(log_level)
+def worker_main() -> None:
+    """The worker process (``python -m tamp.batch.jobs``): a job as JSON on stdin, its record as
+    one JSON line on stdout (what user code prints is kept in the record, not mixed in)."""
+    import json
+    import sys
+
+    request = json.loads(sys.stdin.read())
+    logging.basicConfig(level=request["log_level"], format="tamp batch worker: %(message)s")
+    logging.getLogger("tamp").setLevel(request["log_level"])
+    files, job = Files(**request["files"]), Job(**request["job"])
+    settings = Settings(**request["settings"])
     try:
         record = solve_job(files, job, settings)
     except BaseException as exc:  # a bug of ours, or user code raising past every guard
-        record = {"problem": job.problem, "seed": job.seed, "status": "error", "plan": None, "cost": None,
-                  "stats": {}, "message": f"the run raised {type(exc).__name__}: {exc}", "certificate": [],
-                  "scene": None, "options": options_of(settings), "time": None}
-    conn.send(record)
-    conn.close()
+        record = failure(job, settings, "error", f"the run raised {type(exc).__name__}: {exc}", None)
+    sys.__stdout__.write(json.dumps(record) + "\n")
+    sys.__stdout__.flush()
 
 
-def context() -> Any:
-    """forkserver where the platform has it (a fresh, cheap child per run), else spawn."""
-    methods = multiprocessing.get_all_start_methods()
-    return multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+def failure(job: Job, settings: Settings, status: str, message: str, seconds: float | None) -> dict[str, Any]:
+    """The record of a run that gave no result of its own."""
+    return {"problem": job.problem, "seed": job.seed, "status": status, "plan": None, "cost": None, "stats": {},
+            "message": message, "certificate": [], "scene": None, "options": options_of(settings),
+            "time": None if seconds is None else round(seconds, 6)}
 
 
 def kill_after_default(settings: Settings) -> float:
@@ -114,46 +121,35 @@ def kill_after_default(settings: Settings) -> float:
 
 def run_isolated(files: Files, job: Job, settings: Settings, kill_after: float | None = None,
                  log_level: int = logging.ERROR) -> dict[str, Any]:
-    """Run one job in its own process; its record, or a ``crashed``/``killed`` record."""
+    """Run one job in a fresh Python process; its record, or a ``crashed``/``killed`` record
+    (with the end of what the worker wrote on stderr)."""
+    import json
+    import subprocess
+    import sys
+    import tempfile
+
     limit = kill_after if kill_after is not None else kill_after_default(settings)
-    ctx = context()
-    receive, send = ctx.Pipe(duplex=False)
-    process = ctx.Process(target=_worker, args=(send, files, job, settings, log_level), daemon=True)
+    request = json.dumps({"files": asdict(files), "job": asdict(job), "settings": asdict(settings),
+                          "log_level": log_level})
     began = time.perf_counter()
-    process.start()
-    send.close()
-    record = None
-    deadline = began + limit
-    timed_out = False
-    try:
-        while record is None:
-            left = deadline - time.perf_counter()
-            if left <= 0:
-                timed_out = True
-                break
-            ready = wait([receive, process.sentinel], timeout=None if left == float("inf") else left)
-            if receive in ready or receive.poll():
-                record = receive.recv()
-            elif process.sentinel in ready:  # the worker exited without an answer
-                break
-    except EOFError:  # the worker died before it could answer
-        record = None
-    finally:
-        receive.close()
-    elapsed = time.perf_counter() - began
-    if record is not None:
-        process.join()
-        return record
-    if timed_out:
-        process.kill()
-        process.join()
-        status, message = KILLED, f"the worker ran past {limit:.4g}s and was killed"
-    else:
-        process.join()
-        status, message = CRASHED, f"the worker process died (exit code {process.exitcode})"
-    return {"problem": job.problem, "seed": job.seed, "status": status, "plan": None, "cost": None, "stats": {},
-            "message": message, "certificate": [], "scene": None, "options": options_of(settings),
-            "time": round(elapsed, 6)}
+    with tempfile.TemporaryFile("w+") as errors:
+        proc = subprocess.Popen([sys.executable, "-m", "tamp.batch.jobs"], stdin=subprocess.PIPE,
+                                stdout=subprocess.PIPE, stderr=errors, text=True)
+        try:
+            out, _ = proc.communicate(request, timeout=None if limit == float("inf") else limit)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.communicate()
+            return failure(job, settings, KILLED, f"the worker ran past {limit:.4g}s and was killed",
+                           time.perf_counter() - began)
+        errors.seek(0)
+        tail = errors.read()[-500:].strip()
+    lines = [line for line in out.splitlines() if line.startswith("{")]
+    if proc.returncode == 0 and lines:
+        return json.loads(lines[-1])
+    said = f"; it said: {tail}" if tail else ""
+    return failure(job, settings, CRASHED, f"the worker process died (exit code {proc.returncode}){said}",
+                   time.perf_counter() - began)
 
 
 def job_files(folder: Path, domain: Path | None = None, stream: Path | None = None) -> Files:
@@ -163,3 +159,7 @@ def job_files(folder: Path, domain: Path | None = None, stream: Path | None = No
     source = Source.of(folder, domain, stream)
     return Files(str(source.domain.resolve()), str(source.stream.resolve()) if source.stream else None,
                  str(source.problem.resolve()))
+
+
+if __name__ == "__main__":
+    worker_main()

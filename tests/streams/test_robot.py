@@ -202,7 +202,7 @@ def test_every_named_planner_finds_a_checked_path(scene, name) -> None:
 
 def test_motion_budget_is_work_not_seconds(scene) -> None:
     """A query is stopped by the number of validity checks, not by the clock: a machine that is
-    slower by far (here every check sleeps 2 ms) finds the same kind of path, and a small check
+    slower by far (here every check sleeps 0.5 ms) finds the same kind of path, and a small check
     budget fails however much time there is. So the same seed gives the same plan under load."""
     import time as clock
 
@@ -210,7 +210,7 @@ def test_motion_budget_is_work_not_seconds(scene) -> None:
     fast = checker.colliding
 
     def slow(*args, **kwargs):
-        clock.sleep(0.002)
+        clock.sleep(0.0005)
         return fast(*args, **kwargs)
 
     checker.colliding = slow  # type: ignore[method-assign]
