@@ -164,14 +164,48 @@ class World:
         return [n for n, b in self.bodies.items() if not b.movable]
 
     def pose(self, name: str) -> Pose:
-        """The base pose of a named body."""
-        pos, quat = p.getBasePositionAndOrientation(self.uid(name), physicsClientId=self.client)
-        return Pose.of(pos, quat)
+        """The pose of a named body's base link frame (for a URDF, the frame it was loaded at; PyBullet
+        itself reports the base's centre of mass, which for the Panda sits 5 cm above its base)."""
+        uid = self.uid(name)
+        pos, quat = p.getBasePositionAndOrientation(uid, physicsClientId=self.client)
+        return Pose.of(pos, quat) * self._inertial(uid).inverse()
 
     def set_pose(self, name: str, pose: Pose) -> None:
-        """Teleport a named body (no physics)."""
-        p.resetBasePositionAndOrientation(self.uid(name), pose.position, pose.quaternion,
-                                          physicsClientId=self.client)
+        """Teleport a named body's base link frame to ``pose`` (no physics)."""
+        uid = self.uid(name)
+        inertial = pose * self._inertial(uid)
+        p.resetBasePositionAndOrientation(uid, inertial.position, inertial.quaternion, physicsClientId=self.client)
+
+    def _inertial(self, uid: int) -> Pose:
+        """The base's centre-of-mass frame in its link frame (identity for boxes and cylinders)."""
+        info = p.getDynamicsInfo(uid, -1, physicsClientId=self.client)
+        return Pose.of(info[3], info[4])
+
+    def describe(self) -> dict:
+        """The scene as data, for any other tool to rebuild it: every body (a box with its size, a
+        cylinder with radius and height, or a URDF with its file), where it is now, whether it is
+        movable, its colour; every region (its surface, bounds and height); robots' joint positions."""
+        bodies = []
+        for method, args, kwargs in self._recipe:
+            if method == "add_region":
+                continue
+            name = args[0]
+            entry: dict = {"name": name, "pose": self.pose(name).to_json(), "movable": self.bodies[name].movable}
+            if method == "add_box":
+                entry.update(kind="box", size=list(args[1]), color=list(kwargs["color"]))
+            elif method == "add_cylinder":
+                entry.update(kind="cylinder", radius=args[1], height=args[2], color=list(kwargs["color"]))
+            else:
+                path = args[1]  # as given: absolute, or relative to pybullet_data
+                entry.update(kind="urdf", path=path, pybullet_data=not os.path.isabs(path))
+                count = p.getNumJoints(self.uid(name), physicsClientId=self.client)
+                if count:
+                    entry["joints"] = [s[0] for s in p.getJointStates(self.uid(name), range(count),
+                                                                       physicsClientId=self.client)]
+            bodies.append(entry)
+        regions = [{"name": r.name, "surface": r.surface, "lower": list(r.lower), "upper": list(r.upper),
+                    "height": r.z} for r in self.regions.values()]
+        return {"bodies": bodies, "regions": regions}
 
     def size(self, name: str) -> tuple[float, float, float]:
         """Full extents of a box or cylinder body."""

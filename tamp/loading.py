@@ -143,7 +143,7 @@ def _load_module(domain_path: Path, problem_path: Path, d: Any, spec: Any, name:
     return replace(problem, hooks=hooks) if hooks else problem
 
 
-HOOKS = ("check", "render", "statistics")
+HOOKS = ("check", "render", "statistics", "scene")
 
 
 def list_problems(problem: str | Path) -> list[tuple[str, str]]:

@@ -47,6 +47,8 @@ def test_a_crash_and_a_hang_lose_only_their_own_runs(tmp_path) -> None:
         assert "ran past 4s and was killed" in by_key[("hang", seed)]["message"]
         assert by_key[("ok", seed)]["status"] == "solved" and by_key[("far", seed)]["status"] == "solved"
     assert report.counts == {"crashed": 2, "killed": 2, "solved": 4}
+    assert by_key[("ok", 1)]["scene"] == {"line": [0, 10], "bad": [4, 9]}  # problem.py's scene() hook
+    assert by_key[("far", 1)]["scene"] is None
 
 
 def test_resume_makes_only_the_missing_runs(tmp_path) -> None:

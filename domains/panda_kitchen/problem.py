@@ -107,8 +107,18 @@ def build(problem: str) -> dict:
             robot.set_conf(START)
             return str(render_plan(robot, commands(plan), path))
 
+    def scene() -> dict:
+        """The initial scene as data (bodies, regions, the robot's base and start), for replay elsewhere."""
+        with world.saved():
+            robot.set_conf(START)
+            return {**world.describe(), "robot": {"name": robot.name, "base": robot.base.to_json(),
+                                                 "start": START.to_json(), "limits": {
+                                                     "lower": robot.limits.lower, "upper": robot.limits.upper,
+                                                     "velocity": robot.limits.velocity,
+                                                     "acceleration": robot.limits.acceleration}}}
+
     return {"init": facts, "goal": goal, "streams": streams, "objects": objects, "check": check,
-            "render": render, "statistics": s.statistics, "world": world}
+            "render": render, "statistics": s.statistics, "scene": scene, "world": world}
 
 
 problems = {"kitchen": lambda: build("kitchen"), "sort": lambda: build("sort")}

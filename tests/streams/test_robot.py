@@ -245,3 +245,24 @@ def test_default_limits_are_the_datasheet_soft_limits(scene) -> None:
     assert limits.violations((0, 1.8, 0, -2, 0, 1, 0)) == ["q2 = 1.8000 outside [-1.7628, 1.7628]"]
     assert robot.within_limits(Conf.of((0, 1.76, 0, -2, 0, 1, 0)))
     assert not robot.within_limits(Conf.of((0, 1.8, 0, -2, 0, 1, 0)))
+
+
+def test_world_pose_is_the_base_link_frame_and_the_scene_is_data(scene) -> None:
+    from tamp.streams.geometry import Pose
+
+    world, robot = scene
+    assert np.allclose(world.pose(robot.name).position, robot.base.position, atol=1e-9)  # not the COM 5 cm up
+    attached = Panda.attach(world, robot.name)
+    assert np.allclose(attached.base.position, robot.base.position, atol=1e-9)
+    world.set_pose(robot.name, Pose((0.1, 0.0, 0.0)))
+    assert np.allclose(world.pose(robot.name).position, (0.1, 0.0, 0.0), atol=1e-9)
+    world.set_pose(robot.name, robot.base)
+    described = world.describe()
+    kinds = {b["name"]: b["kind"] for b in described["bodies"]}
+    assert kinds[robot.name] == "urdf"
+    panda = next(b for b in described["bodies"] if b["name"] == robot.name)
+    assert panda["path"] == "franka_panda/panda.urdf" and panda["pybullet_data"] and len(panda["joints"]) >= 7
+    for body in described["bodies"]:
+        assert len(body["pose"]["position"]) == 3
+        if body["kind"] == "box":
+            assert len(body["size"]) == 3

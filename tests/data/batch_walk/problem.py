@@ -32,7 +32,7 @@ def make(sampler, goal):
 
 def ok():
     """Reach 10 by random steps of 1 to 3."""
-    return make(steps, 10)
+    return {**make(steps, 10), "scene": lambda: {"line": [0, 10], "bad": [4, 9]}}
 
 
 def far():
