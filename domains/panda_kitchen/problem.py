@@ -34,6 +34,17 @@ def counter() -> tuple[World, Panda]:
     return world, robot
 
 
+def describe_scene(world: World, robot: Panda) -> dict:
+    """The initial scene as data (bodies, regions, the robot's base, start and limits), for replay elsewhere."""
+    limits = robot.limits
+    with world.saved():
+        robot.set_conf(START)
+        return {**world.describe(), "robot": {
+            "name": robot.name, "base": robot.base.to_json(), "start": START.to_json(),
+            "limits": {"lower": limits.lower, "upper": limits.upper, "velocity": limits.velocity,
+                       "acceleration": limits.acceleration}}}
+
+
 def build(problem: str) -> dict:
     """The world, the streams and the facts of one problem."""
     world, robot = counter()
@@ -107,18 +118,8 @@ def build(problem: str) -> dict:
             robot.set_conf(START)
             return str(render_plan(robot, commands(plan), path))
 
-    def scene() -> dict:
-        """The initial scene as data (bodies, regions, the robot's base and start), for replay elsewhere."""
-        with world.saved():
-            robot.set_conf(START)
-            return {**world.describe(), "robot": {"name": robot.name, "base": robot.base.to_json(),
-                                                 "start": START.to_json(), "limits": {
-                                                     "lower": robot.limits.lower, "upper": robot.limits.upper,
-                                                     "velocity": robot.limits.velocity,
-                                                     "acceleration": robot.limits.acceleration}}}
-
     return {"init": facts, "goal": goal, "streams": streams, "objects": objects, "check": check,
-            "render": render, "statistics": s.statistics, "scene": scene, "world": world}
+            "render": render, "statistics": s.statistics, "scene": lambda: describe_scene(world, robot), "world": world}
 
 
 problems = {"kitchen": lambda: build("kitchen"), "sort": lambda: build("sort")}
