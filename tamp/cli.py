@@ -254,11 +254,12 @@ def format_number(x: float | None) -> str:
     return str(int(x)) if float(x).is_integer() else f"{x:g}"
 
 
-def emit(result: Any, as_json: bool, out: Any = None) -> None:
-    """The result on ``out`` (stdout): one JSON object, or the plan and its cost."""
+def emit(result: Any, as_json: bool, out: Any = None, extra: dict[str, Any] | None = None) -> None:
+    """The result on ``out`` (stdout): one JSON object (with ``extra``, e.g. the scene), or the
+    plan and its cost."""
     out = out if out is not None else sys.stdout
     if as_json:
-        print(json.dumps(result.to_json()), file=out, flush=True)
+        print(json.dumps({**result.to_json(), **(extra or {})}), file=out, flush=True)
         return
     if result.plan is not None:
         for step in result.plan:
@@ -325,6 +326,7 @@ def solve_command(args: argparse.Namespace, out: Any) -> int:
     guard_outputs(args, roles)
     log = logging.getLogger("tamp")
     problem = None
+    extra: dict[str, Any] = {}
     if "python" in roles:
         from tamp.api import solve
         from tamp.loading import load
@@ -332,6 +334,11 @@ def solve_command(args: argparse.Namespace, out: Any) -> int:
         problem = load(domain=roles["domain"], stream=roles.get("stream"), problem=roles["python"],
                        name=args.problem, seed=args.seed, strict_pddl=args.strict_pddl)
         guard_outputs(args, roles)  # again: problem.py may have made a link to an input meanwhile
+        if "scene" in problem.hooks:  # the initial scene as data, before solving (a failing hook fails first)
+            from tamp.api import call_hook
+            from tamp.solution import to_jsonable
+
+            extra["scene"] = to_jsonable(call_hook(problem, "scene"))
         if args.render is not None and "render" not in problem.hooks:  # say so before solving, not after
             raise TampError(f"--render: problem '{problem.name}' has no render(plan, path) function in its problem.py")
         for warning in problem.warnings:
@@ -360,9 +367,9 @@ def solve_command(args: argparse.Namespace, out: Any) -> int:
                              message="the plan failed the domain's replay check: " + "; ".join(found[:5]))
         else:
             log.info("replay check: the plan is collision-free and reaches the goal")
-    emit(result, args.json, out)
+    emit(result, args.json, out, extra)
     try:  # after the result is out: a failure here is said on stderr, never as a second JSON object
-        write_outputs(args, result, problem, default, log)
+        write_outputs(args, result, problem, default, log, extra)
     except (TampError, OSError) as err:
         text = err.format() if isinstance(err, TampError) else f"cannot write: {err}"
         print(f"tamp: {text}", file=sys.stderr)
@@ -400,10 +407,11 @@ def time_summary(stats: dict[str, Any], most: int = 3) -> str:
     return "time " + ", ".join(parts) + (f"; slowest streams: {top}" if top else "")
 
 
-def write_outputs(args: argparse.Namespace, result: Any, problem: Any, default: bool, log: logging.Logger) -> None:
+def write_outputs(args: argparse.Namespace, result: Any, problem: Any, default: bool, log: logging.Logger,
+                  extra: dict[str, Any] | None = None) -> None:
     """--output (the JSON document) and --render (or the default problem's GIF)."""
     if args.output is not None:
-        args.output.write_text(json.dumps(result.to_json(), indent=1) + "\n")
+        args.output.write_text(json.dumps({**result.to_json(), **(extra or {})}, indent=1) + "\n")
         log.info("wrote %s", args.output)
     picture = args.render if args.render is not None else (
         unused_name(project_defaults()["default-picture"]) if default and problem is not None and "render" in problem.hooks else None)

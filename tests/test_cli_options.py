@@ -218,3 +218,14 @@ def test_end_of_run_time_summary_and_bench_shows_proofs_apart(tmp_path) -> None:
     header, _, row = b.stdout.splitlines()[:3]
     assert header.split()[2:4] == ["solved", "proven"]
     assert row.split()[2:4] == ["0/2", "2"]  # no plan, and proven so: not a failure
+
+
+def test_json_carries_the_scene_of_a_problem_with_a_scene_hook(tmp_path) -> None:
+    walk = ROOT / "tests" / "data" / "batch_walk"
+    r = tamp("solve", str(walk), "--problem", "ok", "--json", "-q", "--output", str(tmp_path / "o.json"))
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)
+    assert doc["status"] == "solved" and doc["scene"] == {"line": [0, 10], "bad": [4, 9]}
+    assert json.loads((tmp_path / "o.json").read_text())["scene"] == doc["scene"]
+    r = tamp("solve", str(walk), "--problem", "far", "--json", "-q")
+    assert "scene" not in json.loads(r.stdout)  # no hook, no key
