@@ -34,13 +34,38 @@ def ray_task_overhead(tasks: int = 200) -> float:
         ray.shutdown()
 
 
+def worker_overhead(runs: int = 10) -> tuple[float, float]:
+    """Median seconds of blocks2d 'one' loaded and solved in this process, and in a batch worker."""
+    from tamp import load, solve
+    from tamp.batch.jobs import Job, job_files, run_isolated
+
+    folder = ROOT / "domains" / "blocks2d"
+    files, settings = job_files(folder), Settings(max_time=60)
+    solve(load(folder, name="one", seed=0), settings)  # imports done before timing
+    here, there = [], []
+    for seed in range(1, runs + 1):
+        began = time.perf_counter()
+        solve(load(folder, name="one", seed=seed), settings.with_(seed=seed))
+        here.append(time.perf_counter() - began)
+        began = time.perf_counter()
+        run_isolated(files, Job("one", seed), settings)
+        there.append(time.perf_counter() - began)
+    return statistics.median(here), statistics.median(there)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--domain", type=Path, default=ROOT / "domains" / "panda_kitchen")
     parser.add_argument("--seeds", default="1..10")
     parser.add_argument("--max-time", type=float, default=60.0)
     parser.add_argument("--ray", action="store_true", help="also run the batch on a local Ray (2 CPUs)")
+    parser.add_argument("--overhead", action="store_true", help="only measure a worker's start-up cost")
     args = parser.parse_args()
+    if args.overhead:
+        here, there = worker_overhead()
+        print(f"blocks2d 'one', load and solve, median of 10: in this process {1e3 * here:.1f} ms, in a batch "
+              f"worker {1e3 * there:.1f} ms: {1e3 * (there - here):.0f} ms a run for the worker")
+        return
     seeds = parse_seeds(args.seeds)
     settings = Settings(max_time=args.max_time)
     rows = []
