@@ -222,7 +222,9 @@ def test_motion_budget_is_work_not_seconds(scene) -> None:
             if t is not None:
                 break
         assert t is not None and clock.perf_counter() - began > 0.2  # longer than time_limit: not stopped by it
-        assert MotionPlanner(checker, time_limit=100.0, max_checks=5).plan(q1, q2, fixed) is None
+        # no budget fails however much time there is (a budget of a few checks is soft: one lucky
+        # first iteration may finish a path, since OMPL polls the budget between iterations)
+        assert MotionPlanner(checker, time_limit=100.0, max_checks=0).plan(q1, q2, fixed) is None
     finally:
         checker.colliding = fast  # type: ignore[method-assign]
 
