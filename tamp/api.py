@@ -14,6 +14,7 @@ from tamp.loading import SOLVES, seed_everything
 from tamp.problem import TampProblem
 from tamp.settings import Settings
 from tamp.solution import Solution
+from tamp.status import Status
 
 
 def solve(problem: TampProblem, settings: Settings | None = None, **options: Any) -> Solution:
@@ -64,6 +65,19 @@ def check_plan(problem: TampProblem, solution: Solution) -> list[str]:
     if not isinstance(found, (list, tuple)):
         raise TampError(f"problem.py's check(plan) returned {type(found).__name__}; expected a list of problems found")
     return [str(f) for f in found]
+
+
+def replay_checked(problem: TampProblem, solution: Solution) -> Solution:
+    """``solution``, or an error if its plan fails problem.py's ``check`` hook (a plan that fails
+    its replay is a bug of ours or of the streams: never "solved"). Unchanged without a hook."""
+    if not solution.solved or "check" not in problem.hooks:
+        return solution
+    found = check_plan(problem, solution)
+    if not found:
+        log.info("replay check: the plan is collision-free and reaches the goal")
+        return solution
+    return replace(solution, status=Status.ERROR,
+                   message="the plan failed the domain's replay check: " + "; ".join(found[:5]))
 
 
 def render_plan(problem: TampProblem, solution: Solution, path: str) -> str:

@@ -15,7 +15,6 @@ import os
 import re
 import sys
 import traceback
-from dataclasses import replace
 from pathlib import Path
 from typing import Any, Sequence
 
@@ -358,15 +357,10 @@ def solve_command(args: argparse.Namespace, out: Any) -> int:
         from tamp.planning import plan_pddl
 
         result = plan_pddl(roles["domain"], roles["problem"], settings_from(args))
-    if result.solved and problem is not None and not args.no_validate and "check" in problem.hooks:
-        from tamp.api import check_plan
+    if problem is not None and not args.no_validate:
+        from tamp.api import replay_checked
 
-        found = check_plan(problem, result)
-        if found:  # a plan that fails its replay is a bug of ours or of the streams: never "solved"
-            result = replace(result, status=Status.ERROR,
-                             message="the plan failed the domain's replay check: " + "; ".join(found[:5]))
-        else:
-            log.info("replay check: the plan is collision-free and reaches the goal")
+        result = replay_checked(problem, result)
     emit(result, args.json, out, extra)
     try:  # after the result is out: a failure here is said on stderr, never as a second JSON object
         write_outputs(args, result, problem, default, log, extra)

@@ -57,7 +57,7 @@ def options_of(settings: Settings) -> dict[str, Any]:
 def solve_job(files: Files, job: Job, settings: Settings) -> dict[str, Any]:
     """Load and solve one job in this process; its record (a solve's JSON document plus the job,
     the options, the time, and the scene when problem.py has a ``scene()`` hook)."""
-    from tamp.api import call_hook, check_plan, solve
+    from tamp.api import call_hook, replay_checked, solve
     from tamp.errors import TampError
     from tamp.loading import load
     from tamp.solution import Solution
@@ -71,11 +71,8 @@ def solve_job(files: Files, job: Job, settings: Settings) -> dict[str, Any]:
             problem = load(domain=files.domain, stream=files.stream, problem=files.problem, name=job.problem,
                            seed=job.seed)
             result = solve(problem, settings.with_(seed=job.seed, progress=False))
-            if result.solved and settings.validate and "check" in problem.hooks:
-                found = check_plan(problem, result)
-                if found:
-                    result = Solution(Status.ERROR, result.plan, result.cost, result.stats,
-                                      "the plan failed the domain's replay check: " + "; ".join(found[:5]))
+            if settings.validate:
+                result = replay_checked(problem, result)
             if "scene" in problem.hooks:
                 scene = to_jsonable(call_hook(problem, "scene"))
             document = result.to_json()

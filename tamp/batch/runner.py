@@ -10,7 +10,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Iterable, Sequence
 
-from tamp.batch.jobs import Files, Job, job_files, kill_after_default, options_of, run_isolated
+from tamp.batch.jobs import (
+    CRASHED, Files, Job, failure, job_files, kill_after_default, options_of, run_isolated,
+)
 from tamp.batch.records import cut_partial_line, done_keys
 from tamp.errors import TampError
 from tamp.progress import Progress
@@ -147,9 +149,7 @@ def run_on_ray(files: Files, jobs: list[Job], settings: Settings, limit: float, 
                 try:
                     finished(ray.get(ref))
                 except ray.exceptions.RayError as exc:  # the task's worker itself died
-                    finished({"problem": job.problem, "seed": job.seed, "status": "crashed", "plan": None,
-                              "cost": None, "stats": {}, "message": f"the Ray task failed: {exc}",
-                              "certificate": [], "scene": None, "options": options_of(settings), "time": None})
+                    finished(failure(job, settings, CRASHED, f"the Ray task failed: {exc}", None))
     finally:
         if started_here:
             ray.shutdown()
