@@ -151,9 +151,16 @@ class World:
         except KeyError:
             raise TampError(f"the world has no body named '{name}'") from None
 
-    def name_of(self, uid: int) -> str:
-        """The name of a PyBullet body id."""
+    def name_of(self, uid: int, default: str | None = None) -> str:
+        """The name of a PyBullet body id (``default``, if given, for a body with no name, such as a
+        region's patch)."""
+        if default is not None:
+            return self._names.get(uid, default)
         return self._names[uid]
+
+    def named(self, uid: int) -> bool:
+        """True when the PyBullet body ``uid`` has a name in this world."""
+        return uid in self._names
 
     def movable(self) -> list[str]:
         """Names of the movable bodies, in insertion order."""

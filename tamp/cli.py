@@ -81,7 +81,7 @@ def build_parser() -> argparse.ArgumentParser:
                        help="skip the independent plan validation (and the domain's replay check)")
     solve.add_argument("--output", type=Path, default=None, help="also write the JSON document to this file")
     solve.add_argument("--render", type=Path, default=None,
-                       help="draw the plan to this file (.gif or .png; the domain's render function)")
+                       help="draw the plan to this file with the domain's render function (the Panda's: .gif motion, .png storyboard, .html 3D viewer)")
     solve.add_argument("-v", "--verbose", action="count", default=0, help="more messages on stderr")
     solve.add_argument("-q", "--quiet", action="store_true", help="only errors on stderr")
     bench = sub.add_parser("bench", help="problems x algorithms x seeds -> a table",

@@ -17,6 +17,7 @@ top (z = 0); x points away from the robot.
 import random
 
 from tamp.streams import Conf, Move, Panda, Pick, PickPlaceStreams, Place, Pose, World, render_plan, replay
+from tamp.streams.render import step_caption
 from tamp.streams.placement import contained, resting_pose
 
 START = Conf((0.0, -0.6, 0.0, -2.4, 0.0, 1.9, 0.785))
@@ -91,18 +92,18 @@ def build(problem: str) -> dict:
     objects = {name: "item" for name in items} | {r: "region" for r in regions}
     on_goals = [goal] if goal[0] == "On" else list(goal[1:])
 
+    def command(step):
+        """The robot command of one plan step."""
+        a = step.args
+        if step.action in ("move_free", "move_holding"):
+            return Move(a[1])
+        if step.action == "pick":
+            return Pick(a[0], a[2], a[4])
+        return Place(a[0], a[1], a[2], a[4])
+
     def commands(plan):
         """The robot commands of a plan's steps."""
-        out = []
-        for step in plan:
-            a = step.args
-            if step.action in ("move_free", "move_holding"):
-                out.append(Move(a[1]))
-            elif step.action == "pick":
-                out.append(Pick(a[0], a[2], a[4]))
-            elif step.action == "place":
-                out.append(Place(a[0], a[1], a[2], a[4]))
-        return out
+        return [command(step) for step in plan]
 
     def goal_holds(w: World) -> bool:
         return all(contained(w, body, w.pose(body), region) for _, body, region in on_goals)
@@ -113,10 +114,11 @@ def build(problem: str) -> dict:
         return list(report.problems) + ([] if report.goal_holds else ["the goal does not hold after the plan"])
 
     def render(plan, path) -> str:
-        """Draw the executed plan into ``path`` (.gif, or .png with the start and the end)."""
+        """Draw the executed plan into ``path``: a .gif, a .png storyboard or an .html viewer."""
         with world.saved():
             robot.set_conf(START)
-            return str(render_plan(robot, commands(plan), path))
+            captions = [step_caption(step.action, step.args) for step in plan]
+            return str(render_plan(robot, commands(plan), path, captions))
 
     return {"init": facts, "goal": goal, "streams": streams, "objects": objects, "check": check,
             "render": render, "statistics": s.statistics, "scene": lambda: describe_scene(world, robot), "world": world}

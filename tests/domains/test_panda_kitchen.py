@@ -53,20 +53,112 @@ def test_replay_catches_a_plan_that_skips_moving_the_blocker(kitchen) -> None:
     assert problems, "a plan without the cracker box's move must not replay"
 
 
-def test_kitchen_plan_renders_gif_and_png(kitchen, tmp_path) -> None:
-    problem, s = kitchen
-    gif = tamp.render_plan(problem, s, str(tmp_path / "plan.gif"))
-    png = tamp.render_plan(problem, s, str(tmp_path / "plan.png"))
+YELLOW = lambda px: (px[..., 0] > 150) & (px[..., 1] > 120) & (px[..., 2] < 90)  # the mustard
+RED = lambda px: (px[..., 0] > 120) & (px[..., 1] < 60) & (px[..., 2] < 60)  # the cracker box
+
+
+def _pixels(picture) -> "np.ndarray":
+    import numpy as np
+
+    return np.asarray(picture.convert("RGB")).astype(int)
+
+
+def test_kitchen_gif_is_captioned_and_shows_the_blocked_mustard(kitchen, tmp_path) -> None:
+    import numpy as np
     from PIL import Image
 
+    problem, s = kitchen
+    gif = tamp.render_plan(problem, s, str(tmp_path / "plan.gif"))
     with Image.open(gif) as im:
-        assert im.format == "GIF" and im.n_frames > 10
+        assert im.format == "GIF" and im.size == (640, 480) and im.n_frames > 30
+        im.seek(0)
+        first = _pixels(im)
+        im.seek(im.n_frames - 1)
+        last = _pixels(im)
+    # the problem is visible from the start: the mustard and the cracker box in front of it
+    assert YELLOW(first).sum() > 150 and RED(first).sum() > 150
+    assert YELLOW(last).sum() > 150  # the mustard at the end, not hidden behind the gripper
+    # each frame carries its step's caption on a dark band: the start's and the last step's differ
+    band = lambda px: px[:24]
+    assert np.median(band(first)) < 90 and np.median(band(last)) < 90
+    assert (band(first) != band(last)).any()
+
+
+def test_kitchen_storyboard_has_a_captioned_panel_per_action(kitchen, tmp_path) -> None:
+    import math
+
+    from PIL import Image
+
+    problem, s = kitchen
+    png = tamp.render_plan(problem, s, str(tmp_path / "plan.png"))
+    panels = len(s.plan) + 1  # the start, then one per action
+    columns = math.ceil(math.sqrt(panels))
     with Image.open(png) as im:
-        assert im.size == (640, 240)  # the start and the end side by side
-        start, end = im.crop((0, 0, 320, 240)), im.crop((320, 0, 640, 240))
-        assert start.tobytes() != end.tobytes()
-    with pytest.raises(tamp.TampError, match="gif or .png"):
+        assert im.size == (320 * columns, 240 * math.ceil(panels / columns))
+        px = _pixels(im)
+    tiles = [px[240 * (k // columns):240 * (k // columns + 1), 320 * (k % columns):320 * (k % columns + 1)]
+             for k in range(panels)]
+    captions = {t[:20].tobytes() for t in tiles}
+    assert len(captions) == panels  # every caption differs ("step 3/8: ...")
+    mustard_panel = next(i for i, st in enumerate(s.plan, 1) if st.action == "place" and st.args[0] == "mustard")
+    assert YELLOW(tiles[mustard_panel]).sum() > 30
+    with pytest.raises(tamp.TampError, match="gif, .png or .html"):
         tamp.render_plan(problem, s, str(tmp_path / "plan.bmp"))
+
+
+def _page_data(page: Path) -> dict:
+    import base64
+    import gzip
+    import re
+
+    packed = re.search(r'<script id="tamp-plan" type="application/octet-stream">([^<]*)</script>',
+                       page.read_text()).group(1)
+    return json.loads(gzip.decompress(base64.b64decode(packed)))
+
+
+def test_kitchen_html_viewer_draws_the_scene_in_headless_chromium(kitchen, tmp_path) -> None:
+    import math
+    import re
+
+    import numpy as np
+    from PIL import Image
+
+    from tests.streams import browser
+    from tamp.streams.camera import Camera
+
+    browser.chromium()
+    problem, s = kitchen
+    page = Path(tamp.render_plan(problem, s, str(tmp_path / "plan.html")))
+    html = page.read_text()
+    # one file, nothing fetched: no element loads anything from elsewhere
+    assert not re.search(r"<(script|link|img|iframe)[^>]*(src|href)=", html)
+    data = _page_data(page)
+    last = len(data["frames"]) - 1
+    assert data["steps"][0] == -1 and data["steps"][-1] == len(s.plan) - 1
+    assert {"mustard", "cracker", "panda", "counter"} <= set(data["bodies"])
+
+    start = browser.dom(page, "#frame=0")
+    assert 'data-ready="1"' in start and f'data-shapes="{len(data["shapes"])}"' in start
+    assert f"start ({len(s.plan)} steps)" in start
+    end = browser.dom(page, f"#frame={last}")
+    assert f"step {len(s.plan)}/{len(s.plan)}: place mustard at (" in end
+
+    shot = _pixels(Image.open(browser.screenshot(page, tmp_path / "start.png", "#frame=0")))
+    assert YELLOW(shot).sum() > 150 and RED(shot).sum() > 150
+    # compared against the scene: the mustard is drawn where the scene's camera projects it
+    eye, target = np.array(data["camera"]["eye"]), np.array(data["camera"]["target"])
+    d = eye - target
+    camera = Camera(target=tuple(target), distance=float(np.linalg.norm(d)), fov=data["camera"]["fov"],
+                    azimuth=math.degrees(math.atan2(d[1], d[0])),
+                    elevation=math.degrees(math.asin(d[2] / np.linalg.norm(d))))
+    scene = tamp.api.call_hook(problem, "scene")
+    mustard = next(b for b in scene["bodies"] if b["name"] == "mustard")
+    centre = np.array(mustard["pose"]["position"])  # the box's centre
+    (col, row), = camera.project([centre])
+    window = shot[int(row) - 12:int(row) + 12, int(col) - 12:int(col) + 12]
+    assert YELLOW(window).sum() > 20, (col, row)
+    moved = _pixels(Image.open(browser.screenshot(page, tmp_path / "end.png", f"#frame={last}")))
+    assert YELLOW(moved[int(row) - 12:int(row) + 12, int(col) - 12:int(col) + 12]).sum() < YELLOW(window).sum()
 
 
 def test_sort_three_boxes_into_two_regions() -> None:
