@@ -3,6 +3,7 @@ problem.py's hooks (classical PDDL planning is :func:`tamp.planning.plan_pddl`).
 from __future__ import annotations
 
 import logging
+import os
 import math
 import threading
 from dataclasses import replace
@@ -90,6 +91,9 @@ def render_plan(problem: TampProblem, solution: Solution, path: str) -> str:
     written = call_hook(problem, "render", solution.plan, path)
     if written is None:
         raise TampError("problem.py's render(plan, path) returned None; expected the path of the file it wrote")
+    if not os.path.isfile(str(written)):
+        raise TampError(f"problem.py's render(plan, path) returned '{written}', but wrote no such file",
+                        expected="the path of the file it wrote")
     return str(written)
 
 

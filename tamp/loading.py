@@ -138,7 +138,8 @@ def _load_module(domain_path: Path, problem_path: Path, d: Any, spec: Any, name:
         raise ProblemDefinitionError(f"{source}: problem.py must define {', '.join(missing)} at module level",
                                      expected="init = [...], goal = (...), streams = {...} (or problems = {...} and default = \"NAME\")")
     problem = make_problem(d, spec, chosen["init"], chosen["goal"], chosen["streams"], chosen.get("objects", {}),
-                           name or problem_path.parent.name, source, strict=strict_pddl)
+                           name or problem_path.parent.name, source, strict=strict_pddl,
+                           label=f"problem '{name}': " if name is not None else "")
     hooks = {k: chosen[k] for k in HOOKS if callable(chosen.get(k))}
     return replace(problem, hooks=hooks) if hooks else problem
 

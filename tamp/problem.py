@@ -10,7 +10,7 @@ import difflib
 import math
 import inspect
 from dataclasses import dataclass, field, replace
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any, Callable, Iterator, Mapping, Sequence
 
 from tamp.errors import Diagnostic, ProblemDefinitionError
 from tamp.pddl import Domain, parse_domain
@@ -60,12 +60,13 @@ def empty_spec() -> StreamSpec:
 
 
 def make_problem(domain: Domain, spec: StreamSpec, init: Any, goal: Any, streams: Any,
-                 objects: Any, name: str, source: str, strict: bool = False) -> TampProblem:
+                 objects: Any, name: str, source: str, strict: bool = False, label: str = "") -> TampProblem:
     """Check ``init``, ``goal``, ``streams`` and ``objects`` against the declarations.
 
     An initial fact of a predicate that nothing declares is accepted as a static predicate with a
-    warning, as PDDLStream accepts it (an error with ``strict``)."""
-    where = f"{source}: "
+    warning, as PDDLStream accepts it (an error with ``strict``). ``label`` (e.g. "problem 'next': ")
+    follows the file name in every message."""
+    where = f"{source}: {label}"
     if not isinstance(init, (list, tuple)):
         raise ProblemDefinitionError(f"{where}'init' must be a list of fact tuples, got {type(init).__name__}")
     domain, init_warnings = declare_init_predicates(domain, init, where, strict)
@@ -110,7 +111,61 @@ def make_problem(domain: Domain, spec: StreamSpec, init: Any, goal: Any, streams
             raise ProblemDefinitionError(f"{where}objects: type '{tname}' of '{sym}' is not declared in the domain",
                                          expected="a type from the domain's :types")
         types[sym.lower()] = tname.lower()
-    return TampProblem(domain, spec, tuple(facts), goal, impls, types, name, source, init_warnings=init_warnings)
+    symbol_warnings = check_argument_types(domain, facts, goal, types, where)
+    return TampProblem(domain, spec, tuple(facts), goal, impls, types, name, source,
+                       init_warnings=init_warnings + symbol_warnings)
+
+
+def _typed_arguments(domain: Domain, facts: Sequence[Any], goal: Any) -> Iterator[tuple[str, tuple, int, Any, str]]:
+    """(where, fact, position, argument, declared type) of every symbol argument of the initial
+    facts and the goal's atoms whose predicate declares a type other than ``object``."""
+    def atoms(g: Any, path: str) -> Iterator[tuple[str, tuple]]:
+        stack = [(g, path)]
+        while stack:
+            node, at = stack.pop()
+            if not isinstance(node, tuple) or not node or not isinstance(node[0], str):
+                continue
+            head = node[0].lower()
+            if head in ("and", "or", "not", "imply"):
+                stack.extend(reversed([(part, f"{at}[{i + 1}]") for i, part in enumerate(node[1:])]))
+            elif head in ("exists", "forall"):
+                stack.append((node[2], f"{at}[2]"))
+            elif head != "=":
+                yield at, node
+
+    found = [(f"init[{i}]", fact) for i, fact in enumerate(facts) if fact[0] != "="] + list(atoms(goal, "goal"))
+    for at, fact in found:
+        pred = domain.predicates.get(fact[0].lower())
+        if pred is None:
+            continue
+        for k, (param, arg) in enumerate(zip(pred.params, fact[1:])):
+            accepted = tuple(t.lower() for t in param.types)
+            if "object" not in accepted and isinstance(arg, str) and not arg.startswith("?"):
+                yield at, fact, k + 1, arg, accepted
+
+
+def check_argument_types(domain: Domain, facts: Sequence[Any], goal: Any, types: Mapping[str, str],
+                         where: str) -> tuple[Diagnostic, ...]:
+    """A symbol in a typed argument of an initial fact or the goal must be an object of that type:
+    one of another type is an error (the fact could never match an action); one that no 'objects'
+    entry or constant declares is a warning with the nearest declared object of that type."""
+    if not types:
+        return ()  # no 'objects': PDDLStream's style, symbols are untyped values
+    known = {**{c.lower(): t.lower() for c, t in domain.constants.items()}, **types}
+    warnings = []
+    for at, fact, k, arg, accepted in _typed_arguments(domain, facts, goal):
+        head, tname = fact[0], " or ".join(accepted)
+        own = known.get(arg.lower())
+        if own is None:
+            fitting = sorted(o for o, t in known.items() if set(accepted) & domain.types.ancestors(t))
+            near = difflib.get_close_matches(arg.lower(), fitting, n=1)
+            warnings.append(Diagnostic(f"{where}{at}: '{arg}' (argument {k} of '{head}', a {tname}) is not a declared "
+                                       "object" + (f"; did you mean '{near[0]}'?" if near else "")))
+        elif not set(accepted) & domain.types.ancestors(own):
+            raise ProblemDefinitionError(f"{where}{at}: '{arg}' is a {own}, but argument {k} of '{head}' is a {tname}",
+                                         found=repr(fact),
+                                         expected=f"an object of type {tname}")
+    return tuple(warnings)
 
 
 def check_goal_symbols(domain: Domain, facts: list, goal: Any, objects: Any, where: str) -> None:

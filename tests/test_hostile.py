@@ -103,6 +103,14 @@ def test_render_hook_returning_none_is_one_error_after_one_result(tmp_path) -> N
     r = tamp("solve", str(folder), "--problem", "one", "--render", str(tmp_path / "x.png"), "--json")
     assert r.returncode == 2 and "render(plan, path) returned None" in r.stderr
     assert json.loads(r.stdout)["status"] == "solved"  # one object: the result
+    assert "picture of the plan" not in r.stderr
+
+
+def test_render_hook_that_writes_nothing_is_an_error_and_no_picture_is_announced(tmp_path) -> None:
+    folder = copy_blocks2d(tmp_path, ("def render(plan, path):", "def render(plan, path):\n    return path\n\n\ndef _unused(plan, path):"))
+    r = tamp("solve", str(folder), "--problem", "one", "--render", str(tmp_path / "x.png"))
+    assert r.returncode == 2 and "but wrote no such file" in r.stderr
+    assert "picture of the plan" not in r.stderr and not (tmp_path / "x.png").exists()
 
 
 def test_a_raising_statistics_hook_is_the_users_fault(tmp_path) -> None:
