@@ -18,7 +18,7 @@ import traceback
 from pathlib import Path
 from typing import Any, Sequence
 
-from tamp.errors import SourceLocation, TampError
+from tamp.errors import Location, TampError
 from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, HEURISTICS, SEARCHES
 from tamp.settings import ALGORITHMS, Settings
 from tamp.status import EXIT_INTERNAL_ERROR, Status
@@ -458,14 +458,14 @@ def setup_logging(verbose: int, quiet: bool) -> None:
     root.propagate = False
 
 
-def emit_failure(status: Status, message: str, location: SourceLocation | None = None, out: Any = None) -> None:
+def emit_failure(status: Status, message: str, location: Location | None = None, out: Any = None) -> None:
     """The one JSON object of a run that ended before a result: the shape of a result, with the
-    error's location as data (``file``, ``line``, ``column``) when it has one."""
+    error's location as data when it has one (``file``, ``line``, ``column`` in a PDDL or stream
+    file; ``file``, ``path`` in a problem.py's data)."""
     from tamp.solution import Solution
 
     document = Solution(status, None, None, {}, message).to_json()
-    document["location"] = None if location is None else {
-        "file": location.file, "line": location.line, "column": location.column}
+    document["location"] = None if location is None else location.to_json()
     print(json.dumps(document), file=out or sys.stdout, flush=True)
 
 

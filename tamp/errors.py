@@ -3,6 +3,9 @@
 Every error a user can provoke is a :class:`TampError`. Errors about text the
 user wrote carry a :class:`SourceLocation`; :meth:`TampError.format` renders
 them as ``file:line:col: message`` followed by the offending source line.
+Errors about the data a problem.py gave carry a :class:`DataLocation`
+(``problem.py: problem 'next': init[3]``). The CLI turns either into text and
+into the JSON document's ``location`` in one place.
 """
 from __future__ import annotations
 
@@ -21,13 +24,42 @@ class SourceLocation:
     def __str__(self) -> str:
         return f"{self.file}:{self.line}:{self.column}"
 
+    def to_json(self) -> dict[str, str | int]:
+        """The location as data, for the JSON document."""
+        return {"file": self.file, "line": self.line, "column": self.column}
+
+
+@dataclass(frozen=True)
+class DataLocation:
+    """A place in the data a problem.py gave: its file and a path into the data, such as
+    ``problem 'next': init[3]`` or ``goal[2][1]``."""
+
+    file: str
+    path: str = ""
+
+    def at(self, step: str) -> "DataLocation":
+        """The location one step further in: ``init[3]`` after a colon, an index ``[1]`` glued on."""
+        if not self.path:
+            return DataLocation(self.file, step)
+        return DataLocation(self.file, self.path + ("" if step.startswith("[") else ": ") + step)
+
+    def __str__(self) -> str:
+        return f"{self.file}: {self.path}" if self.path else self.file
+
+    def to_json(self) -> dict[str, str]:
+        """The location as data, for the JSON document."""
+        return {"file": self.file, "path": self.path}
+
+
+Location = SourceLocation | DataLocation
+
 
 @dataclass(frozen=True)
 class Diagnostic:
     """A warning about accepted input: something PDDLStream accepts that tamp reads leniently."""
 
     message: str
-    location: SourceLocation | None = None
+    location: Location | None = None
 
     def format(self) -> str:
         head = f"{self.location}: " if self.location else ""
@@ -43,7 +75,7 @@ class TampError(Exception):
     def __init__(
         self,
         message: str,
-        location: SourceLocation | None = None,
+        location: Location | None = None,
         found: str | None = None,
         expected: str | None = None,
     ) -> None:
@@ -61,7 +93,7 @@ class TampError(Exception):
             parts.append(f"  found: {self.found}")
         if self.expected is not None:
             parts.append(f"  expected: {self.expected}")
-        if self.location and self.location.source_line:
+        if isinstance(self.location, SourceLocation) and self.location.source_line:
             line = self.location.source_line.rstrip("\n").expandtabs(1)
             parts.append(f"  | {line}")
             parts.append("  | " + " " * (self.location.column - 1) + "^")
@@ -69,6 +101,11 @@ class TampError(Exception):
 
     def __str__(self) -> str:
         return self.format()
+
+    @classmethod
+    def at(cls, location: Location | None, message: str, **details: str | None) -> "TampError":
+        """An error about the input at ``location`` (``found=``, ``expected=`` as keywords)."""
+        return cls(message, location, **details)
 
 
 class PDDLError(TampError):

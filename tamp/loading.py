@@ -23,7 +23,7 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-from tamp.errors import ProblemDefinitionError, SourceLocation, TampError
+from tamp.errors import DataLocation, ProblemDefinitionError, SourceLocation, TampError
 from tamp.pddl import parse_domain
 from tamp.pddl.stream_parser import parse_streams
 from tamp.problem import TampProblem, empty_spec, make_problem
@@ -68,9 +68,9 @@ def run_problem_module(path: Path) -> dict[str, Any]:
         raise
     except BaseException as exc:  # sys.exit() or any BaseException in problem.py is its error, not tamp's end
         frames = [f for f in traceback.extract_tb(exc.__traceback__) if Path(f.filename) == path]
-        where = SourceLocation(str(path), frames[-1].lineno or 1, 1, frames[-1].line or "") if frames else None
-        head = "" if where else f"{path}: "
-        raise ProblemDefinitionError(f"{head}loading the problem raised {type(exc).__name__}: {exc}", where) from None
+        where = (SourceLocation(str(path), frames[-1].lineno or 1, 1, frames[-1].line or "") if frames
+                 else DataLocation(str(path)))
+        raise ProblemDefinitionError(f"loading the problem raised {type(exc).__name__}: {exc}", where) from None
 
 
 def load(directory: str | Path | None = None, *, domain: str | Path | None = None,
@@ -118,7 +118,7 @@ def _load_module(domain_path: Path, problem_path: Path, d: Any, spec: Any, name:
             known = ", ".join(problems) if isinstance(problems, dict) else "(problem.py defines no 'problems' dict)"
             near = difflib.get_close_matches(name, list(problems), n=1) if isinstance(problems, dict) else []
             hint = f"; did you mean '{near[0]}'?" if near else ""
-            raise ProblemDefinitionError(f"{source}: no problem named '{name}'{hint}", expected=f"one of {known}")
+            raise ProblemDefinitionError.at(DataLocation(source), f"no problem named '{name}'{hint}", expected=f"one of {known}")
         entry = problems[name]
         if callable(entry):  # a function building the problem: heavy setup runs only when chosen
             try:
@@ -126,20 +126,20 @@ def _load_module(domain_path: Path, problem_path: Path, d: Any, spec: Any, name:
             except KeyboardInterrupt:
                 raise
             except BaseException as exc:
-                raise ProblemDefinitionError(f"{source}: building problem '{name}' raised "
+                raise ProblemDefinitionError.at(DataLocation(source), f"building problem '{name}' raised "
                                              f"{type(exc).__name__}: {exc}") from None
         if not isinstance(entry, dict):
-            raise ProblemDefinitionError(f"{source}: problem '{name}' is a {type(entry).__name__}",
+            raise ProblemDefinitionError.at(DataLocation(source, f"problem '{name}'"), f"it is a {type(entry).__name__}",
                                          expected="a dict with init, goal (and streams, objects), or a function "
                                                   "returning one")
         chosen = {**module, **entry}
     missing = [k for k in ("init", "goal", "streams") if k not in chosen]
     if missing:
-        raise ProblemDefinitionError(f"{source}: problem.py must define {', '.join(missing)} at module level",
+        raise ProblemDefinitionError.at(DataLocation(source), f"problem.py must define {', '.join(missing)} at module level",
                                      expected="init = [...], goal = (...), streams = {...} (or problems = {...} and default = \"NAME\")")
     problem = make_problem(d, spec, chosen["init"], chosen["goal"], chosen["streams"], chosen.get("objects", {}),
                            name or problem_path.parent.name, source, strict=strict_pddl,
-                           label=f"problem '{name}': " if name is not None else "")
+                           label=f"problem '{name}'" if name is not None else "")
     hooks = {k: chosen[k] for k in HOOKS if callable(chosen.get(k))}
     return replace(problem, hooks=hooks) if hooks else problem
 

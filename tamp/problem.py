@@ -12,7 +12,7 @@ import inspect
 from dataclasses import dataclass, field, replace
 from typing import Any, Callable, Iterator, Mapping, Sequence
 
-from tamp.errors import Diagnostic, ProblemDefinitionError
+from tamp.errors import DataLocation, Diagnostic, ProblemDefinitionError
 from tamp.pddl import Domain, parse_domain
 from tamp.pddl.formulas import TypedVar
 from tamp.pddl.model import Predicate
@@ -64,25 +64,25 @@ def make_problem(domain: Domain, spec: StreamSpec, init: Any, goal: Any, streams
     """Check ``init``, ``goal``, ``streams`` and ``objects`` against the declarations.
 
     An initial fact of a predicate that nothing declares is accepted as a static predicate with a
-    warning, as PDDLStream accepts it (an error with ``strict``). ``label`` (e.g. "problem 'next': ")
-    follows the file name in every message."""
-    where = f"{source}: {label}"
+    warning, as PDDLStream accepts it (an error with ``strict``). ``label`` (e.g. "problem 'next'")
+    starts the path of every error's :class:`~tamp.errors.DataLocation`."""
+    where = DataLocation(source, label)
     if not isinstance(init, (list, tuple)):
-        raise ProblemDefinitionError(f"{where}'init' must be a list of fact tuples, got {type(init).__name__}")
+        raise ProblemDefinitionError.at(where, f"'init' must be a list of fact tuples, got {type(init).__name__}")
     domain, init_warnings = declare_init_predicates(domain, init, where, strict)
     refuse_unevaluable(domain, spec, where)
     facts = []
     for i, fact in enumerate(init):
-        facts.append(check_fact(domain, fact, f"{where}init[{i}]", allow_function=True))
-    check_goal(domain, goal, f"{where}goal", set())
+        facts.append(check_fact(domain, fact, where.at(f"init[{i}]"), allow_function=True))
+    check_goal(domain, goal, where.at("goal"), set())
     if not isinstance(streams, Mapping):
-        raise ProblemDefinitionError(f"{where}'streams' must be a dict from stream names to functions")
+        raise ProblemDefinitionError.at(where, f"'streams' must be a dict from stream names to functions")
     impls: dict[str, Callable[..., Any]] = {}
     for key, fn in streams.items():
         if not isinstance(key, str):
-            raise ProblemDefinitionError(f"{where}stream names must be strings, got {key!r}")
+            raise ProblemDefinitionError.at(where, f"stream names must be strings, got {key!r}")
         if not callable(fn):
-            raise ProblemDefinitionError(f"{where}streams[{key!r}] is not callable")
+            raise ProblemDefinitionError.at(where.at(f"streams[{key!r}]"), "not callable")
         impls[key.lower()] = fn
     declared = spec.names()
     missing = [n for n in declared if n not in impls]
@@ -97,18 +97,18 @@ def make_problem(domain: Domain, spec: StreamSpec, init: Any, goal: Any, streams
                  for near in [difflib.get_close_matches(k.lower(), missing, n=1)] if near]
         if hints:
             parts.append("did you mean " + ", ".join(hints) + "?")
-        raise ProblemDefinitionError(f"{where}streams do not match their declarations: " + "; ".join(parts),
+        raise ProblemDefinitionError.at(where, f"streams do not match their declarations: " + "; ".join(parts),
                                      expected=f"exactly the names declared: {', '.join(declared) or '(none)'}")
     check_signatures(spec, impls, streams, where)
     check_goal_symbols(domain, facts, goal, objects, where)
     if not isinstance(objects, Mapping):
-        raise ProblemDefinitionError(f"{where}'objects' must be a dict from symbol to type name")
+        raise ProblemDefinitionError.at(where, f"'objects' must be a dict from symbol to type name")
     types: dict[str, str] = {}
     for sym, tname in objects.items():
         if not isinstance(sym, str) or not isinstance(tname, str):
-            raise ProblemDefinitionError(f"{where}objects: {sym!r}: {tname!r} must map a symbol to a type name")
+            raise ProblemDefinitionError.at(where.at("objects"), f"{sym!r}: {tname!r} must map a symbol to a type name")
         if tname.lower() not in domain.types:
-            raise ProblemDefinitionError(f"{where}objects: type '{tname}' of '{sym}' is not declared in the domain",
+            raise ProblemDefinitionError.at(where.at("objects"), f"type '{tname}' of '{sym}' is not declared in the domain",
                                          expected="a type from the domain's :types")
         types[sym.lower()] = tname.lower()
     symbol_warnings = check_argument_types(domain, facts, goal, types, where)
@@ -145,7 +145,7 @@ def _typed_arguments(domain: Domain, facts: Sequence[Any], goal: Any) -> Iterato
 
 
 def check_argument_types(domain: Domain, facts: Sequence[Any], goal: Any, types: Mapping[str, str],
-                         where: str) -> tuple[Diagnostic, ...]:
+                         where: DataLocation) -> tuple[Diagnostic, ...]:
     """A symbol in a typed argument of an initial fact or the goal must be an object of that type:
     one of another type is an error (the fact could never match an action); one that no 'objects'
     entry or constant declares is a warning with the nearest declared object of that type."""
@@ -159,16 +159,16 @@ def check_argument_types(domain: Domain, facts: Sequence[Any], goal: Any, types:
         if own is None:
             fitting = sorted(o for o, t in known.items() if set(accepted) & domain.types.ancestors(t))
             near = difflib.get_close_matches(arg.lower(), fitting, n=1)
-            warnings.append(Diagnostic(f"{where}{at}: '{arg}' (argument {k} of '{head}', a {tname}) is not a declared "
-                                       "object" + (f"; did you mean '{near[0]}'?" if near else "")))
+            warnings.append(Diagnostic(f"'{arg}' (argument {k} of '{head}', a {tname}) is not a declared object"
+                                       + (f"; did you mean '{near[0]}'?" if near else ""), where.at(at)))
         elif not set(accepted) & domain.types.ancestors(own):
-            raise ProblemDefinitionError(f"{where}{at}: '{arg}' is a {own}, but argument {k} of '{head}' is a {tname}",
+            raise ProblemDefinitionError.at(where.at(at), f"'{arg}' is a {own}, but argument {k} of '{head}' is a {tname}",
                                          found=repr(fact),
                                          expected=f"an object of type {tname}")
     return tuple(warnings)
 
 
-def check_goal_symbols(domain: Domain, facts: list, goal: Any, objects: Any, where: str) -> None:
+def check_goal_symbols(domain: Domain, facts: list, goal: Any, objects: Any, where: DataLocation) -> None:
     """Every symbol the goal names is an object of the problem: in an initial fact, in
     ``objects`` or a domain constant (else the goal can never hold, and a solve would only say
     'unsolvable')."""
@@ -192,8 +192,8 @@ def check_goal_symbols(domain: Domain, facts: list, goal: Any, objects: Any, whe
             for arg in g[1:]:
                 if isinstance(arg, str) and not arg.startswith("?") and arg.lower() not in known:
                     near = difflib.get_close_matches(arg.lower(), sorted(known), n=1)
-                    raise ProblemDefinitionError(
-                        f"{where}{path}: the goal names '{arg}', which no initial fact, 'objects' entry or "
+                    raise ProblemDefinitionError.at(
+                        where.at(path), f"the goal names '{arg}', which no initial fact, 'objects' entry or "
                         "constant mentions" + (f"; did you mean '{near[0]}'?" if near else ""),
                         expected="an object of the problem")
 
@@ -201,7 +201,7 @@ def check_goal_symbols(domain: Domain, facts: list, goal: Any, objects: Any, whe
 
 
 def check_signatures(spec: StreamSpec, impls: Mapping[str, Callable[..., Any]], given: Mapping[str, Any],
-                     where: str) -> None:
+                     where: DataLocation) -> None:
     """Each callable must accept its declaration's inputs (and ``fluents=`` for a fluent stream):
     a mismatch is found here, not as a TypeError on every call of a solve."""
     original = {k.lower(): k for k in given}
@@ -219,13 +219,13 @@ def check_signatures(spec: StreamSpec, impls: Mapping[str, Callable[..., Any]], 
             signature.bind(*params, **kwargs)
         except TypeError as exc:
             need = f"{len(params)} input(s) ({' '.join(params)})" + (" and fluents=" if kwargs else "")
-            raise ProblemDefinitionError(
-                f"{where}streams[{original.get(decl.name, decl.name)!r}] cannot take what '{decl.name}' passes it: "
+            raise ProblemDefinitionError.at(
+                where.at(f"streams[{original.get(decl.name, decl.name)!r}]"), f"cannot take what '{decl.name}' passes it: "
                 f"{exc}", found=f"{getattr(fn, '__name__', 'the function')}{signature}",
                 expected=f"a callable taking {need}, as declared in {spec.filename}") from None
 
 
-def declare_init_predicates(domain: Domain, init: Any, where: str, strict: bool) -> tuple[Domain, tuple[Diagnostic, ...]]:
+def declare_init_predicates(domain: Domain, init: Any, where: DataLocation, strict: bool) -> tuple[Domain, tuple[Diagnostic, ...]]:
     """``domain`` with a static predicate for each undeclared predicate of an initial fact."""
     added: dict[str, int] = {}
     warnings = []
@@ -236,13 +236,13 @@ def declare_init_predicates(domain: Domain, init: Any, where: str, strict: bool)
         if head in domain.predicates or head in added:
             continue
         if strict:
-            raise ProblemDefinitionError(f"{where}init[{i}]: predicate '{fact[0]}' is not declared in the domain",
+            raise ProblemDefinitionError.at(where.at(f"init[{i}]"), f"predicate '{fact[0]}' is not declared in the domain",
                                          expected="one of " + ", ".join(sorted(domain.predicates)))
         added[head] = len(fact) - 1
         near = difflib.get_close_matches(head, list(domain.predicates), n=1)
         hint = f"; did you mean '{near[0]}'?" if near else ""
-        warnings.append(Diagnostic(f"{where}init[{i}]: predicate '{fact[0]}' is not declared in the domain; "
-                                   f"it is a static predicate (accepted, as PDDLStream does){hint}"))
+        warnings.append(Diagnostic(f"predicate '{fact[0]}' is not declared in the domain; "
+                                   f"it is a static predicate (accepted, as PDDLStream does){hint}", where.at(f"init[{i}]")))
     if not added:
         return domain, ()
     predicates = dict(domain.predicates)
@@ -251,7 +251,7 @@ def declare_init_predicates(domain: Domain, init: Any, where: str, strict: bool)
     return replace(domain, predicates=predicates), tuple(warnings)
 
 
-def refuse_unevaluable(domain: Domain, spec: StreamSpec, where: str) -> None:
+def refuse_unevaluable(domain: Domain, spec: StreamSpec, where: DataLocation) -> None:
     """A predicate or function declared with no domain can never be evaluated: refuse the problem
     if the domain's conditions or costs use it (its facts would silently never hold)."""
     if not spec.unevaluable:
@@ -261,8 +261,8 @@ def refuse_unevaluable(domain: Domain, spec: StreamSpec, where: str) -> None:
     used = set(predicate_polarity(domain)) | cost_functions(domain)
     for name in spec.unevaluable:
         if name in used:
-            raise ProblemDefinitionError(
-                f"{where}'{name}' is declared in {spec.filename} with no domain, so it can never be evaluated, "
+            raise ProblemDefinitionError.at(
+                where, f"'{name}' is declared in {spec.filename} with no domain, so it can never be evaluated, "
                 "but the domain uses it", expected=f"a domain for '{name}' in {spec.filename}: "
                                                    f"(:predicate ({name} ?x ...) (and (Type ?x) ...))")
 
@@ -275,67 +275,67 @@ def cost_functions(domain: Domain) -> set[str]:
             if isinstance(n, Increase) and isinstance(n.amount, Atom)}
 
 
-def check_fact(domain: Domain, fact: Any, where: str, allow_function: bool = False, in_goal: bool = False) -> Fact:
+def check_fact(domain: Domain, fact: Any, where: DataLocation, allow_function: bool = False, in_goal: bool = False) -> Fact:
     if not isinstance(fact, tuple) or not fact or not isinstance(fact[0], str):
-        raise ProblemDefinitionError(f"{where}: a fact must be a tuple starting with a predicate name, got {fact!r}")
+        raise ProblemDefinitionError.at(where, f"a fact must be a tuple starting with a predicate name, got {fact!r}")
     head = fact[0].lower()
     if head == "=" and allow_function:
         if len(fact) != 3 or not isinstance(fact[1], tuple) or not fact[1] or not isinstance(fact[1][0], str):
-            raise ProblemDefinitionError(f"{where}: expected ('=', ('Function', arg, ...), number), got {fact!r}")
+            raise ProblemDefinitionError.at(where, f"expected ('=', ('Function', arg, ...), number), got {fact!r}")
         fname = fact[1][0].lower()
         if fname not in domain.functions:
-            raise ProblemDefinitionError(f"{where}: function '{fact[1][0]}' is not declared in the domain")
+            raise ProblemDefinitionError.at(where, f"function '{fact[1][0]}' is not declared in the domain")
         if len(domain.functions[fname].params) != len(fact[1]) - 1:
-            raise ProblemDefinitionError(f"{where}: '{fact[1][0]}' takes {len(domain.functions[fname].params)} "
+            raise ProblemDefinitionError.at(where, f"'{fact[1][0]}' takes {len(domain.functions[fname].params)} "
                                          f"argument(s), got {len(fact[1]) - 1}")
         if isinstance(fact[2], bool) or not isinstance(fact[2], (int, float)):
-            raise ProblemDefinitionError(f"{where}: the value of {fact[1]!r} must be a number, got {fact[2]!r}")
+            raise ProblemDefinitionError.at(where, f"the value of {fact[1]!r} must be a number, got {fact[2]!r}")
         if not math.isfinite(fact[2]) or fact[2] < 0:
-            raise ProblemDefinitionError(f"{where}: the value of {fact[1]!r} is {fact[2]}",
+            raise ProblemDefinitionError.at(where, f"the value of {fact[1]!r} is {fact[2]}",
                                          expected="a finite number >= 0 (costs must not shrink a plan's cost)")
         return fact
     pred = domain.predicates.get(head)
     if pred is None:
-        raise ProblemDefinitionError(f"{where}: predicate '{fact[0]}' is not declared in the domain",
+        raise ProblemDefinitionError.at(where, f"predicate '{fact[0]}' is not declared in the domain",
                                      expected="one of " + ", ".join(sorted(domain.predicates)))
     if pred.arity != len(fact) - 1:
-        raise ProblemDefinitionError(f"{where}: '{fact[0]}' takes {pred.arity} argument(s), got {len(fact) - 1}: {fact!r}")
+        raise ProblemDefinitionError.at(where, f"'{fact[0]}' takes {pred.arity} argument(s), got {len(fact) - 1}: {fact!r}")
     if head in domain.derived and not in_goal:
-        raise ProblemDefinitionError(f"{where}: '{fact[0]}' is a derived predicate and cannot be an initial fact")
+        raise ProblemDefinitionError.at(where, f"'{fact[0]}' is a derived predicate and cannot be an initial fact")
     return fact
 
 
-def check_goal(domain: Domain, goal: Any, where: str, scope: set[str]) -> None:
+def check_goal(domain: Domain, goal: Any, where: DataLocation, scope: set[str]) -> None:
     if not isinstance(goal, tuple) or not goal or not isinstance(goal[0], str):
-        raise ProblemDefinitionError(f"{where}: expected a fact tuple or a formula such as ('and', ...), got {goal!r}")
+        raise ProblemDefinitionError.at(where, f"expected a fact tuple or a formula such as ('and', ...), got {goal!r}")
     head = goal[0].lower()
     if head in ("and", "or"):
         for i, part in enumerate(goal[1:]):
-            check_goal(domain, part, f"{where}[{i + 1}]", scope)
+            check_goal(domain, part, where.at(f"[{i + 1}]"), scope)
     elif head == "not":
         if len(goal) != 2:
-            raise ProblemDefinitionError(f"{where}: ('not', f) takes one formula")
-        check_goal(domain, goal[1], f"{where}[1]", scope)
+            raise ProblemDefinitionError.at(where, f"('not', f) takes one formula")
+        check_goal(domain, goal[1], where.at(f"[1]"), scope)
     elif head == "imply":
         if len(goal) != 3:
-            raise ProblemDefinitionError(f"{where}: ('imply', a, b) takes two formulas")
-        check_goal(domain, goal[1], f"{where}[1]", scope)
-        check_goal(domain, goal[2], f"{where}[2]", scope)
+            raise ProblemDefinitionError.at(where, f"('imply', a, b) takes two formulas")
+        check_goal(domain, goal[1], where.at(f"[1]"), scope)
+        check_goal(domain, goal[2], where.at(f"[2]"), scope)
     elif head in ("exists", "forall"):
         if len(goal) != 3 or not isinstance(goal[1], tuple) or not all(
                 isinstance(v, str) and v.startswith("?") for v in goal[1]):
-            raise ProblemDefinitionError(f"{where}: expected ('{head}', ('?x', ...), formula), got {goal!r}")
+            raise ProblemDefinitionError.at(where, f"expected ('{head}', ('?x', ...), formula), got {goal!r}")
         for v in goal[1]:
             tname = v.partition(" - ")[2].strip().lower()
             if tname and tname not in domain.types:
-                raise ProblemDefinitionError(f"{where}: type '{tname}' of {v.split(' - ')[0].strip()} is not declared "
+                raise ProblemDefinitionError.at(where, f"type '{tname}' of {v.split(' - ')[0].strip()} is not declared "
                                              "in the domain", expected="a type from the domain's :types")
-        check_goal(domain, goal[2], f"{where}[2]", scope | {v.split(" - ")[0].strip().lower() for v in goal[1]})
+        check_goal(domain, goal[2], where.at(f"[2]"), scope | {v.split(" - ")[0].strip().lower() for v in goal[1]})
     elif head == "=":
         if len(goal) != 3:
-            raise ProblemDefinitionError(f"{where}: ('=', a, b) takes two arguments")
+            raise ProblemDefinitionError.at(where, f"('=', a, b) takes two arguments")
     else:
         check_fact(domain, goal, where, in_goal=True)
         for arg in goal[1:]:
             if isinstance(arg, str) and arg.startswith("?") and arg.lower() not in scope:
-                raise ProblemDefinitionError(f"{where}: variable '{arg}' is not bound by an enclosing exists/forall")
+                raise ProblemDefinitionError.at(where, f"variable '{arg}' is not bound by an enclosing exists/forall")

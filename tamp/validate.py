@@ -13,7 +13,7 @@ from typing import Callable, Iterable, Sequence
 
 from tamp.pddl.formulas import (
     And, AndEffect, Atom, Effect, Exists, ForAll, ForAllEffect, Formula, Imply, Increase, Literal,
-    NEGATED_TEST_PREFIX, Not, Or, Truth, TypedVar, When,
+    NEGATED_TEST_PREFIX, Not, Or, Truth, TypedVar, Visitor, When,
 )
 from tamp.pddl.model import Domain, Problem
 
@@ -33,7 +33,9 @@ class Validation:
 Observer = Callable[[GroundAtom, bool], None]
 
 
-class _Evaluator:
+class _Evaluator(Visitor):
+    """Evaluates conditions on one state: one rule per formula node; derived predicates on demand."""
+
     def __init__(self, domain: Domain, problem: Problem, state: frozenset[GroundAtom],
                  observe: Observer | None = None, objects_cache: dict | None = None) -> None:
         self.domain = domain
@@ -60,36 +62,48 @@ class _Evaluator:
         return found
 
     def holds(self, f: Formula, b: dict[str, str]) -> bool:
-        if isinstance(f, Atom):
-            args = tuple(b.get(a, a) for a in f.args)
-            if f.predicate == "=":
-                return args[0] == args[1]
-            atom = (f.predicate,) + args
-            if f.predicate in self.axioms:
-                return self.derived(atom)
-            value = atom in self.state
-            if self.observe is not None:
-                self.observe(atom, value)
-            return value
-        if isinstance(f, Truth):
-            return True
-        if isinstance(f, Not):
-            return not self.holds(f.part, b)
-        if isinstance(f, And):
-            return all(self.holds(p, b) for p in f.parts)
-        if isinstance(f, Or):
-            return any(self.holds(p, b) for p in f.parts)
-        if isinstance(f, Imply):
-            return not self.holds(f.antecedent, b) or self.holds(f.consequent, b)
-        if isinstance(f, Exists):
-            anchored = self.anchored(f, b)
-            if anchored is not None:
-                return any(self.holds(f.body, nb) for nb in anchored)
-        if isinstance(f, (Exists, ForAll)):
-            results = (self.holds(f.body, {**b, **dict(zip((p.name for p in f.params), combo))})
-                       for combo in self.bindings(f.params))
-            return any(results) if isinstance(f, Exists) else all(results)
-        raise TypeError(f)
+        """Whether ``f`` holds in the state under the binding ``b``."""
+        return self.visit(f, b)
+
+    def visit_atom(self, f: Atom, b: dict[str, str]) -> bool:
+        args = tuple(b.get(a, a) for a in f.args)
+        if f.predicate == "=":
+            return args[0] == args[1]
+        atom = (f.predicate,) + args
+        if f.predicate in self.axioms:
+            return self.derived(atom)
+        value = atom in self.state
+        if self.observe is not None:
+            self.observe(atom, value)
+        return value
+
+    def visit_truth(self, f: Truth, b: dict[str, str]) -> bool:
+        return True
+
+    def visit_not(self, f: Not, b: dict[str, str]) -> bool:
+        return not self.visit(f.part, b)
+
+    def visit_and(self, f: And, b: dict[str, str]) -> bool:
+        return all(self.visit(p, b) for p in f.parts)
+
+    def visit_or(self, f: Or, b: dict[str, str]) -> bool:
+        return any(self.visit(p, b) for p in f.parts)
+
+    def visit_imply(self, f: Imply, b: dict[str, str]) -> bool:
+        return not self.visit(f.antecedent, b) or self.visit(f.consequent, b)
+
+    def _bound(self, f: Exists | ForAll, b: dict[str, str]) -> Iterable[bool]:
+        return (self.visit(f.body, {**b, **dict(zip((p.name for p in f.params), combo))})
+                for combo in self.bindings(f.params))
+
+    def visit_exists(self, f: Exists, b: dict[str, str]) -> bool:
+        anchored = self.anchored(f, b)
+        if anchored is not None:
+            return any(self.visit(f.body, nb) for nb in anchored)
+        return any(self._bound(f, b))
+
+    def visit_forall(self, f: ForAll, b: dict[str, str]) -> bool:
+        return all(self._bound(f, b))
 
     def anchored(self, f: Exists, b: dict[str, str]) -> Iterable[dict[str, str]] | None:
         """Bindings of an existential's variables drawn from the state facts of one positive atom
@@ -183,26 +197,40 @@ class _Evaluator:
 
 
 def _effects(ev: _Evaluator, e: Effect, b: dict[str, str], adds: set, dels: set, costs: list) -> None:
-    if isinstance(e, AndEffect):
+    """Collect the adds, deletes and cost terms of effect ``e`` under ``b`` (conditions read ``ev``'s state)."""
+    _Effects(ev, adds, dels, costs).visit(e, b)
+
+
+class _Effects(Visitor):
+    """The rules of :func:`_effects`, one per effect node."""
+
+    def __init__(self, ev: _Evaluator, adds: set, dels: set, costs: list) -> None:
+        self.ev, self.adds, self.dels, self.costs = ev, adds, dels, costs
+
+    def visit_and_effect(self, e: AndEffect, b: dict[str, str]) -> None:
         for p in e.parts:
-            _effects(ev, p, b, adds, dels, costs)
-    elif isinstance(e, Literal):
+            self.visit(p, b)
+
+    def visit_literal(self, e: Literal, b: dict[str, str]) -> None:
         atom = (e.atom.predicate,) + tuple(b.get(a, a) for a in e.atom.args)
-        (dels if e.negated else adds).add(atom)
-    elif isinstance(e, When):
-        if ev.holds(e.condition, b):
-            _effects(ev, e.effect, b, adds, dels, costs)
-    elif isinstance(e, ForAllEffect):
-        for combo in ev.bindings(e.params):
-            _effects(ev, e.effect, {**b, **dict(zip((p.name for p in e.params), combo))}, adds, dels, costs)
-    elif isinstance(e, Increase):
+        (self.dels if e.negated else self.adds).add(atom)
+
+    def visit_when(self, e: When, b: dict[str, str]) -> None:
+        if self.ev.holds(e.condition, b):
+            self.visit(e.effect, b)
+
+    def visit_forall_effect(self, e: ForAllEffect, b: dict[str, str]) -> None:
+        for combo in self.ev.bindings(e.params):
+            self.visit(e.effect, {**b, **dict(zip((p.name for p in e.params), combo))})
+
+    def visit_increase(self, e: Increase, b: dict[str, str]) -> None:
         if isinstance(e.amount, Atom):
             key = (e.amount.predicate,) + tuple(b.get(a, a) for a in e.amount.args)
-            if key not in ev.problem.function_values:
+            if key not in self.ev.problem.function_values:
                 raise KeyError(key)
-            costs.append(ev.problem.function_values[key])
+            self.costs.append(self.ev.problem.function_values[key])
         else:
-            costs.append(e.amount)
+            self.costs.append(e.amount)
 
 
 def validate_plan(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Sequence[str]]],

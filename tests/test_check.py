@@ -59,7 +59,9 @@ def test_an_init_symbol_of_the_wrong_type_is_an_error_naming_the_problem(tmp_pat
     folder = _rooms_with_extra_init(tmp_path, '("Target", "hall", "box")')
     report = check_files(roles(folder))
     assert not report.ok
-    messages = sorted(e.message for e in report.errors)
+    messages = sorted(e.format() for e in report.errors)
+    assert all(e.location.to_json()["path"].endswith("init[8]") or e.location.to_json()["path"].endswith("init[11]")
+               for e in report.errors)  # where, as data
     # both problems of the file are checked, and each message says which one
     assert any("problem 'next': init[" in m for m in messages) and any("problem 'across': init[" in m for m in messages)
     assert all("'hall' is a room, but argument 1 of 'Target' is a parcel" in m for m in messages)
@@ -69,7 +71,7 @@ def test_an_undeclared_init_symbol_is_a_warning_with_the_nearest_object_of_its_t
     folder = _rooms_with_extra_init(tmp_path, '("Target", "box", "hallway")')
     report = check_files(roles(folder))
     assert report.ok
-    warnings = [w.message for w in report.warnings]
+    warnings = [w.format() for w in report.warnings]
     assert any("'hallway' (argument 2 of 'Target', a room) is not a declared object; did you mean 'hall'?" in w
                for w in warnings), warnings
 

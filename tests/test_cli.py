@@ -126,5 +126,5 @@ def test_a_stream_that_raises_is_failed_with_exit_4_not_unsolvable(tmp_path) -> 
                                                           "def inverse_kinematics(block, pose):")
     (tmp_path / "problem.py").write_text(wrong)
     r = tamp("check", str(tmp_path))
-    assert r.returncode == 2 and "streams['s-ik'] cannot take what 's-ik' passes it" in r.stderr
+    assert r.returncode == 2 and "streams['s-ik']: error: cannot take what 's-ik' passes it" in r.stderr
     assert "inverse_kinematics(block, pose)" in r.stderr and "3 input(s) (?b ?p ?g)" in r.stderr

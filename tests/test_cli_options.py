@@ -194,7 +194,7 @@ def test_check_loads_every_problem_and_finds_the_broken_one(tmp_path) -> None:
     (tmp_path / "problem.py").write_text(text)
     r = tamp("check", str(tmp_path))
     assert r.returncode == 2
-    assert "goal[2]: the goal names 'bleu', which no initial fact, 'objects' entry or constant mentions; " \
+    assert "goal[2]: error: the goal names 'bleu', which no initial fact, 'objects' entry or constant mentions; " \
            "did you mean 'blue'?" in r.stderr
     ok = tamp("check", str(tmp_path), "--problem", "tight")
     assert ok.returncode == 0 and "problem 'tight': 8 initial fact(s)" in ok.stdout

@@ -24,7 +24,7 @@ from typing import Any
 
 from tamp.algorithms.polarity import effect_conditions, predicate_polarity
 from tamp.pddl.formulas import (
-    NEGATED_TEST_PREFIX, And, Atom, Exists, ForAll, Formula, Imply, Not, Or, Truth, When, transform,
+    NEGATED_TEST_PREFIX, And, Atom, Exists, ForAll, Formula, Imply, Not, Or, Truth, Visitor, When, transform,
 )
 from tamp.pddl.model import Domain, Predicate
 from tamp.problem import TampProblem
@@ -35,28 +35,41 @@ PREFIX = NEGATED_TEST_PREFIX
 def canonical(f: Formula, negate: bool = False) -> Formula:
     """``f`` (or its negation) with negations pushed onto atoms and existentials, ``imply``
     expanded, and every universal written as a negated existential. Equivalent to ``f``."""
-    if isinstance(f, Atom):
+    return _Canonical().visit(f, negate)
+
+
+class _Canonical(Visitor):
+    """The rules of :func:`canonical`, one per node type."""
+
+    def visit_atom(self, f: Atom, negate: bool) -> Formula:
         return Not(f) if negate else f
-    if isinstance(f, Truth):
+
+    def visit_truth(self, f: Truth, negate: bool) -> Formula:
         return Or(()) if negate else f
-    if isinstance(f, Not):
-        return canonical(f.part, not negate)
-    if isinstance(f, (And, Or)):
+
+    def visit_not(self, f: Not, negate: bool) -> Formula:
+        return self.visit(f.part, not negate)
+
+    def _junction(self, f: And | Or, negate: bool) -> Formula:
         kind = Or if isinstance(f, And) == negate else And
         parts: list[Formula] = []
         for p in f.parts:  # flattened: (and (and a b) c) is (and a b c)
-            c = canonical(p, negate)
+            c = self.visit(p, negate)
             parts += c.parts if isinstance(c, kind) else [c]
         return kind(tuple(parts))
-    if isinstance(f, Imply):
-        return canonical(Or((Not(f.antecedent), f.consequent)), negate)
-    if isinstance(f, Exists):
-        inner = Exists(f.params, canonical(f.body))
+
+    visit_and = visit_or = _junction
+
+    def visit_imply(self, f: Imply, negate: bool) -> Formula:
+        return self.visit(Or((Not(f.antecedent), f.consequent)), negate)
+
+    def visit_exists(self, f: Exists, negate: bool) -> Formula:
+        inner = Exists(f.params, self.visit(f.body, False))
         return Not(inner) if negate else inner
-    if isinstance(f, ForAll):  # forall x: phi  ==  not exists x: not phi
-        inner = Exists(f.params, canonical(f.body, True))
+
+    def visit_forall(self, f: ForAll, negate: bool) -> Formula:  # forall x: phi == not exists x: not phi
+        inner = Exists(f.params, self.visit(f.body, True))
         return inner if negate else Not(inner)
-    raise TypeError(f)
 
 
 def _canonical_effect(e: Any) -> Any:
@@ -65,22 +78,44 @@ def _canonical_effect(e: Any) -> Any:
 
 
 def _count(f: Formula, tests: set[str], pos: set[str], neg: set[str]) -> None:
-    if isinstance(f, Not) and isinstance(f.part, Atom):
-        (neg if f.part.predicate in tests else pos).add(f.part.predicate)
-    elif isinstance(f, Atom):
-        pos.add(f.predicate)
-    elif isinstance(f, Not):
-        # a compound negation (a negated existential): plain literals inside still count as
-        # such; that their context is a negative one is checked by the polarity below
-        _count(f.part, tests, pos, neg)
-    elif isinstance(f, (And, Or)):
+    """Add to ``neg`` the tests of ``tests`` that ``f`` uses as negated literals, to ``pos`` every
+    predicate it uses otherwise."""
+    _Uses(tests, pos).visit(f, neg)
+
+
+class _Uses(Visitor):
+    """The rules of :func:`_count`; ``neg`` is where a negated literal of a test goes (an
+    ``imply``'s antecedent counts its literals as plain uses)."""
+
+    def __init__(self, tests: set[str], pos: set[str]) -> None:
+        self.tests, self.pos = tests, pos
+
+    def visit_atom(self, f: Atom, neg: set[str]) -> None:
+        self.pos.add(f.predicate)
+
+    def visit_truth(self, f: Truth, neg: set[str]) -> None:
+        pass
+
+    def visit_not(self, f: Not, neg: set[str]) -> None:
+        if isinstance(f.part, Atom):
+            (neg if f.part.predicate in self.tests else self.pos).add(f.part.predicate)
+        else:  # a compound negation (a negated existential): plain literals inside still count as
+            self.visit(f.part, neg)  # such; that their context is negative is the polarity's to check
+
+    def _parts(self, f: And | Or, neg: set[str]) -> None:
         for p in f.parts:
-            _count(p, tests, pos, neg)
-    elif isinstance(f, Imply):
-        _count(f.antecedent, tests, pos, pos)
-        _count(f.consequent, tests, pos, neg)
-    elif isinstance(f, (Exists, ForAll)):
-        _count(f.body, tests, pos, neg)
+            self.visit(p, neg)
+
+    visit_and = visit_or = _parts
+
+    def visit_imply(self, f: Imply, neg: set[str]) -> None:
+        self.visit(f.antecedent, self.pos)
+        self.visit(f.consequent, neg)
+
+    def _body(self, f: Exists | ForAll, neg: set[str]) -> None:
+        self.visit(f.body, neg)
+
+    visit_exists = visit_forall = _body
 
 
 def _conditions(domain: Domain) -> list[Formula]:

@@ -14,7 +14,7 @@ from itertools import count, product
 from tamp.errors import PDDLError
 from tamp.pddl.formulas import (
     And, AndEffect, Atom, Effect, Exists, ForAll, ForAllEffect, Formula, Imply, Increase, Literal,
-    Not, Or, Truth, TypedVar, When, free_variables, rename,
+    Not, Or, Truth, TypedVar, Visitor, When, free_variables, rename,
 )
 from tamp.pddl.model import Domain, Problem
 
@@ -97,27 +97,8 @@ class Normalizer:
 
     # -- formulas ---------------------------------------------------------
     def nnf(self, f: Formula, negate: bool = False) -> Formula:
-        if isinstance(f, Atom):
-            return Not(f) if negate else f
-        if isinstance(f, Truth):
-            return Or(()) if negate else And(())
-        if isinstance(f, Not):
-            return self.nnf(f.part, not negate)
-        if isinstance(f, And):
-            parts = tuple(self.nnf(p, negate) for p in f.parts)
-            return Or(parts) if negate else And(parts)
-        if isinstance(f, Or):
-            parts = tuple(self.nnf(p, negate) for p in f.parts)
-            return And(parts) if negate else Or(parts)
-        if isinstance(f, Imply):
-            return self.nnf(Or((Not(f.antecedent), f.consequent)), negate)
-        if isinstance(f, Exists):
-            body = self.nnf(f.body, negate)
-            return ForAll(f.params, body) if negate else Exists(f.params, body)
-        if isinstance(f, ForAll):
-            body = self.nnf(f.body, negate)
-            return Exists(f.params, body) if negate else ForAll(f.params, body)
-        raise TypeError(f)
+        """``f`` (or its negation) in negation normal form."""
+        return _NNF().visit(f, negate)
 
     def rename(self, params: tuple[TypedVar, ...]) -> tuple[dict[str, str], tuple[TypedVar, ...]]:
         mapping = {}
@@ -130,44 +111,7 @@ class Normalizer:
 
     def dnf(self, f: Formula, bound: dict[str, str]) -> list[tuple[tuple[TypedVar, ...], tuple[NormLiteral, ...]]]:
         """Disjuncts of an NNF formula: (extra variables, literals)."""
-        if isinstance(f, Atom):
-            return [((), (NormLiteral(f.predicate, tuple(bound.get(a, a) for a in f.args)),))]
-        if isinstance(f, Not):
-            a = f.part
-            assert isinstance(a, Atom)
-            return [((), (NormLiteral(a.predicate, tuple(bound.get(x, x) for x in a.args), True),))]
-        if isinstance(f, Or):
-            out = []
-            for p in f.parts:
-                out.extend(self.dnf(p, bound))
-            return out
-        if isinstance(f, Exists):
-            mapping, fresh = self.rename(f.params)
-            inner = self.dnf(f.body, {**bound, **mapping})
-            types = tuple(type_literal(v.types, v.name) for v in fresh)
-            return [(fresh + vs, types + lits) for vs, lits in inner]
-        if isinstance(f, ForAll):
-            # forall x: phi  ==  not aux(free), with aux(free) :- exists x: not phi
-            free = sorted(bound.get(v, v) for v in free_variables(f))
-            renamed = rename(f, bound)
-            assert isinstance(renamed, ForAll)
-            name = AUX_PREFIX + str(next(self.fresh))
-            self.add_axiom(name, tuple(free), Exists(renamed.params, Not(renamed.body)))
-            return [((), (NormLiteral(name, tuple(free), True),))]
-        if isinstance(f, And):
-            parts = [self.dnf(p, bound) for p in f.parts]
-            size = 1
-            for p in parts:
-                size *= len(p)
-            if size > MAX_DNF:
-                parts = [p if len(p) == 1 else [self.aux_for(sub, bound)] for p, sub in zip(parts, f.parts)]
-            out = []
-            for combo in product(*parts):
-                vs = tuple(v for c in combo for v in c[0])
-                lits = tuple(l for c in combo for l in c[1])
-                out.append((vs, lits))
-            return out
-        raise TypeError(f)
+        return _Disjuncts(self).visit(f, bound)
 
     def aux_for(self, f: Formula, bound: dict[str, str]) -> tuple[tuple[TypedVar, ...], tuple[NormLiteral, ...]]:
         """A fresh derived predicate equivalent to ``f``, to keep DNFs small."""
@@ -197,29 +141,9 @@ class Normalizer:
     # -- effects ----------------------------------------------------------
     def effects(self, e: Effect, params: tuple[TypedVar, ...], cond: tuple[NormLiteral, ...],
                 out: list[NormEffect], costs: list[float | Atom], conditional: bool) -> None:
-        if isinstance(e, AndEffect):
-            for p in e.parts:
-                self.effects(p, params, cond, out, costs, conditional)
-        elif isinstance(e, Literal):
-            out.append(NormEffect(tuple(p.name for p in params), cond,
-                                  NormLiteral(e.atom.predicate, e.atom.args), e.negated))
-        elif isinstance(e, When):
-            for extra, lits in self.conjunctions(e.condition, params):
-                self.effects(e.effect, params + extra, cond + lits, out, costs, True)
-        elif isinstance(e, ForAllEffect):
-            mapping, fresh = self.rename(e.params)
-            for v in fresh:
-                self.var_types[v.name] = v.types
-            types = tuple(type_literal(v.types, v.name) for v in fresh)
-            self.effects(rename(e.effect, mapping),  # type: ignore[arg-type]
-                         params + fresh, cond + types, out, costs, conditional)
-        elif isinstance(e, Increase):
-            if conditional:
-                raise PDDLError("conditional action costs are not supported", None,
-                                found=str(e.amount), expected="(increase (total-cost) ...) outside when/forall")
-            costs.append(e.amount)
-        else:
-            raise TypeError(e)
+        """Flatten effect ``e`` into ``out`` (with the literals ``cond`` it is conditional on) and
+        its cost terms into ``costs``."""
+        _Effects(self, out, costs).visit(e, params, cond, conditional)
 
     # -- the whole task ---------------------------------------------------
     def run(self) -> NormalTask:
@@ -274,3 +198,123 @@ class Normalizer:
 def normalize(domain: Domain, problem: Problem) -> NormalTask:
     """Normalize ``domain`` and ``problem`` into conjunctive actions, effects and rules."""
     return Normalizer(domain, problem).run()
+
+
+class _NNF(Visitor):
+    """Negation normal form: ``not`` only on atoms, no ``imply``."""
+
+    def visit_atom(self, f: Atom, negate: bool) -> Formula:
+        return Not(f) if negate else f
+
+    def visit_truth(self, f: Truth, negate: bool) -> Formula:
+        return Or(()) if negate else And(())
+
+    def visit_not(self, f: Not, negate: bool) -> Formula:
+        return self.visit(f.part, not negate)
+
+    def visit_and(self, f: And, negate: bool) -> Formula:
+        parts = tuple(self.visit(p, negate) for p in f.parts)
+        return Or(parts) if negate else And(parts)
+
+    def visit_or(self, f: Or, negate: bool) -> Formula:
+        parts = tuple(self.visit(p, negate) for p in f.parts)
+        return And(parts) if negate else Or(parts)
+
+    def visit_imply(self, f: Imply, negate: bool) -> Formula:
+        return self.visit(Or((Not(f.antecedent), f.consequent)), negate)
+
+    def visit_exists(self, f: Exists, negate: bool) -> Formula:
+        body = self.visit(f.body, negate)
+        return ForAll(f.params, body) if negate else Exists(f.params, body)
+
+    def visit_forall(self, f: ForAll, negate: bool) -> Formula:
+        body = self.visit(f.body, negate)
+        return Exists(f.params, body) if negate else ForAll(f.params, body)
+
+
+Disjunct = tuple[tuple[TypedVar, ...], tuple[NormLiteral, ...]]
+
+
+class _Disjuncts(Visitor):
+    """The disjuncts of an NNF formula; universals and oversized conjunctions become fresh
+    derived predicates of the normalizer."""
+
+    def __init__(self, normalizer: Normalizer) -> None:
+        self.n = normalizer
+
+    def visit_atom(self, f: Atom, bound: dict[str, str]) -> list[Disjunct]:
+        return [((), (NormLiteral(f.predicate, tuple(bound.get(a, a) for a in f.args)),))]
+
+    def visit_not(self, f: Not, bound: dict[str, str]) -> list[Disjunct]:
+        a = f.part
+        if not isinstance(a, Atom):  # pragma: no cover - NNF puts negations on atoms only
+            raise TypeError(f"not in negation normal form: {f!r}")
+        return [((), (NormLiteral(a.predicate, tuple(bound.get(x, x) for x in a.args), True),))]
+
+    def visit_or(self, f: Or, bound: dict[str, str]) -> list[Disjunct]:
+        return [d for p in f.parts for d in self.visit(p, bound)]
+
+    def visit_exists(self, f: Exists, bound: dict[str, str]) -> list[Disjunct]:
+        mapping, fresh = self.n.rename(f.params)
+        inner = self.visit(f.body, {**bound, **mapping})
+        types = tuple(type_literal(v.types, v.name) for v in fresh)
+        return [(fresh + vs, types + lits) for vs, lits in inner]
+
+    def visit_forall(self, f: ForAll, bound: dict[str, str]) -> list[Disjunct]:
+        # forall x: phi  ==  not aux(free), with aux(free) :- exists x: not phi
+        free = sorted(bound.get(v, v) for v in free_variables(f))
+        renamed = rename(f, bound)
+        name = AUX_PREFIX + str(next(self.n.fresh))
+        self.n.add_axiom(name, tuple(free), Exists(renamed.params, Not(renamed.body)))  # type: ignore[union-attr]
+        return [((), (NormLiteral(name, tuple(free), True),))]
+
+    def visit_and(self, f: And, bound: dict[str, str]) -> list[Disjunct]:
+        parts = [self.visit(p, bound) for p in f.parts]
+        size = 1
+        for p in parts:
+            size *= len(p)
+        if size > MAX_DNF:
+            parts = [p if len(p) == 1 else [self.n.aux_for(sub, bound)] for p, sub in zip(parts, f.parts)]
+        out = []
+        for combo in product(*parts):
+            vs = tuple(v for c in combo for v in c[0])
+            lits = tuple(l for c in combo for l in c[1])
+            out.append((vs, lits))
+        return out
+
+
+class _Effects(Visitor):
+    """Flattens an effect into normalized effects (conditions in DNF) and cost terms."""
+
+    def __init__(self, normalizer: Normalizer, out: list[NormEffect], costs: list[float | Atom]) -> None:
+        self.n, self.out, self.costs = normalizer, out, costs
+
+    def visit_and_effect(self, e: AndEffect, params: tuple[TypedVar, ...], cond: tuple[NormLiteral, ...],
+                         conditional: bool) -> None:
+        for p in e.parts:
+            self.visit(p, params, cond, conditional)
+
+    def visit_literal(self, e: Literal, params: tuple[TypedVar, ...], cond: tuple[NormLiteral, ...],
+                      conditional: bool) -> None:
+        self.out.append(NormEffect(tuple(p.name for p in params), cond,
+                                   NormLiteral(e.atom.predicate, e.atom.args), e.negated))
+
+    def visit_when(self, e: When, params: tuple[TypedVar, ...], cond: tuple[NormLiteral, ...],
+                   conditional: bool) -> None:
+        for extra, lits in self.n.conjunctions(e.condition, params):
+            self.visit(e.effect, params + extra, cond + lits, True)
+
+    def visit_forall_effect(self, e: ForAllEffect, params: tuple[TypedVar, ...], cond: tuple[NormLiteral, ...],
+                            conditional: bool) -> None:
+        mapping, fresh = self.n.rename(e.params)
+        for v in fresh:
+            self.n.var_types[v.name] = v.types
+        types = tuple(type_literal(v.types, v.name) for v in fresh)
+        self.visit(rename(e.effect, mapping), params + fresh, cond + types, conditional)
+
+    def visit_increase(self, e: Increase, params: tuple[TypedVar, ...], cond: tuple[NormLiteral, ...],
+                       conditional: bool) -> None:
+        if conditional:
+            raise PDDLError("conditional action costs are not supported", None,
+                            found=str(e.amount), expected="(increase (total-cost) ...) outside when/forall")
+        self.costs.append(e.amount)

@@ -7,7 +7,7 @@ take no part in equality or hashing.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Callable, Iterator, Union
+from typing import Any, Callable, ClassVar, Iterator, Union
 
 from tamp.errors import SourceLocation
 
@@ -29,6 +29,8 @@ class TypedVar:
 class Atom:
     """An atomic formula ``(pred t1 ... tn)``; ``=`` is equality."""
 
+    kind: ClassVar[str] = "atom"
+
     predicate: str
     args: tuple[str, ...]
     loc: SourceLocation | None = field(default=None, compare=False, repr=False)
@@ -47,6 +49,8 @@ class Atom:
 class Truth:
     """The empty conjunction."""
 
+    kind: ClassVar[str] = "truth"
+
     def children(self) -> tuple["Node", ...]:
         return ()
 
@@ -56,6 +60,8 @@ class Truth:
 
 @dataclass(frozen=True)
 class Not:
+    kind: ClassVar[str] = "not"
+
     part: "Formula"
 
     def children(self) -> tuple["Node", ...]:
@@ -67,6 +73,8 @@ class Not:
 
 @dataclass(frozen=True)
 class And:
+    kind: ClassVar[str] = "and"
+
     parts: tuple["Formula", ...]
 
     def children(self) -> tuple["Node", ...]:
@@ -78,6 +86,8 @@ class And:
 
 @dataclass(frozen=True)
 class Or:
+    kind: ClassVar[str] = "or"
+
     parts: tuple["Formula", ...]
 
     def children(self) -> tuple["Node", ...]:
@@ -89,6 +99,8 @@ class Or:
 
 @dataclass(frozen=True)
 class Imply:
+    kind: ClassVar[str] = "imply"
+
     antecedent: "Formula"
     consequent: "Formula"
 
@@ -101,6 +113,8 @@ class Imply:
 
 @dataclass(frozen=True)
 class Exists:
+    kind: ClassVar[str] = "exists"
+
     params: tuple[TypedVar, ...]
     body: "Formula"
 
@@ -113,6 +127,8 @@ class Exists:
 
 @dataclass(frozen=True)
 class ForAll:
+    kind: ClassVar[str] = "forall"
+
     params: tuple[TypedVar, ...]
     body: "Formula"
 
@@ -130,6 +146,8 @@ Formula = Union[Atom, Truth, Not, And, Or, Imply, Exists, ForAll]
 class Literal:
     """An add (``negated=False``) or delete effect of one atom."""
 
+    kind: ClassVar[str] = "literal"
+
     atom: Atom
     negated: bool = False
 
@@ -144,6 +162,8 @@ class Literal:
 class Increase:
     """``(increase (total-cost) X)``: X is a number or a function term."""
 
+    kind: ClassVar[str] = "increase"
+
     amount: float | Atom
 
     def children(self) -> tuple["Node", ...]:
@@ -155,6 +175,8 @@ class Increase:
 
 @dataclass(frozen=True)
 class AndEffect:
+    kind: ClassVar[str] = "and_effect"
+
     parts: tuple["Effect", ...]
 
     def children(self) -> tuple["Node", ...]:
@@ -166,6 +188,8 @@ class AndEffect:
 
 @dataclass(frozen=True)
 class When:
+    kind: ClassVar[str] = "when"
+
     condition: Formula
     effect: "Effect"
 
@@ -178,6 +202,8 @@ class When:
 
 @dataclass(frozen=True)
 class ForAllEffect:
+    kind: ClassVar[str] = "forall_effect"
+
     params: tuple[TypedVar, ...]
     effect: "Effect"
 
@@ -193,11 +219,33 @@ Effect = Union[Literal, Increase, AndEffect, When, ForAllEffect]
 
 Node = Union[Formula, Effect]
 """Every node of the AST has ``children()`` and ``with_children(children)``: the one traversal
-that every pass uses (:func:`walk`, :func:`transform`, :func:`rename`), so a new node type is
-added in one place. Passes with their own meaning per node (normal forms, evaluation) dispatch
-on the type in the pass itself."""
+that every structural pass uses (:func:`walk`, :func:`transform`, :func:`rename`), so a new
+node type is added in one place. Passes with their own meaning per node (normal forms,
+evaluation) are :class:`Visitor` subclasses, one rule per node ``kind``."""
 
 QUANTIFIERS = (Exists, ForAll, ForAllEffect)
+NODE_TYPES = (Atom, Truth, Not, And, Or, Imply, Exists, ForAll, Literal, Increase, AndEffect, When, ForAllEffect)
+
+
+class Visitor:
+    """A pass over the AST with one rule per node type: ``visit_atom``, ``visit_not``,
+    ``visit_and``, ... (the node class's ``kind``). ``self.visit(node, *args)`` calls the rule
+    for ``node``'s type; a pass without a rule for a node it meets says so. Normal forms, the
+    canonical form, polarity counts and the validator's evaluation are visitors; structural
+    passes use :func:`walk`, :func:`transform` and :func:`rename`."""
+
+    _rules: ClassVar[dict[type, Callable[..., Any]]] = {}
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        cls._rules = {t: getattr(cls, "visit_" + t.kind) for t in NODE_TYPES if hasattr(cls, "visit_" + t.kind)}
+
+    def visit(self, node: "Node", *args: Any) -> Any:
+        """Apply this pass's rule for ``node``'s type."""
+        rule = self._rules.get(type(node))
+        if rule is None:
+            raise TypeError(f"{type(self).__name__} has no rule visit_{getattr(node, 'kind', '?')} for {node!r}")
+        return rule(self, node, *args)
 
 
 def walk(node: Node) -> Iterator[Node]:

@@ -121,7 +121,7 @@ def test_undeclared_init_predicate_is_static_with_a_hint() -> None:
     with a warning that suggests the near-miss name."""
     problem = make(init=init_facts() + [("Numb", 0)])
     [warning] = problem.warnings
-    assert "init[2]: predicate 'Numb' is not declared in the domain" in warning.message
+    assert "init[2]: warning: predicate 'Numb' is not declared in the domain" in warning.format()
     assert "did you mean 'num'?" in warning.message
     assert "numb" in problem.domain.predicates
 
@@ -247,6 +247,6 @@ def test_a_callable_that_cannot_take_its_inputs_is_refused_at_load() -> None:
     def wrong_arity(x, y):  # `next` takes one input
         yield (x + 1,)
 
-    with pytest.raises(ProblemDefinitionError, match=r"streams\['next'\] cannot take what 'next' passes it") as info:
+    with pytest.raises(ProblemDefinitionError, match=r"streams\['next'\]: error: cannot take what 'next' passes it") as info:
         make({"next": wrong_arity})
     assert "a callable taking 1 input(s) (?x)" in info.value.format()
