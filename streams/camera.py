@@ -101,27 +101,30 @@ class Camera:
         return {uid: seen[uid] / per_body for uid in uids}
 
 
+def _fitted_distance(camera: Camera, rel: np.ndarray) -> float:
+    """The least distance from ``camera.target`` at which the points ``rel`` (relative to the
+    target) are all inside the picture with :data:`MARGIN`."""
+    right, up, _ = camera.basis()
+    tan_v = math.tan(math.radians(camera.fov) / 2) * MARGIN
+    tan_h = tan_v * camera.width / camera.height
+    along = rel @ camera.direction()
+    need = np.maximum(along + np.abs(rel @ right) / tan_h, along + np.abs(rel @ up) / tan_v)
+    return float(max(need.max(initial=0.0), 0.3))
+
+
 def fit(camera: Camera, points: np.ndarray, rounds: int = 3) -> Camera:
     """``camera`` aimed at the middle of ``points`` as the camera sees them and moved along its line
     of sight until every point is inside the picture (with :data:`MARGIN`), as close as that allows."""
     pts = np.asarray(points, dtype=float).reshape(-1, 3)
     right, up, _ = camera.basis()
-    w = camera.direction()
-    tan_v = math.tan(math.radians(camera.fov) / 2) * MARGIN
-    tan_h = tan_v * camera.width / camera.height
     for _ in range(rounds):
         rel = pts - np.asarray(camera.target)
-        along = rel @ w
-        need = np.maximum(along + np.abs(rel @ right) / tan_h, along + np.abs(rel @ up) / tan_v)
-        camera = replace(camera, distance=float(max(need.max(initial=0.0), 0.3)))
-        depth = camera.distance - along  # centre the points' angular extent, then fit again
+        camera = replace(camera, distance=_fitted_distance(camera, rel))
+        depth = camera.distance - rel @ camera.direction()  # centre the points' angular extent, then fit again
         h, v = (rel @ right) / depth, (rel @ up) / depth
         shift = (h.max() + h.min()) / 2 * right + (v.max() + v.min()) / 2 * up
         camera = replace(camera, target=tuple(float(x) for x in np.asarray(camera.target) + shift * camera.distance))
-    rel = pts - np.asarray(camera.target)
-    along = rel @ w
-    need = np.maximum(along + np.abs(rel @ right) / tan_h, along + np.abs(rel @ up) / tan_v)
-    return replace(camera, distance=float(max(need.max(initial=0.0), 0.3)))
+    return replace(camera, distance=_fitted_distance(camera, pts - np.asarray(camera.target)))
 
 
 def frame_plan(world: World, points: np.ndarray, views: Sequence, bodies: Sequence[str],
