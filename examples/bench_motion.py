@@ -16,11 +16,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-from ompl import base as ob
-from ompl import geometric as og
 
 from tamp.streams import Conf, MotionPlanner, Pose
-from tamp.streams.collision import interpolate
 
 KITCHEN = Path(__file__).resolve().parent.parent / "domains" / "panda_kitchen" / "problem.py"
 
@@ -58,7 +55,7 @@ def main() -> None:
     pairs = queries(streams, args.queries, np.random.default_rng(0))
     print(f"{len(pairs)} queries whose straight line collides; budget {args.time} s per query")
     print(f"{'planner':28} {'solved':>7} {'median ms':>9} {'mean ms':>9} {'max ms':>9} {'length':>8}")
-    for name in ("rrtconnect", "rrt", "rrtstar", "prm", "bitstar"):
+    for name in ("rrtconnect", "rrt", "rrtstar", "bitstar"):
         planner = MotionPlanner(streams.checker, planner=name, time_limit=args.time)
         times, lengths, solved = [], [], 0
         with world.saved():
@@ -70,45 +67,6 @@ def main() -> None:
                     solved += 1
                     lengths.append(t.length())
         print(row(name, times, solved, len(pairs), lengths))
-    # PRM with one roadmap kept across queries
-    checker = streams.checker
-    space = MotionPlanner(checker).space
-    setup = og.SimpleSetup(space)
-    setup.setStateValidityChecker(lambda s: not checker.colliding(Conf(tuple(s[i] for i in range(7))),
-                                                                  streams.fixed))
-    si = setup.getSpaceInformation()
-    si.setStateValidityCheckingResolution(0.002)
-    objective = ob.PathLengthOptimizationObjective(si)
-    objective.setCostThreshold(ob.Cost(1e9))  # stop at the first path
-    setup.setOptimizationObjective(objective)
-    prm = og.PRM(si)
-    setup.setPlanner(prm)
-    times, lengths, solved = [], [], 0
-    with world.saved():
-        for a, b in pairs:
-            began = time.perf_counter()
-            found = None
-            if not checker.path_colliding([a, b], streams.fixed):
-                found = [a, b]
-            else:
-                s, g = space.allocState(), space.allocState()
-                for i in range(7):
-                    s[i], g[i] = a.values[i], b.values[i]
-                setup.clearStartStates()
-                prm.clearQuery()
-                setup.setStartAndGoalStates(s, g)
-                if setup.solve(args.time) and setup.haveExactSolutionPath():
-                    setup.simplifySolution()
-                    path = [Conf(tuple(st[i] for i in range(7))) for st in setup.getSolutionPath().getStates()]
-                    path[0], path[-1] = a, b
-                    if not any(checker.colliding(q, streams.fixed) for q in interpolate(path, 0.01)):
-                        found = path
-            times.append(time.perf_counter() - began)
-            if found is not None:
-                solved += 1
-                qs = np.array([q.values for q in found])
-                lengths.append(float(np.linalg.norm(np.diff(qs, axis=0), axis=1).sum()))
-    print(row("prm, roadmap kept", times, solved, len(pairs), lengths))
 
 
 if __name__ == "__main__":

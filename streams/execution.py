@@ -19,6 +19,7 @@ from tamp.streams.geometry import Pose
 from tamp.streams.grasps import Grasp
 from tamp.streams.motion import Trajectory
 from tamp.streams.robot import Conf, JointLimits, Panda
+from tamp.streams.timing import timing_problems
 from tamp.streams.world import World
 
 JOINT_TOLERANCE = 1e-6
@@ -133,11 +134,29 @@ def execute(robot: Panda, commands: Sequence[Command], step: float = 0.01) -> It
             raise ExecutionError(f"command {i}: unknown command {cmd!r}")
 
 
+def command_trajectory(command: Command) -> Trajectory:
+    """The trajectory a command follows (a pick's or place's approach, run down and back up)."""
+    return command.trajectory if isinstance(command, Move) else command.approach
+
+
+def plan_quality(commands: Sequence[Command]) -> dict[str, float]:
+    """How long the plan takes to run and how far the arm travels: the timed duration of every
+    motion (approaches down and back up) in seconds, and the joint-space path length in radians."""
+    duration = length = 0.0
+    for command in commands:
+        trajectory = command_trajectory(command)
+        times = 1 if isinstance(command, Move) else 2
+        duration += times * trajectory.timed().duration
+        length += times * trajectory.length()
+    return {"duration_s": round(duration, 4), "path_length_rad": round(length, 4), "motions": len(commands)}
+
+
 def replay(world: World, robot_name: str, start: Conf, commands: Sequence[Command],
            goal: Callable[[World], bool] = lambda w: True, step: float = 0.01,
            limits: JointLimits | None = None) -> ReplayReport:
     """Execute ``commands`` in a fresh copy of ``world`` and check every step for collisions and
-    joint limits (``limits``, default Franka's datasheet limits).
+    joint limits (``limits``, default Franka's datasheet limits), and every trajectory's timing
+    (velocities and accelerations within the limits, by finite differences).
 
     The arm and the held object are checked against every other body (fixed
     and movable, at their current poses) and against the arm itself; ``goal``
@@ -163,6 +182,9 @@ def replay(world: World, robot_name: str, start: Conf, commands: Sequence[Comman
                     problems.append(f"command {s.index}: collision at {s.conf}")
         except ExecutionError as exc:
             problems.append(str(exc))
+        for i, command in enumerate(commands):
+            for found in timing_problems(command_trajectory(command).timed(), robot.limits):
+                problems.append(f"command {i}: timing: {found}")
         return ReplayReport(tuple(problems), count, bool(goal(fresh)))
     finally:
         fresh.close()

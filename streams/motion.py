@@ -13,6 +13,7 @@ from __future__ import annotations
 import logging
 import time
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from ompl import base as ob
@@ -21,21 +22,27 @@ from ompl import util as ou
 
 from tamp.errors import TampError
 from tamp.streams.collision import Attachment, CollisionChecker
-from tamp.streams.robot import Conf
+from tamp.streams.robot import Conf, JointLimits, datasheet_limits
+from tamp.streams.timing import TimedPath, time_path
 
 log = logging.getLogger(__name__)
-PLANNERS = {"rrtconnect": og.RRTConnect, "rrt": og.RRT, "rrtstar": og.RRTstar, "prm": og.PRM,
-            "bitstar": og.BITstar}
+PLANNERS = {"rrtconnect": og.RRTConnect, "rrt": og.RRT, "rrtstar": og.RRTstar, "bitstar": og.BITstar}
+# OMPL's PRM grows its roadmap in a thread of its own; with a Python validity checker it deadlocked
+# once in a test run (both threads waiting, no timeout can fire), so it is not offered
+REFUSED = {"prm": "OMPL's PRM grows its roadmap in a second thread, which can deadlock with a Python "
+                  "validity checker"}
 ANYTIME = {"rrtstar", "prm", "bitstar"}
 ou.setLogLevel(ou.LOG_WARN)
 
 
 @dataclass(frozen=True, eq=False)
 class Trajectory:
-    """A joint-space path (waypoints, linear in between), possibly holding an object."""
+    """A joint-space path (waypoints, linear in between), possibly holding an object, with the
+    arm's ``limits`` (default: the Panda's datasheet limits) that time it (:meth:`timed`)."""
 
     path: tuple[Conf, ...]
     attachment: Attachment | None = None
+    limits: JointLimits | None = None
 
     @property
     def start(self) -> Conf:
@@ -54,12 +61,30 @@ class Trajectory:
 
     def reversed(self) -> "Trajectory":
         """The same path backwards."""
-        return Trajectory(tuple(reversed(self.path)), self.attachment)
+        return Trajectory(tuple(reversed(self.path)), self.attachment, self.limits)
+
+    def arm_limits(self) -> JointLimits:
+        """The limits this trajectory is timed within."""
+        return self.limits or datasheet_limits()
+
+    @cached_property
+    def _timing(self) -> TimedPath:
+        return time_path(self.path, self.arm_limits())
+
+    def timed(self) -> TimedPath:
+        """The path sampled every few hundredths of a radian, each waypoint with its
+        ``time_from_start`` (time-optimal within the velocity and acceleration limits, at rest at
+        both ends; computed once)."""
+        return self._timing
 
     def to_json(self) -> dict:
-        """The waypoints and the held body's name."""
+        """The waypoints and the held body's name; the timed waypoints (``positions``, each with its
+        ``time_from_start`` in seconds) and the ``duration``."""
+        timed = self.timed()
         return {"path": [list(q.values) for q in self.path],
-                "holding": None if self.attachment is None else self.attachment.body}
+                "holding": None if self.attachment is None else self.attachment.body,
+                "positions": [list(q.values) for q in timed.waypoints],
+                "time_from_start": list(timed.times), "duration": timed.duration}
 
     def __str__(self) -> str:
         held = f" holding {self.attachment.body}" if self.attachment else ""
@@ -97,6 +122,9 @@ class MotionPlanner:
         """``max_checks``: validity checks a query may make (its budget: counted work, so the same
         seed gives the same paths on a loaded machine); ``time_limit`` x ``safety_factor``
         seconds is only a safety net against a pathological query."""
+        if planner in REFUSED:
+            raise TampError(f"motion planner '{planner}' is not offered: {REFUSED[planner]}",
+                            expected=" | ".join(PLANNERS))
         if planner not in PLANNERS:
             raise TampError(f"unknown motion planner '{planner}'", expected=" | ".join(PLANNERS))
         self.checker = checker
@@ -127,7 +155,7 @@ class MotionPlanner:
             self.stats.seconds.append(time.perf_counter() - began)
         if path is not None:
             self.stats.solved += 1
-            return Trajectory(tuple(path), attachment)
+            return Trajectory(tuple(path), attachment, self.checker.robot.limits)
         return None
 
     def _plan(self, start: Conf, goal: Conf, obstacles, attachment) -> list[Conf] | None:

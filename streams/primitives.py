@@ -107,7 +107,7 @@ class PickPlaceStreams:
                 return None
             if self.checker.path_colliding(path, self.fixed, attachment, self.step):
                 return None
-        return above, Trajectory((above, at), attachment)
+        return above, Trajectory((above, at), attachment, self.robot.limits)
 
     def plan_free_motion(self, q1: Conf, q2: Conf) -> Iterator[tuple[Trajectory] | None]:
         """Empty-handed paths from ``q1`` to ``q2`` (retried on failure; see :meth:`_motions`)."""

@@ -7,6 +7,7 @@ the hand and the fingers open along its y axis.
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
+from functools import lru_cache
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -66,6 +67,12 @@ class JointLimits:
         return [f"q{i + 1} = {v:.4f} outside [{lo:.4f}, {hi:.4f}]"
                 for i, (v, lo, hi) in enumerate(zip(values, self.lower, self.upper))
                 if v < lo - tolerance or v > hi + tolerance]
+
+
+@lru_cache(maxsize=1)
+def datasheet_limits() -> JointLimits:
+    """Franka's datasheet limits of the Panda (the URDF's soft limits), read once."""
+    return JointLimits.from_urdf(data_path(PANDA_URDF))
 
 
 @dataclass(frozen=True)

@@ -46,11 +46,17 @@ def _solve(problem: TampProblem, settings: Settings) -> Solution:
 
 
 def with_domain_statistics(problem: TampProblem, solution: Solution) -> Solution:
-    """Add problem.py's own ``statistics()`` (e.g. IK and motion timings) under ``stats['domain']``."""
-    hook = problem.hooks.get("statistics")
-    if hook is None:
-        return solution
-    return replace(solution, stats={**solution.stats, "domain": call_hook(problem, "statistics")})
+    """Add problem.py's own ``statistics()`` (e.g. IK and motion timings) under ``stats['domain']``
+    and, for a plan, its ``plan_statistics(plan)`` (e.g. the plan's duration) under ``stats['plan']``."""
+    stats = dict(solution.stats)
+    if "statistics" in problem.hooks:
+        stats["domain"] = call_hook(problem, "statistics")
+    if "plan_statistics" in problem.hooks and solution.solved and solution.plan is not None:
+        found = call_hook(problem, "plan_statistics", solution.plan)
+        if not isinstance(found, dict):
+            raise TampError(f"problem.py's plan_statistics(plan) returned {type(found).__name__}; expected a dict")
+        stats["plan"] = found
+    return solution if stats == solution.stats else replace(solution, stats=stats)
 
 
 def check_plan(problem: TampProblem, solution: Solution) -> list[str]:

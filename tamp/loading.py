@@ -16,12 +16,14 @@ from __future__ import annotations
 
 import difflib
 import random
-from dataclasses import dataclass, replace
 import runpy
+import sys
 import threading
 import traceback
+from contextlib import contextmanager
+from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, Iterator
 
 from tamp.errors import DataLocation, ProblemDefinitionError, SourceLocation, TampError
 from tamp.pddl import parse_domain
@@ -57,10 +59,30 @@ def read_text(path: Path, what: str) -> str:
         raise TampError(f"cannot read {what} {path}: {exc}") from None
 
 
+@contextmanager
+def own_folder_importable(folder: Path) -> Iterator[None]:
+    """While problem.py runs, ``import helpers`` finds ``helpers.py`` beside it. The modules it
+    imported from its folder are then dropped from ``sys.modules`` (problem.py keeps its own
+    references), so two domains with a helper of the same name do not see each other's."""
+    entry = str(folder)
+    before = set(sys.modules)
+    sys.path.insert(0, entry)
+    try:
+        yield
+    finally:
+        if entry in sys.path:
+            sys.path.remove(entry)
+        for name in set(sys.modules) - before:
+            file = getattr(sys.modules[name], "__file__", None)
+            if file and Path(file).resolve().is_relative_to(folder):
+                del sys.modules[name]
+
+
 def run_problem_module(path: Path) -> dict[str, Any]:
     """Execute problem.py in a fresh namespace; errors in it point at its own lines."""
     try:
-        return runpy.run_path(str(path), run_name="__tamp_problem__")
+        with own_folder_importable(path.parent.resolve()):
+            return runpy.run_path(str(path), run_name="__tamp_problem__")
     except SyntaxError as exc:
         raise ProblemDefinitionError(f"syntax error: {exc.msg}", SourceLocation(
             str(exc.filename), exc.lineno or 1, exc.offset or 1, exc.text or "")) from None
@@ -144,7 +166,7 @@ def _load_module(domain_path: Path, problem_path: Path, d: Any, spec: Any, name:
     return replace(problem, hooks=hooks) if hooks else problem
 
 
-HOOKS = ("check", "render", "statistics", "scene")
+HOOKS = ("check", "render", "statistics", "plan_statistics", "scene")
 
 
 def list_problems(problem: str | Path) -> list[tuple[str, str]]:

@@ -76,7 +76,7 @@ def make_problem(domain: Domain, spec: StreamSpec, init: Any, goal: Any, streams
         facts.append(check_fact(domain, fact, where.at(f"init[{i}]"), allow_function=True))
     check_goal(domain, goal, where.at("goal"), set())
     if not isinstance(streams, Mapping):
-        raise ProblemDefinitionError.at(where, f"'streams' must be a dict from stream names to functions")
+        raise ProblemDefinitionError.at(where, "'streams' must be a dict from stream names to functions")
     impls: dict[str, Callable[..., Any]] = {}
     for key, fn in streams.items():
         if not isinstance(key, str):
@@ -97,12 +97,12 @@ def make_problem(domain: Domain, spec: StreamSpec, init: Any, goal: Any, streams
                  for near in [difflib.get_close_matches(k.lower(), missing, n=1)] if near]
         if hints:
             parts.append("did you mean " + ", ".join(hints) + "?")
-        raise ProblemDefinitionError.at(where, f"streams do not match their declarations: " + "; ".join(parts),
+        raise ProblemDefinitionError.at(where, "streams do not match their declarations: " + "; ".join(parts),
                                      expected=f"exactly the names declared: {', '.join(declared) or '(none)'}")
     check_signatures(spec, impls, streams, where)
     check_goal_symbols(domain, facts, goal, objects, where)
     if not isinstance(objects, Mapping):
-        raise ProblemDefinitionError.at(where, f"'objects' must be a dict from symbol to type name")
+        raise ProblemDefinitionError.at(where, "'objects' must be a dict from symbol to type name")
     types: dict[str, str] = {}
     for sym, tname in objects.items():
         if not isinstance(sym, str) or not isinstance(tname, str):
@@ -314,13 +314,13 @@ def check_goal(domain: Domain, goal: Any, where: DataLocation, scope: set[str]) 
             check_goal(domain, part, where.at(f"[{i + 1}]"), scope)
     elif head == "not":
         if len(goal) != 2:
-            raise ProblemDefinitionError.at(where, f"('not', f) takes one formula")
-        check_goal(domain, goal[1], where.at(f"[1]"), scope)
+            raise ProblemDefinitionError.at(where, "('not', f) takes one formula")
+        check_goal(domain, goal[1], where.at("[1]"), scope)
     elif head == "imply":
         if len(goal) != 3:
-            raise ProblemDefinitionError.at(where, f"('imply', a, b) takes two formulas")
-        check_goal(domain, goal[1], where.at(f"[1]"), scope)
-        check_goal(domain, goal[2], where.at(f"[2]"), scope)
+            raise ProblemDefinitionError.at(where, "('imply', a, b) takes two formulas")
+        check_goal(domain, goal[1], where.at("[1]"), scope)
+        check_goal(domain, goal[2], where.at("[2]"), scope)
     elif head in ("exists", "forall"):
         if len(goal) != 3 or not isinstance(goal[1], tuple) or not all(
                 isinstance(v, str) and v.startswith("?") for v in goal[1]):
@@ -330,10 +330,10 @@ def check_goal(domain: Domain, goal: Any, where: DataLocation, scope: set[str]) 
             if tname and tname not in domain.types:
                 raise ProblemDefinitionError.at(where, f"type '{tname}' of {v.split(' - ')[0].strip()} is not declared "
                                              "in the domain", expected="a type from the domain's :types")
-        check_goal(domain, goal[2], where.at(f"[2]"), scope | {v.split(" - ")[0].strip().lower() for v in goal[1]})
+        check_goal(domain, goal[2], where.at("[2]"), scope | {v.split(" - ")[0].strip().lower() for v in goal[1]})
     elif head == "=":
         if len(goal) != 3:
-            raise ProblemDefinitionError.at(where, f"('=', a, b) takes two arguments")
+            raise ProblemDefinitionError.at(where, "('=', a, b) takes two arguments")
     else:
         check_fact(domain, goal, where, in_goal=True)
         for arg in goal[1:]:

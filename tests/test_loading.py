@@ -56,3 +56,24 @@ def test_errors_in_problem_py_point_at_its_line(tmp_path) -> None:
         load(folder)
     assert info.value.location is not None and info.value.location.line == 1
     assert "syntax error" in info.value.message
+
+
+def test_a_problem_py_imports_a_helper_module_from_its_own_folder(tmp_path) -> None:
+    import sys
+
+    import tamp
+
+    for name, value in (("a", 1), ("b", 2)):  # two domains, each with its own helpers.py
+        folder = tmp_path / name
+        folder.mkdir()
+        for f in ("domain.pddl", "stream.pddl", "problem.py"):
+            (folder / f).write_text((BLOCKS2D / f).read_text())
+        (folder / "helpers.py").write_text(f"VALUE = {value}\n")
+        text = (folder / "problem.py").read_text()
+        seen = tmp_path / "seen.txt"
+        (folder / "problem.py").write_text(f"import helpers\nopen({str(seen)!r}, 'a').write(str(helpers.VALUE))\n" + text)
+    loaded = [tamp.load(tmp_path / n, name="one") for n in ("a", "b")]
+    assert all(p.name == "one" for p in loaded)
+    assert (tmp_path / "seen.txt").read_text() == "12"
+    assert "helpers" not in sys.modules  # each problem.py saw its own helpers.py, none lingers
+    assert str(tmp_path / "a") not in sys.path

@@ -17,6 +17,7 @@ top (z = 0); x points away from the robot.
 import random
 
 from tamp.streams import Conf, Move, Panda, Pick, PickPlaceStreams, Place, Pose, World, render_plan, replay
+from tamp.streams.execution import plan_quality
 from tamp.streams.render import step_caption
 from tamp.streams.placement import contained, resting_pose
 
@@ -121,7 +122,7 @@ def build(problem: str) -> dict:
             return str(render_plan(robot, commands(plan), path, captions))
 
     return {"init": facts, "goal": goal, "streams": streams, "objects": objects, "check": check,
-            "render": render, "statistics": s.statistics, "scene": lambda: describe_scene(world, robot), "world": world}
+            "render": render, "statistics": s.statistics, "plan_statistics": lambda plan: plan_quality(commands(plan)), "scene": lambda: describe_scene(world, robot), "world": world}
 
 
 problems = {"kitchen": lambda: build("kitchen"), "sort": lambda: build("sort")}

@@ -33,6 +33,7 @@ class Run:
     cost: float | None
     per_stream: tuple[tuple[str, int], ...] = ()
     domain: tuple[tuple[str, object], ...] = ()  # problem.py's statistics() (robot domains: IK, motion)
+    plan: tuple[tuple[str, object], ...] = ()  # problem.py's plan_statistics(plan) (robot domains: duration)
 
 
 def run_one(source: "Source | Path", name: str | None, algorithm: str, seed: int, max_time: float) -> Run:
@@ -48,7 +49,7 @@ def run_one(source: "Source | Path", name: str | None, algorithm: str, seed: int
     label = f"{source.label}/{name}" if name else source.label
     per_stream = tuple((k, v["calls"]) for k, v in streams.items())
     return Run(label, algorithm, seed, s.status.value, elapsed, scalls, fcalls, s.stats.get("search_calls", 0),
-               s.cost, per_stream, tuple(s.stats.get("domain", {}).items()))
+               s.cost, per_stream, tuple(s.stats.get("domain", {}).items()), tuple(s.stats.get("plan", {}).items()))
 
 
 def process_time(source: "Source | Path", name: str | None, algorithm: str, seed: int) -> float:
@@ -97,6 +98,7 @@ def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | Non
                 cells.append(f"{statistics.median(calls):10.0f}")
             lines.append(f"{prob:{w}} {alg:11} " + " ".join(cells))
     lines += domain_lines(groups, w)
+    lines += plan_lines(groups, w)
     return "\n".join(lines)
 
 
@@ -123,6 +125,25 @@ def domain_lines(groups: dict[tuple[str, str], list[Run]], w: int) -> list[str]:
         if not lines:
             lines += ["", "domain statistics (problem.py's statistics(), all seeds: totals; lists as median and max):"]
         lines.append(f"{prob:{w}} {alg:11} " + " · ".join(cells))
+    return lines
+
+
+def plan_lines(groups: dict[tuple[str, str], list[Run]], w: int) -> list[str]:
+    """The plans' own figures (problem.py's ``plan_statistics(plan)``, e.g. duration and path
+    length) over the solved seeds of each group, as median and max."""
+    lines: list[str] = []
+    for (prob, alg), rs in groups.items():
+        merged: dict[str, list[float]] = {}
+        for r in rs:
+            for key, value in r.plan:
+                if isinstance(value, (int, float)) and not isinstance(value, bool):
+                    merged.setdefault(key, []).append(float(value))
+        if not merged:
+            continue
+        if not lines:
+            lines += ["", "plans (problem.py's plan_statistics(plan), solved seeds: median and max):"]
+        lines.append(f"{prob:{w}} {alg:11} " + " · ".join(
+            f"{k} med {format_stat(statistics.median(v))} max {format_stat(max(v))}" for k, v in merged.items()))
     return lines
 
 
@@ -154,6 +175,6 @@ def bench(folders: Sequence["Source | Path"], algorithms: Sequence[str], seeds: 
             w = csv.writer(f)
             w.writerow(Run.__dataclass_fields__)
             for r in runs:
-                w.writerow([dict(getattr(r, k)) if k in ("per_stream", "domain") else getattr(r, k)
+                w.writerow([dict(getattr(r, k)) if k in ("per_stream", "domain", "plan") else getattr(r, k)
                             for k in Run.__dataclass_fields__])
     return table(runs, process or None)

@@ -38,7 +38,17 @@ def test_kitchen_moves_the_cracker_box_first_and_replays_clean(kitchen) -> None:
             conf = q2
         else:
             assert st.args[3] == conf  # pick/place at the current conf
-    assert tamp.check_plan(problem, s) == []
+    assert tamp.check_plan(problem, s) == []  # collisions, joint limits and timing
+    # every motion is timed within the datasheet's velocity and acceleration limits
+    from tamp.streams.robot import datasheet_limits
+    from tamp.streams.timing import timing_problems
+
+    trajectories = [a for st in s.plan for a in st.args if hasattr(a, "timed")]
+    assert len(trajectories) == len(s.plan)
+    assert all(timing_problems(t.timed(), datasheet_limits()) == [] for t in trajectories)
+    plan = s.stats["plan"]
+    assert plan["motions"] == len(s.plan) and plan["duration_s"] > sum(t.timed().duration for t in trajectories) - 1e-6
+    assert plan["path_length_rad"] >= sum(t.length() for t in trajectories) - 1e-6
     stats = s.stats["domain"]
     assert stats["ik_calls"] >= stats["ik_solved"] > 0 and stats["motion_solved"] > 0
 

@@ -190,7 +190,7 @@ def around_the_wall(scene):
     return checker, fixed, Conf((-1.2, 0.3, 0.0, -1.8, 0.0, 2.1, 0.8)), Conf((1.2, 0.3, 0.0, -1.8, 0.0, 2.1, 0.8))
 
 
-@pytest.mark.parametrize("name", ["rrtconnect", "rrt", "rrtstar", "prm", "bitstar"])
+@pytest.mark.parametrize("name", ["rrtconnect", "rrt", "rrtstar", "bitstar"])
 def test_every_named_planner_finds_a_checked_path(scene, name) -> None:
     checker, fixed, q1, q2 = around_the_wall(scene)
     assert not checker.colliding(q1, fixed) and not checker.colliding(q2, fixed)
@@ -272,3 +272,11 @@ def test_world_pose_is_the_base_link_frame_and_the_scene_is_data(scene) -> None:
         assert len(body["pose"]["position"]) == 3
         if body["kind"] == "box":
             assert len(body["size"]) == 3
+
+
+def test_prm_is_refused_with_the_reason(scene) -> None:
+    from tamp.errors import TampError
+
+    world, robot = scene
+    with pytest.raises(TampError, match="PRM grows its roadmap in a second thread"):
+        MotionPlanner(CollisionChecker(robot), planner="prm")
