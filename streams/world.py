@@ -108,6 +108,35 @@ class World:
                                 baseOrientation=pose.quaternion, physicsClientId=self.client)
         return self._register(name, uid, movable, (2 * radius, 2 * radius, height), color)
 
+    def add_mesh(self, name: str, visual: str, pose: Pose, collision: str | None = None, scale: float = 1.0,
+                 color: tuple[float, float, float, float] = (0.6, 0.6, 0.6, 1.0), movable: bool = True) -> int:
+        """A body from mesh files (``visual``, and ``collision``, default the same; paths, or files
+        relative to ``pybullet_data`` such as ``objects/mug.obj``), scaled by ``scale``. Its frame is
+        put at the centre of its bounding box, so it is placed and grasped like a box of that size;
+        the collision shape of a movable mesh is its convex hull (PyBullet's rule)."""
+        self._record("add_mesh", (name, visual, pose), {"collision": collision, "scale": scale, "color": color,
+                                                        "movable": movable})
+        files = [v if os.path.isabs(v) else data_path(v) for v in (visual, collision or visual)]
+        for f in files:
+            if not os.path.exists(f):
+                raise TampError(f"mesh file not found: {f}")
+        scales = [scale] * 3
+        probe_col = p.createCollisionShape(p.GEOM_MESH, fileName=files[1], meshScale=scales,
+                                           physicsClientId=self.client)
+        probe = p.createMultiBody(0.0, probe_col, physicsClientId=self.client)
+        lo, hi = (np.asarray(v) for v in p.getAABB(probe, physicsClientId=self.client))
+        p.removeBody(probe, physicsClientId=self.client)
+        centre = ((lo + hi) / 2).tolist()
+        offset = [-c for c in centre]
+        col = p.createCollisionShape(p.GEOM_MESH, fileName=files[1], meshScale=scales, collisionFramePosition=offset,
+                                     physicsClientId=self.client)
+        vis = p.createVisualShape(p.GEOM_MESH, fileName=files[0], meshScale=scales, rgbaColor=color,
+                                  visualFramePosition=offset, physicsClientId=self.client)
+        uid = p.createMultiBody(baseMass=1.0 if movable else 0.0, baseCollisionShapeIndex=col,
+                                baseVisualShapeIndex=vis, basePosition=pose.position,
+                                baseOrientation=pose.quaternion, physicsClientId=self.client)
+        return self._register(name, uid, movable, tuple(float(v) for v in hi - lo), color)
+
     def load_urdf(self, name: str, path: str, pose: Pose = Pose(), fixed: bool = True,
                   self_collision: bool = False) -> int:
         """Load a URDF (a path, or a file relative to ``pybullet_data``)."""
@@ -202,6 +231,10 @@ class World:
                 entry.update(kind="box", size=list(args[1]), color=list(kwargs["color"]))
             elif method == "add_cylinder":
                 entry.update(kind="cylinder", radius=args[1], height=args[2], color=list(kwargs["color"]))
+            elif method == "add_mesh":
+                entry.update(kind="mesh", visual=args[1], collision=kwargs["collision"] or args[1],
+                             scale=kwargs["scale"], size=list(self.size(name)), color=list(kwargs["color"]),
+                             pybullet_data=not os.path.isabs(args[1]))
             else:
                 path = args[1]  # as given: absolute, or relative to pybullet_data
                 entry.update(kind="urdf", path=path, pybullet_data=not os.path.isabs(path))
@@ -215,7 +248,7 @@ class World:
         return {"bodies": bodies, "regions": regions}
 
     def size(self, name: str) -> tuple[float, float, float]:
-        """Full extents of a box or cylinder body."""
+        """Full extents of a box, cylinder or mesh body (a mesh's bounding box)."""
         size = self.bodies[name].size
         if size is None:
             raise TampError(f"body '{name}' has no primitive size")

@@ -11,6 +11,9 @@ first. Nothing in the domain says so: the planner finds it out.
 ``sort``: three boxes on the counter; the two red ones go into the red region,
 the green one into the green region.
 
+``mug``: a mug (a mesh from pybullet_data, scaled to 0.6) goes into the red region and a
+bottle (a cylinder, grasped from the side) into the green one.
+
 Units are metres and radians. The robot stands at the origin on the counter
 top (z = 0); x points away from the robot.
 """
@@ -67,11 +70,24 @@ def build(problem: str) -> dict:
         regions = ["table", "red", "green"]
         goal = ("and", ("On", "red1", "red"), ("On", "red2", "red"), ("On", "green1", "green"))
         grasp_kinds = {}
+    elif problem == "mug":
+        world.add_region("red", "counter", (0.30, 0.30), (0.50, 0.50), (0.9, 0.2, 0.2, 1.0))
+        world.add_region("green", "counter", (0.30, -0.50), (0.50, -0.30), (0.2, 0.8, 0.2, 1.0))
+        items = {"mug": (("mesh", "objects/mug.obj", "objects/mug_col.obj", 0.6), (0.95, 0.95, 0.9, 1.0), (0.55, 0.05)),
+                 "bottle": (("cylinder", 0.025, 0.16), (0.2, 0.5, 0.9, 1.0), (0.45, -0.12))}
+        regions = ["table", "red", "green"]
+        goal = ("and", ("On", "mug", "red"), ("On", "bottle", "green"))
+        grasp_kinds = {"bottle": "side"}
     else:  # pragma: no cover - the problems dict lists the names
         raise ValueError(problem)
     facts = [("Conf", START), ("AtConf", START), ("HandEmpty",), ("CanMove",)]
-    for name, (size, color, (x, y)) in items.items():
-        world.add_box(name, size, Pose.of((x, y, 0.0)), color)
+    for name, (shape, color, (x, y)) in items.items():
+        if shape[0] == "mesh":  # a mesh from pybullet_data, scaled
+            world.add_mesh(name, shape[1], Pose.of((x, y, 0.0)), collision=shape[2], scale=shape[3], color=color)
+        elif shape[0] == "cylinder":
+            world.add_cylinder(name, shape[1], shape[2], Pose.of((x, y, 0.0)), color)
+        else:
+            world.add_box(name, shape, Pose.of((x, y, 0.0)), color)
         pose = resting_pose(world, name, "table", x, y, 0.0)
         world.set_pose(name, pose)
         facts += [("Pose", name, pose), ("AtPose", name, pose)]
@@ -125,5 +141,5 @@ def build(problem: str) -> dict:
             "render": render, "statistics": s.statistics, "plan_statistics": lambda plan: plan_quality(commands(plan)), "scene": lambda: describe_scene(world, robot), "world": world}
 
 
-problems = {"kitchen": lambda: build("kitchen"), "sort": lambda: build("sort")}
+problems = {"kitchen": lambda: build("kitchen"), "sort": lambda: build("sort"), "mug": lambda: build("mug")}
 default = "kitchen"  # each world is built only when its problem is chosen

@@ -210,3 +210,17 @@ def test_certificate_lists_the_stream_facts_the_plan_relies_on(kitchen) -> None:
     picks = [st for st in s.plan if st.action == "pick"]
     kin = [f for f in s.certificate if f[0] == "kin"]
     assert all(any(f[1:] == st.args for f in kin) for st in picks)  # (Kin o p g q t) of every pick
+
+
+def test_mug_a_mesh_and_a_cylinder_into_their_regions() -> None:
+    problem = tamp.load(KITCHEN, name="mug", seed=0)
+    s = tamp.solve(problem, max_time=120, seed=0)
+    assert s.solved, s.message
+    placed = [st.args[0] for st in s.plan if st.action == "place"]
+    assert sorted(placed) == ["bottle", "mug"]
+    assert tamp.check_plan(problem, s) == []  # collisions, datasheet joint limits, timing
+    assert s.stats["plan"]["duration_s"] > 0 and s.stats["plan"]["motions"] == len(s.plan)
+    scene = tamp.api.call_hook(problem, "scene")
+    mug = next(b for b in scene["bodies"] if b["name"] == "mug")
+    assert mug["kind"] == "mesh" and mug["visual"] == "objects/mug.obj" and mug["scale"] == 0.6
+    assert all(0.04 < v < 0.09 for v in mug["size"])

@@ -280,3 +280,19 @@ def test_prm_is_refused_with_the_reason(scene) -> None:
     world, robot = scene
     with pytest.raises(TampError, match="PRM grows its roadmap in a second thread"):
         MotionPlanner(CollisionChecker(robot), planner="prm")
+
+
+def test_a_mesh_body_is_centred_on_its_bounding_box_and_clones() -> None:
+    import pybullet as p
+
+    world = World()
+    world.add_mesh("mug", "objects/mug.obj", Pose.of((0.3, 0.2, 0.1)), collision="objects/mug_col.obj", scale=0.6)
+    lo, hi = (np.asarray(v) for v in p.getAABB(world.uid("mug"), physicsClientId=world.client))
+    assert np.allclose((lo + hi) / 2, (0.3, 0.2, 0.1), atol=2e-3)  # the frame is the box's centre
+    assert np.allclose(hi - lo, world.size("mug"), atol=2e-3)
+    other = world.clone()
+    assert np.allclose(other.pose("mug").position, (0.3, 0.2, 0.1))
+    entry = next(b for b in world.describe()["bodies"] if b["name"] == "mug")
+    assert entry["kind"] == "mesh" and entry["pybullet_data"] and entry["collision"] == "objects/mug_col.obj"
+    other.close()
+    world.close()
