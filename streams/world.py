@@ -61,6 +61,15 @@ def data_path(relative: str) -> str:
     return os.path.join(pybullet_data.getDataPath(), relative)
 
 
+def mesh_bounds(client: int, path: str, scale: list[float]) -> tuple[np.ndarray, np.ndarray]:
+    """The bounding box of a mesh file's collision shape, at ``scale``, in its own frame."""
+    shape = p.createCollisionShape(p.GEOM_MESH, fileName=path, meshScale=scale, physicsClientId=client)
+    probe = p.createMultiBody(0.0, shape, physicsClientId=client)
+    lo, hi = (np.asarray(v) for v in p.getAABB(probe, physicsClientId=client))
+    p.removeBody(probe, physicsClientId=client)
+    return lo, hi
+
+
 class World:
     """A PyBullet DIRECT client with named bodies, regions, and save/restore."""
 
@@ -121,13 +130,8 @@ class World:
             if not os.path.exists(f):
                 raise TampError(f"mesh file not found: {f}")
         scales = [scale] * 3
-        probe_col = p.createCollisionShape(p.GEOM_MESH, fileName=files[1], meshScale=scales,
-                                           physicsClientId=self.client)
-        probe = p.createMultiBody(0.0, probe_col, physicsClientId=self.client)
-        lo, hi = (np.asarray(v) for v in p.getAABB(probe, physicsClientId=self.client))
-        p.removeBody(probe, physicsClientId=self.client)
-        centre = ((lo + hi) / 2).tolist()
-        offset = [-c for c in centre]
+        lo, hi = mesh_bounds(self.client, files[1], scales)
+        offset = (-(lo + hi) / 2).tolist()
         col = p.createCollisionShape(p.GEOM_MESH, fileName=files[1], meshScale=scales, collisionFramePosition=offset,
                                      physicsClientId=self.client)
         vis = p.createVisualShape(p.GEOM_MESH, fileName=files[0], meshScale=scales, rgbaColor=color,
