@@ -143,7 +143,10 @@ def test_faulty_streams_through_the_cli(tmp_path, fault) -> None:
     args = [sys.executable, "-m", "tamp", "solve", str(folder), "--max-time", "2"]
     if fault == "raises_strict":
         args.append("--strict")
+    began = time.perf_counter()
     r = subprocess.run(args, capture_output=True, text=True, timeout=60)
+    took = time.perf_counter() - began
     assert r.returncode == expected_exit, r.stderr
     assert fragment in r.stderr
     assert "Traceback" not in r.stderr
+    assert took < 2 * 1.1 + 1 + 1.5, took  # the budget's 10% + 1 s, and the process's start and load

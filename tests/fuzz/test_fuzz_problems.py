@@ -6,6 +6,7 @@ import json
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 from hypothesis import HealthCheck, given, settings
@@ -62,9 +63,12 @@ def test_any_mix_of_faults_ends_cleanly(tmp_path_factory, module, sampler, test,
     for name in ("domain.pddl", "stream.pddl"):
         shutil.copy(WALK / name, folder / name)
     (folder / "problem.py").write_text(problem_source(module, sampler, test, cost, init, goal, hook))
+    began = time.perf_counter()
     r = subprocess.run([sys.executable, "-m", "tamp", "solve", str(folder), "--json", "--max-time", "3",
                         "--output", "out.json"], capture_output=True, text=True, timeout=60, cwd=folder)
+    took = time.perf_counter() - began
     assert r.returncode in (0, 1, 2, 3, 4), (r.returncode, r.stderr[-2000:])
+    assert took < 3 * 1.1 + 1 + 1.5, took  # the budget's 10% + 1 s, and the process's start and load
     assert "Traceback" not in r.stderr, r.stderr[-2000:]
     doc = json.loads(r.stdout)  # exactly one JSON object, whatever the user's code printed
     assert doc["status"] in ("solved", "unsolvable", "timeout", "failed", "error")
