@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Iterator, Sequence
 
 import numpy as np
 import pybullet as p
@@ -26,7 +26,7 @@ from PIL import Image, ImageDraw, ImageFont
 
 from tamp.errors import TampError
 from tamp.streams.camera import Camera, frame_plan
-from tamp.streams.execution import Command, Pick, Place, execute
+from tamp.streams.execution import Command, Pick, Place, Step, execute
 from tamp.streams.geometry import Pose
 from tamp.streams.robot import Panda
 from tamp.streams.world import World, WorldState
@@ -65,6 +65,22 @@ class Recording:
         for i, command in enumerate(self.steps):
             last[command] = i
         return [last[c] for c in sorted(last)]
+
+    def frames(self, most: int) -> list[int]:
+        """About ``most`` fine steps spread evenly over the plan, and the end of every command."""
+        count = len(self.steps)
+        chosen = set(np.linspace(0, count - 1, num=min(most, count), dtype=int).tolist())
+        return sorted(chosen | set(self.ends()))
+
+
+def replay_at(robot: Panda, commands: Sequence[Command], steps: Sequence[int]) -> Iterator[Step]:
+    """Execute ``commands`` in the robot's world, stopping at each of the fine ``steps`` (their
+    indices) with the world in that moment's state; the world is put back afterwards."""
+    wanted = set(steps)
+    with robot.world.saved():
+        for i, s in enumerate(execute(robot, commands)):
+            if i in wanted:
+                yield s
 
 
 def plan_bodies(world: World, commands: Sequence[Command]) -> tuple[str, ...]:
@@ -130,20 +146,10 @@ def _caption(captions: Sequence[str], command: int) -> str:
     return f"step {command + 1}/{total}: {words}".rstrip(": ")
 
 
-def _frames_to_draw(recording: Recording, frames: int) -> list[int]:
-    count = len(recording.steps)
-    chosen = set(np.linspace(0, count - 1, num=min(frames, count), dtype=int).tolist())
-    return sorted(chosen | set(recording.ends()))
-
-
 def write_gif(robot: Panda, commands: Sequence[Command], recording: Recording, camera: Camera,
               captions: Sequence[str], out: Path, frames: int) -> None:
-    keep = set(_frames_to_draw(recording, frames))
-    pictures = []
-    with robot.world.saved():
-        for i, s in enumerate(execute(robot, commands)):
-            if i in keep:
-                pictures.append(captioned(camera.image(robot.world), _caption(captions, s.index)))
+    pictures = [captioned(camera.image(robot.world), _caption(captions, s.index))
+                for s in replay_at(robot, commands, recording.frames(frames))]
     durations = [FRAME_MS] * (len(pictures) - 1) + [HOLD_MS]
     palette = pictures[0].quantize(colors=255, method=Image.Quantize.FASTOCTREE)  # one palette: no flicker
     pictures = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in pictures]
@@ -153,12 +159,8 @@ def write_gif(robot: Panda, commands: Sequence[Command], recording: Recording, c
 def write_storyboard(robot: Panda, commands: Sequence[Command], recording: Recording, camera: Camera,
                      captions: Sequence[str], out: Path, columns: int | None = None) -> None:
     panel = replace(camera, width=camera.width // 2, height=camera.height // 2)
-    keep = set(recording.ends())
-    panels = []
-    with robot.world.saved():
-        for i, s in enumerate(execute(robot, commands)):
-            if i in keep:
-                panels.append(captioned(panel.image(robot.world), _caption(captions, s.index)))
+    panels = [captioned(panel.image(robot.world), _caption(captions, s.index))
+              for s in replay_at(robot, commands, recording.ends())]
     columns = columns or math.ceil(math.sqrt(len(panels)))
     columns = max(1, min(columns, len(panels)))
     rows = -(-len(panels) // columns)

@@ -24,7 +24,8 @@ import pybullet as p
 
 from tamp.errors import TampError
 from tamp.streams.camera import Camera
-from tamp.streams.execution import Command, execute
+from tamp.streams.render import Recording, replay_at
+from tamp.streams.execution import Command
 from tamp.streams.robot import Panda
 from tamp.streams.world import World
 
@@ -114,10 +115,11 @@ class _Scene:
             entry.update(kind="cylinder", height=dims[0], radius=dims[1])
             quaternion = _quat_mul(quaternion, (math.sin(math.pi / 4), 0.0, 0.0, math.cos(math.pi / 4)))
         elif kind == GEOM_MESH:
-            index = self._mesh(filename.decode("utf-8", errors="replace"))
+            path = filename.decode("utf-8", errors="replace")
+            index = self._mesh(path)
             if index is None:
                 return
-            entry.update(kind="mesh", mesh=index, format=MESH_FORMATS[Path(filename.decode()).suffix.lower()])
+            entry.update(kind="mesh", mesh=index, format=MESH_FORMATS[Path(path).suffix.lower()])
             scale = tuple(dims)
             if tuple(rgba[:3]) == (1.0, 1.0, 1.0):  # untinted URDF meshes: a light grey, seen against the sky
                 entry["color"] = [0.86, 0.86, 0.88, rgba[3]]
@@ -152,18 +154,14 @@ def _quat_mul(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, flo
             aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
 
 
-def plan_data(robot: Panda, commands: Sequence[Command], recording, camera: Camera,
+def plan_data(robot: Panda, commands: Sequence[Command], recording: Recording, camera: Camera,
               captions: Sequence[str]) -> dict[str, Any]:
     """Everything the page shows, as JSON-ready data."""
     scene = _Scene(robot.world)
-    count = len(recording.steps)
-    keep = set(np.linspace(0, count - 1, num=min(MAX_FRAMES, count), dtype=int).tolist()) | set(recording.ends())
     frames, steps = [], []
-    with robot.world.saved():
-        for i, s in enumerate(execute(robot, commands)):
-            if i in keep:
-                frames.append(scene.link_matrices())
-                steps.append(s.index)
+    for s in replay_at(robot, commands, recording.frames(MAX_FRAMES)):
+        frames.append(scene.link_matrices())
+        steps.append(s.index)
     groups = [g for _, _, g in scene.links]
     moving = [k for k in range(len(groups)) if any(f[k] != frames[0][k] for f in frames)]
     return {
@@ -178,7 +176,7 @@ def plan_data(robot: Panda, commands: Sequence[Command], recording, camera: Came
     }
 
 
-def write_viewer(robot: Panda, commands: Sequence[Command], recording, camera: Camera,
+def write_viewer(robot: Panda, commands: Sequence[Command], recording: Recording, camera: Camera,
                  captions: Sequence[str], out: Path) -> None:
     """Write the page for ``commands`` to ``out``."""
     data = plan_data(robot, commands, recording, camera, captions)

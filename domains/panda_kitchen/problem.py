@@ -138,7 +138,8 @@ def build(problem: str) -> dict:
             return str(render_plan(robot, commands(plan), path, captions))
 
     return {"init": facts, "goal": goal, "streams": streams, "objects": objects, "check": check,
-            "render": render, "statistics": s.statistics, "plan_statistics": lambda plan: plan_quality(commands(plan)), "scene": lambda: describe_scene(world, robot), "world": world}
+            "render": render, "statistics": s.statistics, "plan_statistics": lambda plan: plan_quality(commands(plan)),
+            "scene": lambda: describe_scene(world, robot), "world": world}
 
 
 problems = {"kitchen": lambda: build("kitchen"), "sort": lambda: build("sort"), "mug": lambda: build("mug")}
