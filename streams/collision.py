@@ -1,10 +1,18 @@
-"""Collision checking of the arm (and a held object) against the scene and itself.
+"""Collision checking of the arm (and a held object) against the scene and itself, with a margin.
 
 The inner loop of motion planning. One call sets the seven joints with a single
 PyBullet call, places the held object at the tool, runs the broad and narrow
 phase once (``performCollisionDetection``) and reads the contacts of the arm
-and the held object. Only bodies in ``obstacles`` count; contacts at positive
-distance (PyBullet's margin) are ignored.
+and the held object: any penetration or touch is a collision. Then the
+clearance: the arm and the held object must stay ``margin`` metres away from
+every obstacle (exact closest-point queries, one per obstacle; PyBullet's
+contact points are not reliable at positive distances). Bodies in ``near``
+are exempt from the margin, not from contact. Which bodies those are is one
+rule (:meth:`CollisionChecker.zone`): the bodies within ``margin`` +
+:data:`HANDLING` of the arm or the held object at either end of a
+trajectory, that is what a motion starts or ends next to: the object about
+to be grasped, the surface the held object is set on, its neighbours there.
+Only bodies in ``obstacles`` count.
 """
 from __future__ import annotations
 
@@ -14,10 +22,14 @@ from typing import Iterable
 import numpy as np
 import pybullet as p
 
+from tamp.errors import TampError
 from tamp.streams.geometry import Pose
 from tamp.streams.robot import HAND_LINKS, Conf, Panda
 
 RIGID_WITH_HAND = (6,) + HAND_LINKS  # link7 and everything bolted to it
+MARGIN = 0.003  # metres: the default clearance a path keeps from obstacles
+HANDLING = 0.01  # metres beyond the margin: bodies this near a trajectory's ends may be neared
+NO_BODIES: frozenset[int] = frozenset()
 
 
 @dataclass(frozen=True)
@@ -29,12 +41,15 @@ class Attachment:
 
 
 class CollisionChecker:
-    """Checks configurations of ``robot`` in its world. Counts its calls."""
+    """Checks configurations of ``robot`` in its world, keeping ``margin`` metres (default
+    :data:`MARGIN`; 0 checks contact only) from obstacles. Counts its calls."""
 
-    def __init__(self, robot: Panda, *, depth: float = 0.0) -> None:
+    def __init__(self, robot: Panda, *, margin: float = MARGIN) -> None:
+        if not 0.0 <= margin < 0.1 or margin != margin:
+            raise TampError(f"collision margin {margin!r} m is not in [0, 0.1)", expected="metres, e.g. 0.005")
         self.robot = robot
         self.world = robot.world
-        self.depth = depth  # contacts deeper than this (metres, <= 0) are collisions
+        self.margin = float(margin)
         self.calls = 0
         rigid = set(RIGID_WITH_HAND)
         self.allowed_self = {(a, b) for a in rigid for b in rigid if a != b}
@@ -50,17 +65,21 @@ class CollisionChecker:
             self.world.set_pose(attachment.body, self.robot.tool_pose() * attachment.tool_from_object)
 
     def colliding(self, conf: Conf, obstacles: frozenset[int], attachment: Attachment | None = None,
-                  self_collisions: bool = True) -> bool:
-        """True when ``conf`` (holding ``attachment``) touches an obstacle or itself."""
+                  self_collisions: bool = True, near: frozenset[int] = NO_BODIES) -> bool:
+        """True when ``conf`` (holding ``attachment``) touches an obstacle or itself, or comes
+        within the margin of an obstacle not in ``near``."""
         self.calls += 1
-        client = self.world.client
-        robot = self.robot.uid
         self.robot.set_conf(conf)
         self.place_attachment(attachment)
-        p.performCollisionDetection(physicsClientId=client)
         held = self.world.uid(attachment.body) if attachment is not None else None
+        return self._touching(obstacles, held, self_collisions) or self._too_close(obstacles - near, held)
+
+    def _touching(self, obstacles: frozenset[int], held: int | None, self_collisions: bool) -> bool:
+        client = self.world.client
+        robot = self.robot.uid
+        p.performCollisionDetection(physicsClientId=client)
         for c in p.getContactPoints(bodyA=robot, physicsClientId=client):
-            if c[8] > self.depth:
+            if c[8] > 0.0:
                 continue
             other = c[2]
             if other == robot:
@@ -73,43 +92,91 @@ class CollisionChecker:
                 return True
         if held is not None:
             for c in p.getContactPoints(bodyA=held, physicsClientId=client):
-                if c[8] <= self.depth and c[2] in obstacles and c[2] != held and self._confirmed(c):
+                if c[8] <= 0.0 and c[2] in obstacles and c[2] != held and self._confirmed(c):
                     return True
         return False
+
+    def _too_close(self, obstacles: frozenset[int], held: int | None) -> bool:
+        """The arm or the held body is within the margin of one of ``obstacles``."""
+        if self.margin <= 0.0:
+            return False
+        return any(self._closer(self.robot.uid, uid, self.margin, uid in self.mount) < self.margin
+                   or (held is not None and uid != held and self._closer(held, uid, self.margin) < self.margin)
+                   for uid in sorted(obstacles))
+
+    def _closer(self, a: int, b: int, within: float, mounted: bool = False) -> float:
+        """The smallest distance (capped at ``within``) between bodies ``a`` and ``b``; the base
+        link's contact with the body it is mounted on does not count."""
+        points = p.getClosestPoints(a, b, within, physicsClientId=self.world.client)
+        return min((pt[8] for pt in points if not (mounted and pt[3] == -1)), default=within)
 
     def _confirmed(self, c) -> bool:
         """Recompute one reported contact from scratch. PyBullet keeps contact manifolds between
         calls, and after a body is teleported out of a deep penetration the stale points can
         survive ``performCollisionDetection``; a fresh closest-point query is exact."""
         points = p.getClosestPoints(c[1], c[2], 0.0, c[3], c[4], physicsClientId=self.world.client)
-        return any(pt[8] <= self.depth for pt in points)
+        return any(pt[8] <= 0.0 for pt in points)
 
     def path_colliding(self, path: list[Conf], obstacles: frozenset[int], attachment: Attachment | None = None,
-                       step: float = 0.01) -> bool:
-        """True when any configuration on the piecewise-linear ``path``, sampled every ``step`` rad, collides."""
-        return any(self.colliding(q, obstacles, attachment) for q in interpolate(path, step))
+                       step: float = 0.01, near: frozenset[int] = NO_BODIES) -> bool:
+        """True when any configuration on the piecewise-linear ``path``, sampled every ``step`` rad,
+        collides (see :meth:`colliding`)."""
+        return any(self.colliding(q, obstacles, attachment, near=near) for q in interpolate(path, step))
+
+    def clearance(self, conf: Conf, obstacles: frozenset[int], attachment: Attachment | None = None,
+                  near: frozenset[int] = NO_BODIES, cap: float = 0.05) -> float:
+        """The smallest distance (metres, capped at ``cap``; negative: penetration) from the arm
+        at ``conf`` and the held body to the ``obstacles`` not in ``near``."""
+        self.robot.set_conf(conf)
+        self.place_attachment(attachment)
+        held = self.world.uid(attachment.body) if attachment is not None else None
+        found = cap
+        for uid in sorted(obstacles - near):
+            found = min(found, self._closer(self.robot.uid, uid, cap, uid in self.mount))
+            if held is not None and uid != held:
+                found = min(found, self._closer(held, uid, cap))
+        return found
+
+    def zone(self, ends: Iterable[Conf], bodies: Iterable[int], attachment: Attachment | None = None) -> frozenset[int]:
+        """The bodies of ``bodies`` within ``margin`` + :data:`HANDLING` of the arm, or of the
+        body it holds, at one of ``ends`` (a trajectory's first and last configurations): what the
+        motion starts or ends next to. A path may come nearer than the margin to them (never
+        touching): a grasp puts the fingers next to the object, a place puts it on its surface.
+        The world is left as it was."""
+        within = self.margin + HANDLING
+        held = self.world.uid(attachment.body) if attachment is not None else None
+        candidates = sorted(set(bodies) - {held, self.robot.uid})
+        found: set[int] = set()
+        with self.world.saved():
+            for conf in ends:
+                self.robot.set_conf(conf)
+                self.place_attachment(attachment)
+                found.update(uid for uid in candidates if uid not in found and (
+                    self._closer(self.robot.uid, uid, within, uid in self.mount) < within
+                    or (held is not None and self._closer(held, uid, within) < within)))
+        return frozenset(found)
 
     def bodies_touch(self, a: str, b: str) -> bool:
-        """Two bodies at their current poses penetrate or touch."""
-        points = p.getClosestPoints(self.world.uid(a), self.world.uid(b), distance=0.0,
-                                    physicsClientId=self.world.client)
-        return any(pt[8] <= self.depth for pt in points)
+        """Two bodies at their current poses are closer than the margin (or touch)."""
+        return self._near(self.world.uid(a), self.world.uid(b))
 
-    def robot_touches(self, conf: Conf, body: str, attachment: Attachment | None = None) -> bool:
-        """The arm at ``conf`` (or the object it holds) touches ``body`` at its current pose."""
+    def robot_touches(self, conf: Conf, body: str, attachment: Attachment | None = None,
+                      margin: float | None = None) -> bool:
+        """The arm at ``conf`` (or the object it holds) comes within ``margin`` (default: the
+        checker's) of ``body`` at its current pose, or touches it."""
         self.calls += 1
-        client = self.world.client
         self.robot.set_conf(conf)
         self.place_attachment(attachment)
         uid = self.world.uid(body)
-        if any(pt[8] <= self.depth for pt in p.getClosestPoints(self.robot.uid, uid, distance=0.0,
-                                                                  physicsClientId=client)):
+        if self._near(self.robot.uid, uid, margin):
             return True
-        if attachment is not None and attachment.body != body:
-            held = self.world.uid(attachment.body)
-            return any(pt[8] <= self.depth for pt in p.getClosestPoints(held, uid, distance=0.0,
-                                                                          physicsClientId=client))
-        return False
+        return attachment is not None and attachment.body != body and \
+            self._near(self.world.uid(attachment.body), uid, margin)
+
+    def _near(self, a: int, b: int, margin: float | None = None) -> bool:
+        margin = self.margin if margin is None else margin
+        points = p.getClosestPoints(a, b, margin, physicsClientId=self.world.client)
+        return any(pt[8] <= 0.0 or pt[8] < margin for pt in points)
 
 
 def interpolate(path: list[Conf], step: float = 0.01) -> list[Conf]:

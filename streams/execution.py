@@ -14,7 +14,7 @@ from typing import Callable, Iterator, Sequence
 
 import numpy as np
 
-from tamp.streams.collision import Attachment, CollisionChecker, interpolate
+from tamp.streams.collision import MARGIN, Attachment, CollisionChecker, interpolate
 from tamp.streams.geometry import Pose
 from tamp.streams.grasps import Grasp
 from tamp.streams.motion import Trajectory
@@ -23,6 +23,7 @@ from tamp.streams.timing import timing_problems
 from tamp.streams.world import World
 
 JOINT_TOLERANCE = 1e-6
+CLEARANCE_CAP = 0.05  # metres: clearances are measured up to this
 POSE_TOLERANCE = 1e-3  # metres: where a released object must be relative to the pose the plan says
 
 
@@ -71,6 +72,7 @@ class ReplayReport:
     problems: tuple[str, ...]
     steps: int
     goal_holds: bool
+    clearance: float = 0.0  # metres: the smallest distance to an obstacle (capped at CLEARANCE_CAP)
 
     @property
     def ok(self) -> bool:
@@ -153,38 +155,66 @@ def plan_quality(commands: Sequence[Command]) -> dict[str, float]:
 
 def replay(world: World, robot_name: str, start: Conf, commands: Sequence[Command],
            goal: Callable[[World], bool] = lambda w: True, step: float = 0.01,
-           limits: JointLimits | None = None) -> ReplayReport:
-    """Execute ``commands`` in a fresh copy of ``world`` and check every step for collisions and
-    joint limits (``limits``, default Franka's datasheet limits), and every trajectory's timing
-    (velocities and accelerations within the limits, by finite differences).
+           limits: JointLimits | None = None, margin: float = MARGIN) -> ReplayReport:
+    """Execute ``commands`` in a fresh copy of ``world`` and check every step for collisions,
+    clearance (``margin`` metres from every obstacle, except what a trajectory starts or ends
+    next to, which may come nearer but not touch: see ``CollisionChecker.zone``), joint limits (``limits``, default
+    Franka's datasheet limits), and every trajectory's timing (velocities and accelerations within
+    the limits, by finite differences).
 
     The arm and the held object are checked against every other body (fixed
     and movable, at their current poses) and against the arm itself; ``goal``
-    is evaluated on the final world.
+    is evaluated on the final world. The report's ``clearance`` is the smallest distance found.
     """
     fresh = world.clone()
     try:
         robot = Panda.attach(fresh, robot_name, limits)
         robot.set_conf(start)
-        checker = CollisionChecker(robot)
+        checker = CollisionChecker(robot, margin=margin)
         checker.mount = {fresh.uid(n) for n in fresh.fixed() if n != robot_name}
         problems: list[str] = []
         count = 0
+        smallest = CLEARANCE_CAP
+        near: dict[int, frozenset[int]] = {}
+        others = checker.ids(n for n in fresh.bodies if n != robot_name)
         try:
             for s in execute(robot, commands, step):
                 count += 1
                 outside = robot.limits.violations(s.conf.values)
                 if outside:
                     problems.append(f"command {s.index}: joint limits: {', '.join(outside)}")
-                obstacles = checker.ids(n for n in fresh.bodies
-                                        if n != robot_name and (s.held is None or n != s.held.body))
-                if checker.colliding(s.conf, obstacles, s.held):
+                obstacles = others - ({fresh.uid(s.held.body)} if s.held is not None else set())
+                if s.index not in near:
+                    near[s.index] = _handled(checker, commands[s.index], others, s.held) if s.index >= 0 else frozenset()
+                if checker.colliding(s.conf, obstacles, s.held, near=others):  # contact only
                     problems.append(f"command {s.index}: collision at {s.conf}")
+                gap = checker.clearance(s.conf, obstacles, s.held, near[s.index], CLEARANCE_CAP)
+                smallest = min(smallest, gap)
+                if 0.0 < gap < margin:
+                    problems.append(f"command {s.index}: clearance {gap * 1000:.1f} mm, below the "
+                                    f"{margin * 1000:.1f} mm margin, at {s.conf}")
         except ExecutionError as exc:
             problems.append(str(exc))
         for i, command in enumerate(commands):
             for found in timing_problems(command_trajectory(command).timed(), robot.limits):
                 problems.append(f"command {i}: timing: {found}")
-        return ReplayReport(tuple(problems), count, bool(goal(fresh)))
+        return ReplayReport(tuple(problems), count, bool(goal(fresh)), smallest)
     finally:
         fresh.close()
+
+
+def _handled(checker: CollisionChecker, command: Command, others: frozenset[int], held: Attachment | None) -> frozenset[int]:
+    """The bodies ``command`` may come nearer than the margin to (never touching): those the
+    arm, or what it holds, is next to at either end of its trajectory (``CollisionChecker.zone``).
+    A pick or place runs its approach both empty-handed and holding the object."""
+    world = checker.world
+    if isinstance(command, Move):
+        t = command.trajectory
+        carried = {world.uid(held.body)} if held is not None else set()
+        return checker.zone((t.start, t.end), others - carried, held)
+    ends = (command.approach.start, command.approach.end)
+    grasped = Attachment(command.body, command.grasp.tool_from_object)
+    with world.saved():
+        if isinstance(command, Place):  # the zone of the object where it is set down
+            world.set_pose(command.body, command.pose)
+        return checker.zone(ends, others) | checker.zone(ends, others - {world.uid(command.body)}, grasped)

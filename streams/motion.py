@@ -21,7 +21,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from tamp.errors import TampError
-from tamp.streams.collision import Attachment, CollisionChecker
+from tamp.streams.collision import NO_BODIES, Attachment, CollisionChecker
 from tamp.streams.robot import Conf, JointLimits, datasheet_limits
 from tamp.streams.timing import TimedPath, time_path
 
@@ -31,6 +31,7 @@ PLANNERS = {"rrtconnect": og.RRTConnect, "rrt": og.RRT, "rrtstar": og.RRTstar, "
 # once in a test run (both threads waiting, no timeout can fire), so it is not offered
 REFUSED = {"prm": "OMPL's PRM grows its roadmap in a second thread, which can deadlock with a Python "
                   "validity checker"}
+MAX_REPAIRS = 4  # segments of one path planned again after failing the fine recheck
 ANYTIME = {"rrtstar", "prm", "bitstar"}
 ou.setLogLevel(ou.LOG_WARN)
 
@@ -145,12 +146,14 @@ class MotionPlanner:
         self.space.setBounds(bounds)
 
     def plan(self, start: Conf, goal: Conf, obstacles: frozenset[int],
-             attachment: Attachment | None = None) -> Trajectory | None:
-        """A path from ``start`` to ``goal`` avoiding ``obstacles`` (holding ``attachment``), or None."""
+             attachment: Attachment | None = None, near: frozenset[int] = NO_BODIES) -> Trajectory | None:
+        """A path from ``start`` to ``goal`` avoiding ``obstacles`` (holding ``attachment``) and
+        keeping the checker's margin from them, except from those in ``near`` (only not touched),
+        or None."""
         began = time.perf_counter()
         self.stats.calls += 1
         try:
-            path = self._plan(start, goal, obstacles, attachment)
+            path = self._plan(start, goal, obstacles, attachment, near)
         finally:
             self.stats.seconds.append(time.perf_counter() - began)
         if path is not None:
@@ -158,11 +161,13 @@ class MotionPlanner:
             return Trajectory(tuple(path), attachment, self.checker.robot.limits)
         return None
 
-    def _plan(self, start: Conf, goal: Conf, obstacles, attachment) -> list[Conf] | None:
+    def _plan(self, start: Conf, goal: Conf, obstacles, attachment, near) -> list[Conf] | None:
         checker = self.checker
-        if checker.colliding(start, obstacles, attachment) or checker.colliding(goal, obstacles, attachment):
-            return None
-        if not checker.path_colliding([start, goal], obstacles, attachment, self.step):
+        for end, conf in (("start", start), ("goal", goal)):
+            if checker.colliding(conf, obstacles, attachment, near=near):
+                log.debug("motion: the %s conf is in collision or within the margin", end)
+                return None
+        if not checker.path_colliding([start, goal], obstacles, attachment, self.step, near):
             self.stats.direct += 1
             return [start, goal]
 
@@ -170,25 +175,32 @@ class MotionPlanner:
 
         def valid(state) -> bool:
             checks[0] += 1
-            return not checker.colliding(Conf(tuple(state[i] for i in range(7))), obstacles, attachment)
+            return not checker.colliding(Conf(tuple(state[i] for i in range(7))), obstacles, attachment, near=near)
 
         deadline = time.perf_counter() + self.safety
 
         def stop() -> bool:  # the budget is work done; the clock only guards against a runaway query
             return checks[0] >= self.max_checks or time.perf_counter() >= deadline
 
-        # a coarse validity resolution first (fast); if the path fails the fine recheck, once more
-        # at a fine resolution with the budget left
-        for resolution in (self.resolution, self.resolution / 2.5):
-            if stop():
-                return None
-            path = self._query(start, goal, valid, resolution, stop)
+        # a coarse validity resolution first (fast); a segment that fails the fine recheck (often
+        # the last few centimetres to a grasp, close to the margin) is planned again on its own at
+        # the fine step, keeping the rest of the path
+        path = self._query(start, goal, valid, self.resolution, stop)
+        fine = self.step / self.space.getMaximumExtent()
+        for repairs in range(MAX_REPAIRS + 1):
             if path is None:
+                log.debug("motion: no path within %d validity checks", checks[0])
                 return None
-            if not checker.path_colliding(path, obstacles, attachment, self.step):
+            bad = next((i for i in range(len(path) - 1)
+                        if checker.path_colliding(path[i:i + 2], obstacles, attachment, self.step, near)), None)
+            if bad is None:
                 return path
-            log.debug("motion: path failed the fine recheck at resolution %g", resolution)
-        return None
+            if repairs == MAX_REPAIRS:
+                return None
+            log.debug("motion: segment %d of %d failed the fine recheck; planning it again", bad, len(path) - 1)
+            part = None if stop() else self._query(path[bad], path[bad + 1], valid, fine, stop)
+            path = None if part is None else path[:bad] + part + path[bad + 2:]
+        return None  # pragma: no cover - the loop returns
 
     def _query(self, start: Conf, goal: Conf, valid, resolution: float, stop) -> list[Conf] | None:
         """One OMPL query: a simplified path from ``start`` to ``goal``, or None."""

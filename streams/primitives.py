@@ -16,7 +16,7 @@ from typing import Iterator
 
 import numpy as np
 
-from tamp.streams.collision import Attachment, CollisionChecker, interpolate
+from tamp.streams.collision import MARGIN, Attachment, CollisionChecker, interpolate
 from tamp.streams.geometry import Pose
 from tamp.streams.grasps import Grasp, side_grasps, top_grasps
 from tamp.streams.kinematics import PandaIK
@@ -42,12 +42,15 @@ class PickPlaceStreams:
 
     def __init__(self, world: World, robot: Panda, *, seed: int = 0, grasp_kinds: dict[str, str] | None = None,
                  motion_planner: str = "rrtconnect", motion_time: float = 1.0, ik_restarts: int = 20,
-                 ik_attempts: int = 3, step: float = 0.01, start: Conf | None = None) -> None:
+                 ik_attempts: int = 3, step: float = 0.01, start: Conf | None = None,
+                 margin: float = MARGIN) -> None:
+        """``margin``: the clearance (metres) every motion keeps from obstacles (see
+        :class:`~tamp.streams.collision.CollisionChecker`)."""
         self.world = world
         self.robot = robot
         self.rng = np.random.default_rng(seed)
         self.ik = PandaIK(robot.urdf, robot.base, rng=np.random.default_rng(seed + 1), limits=robot.limits)
-        self.checker = CollisionChecker(robot)
+        self.checker = CollisionChecker(robot, margin=margin)
         self.checker.mount = {world.uid(n) for n in world.fixed() if n != robot.name}
         self.motion = MotionPlanner(self.checker, planner=motion_planner, time_limit=motion_time,
                                     step=step, seed=seed + 1)
@@ -96,16 +99,19 @@ class PickPlaceStreams:
             self.world.set_pose(body, pose)
             obstacles = self.fixed | {self.world.uid(body)}
             above = self.ik.solve(grasp.approach_pose(pose), seed=self.start, restarts=self.ik_restarts)
-            if above is None or self.checker.colliding(above, obstacles):
+            if above is None:
                 return None
             at = self.ik.solve(grasp.tool_pose(pose), seed=above, restarts=2)
             if at is None or np.max(np.abs(at.array() - above.array())) > MAX_APPROACH_JUMP:
                 return None
             path = [above, at]
-            # descending empty-handed around the object, and rising with it
-            if self.checker.path_colliding(path, obstacles, None, self.step):
+            # descending empty-handed around the object, and rising with it; the fingers come
+            # next to the object and the object rests on its surface: those may be neared
+            empty = self.checker.zone(path, obstacles)
+            if self.checker.path_colliding(path, obstacles, None, self.step, empty):
                 return None
-            if self.checker.path_colliding(path, self.fixed, attachment, self.step):
+            if self.checker.path_colliding(path, self.fixed, attachment, self.step,
+                                           self.checker.zone(path, self.fixed, attachment)):
                 return None
         return above, Trajectory((above, at), attachment, self.robot.limits)
 
@@ -133,7 +139,9 @@ class PickPlaceStreams:
                     self.world.set_pose(name, pose)
                 stay = [n for n in poses if not (self.checker.robot_touches(q1, n, attachment)
                                                  or self.checker.robot_touches(q2, n, attachment))]
-                t = self.motion.plan(q1, q2, self.fixed | self.checker.ids(stay), attachment)
+                obstacles = self.fixed | self.checker.ids(stay)
+                near = self.checker.zone((q1, q2), obstacles, attachment)
+                t = self.motion.plan(q1, q2, obstacles, attachment, near)
             yield None if t is None else (t,)
 
     def _start_guess(self) -> dict[str, Pose]:
@@ -163,7 +171,10 @@ class PickPlaceStreams:
             return True
         with self.world.saved():
             self.world.set_pose(body, pose)
-            hit = any(self.checker.robot_touches(q, body, held) for q in interpolate(list(traj.path), self.step))
+            uid = self.world.uid(body)
+            # what the trajectory starts or ends next to may be neared (see CollisionChecker.zone)
+            margin = 0.0 if uid in self.checker.zone((traj.start, traj.end), (uid,), held) else None
+            hit = any(self.checker.robot_touches(q, body, held, margin) for q in interpolate(list(traj.path), self.step))
         if hit:
             self.blockers[body] = pose  # later motions try to avoid it there
         return not hit

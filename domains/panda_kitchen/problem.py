@@ -125,10 +125,25 @@ def build(problem: str) -> dict:
     def goal_holds(w: World) -> bool:
         return all(contained(w, body, w.pose(body), region) for _, body, region in on_goals)
 
+    replays: dict = {}
+
+    def replayed(plan):
+        """The replay report of ``plan`` in a fresh copy of the world (the last one is kept: the
+        plan's statistics and its check share one replay)."""
+        key = tuple(plan)
+        if key not in replays:
+            replays.clear()
+            replays[key] = replay(world, robot.name, START, commands(plan), goal_holds)
+        return replays[key]
+
     def check(plan) -> list[str]:
         """Replay ``plan`` in a fresh copy of the world; the problems found (empty: the plan is good)."""
-        report = replay(world, robot.name, START, commands(plan), goal_holds)
+        report = replayed(plan)
         return list(report.problems) + ([] if report.goal_holds else ["the goal does not hold after the plan"])
+
+    def plan_statistics(plan) -> dict:
+        """The plan's duration, path length and motions, and its smallest clearance (metres)."""
+        return {**plan_quality(commands(plan)), "clearance_m": round(replayed(plan).clearance, 4)}
 
     def render(plan, path) -> str:
         """Draw the executed plan into ``path``: a .gif, a .png storyboard or an .html viewer."""
@@ -138,7 +153,7 @@ def build(problem: str) -> dict:
             return str(render_plan(robot, commands(plan), path, captions))
 
     return {"init": facts, "goal": goal, "streams": streams, "objects": objects, "check": check,
-            "render": render, "statistics": s.statistics, "plan_statistics": lambda plan: plan_quality(commands(plan)),
+            "render": render, "statistics": s.statistics, "plan_statistics": plan_statistics,
             "scene": lambda: describe_scene(world, robot), "world": world}
 
 

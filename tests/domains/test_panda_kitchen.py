@@ -49,6 +49,9 @@ def test_kitchen_moves_the_cracker_box_first_and_replays_clean(kitchen) -> None:
     plan = s.stats["plan"]
     assert plan["motions"] == len(s.plan) and plan["duration_s"] > sum(t.timed().duration for t in trajectories) - 1e-6
     assert plan["path_length_rad"] >= sum(t.length() for t in trajectories) - 1e-6
+    from tamp.streams.collision import MARGIN
+
+    assert MARGIN <= plan["clearance_m"] <= 0.05  # the replay measured the default 3 mm margin kept
     stats = s.stats["domain"]
     assert stats["ik_calls"] >= stats["ik_solved"] > 0 and stats["motion_solved"] > 0
 

@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 
+from tamp import TampError
 from tamp.streams import (Attachment, CollisionChecker, Conf, Move, MotionPlanner, Panda, PandaIK, Pose,
                           PickPlaceStreams, Trajectory, World, replay, side_grasps, top_grasps)
 from tamp.streams.collision import interpolate
@@ -116,6 +117,57 @@ def test_collision_checker_scene_self_and_attachment(scene) -> None:
     assert low is not None and not checker.colliding(low, fixed)
     assert checker.colliding(low, fixed, Attachment("box", Pose.of((0.0, 0.0, 0.2))))
     assert not checker.colliding(low, fixed, Attachment("box", Pose.of((0.0, 0.0, 0.055))))
+
+
+def _wall_gap(world: World, robot: Panda, conf: Conf) -> float:
+    """PyBullet's own smallest distance from the arm at ``conf`` to the wall."""
+    import pybullet as p
+
+    robot.set_conf(conf)
+    points = p.getClosestPoints(robot.uid, world.uid("wall"), 0.2, physicsClientId=world.client)
+    return min(pt[8] for pt in points)
+
+
+def test_the_margin_is_kept_from_obstacles_and_only_contact_from_near_bodies(scene) -> None:
+    world, robot = scene
+    ik = PandaIK(robot.urdf, robot.base)
+    down = Pose.of((0, 0, 0), (1, 0, 0, 0))
+    q = ik.solve(Pose.of((0.41, 0.0, 0.25)) * down, seed=Conf(HOME))  # the hand a few cm before the wall
+    wall = CollisionChecker(robot).ids(["wall"])
+    gap = _wall_gap(world, robot, q)
+    assert 0.005 < gap < 0.05
+    assert CollisionChecker(robot, margin=0.0).clearance(q, wall) == pytest.approx(gap, abs=1e-6)
+    assert CollisionChecker(robot, margin=gap + 0.002).colliding(q, wall)
+    assert not CollisionChecker(robot, margin=gap - 0.002).colliding(q, wall)
+    strict = CollisionChecker(robot, margin=gap + 0.002)
+    assert not strict.colliding(q, wall, near=wall)  # near: the margin does not apply...
+    into_wall = ik.solve(Pose.of((0.5, 0.0, 0.25)) * down)
+    assert strict.colliding(into_wall, wall, near=wall)  # ...contact still does
+    # the zone: what the arm is within margin + HANDLING of at a trajectory's ends
+    from tamp.streams.collision import HANDLING
+
+    assert strict.zone([Conf(HOME), q], wall) == wall
+    assert gap > HANDLING and CollisionChecker(robot, margin=0.0).zone([q], wall) == frozenset()
+    assert strict.zone([Conf(HOME)], wall) == frozenset()
+    with pytest.raises(TampError, match="margin"):
+        CollisionChecker(robot, margin=-0.001)
+
+
+def test_replay_reports_a_path_that_passes_closer_than_the_margin(scene) -> None:
+    world, robot = scene
+    ik = PandaIK(robot.urdf, robot.base)
+    down = Pose.of((0, 0, 0), (1, 0, 0, 0))
+    a = ik.solve(Pose.of((0.25, -0.3, 0.3)) * down, seed=Conf(HOME))
+    b = ik.solve(Pose.of((0.25, 0.3, 0.3)) * down, seed=a)
+    close = ik.solve(Pose.of((0.40, 0.0, 0.3)) * down, seed=a)
+    assert _wall_gap(world, robot, a) > 0.05 and _wall_gap(world, robot, b) > 0.05  # ends far from the wall
+    commands = [Move(Trajectory((Conf(HOME), a))), Move(Trajectory((a, close, b)))]
+    measured = replay(world, "panda", Conf(HOME), commands, margin=0.0)
+    assert measured.ok and 0.0 < measured.clearance <= _wall_gap(world, robot, close) + 1e-9
+    tight = replay(world, "panda", Conf(HOME), commands, margin=measured.clearance + 0.002)
+    assert not tight.ok and all(p.startswith("command 1: clearance") for p in tight.problems)
+    assert "below the" in tight.problems[0] and " mm margin" in tight.problems[0]
+    assert replay(world, "panda", Conf(HOME), commands, margin=measured.clearance - 0.001).ok
 
 
 def test_pose_pose_and_trajectory_pose_tests(scene) -> None:
