@@ -2,10 +2,12 @@
 ; Poses, grasps, configurations and trajectories are continuous values from
 ; the streams of stream.pddl. Moves carry a trajectory; pick and place carry
 ; the approach (the vertical lift to and from the grasp). Collisions with
-; objects that can move are facts of tests, used under `not`.
+; objects that can move are facts of tests, used under `not`. A place never puts an object
+; back where its pick took it from: that pair would undo itself, and it would only serve to
+; re-arm CanMove for a second move in a row.
 (define (domain panda_kitchen)
   (:requirements :strips :typing :equality :negative-preconditions :derived-predicates
-                 :existential-preconditions :action-costs)
+                 :existential-preconditions :conditional-effects :action-costs)
   (:types item region)
   (:predicates
     ; static facts, certified by streams
@@ -16,6 +18,7 @@
     (CFreePosePose ?o - item ?p - object ?o2 - item ?p2) (CFreeTrajPose ?t - object ?o2 - item ?p2)
     ; fluents
     (AtPose ?o - item ?p) (AtGrasp ?o - item ?g) (HandEmpty) (AtConf ?q) (CanMove)
+    (PickedFrom ?o - item ?p) ; ?o is held, taken from ?p: it is not put back there
     ; derived
     (On ?o - item ?r - region) (UnsafePose ?o - item ?p) (UnsafeTraj ?t))
   (:functions (total-cost) - number (Distance ?q1 ?q2) - number)
@@ -45,11 +48,12 @@
   (:action pick
     :parameters (?o - item ?p ?g ?q ?t)
     :precondition (and (Kin ?o ?p ?g ?q ?t) (AtPose ?o ?p) (HandEmpty) (AtConf ?q) (not (UnsafeTraj ?t)))
-    :effect (and (AtGrasp ?o ?g) (CanMove) (not (AtPose ?o ?p)) (not (HandEmpty))
+    :effect (and (AtGrasp ?o ?g) (CanMove) (PickedFrom ?o ?p) (not (AtPose ?o ?p)) (not (HandEmpty))
                  (increase (total-cost) 1)))
   (:action place
     :parameters (?o - item ?p ?g ?q ?t)
-    :precondition (and (Kin ?o ?p ?g ?q ?t) (AtGrasp ?o ?g) (AtConf ?q)
+    :precondition (and (Kin ?o ?p ?g ?q ?t) (AtGrasp ?o ?g) (AtConf ?q) (not (PickedFrom ?o ?p))
                        (not (UnsafePose ?o ?p)) (not (UnsafeTraj ?t)))
     :effect (and (AtPose ?o ?p) (HandEmpty) (CanMove) (not (AtGrasp ?o ?g))
+                 (forall (?p2) (when (Pose ?o ?p2) (not (PickedFrom ?o ?p2))))
                  (increase (total-cost) 1))))

@@ -14,6 +14,12 @@ the green one into the green region.
 ``mug``: a mug (a mesh from pybullet_data, scaled to 0.6) goes into the red region and a
 bottle (a cylinder, grasped from the side) into the green one.
 
+``rack``: a cup and a can (a cylinder, grasped from the side) go onto a far pad behind a
+rack: two posts, a bar across them at 35 cm and a low sill; the arm reaches through or over it.
+
+``swap``: two boxes stand on two small pads, each holding one box; they trade pads, so one
+of them must wait on the counter first.
+
 Units are metres and radians. The robot stands at the origin on the counter
 top (z = 0); x points away from the robot.
 """
@@ -50,36 +56,51 @@ def describe_scene(world: World, robot: Panda) -> dict:
                        "acceleration": limits.acceleration}}}
 
 
+def layout(world: World, problem: str) -> tuple[dict, list[str], tuple, dict[str, str]]:
+    """Add ``problem``'s regions and fixed furniture to ``world``; its items (name: (shape, colour,
+    (x, y))), the regions the items may stand in, the goal and the grasp kind of each item."""
+    red, green, blue = (0.9, 0.2, 0.2, 1.0), (0.2, 0.8, 0.2, 1.0), (0.2, 0.3, 0.9, 1.0)
+    if problem == "kitchen":
+        world.add_region("blue", "counter", (0.30, 0.30), (0.50, 0.50), blue)
+        items = {"mustard": ((0.07, 0.07, 0.19), (0.95, 0.8, 0.1, 1.0), (0.655, -0.15)),
+                 "cracker": ((0.06, 0.16, 0.21), (0.8, 0.15, 0.1, 1.0), (0.555, -0.15))}
+        return items, ["table", "blue"], ("On", "mustard", "blue"), {"mustard": "side", "cracker": "top"}
+    if problem == "rack":  # a far pad behind a rack: two posts and a bar across at 35 cm
+        for name, size, xyz in (("post_left", (0.03, 0.03, 0.38), (0.52, 0.12, 0.19)),
+                                ("post_right", (0.03, 0.03, 0.38), (0.52, 0.58, 0.19)),
+                                ("bar", (0.03, 0.49, 0.03), (0.52, 0.35, 0.365)),
+                                ("sill", (0.03, 0.49, 0.05), (0.52, 0.35, 0.025))):
+            world.add_box(name, size, Pose.of(xyz), WALL, movable=False)
+        world.add_region("far", "counter", (0.57, 0.18), (0.69, 0.52), blue)
+        items = {"cup": ((0.05, 0.05, 0.10), red, (0.38, -0.15)),
+                 "can": (("cylinder", 0.025, 0.12), green, (0.42, 0.05))}
+        return items, ["table", "far"], ("and", ("On", "cup", "far"), ("On", "can", "far")), {"can": "side"}
+    if problem == "swap":  # two boxes on two pads that hold one box each trade places
+        world.add_region("pad_a", "counter", (0.40, -0.35), (0.50, -0.25), red)
+        world.add_region("pad_b", "counter", (0.40, 0.25), (0.50, 0.35), green)
+        items = {"left": ((0.05, 0.05, 0.10), green, (0.45, -0.30)),
+                 "right": ((0.05, 0.05, 0.10), red, (0.45, 0.30))}
+        return items, ["table", "pad_a", "pad_b"], ("and", ("On", "left", "pad_b"), ("On", "right", "pad_a")), {}
+    world.add_region("red", "counter", (0.30, 0.30), (0.50, 0.50), red)
+    world.add_region("green", "counter", (0.30, -0.50), (0.50, -0.30), green)
+    regions = ["table", "red", "green"]
+    if problem == "sort":
+        items = {"red1": ((0.05, 0.05, 0.10), (0.9, 0.1, 0.1, 1.0), (0.55, 0.0)),
+                 "red2": ((0.05, 0.05, 0.10), (0.9, 0.1, 0.1, 1.0), (0.45, -0.4)),
+                 "green1": ((0.05, 0.05, 0.10), (0.1, 0.8, 0.1, 1.0), (0.60, 0.35))}
+        return items, regions, ("and", ("On", "red1", "red"), ("On", "red2", "red"), ("On", "green1", "green")), {}
+    if problem == "mug":
+        items = {"mug": (("mesh", "objects/mug.obj", "objects/mug_col.obj", 0.6), (0.95, 0.95, 0.9, 1.0), (0.55, 0.05)),
+                 "bottle": (("cylinder", 0.025, 0.16), (0.2, 0.5, 0.9, 1.0), (0.45, -0.12))}
+        return items, regions, ("and", ("On", "mug", "red"), ("On", "bottle", "green")), {"bottle": "side"}
+    raise ValueError(problem)  # pragma: no cover - the problems dict lists the names
+
+
 def build(problem: str) -> dict:
     """The world, the streams and the facts of one problem."""
     world, robot = counter()
     robot.set_conf(START)
-    if problem == "kitchen":
-        world.add_region("blue", "counter", (0.30, 0.30), (0.50, 0.50), (0.2, 0.3, 0.9, 1.0))
-        items = {"mustard": ((0.07, 0.07, 0.19), (0.95, 0.8, 0.1, 1.0), (0.655, -0.15)),
-                 "cracker": ((0.06, 0.16, 0.21), (0.8, 0.15, 0.1, 1.0), (0.555, -0.15))}
-        regions = ["table", "blue"]
-        goal = ("On", "mustard", "blue")
-        grasp_kinds = {"mustard": "side", "cracker": "top"}
-    elif problem == "sort":
-        world.add_region("red", "counter", (0.30, 0.30), (0.50, 0.50), (0.9, 0.2, 0.2, 1.0))
-        world.add_region("green", "counter", (0.30, -0.50), (0.50, -0.30), (0.2, 0.8, 0.2, 1.0))
-        items = {"red1": ((0.05, 0.05, 0.10), (0.9, 0.1, 0.1, 1.0), (0.55, 0.0)),
-                 "red2": ((0.05, 0.05, 0.10), (0.9, 0.1, 0.1, 1.0), (0.45, -0.4)),
-                 "green1": ((0.05, 0.05, 0.10), (0.1, 0.8, 0.1, 1.0), (0.60, 0.35))}
-        regions = ["table", "red", "green"]
-        goal = ("and", ("On", "red1", "red"), ("On", "red2", "red"), ("On", "green1", "green"))
-        grasp_kinds = {}
-    elif problem == "mug":
-        world.add_region("red", "counter", (0.30, 0.30), (0.50, 0.50), (0.9, 0.2, 0.2, 1.0))
-        world.add_region("green", "counter", (0.30, -0.50), (0.50, -0.30), (0.2, 0.8, 0.2, 1.0))
-        items = {"mug": (("mesh", "objects/mug.obj", "objects/mug_col.obj", 0.6), (0.95, 0.95, 0.9, 1.0), (0.55, 0.05)),
-                 "bottle": (("cylinder", 0.025, 0.16), (0.2, 0.5, 0.9, 1.0), (0.45, -0.12))}
-        regions = ["table", "red", "green"]
-        goal = ("and", ("On", "mug", "red"), ("On", "bottle", "green"))
-        grasp_kinds = {"bottle": "side"}
-    else:  # pragma: no cover - the problems dict lists the names
-        raise ValueError(problem)
+    items, regions, goal, grasp_kinds = layout(world, problem)
     facts = [("Conf", START), ("AtConf", START), ("HandEmpty",), ("CanMove",)]
     for name, (shape, color, (x, y)) in items.items():
         if shape[0] == "mesh":  # a mesh from pybullet_data, scaled
@@ -157,5 +178,5 @@ def build(problem: str) -> dict:
             "scene": lambda: describe_scene(world, robot), "world": world}
 
 
-problems = {"kitchen": lambda: build("kitchen"), "sort": lambda: build("sort"), "mug": lambda: build("mug")}
+problems = {name: (lambda name=name: build(name)) for name in ("kitchen", "sort", "mug", "rack", "swap")}
 default = "kitchen"  # each world is built only when its problem is chosen
