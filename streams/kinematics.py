@@ -8,6 +8,7 @@ iterations, are what make it reliable.
 from __future__ import annotations
 
 import time
+from typing import Iterator
 
 import numpy as np
 import pinocchio as pin
@@ -80,6 +81,12 @@ class PandaIK:
             self.seconds.append(time.perf_counter() - began)
 
     def _solve(self, target: Pose, seed: Conf | None, restarts: int) -> Conf | None:
+        return next(self.solutions(target, seed, restarts), None)
+
+    def solutions(self, target: Pose, seed: Conf | None = None, restarts: int = 20) -> Iterator[Conf]:
+        """Every configuration the descents from ``seed`` (when given), then from ``restarts``
+        random configurations, converge to: a caller that rejects one (say, in collision) takes
+        the next."""
         local = self.base_inverse * target
         goal = pin.SE3(local.matrix())
         starts = [seed.array()] if seed is not None else []
@@ -88,5 +95,4 @@ class PandaIK:
             q = self._descend(np.array(q0, dtype=float), goal)
             if q is not None:
                 self.solved += 1
-                return Conf.of(q)
-        return None
+                yield Conf.of(q)

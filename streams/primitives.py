@@ -94,26 +94,31 @@ class PickPlaceStreams:
             yield result
 
     def _ik(self, body: str, pose: Pose, grasp: Grasp) -> tuple[Conf, Trajectory] | None:
+        """The first IK solution, over ``ik_restarts`` restarts, whose approach is clear."""
         attachment = Attachment(body, grasp.tool_from_object)
         with self.world.saved():
             self.world.set_pose(body, pose)
-            obstacles = self.fixed | {self.world.uid(body)}
-            above = self.ik.solve(grasp.approach_pose(pose), seed=self.start, restarts=self.ik_restarts)
-            if above is None:
-                return None
-            at = self.ik.solve(grasp.tool_pose(pose), seed=above, restarts=2)
-            if at is None or np.max(np.abs(at.array() - above.array())) > MAX_APPROACH_JUMP:
-                return None
-            path = [above, at]
-            # descending empty-handed around the object, and rising with it; the fingers come
-            # next to the object and the object rests on its surface: those may be neared
-            empty = self.checker.zone(path, obstacles)
-            if self.checker.path_colliding(path, obstacles, None, self.step, empty):
-                return None
-            if self.checker.path_colliding(path, self.fixed, attachment, self.step,
-                                           self.checker.zone(path, self.fixed, attachment)):
-                return None
-        return above, Trajectory((above, at), attachment, self.robot.limits)
+            for above in self.ik.solutions(grasp.approach_pose(pose), seed=self.start, restarts=self.ik_restarts):
+                path = self._approach(body, pose, grasp, above, attachment)
+                if path is not None:
+                    return above, Trajectory(tuple(path), attachment, self.robot.limits)
+        return None
+
+    def _approach(self, body: str, pose: Pose, grasp: Grasp, above: Conf, attachment: Attachment) -> list[Conf] | None:
+        """The straight approach from ``above`` down to the grasp, if it is clear both ways."""
+        at = self.ik.solve(grasp.tool_pose(pose), seed=above, restarts=2)
+        if at is None or np.max(np.abs(at.array() - above.array())) > MAX_APPROACH_JUMP:
+            return None
+        path = [above, at]
+        # descending empty-handed around the object, and rising with it; the fingers come
+        # next to the object and the object rests on its surface: those may be neared
+        obstacles = self.fixed | {self.world.uid(body)}
+        if self.checker.path_colliding(path, obstacles, None, self.step, self.checker.zone(path, obstacles)):
+            return None
+        if self.checker.path_colliding(path, self.fixed, attachment, self.step,
+                                       self.checker.zone(path, self.fixed, attachment)):
+            return None
+        return path
 
     def plan_free_motion(self, q1: Conf, q2: Conf) -> Iterator[tuple[Trajectory] | None]:
         """Empty-handed paths from ``q1`` to ``q2`` (retried on failure; see :meth:`_motions`)."""

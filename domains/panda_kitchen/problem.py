@@ -15,7 +15,7 @@ the green one into the green region.
 bottle (a cylinder, grasped from the side) into the green one.
 
 ``rack``: a cup and a can (a cylinder, grasped from the side) go onto a far pad behind a
-rack: two posts, a bar across them at 35 cm and a low sill; the arm reaches through or over it.
+low rack: two posts and a bar across them at 15 cm; what the arm carries must pass over the bar.
 
 ``swap``: two boxes stand on two small pads, each holding one box; they trade pads, so one
 of them must wait on the counter first.
@@ -65,16 +65,15 @@ def layout(world: World, problem: str) -> tuple[dict, list[str], tuple, dict[str
         items = {"mustard": ((0.07, 0.07, 0.19), (0.95, 0.8, 0.1, 1.0), (0.655, -0.15)),
                  "cracker": ((0.06, 0.16, 0.21), (0.8, 0.15, 0.1, 1.0), (0.555, -0.15))}
         return items, ["table", "blue"], ("On", "mustard", "blue"), {"mustard": "side", "cracker": "top"}
-    if problem == "rack":  # a far pad behind a rack: two posts and a bar across at 35 cm
-        for name, size, xyz in (("post_left", (0.03, 0.03, 0.38), (0.52, 0.12, 0.19)),
-                                ("post_right", (0.03, 0.03, 0.38), (0.52, 0.58, 0.19)),
-                                ("bar", (0.03, 0.49, 0.03), (0.52, 0.35, 0.365)),
-                                ("sill", (0.03, 0.49, 0.05), (0.52, 0.35, 0.025))):
+    if problem == "rack":  # a far pad behind a low rack: two posts and a bar across at 15 cm
+        for name, size, xyz in (("post_left", (0.03, 0.03, 0.15), (0.45, 0.10, 0.075)),
+                                ("post_right", (0.03, 0.03, 0.15), (0.45, 0.60, 0.075)),
+                                ("bar", (0.03, 0.53, 0.03), (0.45, 0.35, 0.135))):
             world.add_box(name, size, Pose.of(xyz), WALL, movable=False)
-        world.add_region("far", "counter", (0.57, 0.18), (0.69, 0.52), blue)
-        items = {"cup": ((0.05, 0.05, 0.10), red, (0.38, -0.15)),
-                 "can": (("cylinder", 0.025, 0.12), green, (0.42, 0.05))}
-        return items, ["table", "far"], ("and", ("On", "cup", "far"), ("On", "can", "far")), {"can": "side"}
+        world.add_region("far", "counter", (0.51, 0.18), (0.63, 0.52), blue)
+        items = {"cup": ((0.05, 0.05, 0.10), red, (0.33, -0.15)),
+                 "can": (("cylinder", 0.025, 0.12), green, (0.36, 0.05))}
+        return items, ["table", "far"], ("and", ("On", "cup", "far"), ("On", "can", "far")), {}
     if problem == "swap":  # two boxes on two pads that hold one box each trade places
         world.add_region("pad_a", "counter", (0.40, -0.35), (0.50, -0.25), red)
         world.add_region("pad_b", "counter", (0.40, 0.25), (0.50, 0.35), green)
