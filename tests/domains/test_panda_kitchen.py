@@ -227,3 +227,46 @@ def test_mug_a_mesh_and_a_cylinder_into_their_regions() -> None:
     mug = next(b for b in scene["bodies"] if b["name"] == "mug")
     assert mug["kind"] == "mesh" and mug["visual"] == "objects/mug.obj" and mug["scale"] == 0.6
     assert all(0.04 < v < 0.09 for v in mug["size"])
+
+
+def _no_object_put_back(plan) -> bool:
+    """No place puts an object back at the pose its pick took it from."""
+    taken: dict[str, object] = {}
+    for st in plan:
+        if st.action == "pick":
+            taken[st.args[0]] = st.args[1]
+        elif st.action == "place" and st.args[1] is taken.get(st.args[0]):
+            return False
+    return True
+
+
+@pytest.mark.parametrize("name, seed", [("rack", 0), ("swap", 0), ("swap", 2)])
+def test_rack_and_swap_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
+    from tamp.streams.collision import MARGIN
+    from tamp.streams.robot import datasheet_limits
+    from tamp.streams.timing import timing_problems
+
+    problem = tamp.load(KITCHEN, name=name, seed=seed)
+    s = tamp.solve(problem, max_time=120, seed=seed)
+    assert s.solved, s.message
+    assert tamp.check_plan(problem, s) == []  # collisions, clearance, datasheet limits, timing, the goal
+    assert s.stats["plan"]["clearance_m"] >= MARGIN
+    limits = datasheet_limits()
+    for traj in (a for st in s.plan for a in st.args if hasattr(a, "timed")):
+        timed = traj.timed()
+        assert timing_problems(timed, limits) == []
+        assert all(limits.violations(q.values) == [] for q in timed.waypoints)
+    assert _no_object_put_back(s.plan)
+    places = [(st.args[0], st.args[1]) for st in s.plan if st.action == "place"]
+    if name == "rack":
+        assert sorted(o for o, _ in places) == ["can", "cup"]
+        assert all(0.51 <= pose.position[0] <= 0.63 for _, pose in places)  # behind the rack, on the far pad
+    else:  # one box waits on the counter while the other takes its pad: three places
+        assert len(places) == 3 and places[0][0] == places[2][0] != places[1][0]
+
+
+def test_the_put_back_check_sees_a_pick_and_place_at_one_pose(kitchen) -> None:
+    _, s = kitchen
+    pick = next(st for st in s.plan if st.action == "pick")
+    back = replace(pick, action="place")
+    assert not _no_object_put_back([pick, back]) and _no_object_put_back(s.plan)
