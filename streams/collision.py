@@ -72,7 +72,8 @@ class CollisionChecker:
         self.robot.set_conf(conf)
         self.place_attachment(attachment)
         held = self.world.uid(attachment.body) if attachment is not None else None
-        return self._touching(obstacles, held, self_collisions) or self._too_close(obstacles - near, held)
+        # the clearance first: a configuration that comes too near is rejected without the broad phase
+        return self._too_close(obstacles - near, held) or self._touching(obstacles, held, self_collisions)
 
     def _touching(self, obstacles: frozenset[int], held: int | None, self_collisions: bool) -> bool:
         client = self.world.client
