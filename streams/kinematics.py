@@ -8,7 +8,6 @@ iterations, are what make it reliable.
 from __future__ import annotations
 
 import time
-from typing import Iterator
 
 import numpy as np
 import pinocchio as pin
@@ -81,12 +80,6 @@ class PandaIK:
             self.seconds.append(time.perf_counter() - began)
 
     def _solve(self, target: Pose, seed: Conf | None, restarts: int) -> Conf | None:
-        return next(self.solutions(target, seed, restarts), None)
-
-    def solutions(self, target: Pose, seed: Conf | None = None, restarts: int = 20) -> Iterator[Conf]:
-        """Every configuration the descents from ``seed`` (when given), then from ``restarts``
-        random configurations, converge to: a caller that rejects one (say, in collision) takes
-        the next."""
         local = self.base_inverse * target
         goal = pin.SE3(local.matrix())
         starts = [seed.array()] if seed is not None else []
@@ -95,4 +88,5 @@ class PandaIK:
             q = self._descend(np.array(q0, dtype=float), goal)
             if q is not None:
                 self.solved += 1
-                yield Conf.of(q)
+                return Conf.of(q)
+        return None

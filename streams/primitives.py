@@ -94,15 +94,16 @@ class PickPlaceStreams:
             yield result
 
     def _ik(self, body: str, pose: Pose, grasp: Grasp) -> tuple[Conf, Trajectory] | None:
-        """The first IK solution, over ``ik_restarts`` restarts, whose approach is clear."""
+        """An IK solution (``ik_restarts`` restarts, the first from the start conf) and its
+        approach, if the approach is clear. (Taking the next solution when the first one's
+        approach is blocked was tried: it made the IK stream 4x slower per call and one sort seed
+        time out, and the rack problem solves without it.)"""
         attachment = Attachment(body, grasp.tool_from_object)
         with self.world.saved():
             self.world.set_pose(body, pose)
-            for above in self.ik.solutions(grasp.approach_pose(pose), seed=self.start, restarts=self.ik_restarts):
-                path = self._approach(body, pose, grasp, above, attachment)
-                if path is not None:
-                    return above, Trajectory(tuple(path), attachment, self.robot.limits)
-        return None
+            above = self.ik.solve(grasp.approach_pose(pose), seed=self.start, restarts=self.ik_restarts)
+            path = None if above is None else self._approach(body, pose, grasp, above, attachment)
+        return None if path is None else (above, Trajectory(tuple(path), attachment, self.robot.limits))
 
     def _approach(self, body: str, pose: Pose, grasp: Grasp, above: Conf, attachment: Attachment) -> list[Conf] | None:
         """The straight approach from ``above`` down to the grasp, if it is clear both ways."""
