@@ -16,6 +16,7 @@ Only bodies in ``obstacles`` count.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Iterable
 
@@ -46,7 +47,7 @@ class CollisionChecker:
 
     def __init__(self, robot: Panda, *, margin: float = MARGIN) -> None:
         if not 0.0 <= margin < 0.1 or margin != margin:
-            raise TampError(f"collision margin {margin!r} m is not in [0, 0.1)", expected="metres, e.g. 0.005")
+            raise TampError(f"collision margin {margin!r} m is not in [0, 0.1)", expected="metres, e.g. 0.003")
         self.robot = robot
         self.world = robot.world
         self.margin = float(margin)
@@ -101,15 +102,22 @@ class CollisionChecker:
         """The arm or the held body is within the margin of one of ``obstacles``."""
         if self.margin <= 0.0:
             return False
-        return any(self._closer(self.robot.uid, uid, self.margin, uid in self.mount) < self.margin
-                   or (held is not None and uid != held and self._closer(held, uid, self.margin) < self.margin)
-                   for uid in sorted(obstacles))
+        return any(self._gap(uid, held, self.margin) < self.margin for uid in sorted(obstacles))
+
+    def _gap(self, uid: int, held: int | None, within: float) -> float:
+        """The smallest distance from the arm, and from the held body ``held``, to body ``uid``
+        (inf when nothing is within ``within`` metres); the base link's contact with the body it
+        is mounted on does not count."""
+        gap = self._closer(self.robot.uid, uid, within, uid in self.mount)
+        if held is not None and uid != held:
+            gap = min(gap, self._closer(held, uid, within))
+        return gap
 
     def _closer(self, a: int, b: int, within: float, mounted: bool = False) -> float:
-        """The smallest distance (capped at ``within``) between bodies ``a`` and ``b``; the base
-        link's contact with the body it is mounted on does not count."""
+        """The smallest distance between bodies ``a`` and ``b`` (inf when none is within
+        ``within`` metres), leaving out the base link's points if ``b`` is what it is mounted on."""
         points = p.getClosestPoints(a, b, within, physicsClientId=self.world.client)
-        return min((pt[8] for pt in points if not (mounted and pt[3] == -1)), default=within)
+        return min((pt[8] for pt in points if not (mounted and pt[3] == -1)), default=math.inf)
 
     def _confirmed(self, c) -> bool:
         """Recompute one reported contact from scratch. PyBullet keeps contact manifolds between
@@ -131,12 +139,7 @@ class CollisionChecker:
         self.robot.set_conf(conf)
         self.place_attachment(attachment)
         held = self.world.uid(attachment.body) if attachment is not None else None
-        found = cap
-        for uid in sorted(obstacles - near):
-            found = min(found, self._closer(self.robot.uid, uid, cap, uid in self.mount))
-            if held is not None and uid != held:
-                found = min(found, self._closer(held, uid, cap))
-        return found
+        return min([cap] + [self._gap(uid, held, cap) for uid in sorted(obstacles - near)])
 
     def zone(self, ends: Iterable[Conf], bodies: Iterable[int], attachment: Attachment | None = None) -> frozenset[int]:
         """The bodies of ``bodies`` within ``margin`` + :data:`HANDLING` of the arm, or of the
@@ -152,9 +155,7 @@ class CollisionChecker:
             for conf in ends:
                 self.robot.set_conf(conf)
                 self.place_attachment(attachment)
-                found.update(uid for uid in candidates if uid not in found and (
-                    self._closer(self.robot.uid, uid, within, uid in self.mount) < within
-                    or (held is not None and self._closer(held, uid, within) < within)))
+                found.update(uid for uid in candidates if uid not in found and self._gap(uid, held, within) < within)
         return frozenset(found)
 
     def bodies_touch(self, a: str, b: str) -> bool:
@@ -175,9 +176,10 @@ class CollisionChecker:
             self._near(self.world.uid(attachment.body), uid, margin)
 
     def _near(self, a: int, b: int, margin: float | None = None) -> bool:
+        """Bodies ``a`` and ``b`` touch or are closer than ``margin`` (default: the checker's)."""
         margin = self.margin if margin is None else margin
-        points = p.getClosestPoints(a, b, margin, physicsClientId=self.world.client)
-        return any(pt[8] <= 0.0 or pt[8] < margin for pt in points)
+        gap = self._closer(a, b, margin)
+        return gap <= 0.0 or gap < margin
 
 
 def interpolate(path: list[Conf], step: float = 0.01) -> list[Conf]:

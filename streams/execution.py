@@ -185,7 +185,7 @@ def replay(world: World, robot_name: str, start: Conf, commands: Sequence[Comman
                     problems.append(f"command {s.index}: joint limits: {', '.join(outside)}")
                 obstacles = others - ({fresh.uid(s.held.body)} if s.held is not None else set())
                 if s.index not in near:
-                    near[s.index] = _handled(checker, commands[s.index], others, s.held) if s.index >= 0 else frozenset()
+                    near[s.index] = frozenset() if s.index < 0 else _handled(checker, commands[s.index], others, s.held)
                 if checker.colliding(s.conf, obstacles, s.held, near=others):  # contact only
                     problems.append(f"command {s.index}: collision at {s.conf}")
                 gap = checker.clearance(s.conf, obstacles, s.held, near[s.index], CLEARANCE_CAP)
@@ -203,7 +203,8 @@ def replay(world: World, robot_name: str, start: Conf, commands: Sequence[Comman
         fresh.close()
 
 
-def _handled(checker: CollisionChecker, command: Command, others: frozenset[int], held: Attachment | None) -> frozenset[int]:
+def _handled(checker: CollisionChecker, command: Command, others: frozenset[int],
+             held: Attachment | None) -> frozenset[int]:
     """The bodies ``command`` may come nearer than the margin to (never touching): those the
     arm, or what it holds, is next to at either end of its trajectory (``CollisionChecker.zone``).
     A pick or place runs its approach both empty-handed and holding the object."""

@@ -95,9 +95,9 @@ class PickPlaceStreams:
 
     def _ik(self, body: str, pose: Pose, grasp: Grasp) -> tuple[Conf, Trajectory] | None:
         """An IK solution (``ik_restarts`` restarts, the first from the start conf) and its
-        approach, if the approach is clear. (Taking the next solution when the first one's
-        approach is blocked was tried: it made the IK stream 4x slower per call and one sort seed
-        time out, and the rack problem solves without it.)"""
+        approach, if the approach is clear."""
+        # one solution per attempt: trying the next when the approach is blocked made the IK
+        # stream 4x slower per call and timed out a sort seed
         attachment = Attachment(body, grasp.tool_from_object)
         with self.world.saved():
             self.world.set_pose(body, pose)
@@ -180,7 +180,8 @@ class PickPlaceStreams:
             uid = self.world.uid(body)
             # what the trajectory starts or ends next to may be neared (see CollisionChecker.zone)
             margin = 0.0 if uid in self.checker.zone((traj.start, traj.end), (uid,), held) else None
-            hit = any(self.checker.robot_touches(q, body, held, margin) for q in interpolate(list(traj.path), self.step))
+            hit = any(self.checker.robot_touches(q, body, held, margin)
+                      for q in interpolate(list(traj.path), self.step))
         if hit:
             self.blockers[body] = pose  # later motions try to avoid it there
         return not hit
