@@ -16,6 +16,7 @@ from tamp.problem import TampProblem
 from tamp.settings import Settings
 from tamp.solution import Solution
 from tamp.status import Status
+from tamp.watchdog import hard_deadline
 
 
 def solve(problem: TampProblem, settings: Settings | None = None, **options: Any) -> Solution:
@@ -25,10 +26,16 @@ def solve(problem: TampProblem, settings: Settings | None = None, **options: Any
     values, its cost and the statistics; bad input raises :class:`TampError`.
     """
     settings = Settings.of(settings, **options)
-    if threading.current_thread() is not threading.main_thread() and math.isfinite(settings.max_time):
-        log.info("solving outside the main thread: the budget interrupts Python code, but not a stream "
-                 "blocked inside C code (time.sleep, a C extension) until that call returns")
-    with SOLVES:  # user streams share Python's global random: solves in threads run one at a time
+    if (threading.current_thread() is not threading.main_thread() and math.isfinite(settings.max_time)
+            and settings.isolation == "auto"):
+        # no signal reaches this thread: a stream blocked in C code (time.sleep, a C extension) could not
+        # be stopped in-process, so every stream call runs in a worker process, killed at its limit
+        log.info("solving outside the main thread with a time budget: stream calls run in a worker process")
+        settings = settings.with_(isolation="process")
+    # a stream that defeats even the escalated in-process interruption is named in the log (the CLI
+    # ends the process a second earlier; a library cannot)
+    with SOLVES, hard_deadline(settings.max_time, lambda status, why: log.error("%s", why), stop_process=False,
+                               after=1.0):
         return _solve(problem, settings)
 
 

@@ -20,7 +20,7 @@ from typing import Any, Sequence
 
 from tamp.errors import Location, TampError
 from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, HEURISTICS, SEARCHES
-from tamp.settings import ALGORITHMS, Settings
+from tamp.settings import ALGORITHMS, ISOLATION_MODES, Settings
 from tamp.status import EXIT_INTERNAL_ERROR, Status
 from tamp.watchdog import hard_deadline, second_interrupt_exits
 
@@ -66,6 +66,10 @@ def build_parser() -> argparse.ArgumentParser:
     solve.add_argument("--max-stream-calls", type=positive_float, default=math.inf, help="stream call budget")
     solve.add_argument("--stream-timeout", type=positive_float, default=math.inf,
                        help="seconds one stream call may take before it is stopped (a failed sample)")
+    solve.add_argument("--isolation", default="auto", choices=ISOLATION_MODES,
+                       help="where stream calls run: auto (in this process; a stream that ignores an interruption "
+                            "moves to a worker process), process (all in a worker process, killed at a call's "
+                            "limit), none (default auto)")
     solve.add_argument("--max-facts", type=positive_float, default=math.inf, help="budget on known facts")
     solve.add_argument("--max-instances", type=positive_float, default=math.inf, help="budget on stream instances")
     solve.add_argument("--strict", action="store_true", help="a stream that raises stops the solve with an error")
@@ -384,8 +388,8 @@ def settings_from(args: argparse.Namespace) -> Settings:
                     heuristic=args.heuristic, weight=args.weight, max_time=args.max_time,
                     max_expansions=args.max_expansions, max_iterations=args.max_iterations,
                     max_stream_calls=args.max_stream_calls, strict=args.strict, seed=args.seed,
-                    progress=not args.quiet, stream_timeout=args.stream_timeout, max_facts=args.max_facts,
-                    max_instances=args.max_instances, validate=not args.no_validate)
+                    progress=not args.quiet, stream_timeout=args.stream_timeout, isolation=args.isolation,
+                    max_facts=args.max_facts, max_instances=args.max_instances, validate=not args.no_validate)
 
 
 def time_summary(stats: dict[str, Any], most: int = 3) -> str:

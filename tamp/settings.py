@@ -9,6 +9,7 @@ from tamp.errors import TampError
 from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, HEURISTICS, SEARCHES
 
 ALGORITHMS = ("adaptive", "focused", "incremental")
+ISOLATION_MODES = ("auto", "process", "none")
 TIMEOUT_SLACK = 0.5  # seconds past max_time a stream call may run before it is stopped
 
 
@@ -40,6 +41,11 @@ class Settings:
     progress: bool = False
     """Report progress on stderr (one updating line on a terminal, plain lines otherwise)."""
     validate: bool = True
+    isolation: str = "auto"
+    """Where stream calls run: ``auto`` (in this process; a stream that ignored an interruption runs
+    in a worker process from then on), ``process`` (all in a worker process, killed when a call
+    runs past its limit: a budget that holds against any stream, at the cost of pickling every
+    call's inputs and outputs) or ``none`` (always in this process). See isolation.py."""
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
@@ -48,6 +54,8 @@ class Settings:
             raise TampError(f"unknown search '{self.search}'", expected="one of " + ", ".join(SEARCHES))
         if self.heuristic not in HEURISTICS:
             raise TampError(f"unknown heuristic '{self.heuristic}'", expected="one of " + ", ".join(HEURISTICS))
+        if self.isolation not in ISOLATION_MODES:
+            raise TampError(f"unknown isolation '{self.isolation}'", expected="one of " + ", ".join(ISOLATION_MODES))
         for name in ("max_time", "max_expansions", "max_iterations", "max_stream_calls", "stream_timeout", "max_facts",
                      "max_instances"):
             value = getattr(self, name)

@@ -5,7 +5,8 @@ catches every exception and goes on (``except BaseException: pass`` in a loop) d
 these guards then end the process itself, saying which user code held it:
 
 - :func:`hard_deadline`: past ``max_time`` x 1.1 + 1 s, a watchdog thread reports the user
-  frame the solve is stuck in, emits the one JSON object if asked, and exits with the timeout code;
+  frame the solve is stuck in, emits the one JSON object if asked, and exits with the timeout code
+  (through the Python API, it only logs the error: a library does not end its caller's process);
 - :func:`second_interrupt_exits`: a second Ctrl-C ends the process at once (exit 130).
 """
 from __future__ import annotations
@@ -44,12 +45,14 @@ def user_frame(frame: FrameType | None) -> str:
 
 
 @contextmanager
-def hard_deadline(max_time: float, on_stop: Callable[[Status, str], None]) -> Iterator[None]:
-    """Stop the process if the block runs past :func:`hard_stop` (``on_stop`` reports first)."""
+def hard_deadline(max_time: float, on_stop: Callable[[Status, str], None], *, stop_process: bool = True,
+                  after: float = 0.0) -> Iterator[None]:
+    """Stop the process if the block runs past :func:`hard_stop` + ``after`` (``on_stop`` reports
+    first); with ``stop_process=False`` (a library cannot end its caller's process) only report."""
     if not math.isfinite(max_time):
         yield
         return
-    limit = hard_stop(max_time)
+    limit = hard_stop(max_time) + after
     done = threading.Event()
     main = threading.current_thread().ident
 
@@ -57,6 +60,10 @@ def hard_deadline(max_time: float, on_stop: Callable[[Status, str], None]) -> It
         if done.wait(limit):
             return
         where = user_frame(sys._current_frames().get(main))
+        if not stop_process:
+            on_stop(Status.TIMEOUT, f"the solve did not stop at its time budget ({max_time:g}s): {where} "
+                                    f"ignores interruptions (isolation='process' would stop it)")
+            return
         on_stop(Status.TIMEOUT, f"the solve did not stop at its time budget ({max_time:g}s): {where} ignores "
                                 f"interruptions; the process was stopped after {limit:.3g}s")
         os._exit(Status.TIMEOUT.exit_code)

@@ -39,14 +39,15 @@ def test_a_crash_and_a_hang_lose_only_their_own_runs(tmp_path) -> None:
     out = tmp_path / "runs.jsonl"
     report = run_batch(WALK, out, seeds=[1, 2], settings=Settings(max_time=1), workers=2, kill_after=4)
     by_key = {(r["problem"], r["seed"]): r for r in read_records(out)}
-    assert len(by_key) == 8
+    assert len(by_key) == 10
     for seed in (1, 2):
         assert by_key[("crash", seed)]["status"] == "crashed"
         assert "died (exit code -9)" in by_key[("crash", seed)]["message"]
-        assert by_key[("hang", seed)]["status"] == "killed"
-        assert "ran past 4s and was killed" in by_key[("hang", seed)]["message"]
+        assert by_key[("hang", seed)]["status"] == "timeout"  # swallows signals, but is stopped in-process
+        assert by_key[("masked", seed)]["status"] == "killed"  # blocks SIGALRM: only the kill stops it
+        assert "ran past 4s and was killed" in by_key[("masked", seed)]["message"]
         assert by_key[("ok", seed)]["status"] == "solved" and by_key[("far", seed)]["status"] == "solved"
-    assert report.counts == {"crashed": 2, "killed": 2, "solved": 4}
+    assert report.counts == {"crashed": 2, "killed": 2, "solved": 4, "timeout": 2}
     assert by_key[("ok", 1)]["scene"] == {"line": [0, 10], "bad": [4, 9]}  # problem.py's scene() hook
     assert by_key[("far", 1)]["scene"] is None
 

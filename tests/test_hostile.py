@@ -215,7 +215,7 @@ def test_unstratified_derived_predicates_are_refused_at_their_rule() -> None:
 WALK = ROOT / "tests" / "data" / "batch_walk"
 
 
-def test_a_stream_that_swallows_every_signal_cannot_hold_the_budget() -> None:
+def test_a_stream_that_swallows_every_signal_is_stopped_and_then_isolated() -> None:
     import time
 
     began = time.perf_counter()
@@ -223,8 +223,28 @@ def test_a_stream_that_swallows_every_signal_cannot_hold_the_budget() -> None:
     took = time.perf_counter() - began
     assert r.returncode == 3
     doc = json.loads(r.stdout)  # exactly one JSON object
-    assert doc["status"] == "timeout" and "hanging() at " in doc["message"] and "problem.py:" in doc["message"]
-    assert "ignores interruptions" in r.stderr and "Traceback" not in r.stderr
+    assert doc["status"] == "timeout" and doc["stats"]["streams"]["next"]["errors"] == 1
+    assert doc["stats"]["isolation"] == {"mode": "auto", "isolated": ["next"], "forks": 0}
+    assert "stream 'next' ignored an interruption" in r.stderr and "Traceback" not in r.stderr
+    assert took < 2 * 1.1 + 1 + 1.5  # the budget's 10% + 1 s, and the process's start and load
+
+
+@pytest.mark.parametrize("isolation", ["auto", "process"])
+def test_a_stream_that_blocks_the_alarm_cannot_hold_the_budget(isolation) -> None:
+    import time
+
+    began = time.perf_counter()
+    r = tamp("solve", str(WALK), "--problem", "masked", "--max-time", "2", "--json", "--isolation", isolation)
+    took = time.perf_counter() - began
+    assert r.returncode == 3 and "Traceback" not in r.stderr
+    doc = json.loads(r.stdout)  # exactly one JSON object
+    assert doc["status"] == "timeout"
+    if isolation == "auto":  # nothing in-process reaches it: the watchdog ends the process, naming it
+        assert "deaf() at " in doc["message"] and "problem.py:" in doc["message"]
+        assert "ignores interruptions" in r.stderr
+    else:  # its worker process is killed at the call's limit and the solve reports as usual
+        assert doc["stats"]["streams"]["next"]["errors"] == 1 and doc["stats"]["isolation"]["forks"] == 1
+        assert "stream 'next' did not return within" in r.stderr
     assert took < 2 * 1.1 + 1 + 1.5  # the budget's 10% + 1 s, and the process's start and load
 
 

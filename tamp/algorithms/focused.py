@@ -66,7 +66,7 @@ class Optimistic:
         self.settings = settings
         self.budget = SolveBudget(settings)
         self.runtime = StreamRuntime(problem, strict=settings.strict, deadline=self.budget.deadline,
-                                     stream_timeout=settings.stream_timeout)
+                                     stream_timeout=settings.stream_timeout, isolation=settings.isolation)
         self.progress = Progress(settings.progress)
         self.problem = problem = self.runtime.problem  # with negated-only tests compiled (see negated.py)
         self.stand_ins = StandIns()
@@ -298,6 +298,7 @@ def solve_focused(problem: TampProblem, settings: Settings) -> Solution:
                        lambda: state.budget.exceeded(state.runtime))
     finally:
         state.progress.close()
+        state.runtime.close()
 
 
 def _focused(state: Optimistic) -> Solution:

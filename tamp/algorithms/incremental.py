@@ -62,6 +62,8 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
         return guarded(settings, run.loop, run.no_plan, lambda: "", lambda: run.budget.exceeded(run.runtime))
     finally:
         run.progress.close()
+        if runtime is None:  # a runtime passed in is its owner's to close
+            run.runtime.close()
 
 
 class Levels:
@@ -71,7 +73,7 @@ class Levels:
         self.settings = settings
         self.budget = SolveBudget(settings)
         self.runtime = runtime or StreamRuntime(problem, strict=settings.strict, deadline=self.budget.deadline,
-                                                stream_timeout=settings.stream_timeout)
+                                                stream_timeout=settings.stream_timeout, isolation=settings.isolation)
         self.progress = Progress(settings.progress)
         self.search_calls = 0
 

@@ -13,6 +13,7 @@ from typing import Any, Callable, Iterator
 
 from tamp.algorithms.calls import ground_atoms, invoke
 from tamp.algorithms.interrupt import PASS_THROUGH, StreamTimeout, time_limit
+from tamp.algorithms.isolation import Isolation, Unpicklable
 from tamp.algorithms.matching import FactIndex, GroundFact, bindings
 from tamp.algorithms.timing import Timers
 from tamp.grounding.incremental import IncrementalGrounder
@@ -94,7 +95,7 @@ class StreamRuntime:
     """Known facts, function values and stream instances of one solve."""
 
     def __init__(self, problem: TampProblem, strict: bool = False, deadline: float = math.inf,
-                 stream_timeout: float = math.inf) -> None:
+                 stream_timeout: float = math.inf, isolation: str = "auto") -> None:
         from tamp.algorithms.negated import compile_negated_tests
 
         # `(not (P ...))` of tests used only negated becomes `(~P ...)`: facts of false answers
@@ -116,6 +117,8 @@ class StreamRuntime:
         self.fluent_failures: dict[tuple[str, tuple[str, ...]], set] = {}
         self.timers = Timers()
         self.grounder = IncrementalGrounder()  # one reachability for every search of this solve
+        #: which user functions run in a worker process (see isolation.py); close() ends it
+        self.isolation = Isolation(isolation, dict(self.problem.implementations))
         for c in problem.domain.constants:
             self.table.name(c)
         for fact in problem.init:
@@ -220,11 +223,17 @@ class StreamRuntime:
         start = time.perf_counter()
         outputs_before = len(inst.outputs)
         limit = min(self.stream_timeout, self.deadline + TIMEOUT_SLACK - start)
+        isolated = self.isolation.isolated(inst.decl.name)
+        if isolated:  # the worker's own deadline ends the call: no in-process limit
+            fn = self.isolation.function(inst.decl.name, start + limit)
+        interrupted = None
         try:
-            with time_limit(limit), self.timers.phase("sample"):
+            with time_limit(math.inf if isolated else limit) as interrupted, self.timers.phase("sample"):
                 produced = invoke(self, inst, fn, args)
         except StreamError:
             raise
+        except Unpicklable as exc:  # not a failed sample: every call would fail the same way
+            raise StreamError(f"stream '{inst.decl.name}' runs in a worker process: {exc}") from None
         except StreamTimeout:
             inst.exhausted = True  # a generator stopped mid-call cannot be resumed
             return self._failed(inst, f"stream '{inst.decl.name}' did not return within {limit:.3g}s on inputs "
@@ -237,6 +246,9 @@ class StreamRuntime:
                                 f"{inst.describe(self.table)}", "treated as a failed sample", exc)
         finally:
             stats.time += time.perf_counter() - start
+            if interrupted is not None and interrupted.escalated and self.isolation.ignored_interruption(inst.decl.name):
+                log.warning("stream '%s' ignored an interruption (it had to be stopped %d times); its later calls "
+                            "run in a worker process", inst.decl.name, interrupted.fired)
         success = len(inst.outputs) > outputs_before if inst.kind == "stream" else bool(produced) or inst.truth
         if log.isEnabledFor(logging.DEBUG):
             what = {"stream": f"{len(inst.outputs) - outputs_before} output(s)" + (", exhausted" if inst.exhausted else ""),
@@ -329,6 +341,10 @@ class StreamRuntime:
         bad = [f"{name} raised on all {s.calls} of its calls; last: {s.last_error}"
                for name, s in self.stats.items() if s.errors >= BROKEN_AFTER and s.successes == 0]
         return "; ".join(bad) or None
+
+    def close(self) -> None:
+        """End what the solve started outside itself (the worker process, if any)."""
+        self.isolation.close()
 
     def stream_stats(self) -> dict[str, dict[str, float]]:
         return {name: s.as_dict() for name, s in self.stats.items()}

@@ -75,7 +75,8 @@ def common_stats(settings: Settings, budget: SolveBudget, runtime: StreamRuntime
             "weight": settings.weight, "iterations": budget.iterations, "facts": len(runtime.facts),
             "objects": len(runtime.table), "instances": len(runtime.instances),
             "stream_calls": runtime.total_calls, "streams": runtime.stream_stats(),
-            "search_calls": search_calls, "expanded": budget.expanded, **runtime.timers.stats()}
+            "search_calls": search_calls, "expanded": budget.expanded, "isolation": runtime.isolation.stats(),
+            **runtime.timers.stats()}
 
 
 def guarded(settings: Settings, body: Callable[[], Solution], no_plan: Callable[[Status, str], Solution],

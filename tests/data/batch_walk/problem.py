@@ -1,5 +1,6 @@
 """Walk the number line by random steps (a batch test fixture): 'ok' solves, 'crash' kills its
-own process, 'hang' sleeps in a stream that swallows every signal."""
+own process, 'hang' sleeps in a stream that swallows every signal,
+'masked' also blocks SIGALRM first."""
 import os
 import random
 import signal
@@ -17,6 +18,16 @@ def crashing(x):
 
 
 def hanging(x):
+    while True:
+        try:
+            time.sleep(100)
+        except BaseException:
+            pass
+    yield (x + 1,)
+
+
+def deaf(x):
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGALRM})  # no in-process limit reaches it
     while True:
         try:
             time.sleep(100)
@@ -50,4 +61,9 @@ def hang():
     return make(hanging, 3)
 
 
-problems = {"ok": ok, "far": far, "crash": crash, "hang": hang}
+def masked():
+    """The sampler blocks SIGALRM, then sleeps and swallows every signal."""
+    return make(deaf, 3)
+
+
+problems = {"ok": ok, "far": far, "crash": crash, "hang": hang, "masked": masked}

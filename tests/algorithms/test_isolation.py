@@ -1,0 +1,135 @@
+"""Budgets that hold against any stream through the Python API: in-process interruption that
+escalates, and stream calls in a worker process that is killed (issue 13)."""
+from __future__ import annotations
+
+import os
+import signal
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from tamp import TampProblem
+from tamp.api import solve
+from tamp.errors import StreamError
+from tamp.loading import load
+
+ROOT = Path(__file__).resolve().parents[2]
+WALK = ROOT / "tests" / "data" / "batch_walk"
+BLOCKS2D = ROOT / "domains" / "blocks2d"
+HOLDS = 2 * 1.1 + 1  # --max-time 2 held within 10% + 1 s
+
+
+def walk(sampler, goal: int = 3) -> TampProblem:
+    return TampProblem.from_python((WALK / "domain.pddl").read_text(), (WALK / "stream.pddl").read_text(),
+                                   [("Num", 0), ("At", 0)], ("At", goal),
+                                   {"next": sampler, "Bad": lambda x: False, "Len": lambda x, y: 1.0})
+
+
+def swallow_sleeps() -> None:
+    while True:
+        try:
+            time.sleep(100)
+        except BaseException:
+            pass
+
+
+def nested(x):
+    while True:
+        try:
+            swallow_sleeps()
+        except BaseException:
+            pass
+    yield (x + 1,)
+
+
+def timed(problem: TampProblem, **options):
+    began = time.perf_counter()
+    s = solve(problem, **options)
+    return s, time.perf_counter() - began
+
+
+@pytest.mark.parametrize("which", ["hang", "nested"])
+def test_on_the_main_thread_a_swallowing_stream_is_stopped_within_the_budget(which) -> None:
+    problem = load(WALK, name="hang") if which == "hang" else walk(nested)
+    s, took = timed(problem, max_time=2)
+    assert s.status.value == "timeout" and took < HOLDS
+    assert s.stats["streams"]["next"]["errors"] == 1
+    # it ignored the first interruption: its later calls would run in a worker process
+    assert s.stats["isolation"] == {"mode": "auto", "isolated": ["next"], "forks": 0}
+
+
+def test_off_the_main_thread_a_stream_sleeping_in_c_is_stopped_within_the_budget() -> None:
+    found = []
+    thread = threading.Thread(target=lambda: found.append(timed(load(WALK, name="hang"), max_time=2)))
+    thread.start()
+    thread.join(30)
+    assert not thread.is_alive()
+    s, took = found[0]
+    assert s.status.value == "timeout" and took < HOLDS
+    assert s.stats["isolation"]["mode"] == "process" and s.stats["isolation"]["forks"] == 1
+
+
+def test_a_stream_blocking_signals_is_killed_in_its_worker_and_the_solve_goes_on() -> None:
+    def steps(x):  # a list, not a generator: its outputs are back in this process before any kill
+        if x == 1:
+            signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGALRM})
+            while True:
+                try:
+                    time.sleep(100)
+                except BaseException:
+                    pass
+        return [(x + 1,), (x + 2,)]
+
+    s, took = timed(walk(steps, goal=4), max_time=20, stream_timeout=1, isolation="process", seed=0)
+    assert s.solved and [str(a) for a in s.plan] == ["(step 0 2)", "(step 2 4)"]
+    assert s.stats["streams"]["next"]["errors"] == 1  # next(1), killed after 1 s
+    assert s.stats["isolation"]["forks"] == 2  # a new worker after the kill
+    assert took < 10
+
+
+def test_a_worker_that_dies_is_a_failed_call_named_and_the_next_call_has_a_new_worker(caplog) -> None:
+    def steps(x):
+        if x == 1:
+            os._exit(3)
+        return [(x + 1,), (x + 2,)]
+
+    s = solve(walk(steps, goal=4), max_time=20, isolation="process", seed=0)
+    assert s.solved and [str(a) for a in s.plan] == ["(step 0 2)", "(step 2 4)"]
+    assert "stream 'next' raised WorkerDied: the worker process ended (exit code 3) during the call" in caplog.text
+    assert s.stats["streams"]["next"]["errors"] == 1 and s.stats["isolation"]["forks"] == 2
+
+
+def test_a_value_that_cannot_cross_to_the_worker_is_a_named_error() -> None:
+    def steps(x):
+        yield (lambda: None,)
+
+    with pytest.raises(StreamError, match="stream 'next' runs in a worker process: its result cannot be sent back"):
+        solve(walk(steps), max_time=20, isolation="process")
+
+
+@pytest.mark.parametrize("name,seed", [("blocked", 0), ("blocked", 1), ("one", 2)])
+def test_streams_in_a_worker_give_the_plans_of_streams_in_process(name, seed) -> None:
+    plans = []
+    for isolation in ("none", "process"):
+        s = solve(load(BLOCKS2D, name=name, seed=seed), seed=seed, max_time=60, isolation=isolation)
+        assert s.solved and s.stats["isolation"]["forks"] == (isolation == "process")
+        plans.append(s.to_json()["plan"])
+    assert plans[0] == plans[1]
+
+
+def test_through_the_api_a_stream_no_interruption_reaches_is_named_in_the_log() -> None:
+    import subprocess
+    import sys
+
+    script = ("from tamp.loading import load\nfrom tamp.api import solve\n"
+              f"solve(load({str(WALK)!r}, name='masked'), max_time=1)\n")
+    proc = subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE, text=True)
+    try:
+        proc.wait(timeout=6)  # it cannot end: the stream blocks SIGALRM and swallows the rest
+    except subprocess.TimeoutExpired:
+        proc.kill()
+    err = proc.communicate()[1]
+    assert proc.returncode == -signal.SIGKILL
+    assert "did not stop at its time budget (1s): deaf() at " in err and "isolation='process' would stop it" in err
