@@ -102,16 +102,17 @@ class MotionStats:
     seconds: list[float] = field(default_factory=list)
 
 
-_OMPL_SEEDED: list[int] = []
-
-
 def seed_ompl(seed: int) -> None:
-    """Seed OMPL's random generator. OMPL's generator is process-wide and accepts a seed only
-    before its first use, so only the first seed in a process takes effect: same seed, same
-    paths holds per process (``tamp solve`` runs one solve per process)."""
-    if not _OMPL_SEEDED:
-        ou.RNG.setSeed(max(1, seed))
-        _OMPL_SEEDED.append(seed)
+    """Seed OMPL's process-wide generator of seeds (each planner, sampler and simplifier OMPL
+    makes draws its own seed from it). OMPL logs an error when it is seeded after its first use,
+    but takes the seed: the RNGs made afterwards follow it. Silenced here, since a planner reseeds
+    it before each query (see :meth:`MotionPlanner._query`)."""
+    level = ou.getLogLevel()
+    ou.setLogLevel(ou.LOG_NONE)
+    try:
+        ou.RNG.setSeed(seed)
+    finally:
+        ou.setLogLevel(level)
 
 
 class MotionPlanner:
@@ -136,7 +137,8 @@ class MotionPlanner:
         self.resolution = resolution
         self.step = step
         self.stats = MotionStats()
-        seed_ompl(seed)
+        self.seed = seed
+        self.queries = 0  # OMPL is reseeded from (seed, query number) before each query
         robot = checker.robot
         self.space = ob.RealVectorStateSpace(7)
         bounds = ob.RealVectorBounds(7)
@@ -203,7 +205,12 @@ class MotionPlanner:
         return None  # pragma: no cover - the loop returns
 
     def _query(self, start: Conf, goal: Conf, valid, resolution: float, stop) -> list[Conf] | None:
-        """One OMPL query: a simplified path from ``start`` to ``goal``, or None."""
+        """One OMPL query: a simplified path from ``start`` to ``goal``, or None.
+
+        OMPL's generator is reseeded from this planner's seed and query number first, so a query's
+        path depends on neither the solves before it in the process nor other planners."""
+        self.queries += 1
+        seed_ompl((self.seed * 1_000_003 + self.queries) % 2_147_483_646 + 1)
         setup = og.SimpleSetup(self.space)
         setup.setStateValidityChecker(valid)
         setup.getSpaceInformation().setStateValidityCheckingResolution(resolution)

@@ -199,3 +199,32 @@ def disarm(tracing: tuple[Any, Any]) -> None:
         sys.settrace(trace)
     if profile is not None:
         sys.setprofile(profile)
+
+
+@contextmanager
+def ctrl_c_escalates() -> Iterator[None]:
+    """Ctrl-C raises KeyboardInterrupt as usual; a further Ctrl-C, if the block did not stop,
+    also arms (see :func:`arm`), so that user code that swallowed the first cannot go on.
+
+    Main thread only, and only over Python's default handler (``tamp solve`` has its own: a
+    second Ctrl-C ends the process)."""
+    if (threading.current_thread() is not threading.main_thread()
+            or signal.getsignal(signal.SIGINT) is not signal.default_int_handler):
+        yield
+        return
+    presses = [0]
+    tracing = sys.gettrace(), sys.getprofile()
+
+    def handler(signum: int, frame: FrameType | None) -> None:
+        presses[0] += 1
+        if presses[0] > 1:
+            arm(frame, KeyboardInterrupt)
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGINT, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if presses[0] > 1:
+            disarm(tracing)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import time
 from typing import Any, Callable
 
-from tamp.algorithms.interrupt import SolveTimeout, time_limit
+from tamp.algorithms.interrupt import SolveTimeout, ctrl_c_escalates, time_limit
 from tamp.algorithms.runtime import BrokenStreams, StreamRuntime
 from tamp.planners import Budget
 from tamp.settings import TIMEOUT_SLACK, Settings
@@ -89,7 +89,7 @@ def guarded(settings: Settings, body: Callable[[], Solution], no_plan: Callable[
         return f"; {text}" if text else ""
 
     try:
-        with time_limit(settings.max_time + 2 * TIMEOUT_SLACK, SolveTimeout):
+        with ctrl_c_escalates(), time_limit(settings.max_time + 2 * TIMEOUT_SLACK, SolveTimeout):
             return body()
     except SolveTimeout:
         return no_plan(Status.TIMEOUT, "out of budget (time, stopped mid-step)" + tail())

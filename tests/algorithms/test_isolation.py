@@ -133,3 +133,46 @@ def test_through_the_api_a_stream_no_interruption_reaches_is_named_in_the_log() 
     err = proc.communicate()[1]
     assert proc.returncode == -signal.SIGKILL
     assert "did not stop at its time budget (1s): deaf() at " in err and "isolation='process' would stop it" in err
+
+
+@pytest.mark.parametrize("isolation", ["none", "process"])
+def test_panda_solves_one_after_another_give_the_plans_of_solves_alone(isolation) -> None:
+    """OMPL's generator is process-wide; each motion query reseeds it from its planner's seed and
+    query number, so a solve does not continue the sequence of the solves before it."""
+    import json
+    import subprocess
+    import sys
+
+    kitchen = ROOT / "domains" / "panda_kitchen"
+
+    def plan(seed: int):
+        s = solve(load(kitchen, name="mug", seed=seed), seed=seed, max_time=60, isolation=isolation)
+        assert s.solved, s.message
+        return s.to_json()["plan"]
+
+    script = ("import json, sys\nfrom tamp import load, solve\n"
+              f"s = solve(load({str(kitchen)!r}, name='mug', seed=0), seed=0, max_time=60)\n"
+              "json.dump(s.to_json()['plan'], sys.stdout)\n")
+    alone = json.loads(subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                                      timeout=120, check=True).stdout)
+    plan(1)
+    assert plan(0) == alone
+
+
+def test_through_the_api_a_second_ctrl_c_stops_a_stream_that_swallowed_the_first() -> None:
+    import json
+    import subprocess
+    import sys
+
+    script = ("import json\nfrom tamp.loading import load\nfrom tamp.api import solve\n"
+              f"s = solve(load({str(WALK)!r}, name='hang'))\n"
+              "print(json.dumps({'status': s.status.value, 'message': s.message}))\n")
+    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(3)  # loaded, and inside the hanging stream
+    proc.send_signal(signal.SIGINT)
+    time.sleep(0.5)
+    assert proc.poll() is None  # the stream swallowed it
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=10)
+    assert proc.returncode == 0, err  # solve() returned, and the script went on
+    assert json.loads(out)["status"] == "interrupted"

@@ -33,7 +33,13 @@ SAMPLERS = [
     "    raise GeneratorExit\n    yield (x,)",
     "    import time; time.sleep(0.3); yield (x + 1,)",
     "    yield ('#0',)",                             # a name tamp keeps for itself
+    "    while True:\n        try:\n            __import__('time').sleep(100)\n        except BaseException:\n"
+    "            pass\n    yield (x,)",                # swallows every interruption
+    "    import signal; signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGALRM})\n"
+    "    while True:\n        try:\n            __import__('time').sleep(100)\n        except BaseException:\n"
+    "            pass\n    yield (x,)",                # and blocks the alarm first
 ]
+ISOLATION = ["auto", "process"]
 TESTS = ["x % 5 == 4", "'False'", "float('nan')", "None", "__import__('numpy').bool_(False)",
          "__import__('numpy').array([1, 0])", "1 / 0"]
 COSTS = ["float(y - x) ** 2", "-5", "'cheap'", "None", "float('inf')", "__import__('numpy').array([1.0, 2.0])"]
@@ -57,15 +63,16 @@ def problem_source(module: str, sampler: str, test: str, cost: str, init: str, g
 
 @settings(max_examples=40, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
 @given(st.sampled_from(MODULE_FAULTS), st.sampled_from(SAMPLERS), st.sampled_from(TESTS), st.sampled_from(COSTS),
-       st.sampled_from(INITS), st.sampled_from(GOALS), st.sampled_from(HOOKS))
-def test_any_mix_of_faults_ends_cleanly(tmp_path_factory, module, sampler, test, cost, init, goal, hook) -> None:
+       st.sampled_from(INITS), st.sampled_from(GOALS), st.sampled_from(HOOKS), st.sampled_from(ISOLATION))
+def test_any_mix_of_faults_ends_cleanly(tmp_path_factory, module, sampler, test, cost, init, goal, hook,
+                                        isolation) -> None:
     folder = tmp_path_factory.mktemp("fuzz")
     for name in ("domain.pddl", "stream.pddl"):
         shutil.copy(WALK / name, folder / name)
     (folder / "problem.py").write_text(problem_source(module, sampler, test, cost, init, goal, hook))
     began = time.perf_counter()
     r = subprocess.run([sys.executable, "-m", "tamp", "solve", str(folder), "--json", "--max-time", "3",
-                        "--output", "out.json"], capture_output=True, text=True, timeout=60, cwd=folder)
+                        "--output", "out.json", "--isolation", isolation], capture_output=True, text=True, timeout=60, cwd=folder)
     took = time.perf_counter() - began
     assert r.returncode in (0, 1, 2, 3, 4), (r.returncode, r.stderr[-2000:])
     assert took < 3 * 1.1 + 1 + 1.5, took  # the budget's 10% + 1 s, and the process's start and load
