@@ -121,7 +121,7 @@ class Worker:
             raise Unpicklable(f"its inputs cannot be sent to the worker process ({exc})") from None
         done = False
         try:
-            os.write(self._to, _HEADER.pack(len(data)) + data)
+            write_all(self._to, _HEADER.pack(len(data)) + data)
             reply = self._receive(deadline)
             done = True
         except OSError:
@@ -239,7 +239,14 @@ def serve(functions: dict[str, Callable[..., Any]], codec: Codec, inbox: int, ou
             data = codec.dumps(reply)
         except Exception as exc:
             data = codec.dumps(("unpicklable", str(exc)))
-        os.write(outbox, _HEADER.pack(len(data)) + data)
+        write_all(outbox, _HEADER.pack(len(data)) + data)
+
+
+def write_all(fd: int, data: bytes) -> None:
+    """Write all of ``data`` (a pipe may take a large message in parts)."""
+    view = memoryview(data)
+    while view:
+        view = view[os.write(fd, view):]
 
 
 def run(functions: dict[str, Callable[..., Any]], iterators: dict[int, Iterator[Any]], keys: Iterator[int],

@@ -176,3 +176,30 @@ def test_through_the_api_a_second_ctrl_c_stops_a_stream_that_swallowed_the_first
     out, err = proc.communicate(timeout=10)
     assert proc.returncode == 0, err  # solve() returned, and the script went on
     assert json.loads(out)["status"] == "interrupted"
+
+
+def test_the_worker_carries_large_values_ends_late_calls_and_forks_again() -> None:
+    import numpy as np
+
+    from tamp.algorithms.interrupt import StreamTimeout
+    from tamp.algorithms.isolation import Worker
+
+    def count(n):
+        yield from range(n)
+
+    worker = Worker({"big": lambda n: np.arange(n, dtype=float), "sleep": time.sleep, "count": count})
+    try:
+        value = worker.call("big", [1_000_000], {})  # 8 MB, more than a pipe holds at once
+        assert value.shape == (1_000_000,) and value[-1] == 999_999.0
+        numbers = worker.call("count", [3], {})
+        assert next(numbers) == 0
+        worker.deadline = time.perf_counter() + 0.5
+        began = time.perf_counter()
+        with pytest.raises(StreamTimeout):
+            worker.call("sleep", [100], {})
+        assert time.perf_counter() - began < 1.0 and worker.pid == 0  # killed
+        assert list(numbers) == []  # its generator died with it
+        worker.deadline = float("inf")
+        assert worker.call("big", [3], {}).tolist() == [0.0, 1.0, 2.0] and worker.forks == 2
+    finally:
+        worker.close()
