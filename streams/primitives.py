@@ -188,8 +188,14 @@ class PickPlaceStreams:
 
     @staticmethod
     def distance(q1: Conf, q2: Conf) -> float:
-        """Joint-space distance: the cost of a move."""
+        """Joint-space distance: the cost of a move (with its :meth:`detour`)."""
         return float(np.linalg.norm(q1.array() - q2.array()))
+
+    @classmethod
+    def detour(cls, traj: Trajectory) -> float:
+        """How much longer (radians) ``traj`` is than the straight line between its ends: with
+        :meth:`distance`, a move's cost is its path's joint-space length."""
+        return max(0.0, traj.length() - cls.distance(traj.start, traj.end))
 
     def statistics(self) -> dict:
         """IK and motion counters as data."""

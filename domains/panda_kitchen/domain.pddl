@@ -21,7 +21,7 @@
     (PickedFrom ?o - item ?p) ; ?o is held, taken from ?p: it is not put back there
     ; derived
     (On ?o - item ?r - region) (UnsafePose ?o - item ?p) (UnsafeTraj ?t))
-  (:functions (total-cost) - number (Distance ?q1 ?q2) - number)
+  (:functions (total-cost) - number (Distance ?q1 ?q2) - number (Detour ?t) - number)
 
   (:derived (On ?o - item ?r - region)
     (exists (?p) (and (Supported ?o ?p ?r) (AtPose ?o ?p))))
@@ -38,13 +38,13 @@
     :parameters (?q1 ?t ?q2)
     :precondition (and (FreeMotion ?q1 ?t ?q2) (AtConf ?q1) (HandEmpty) (CanMove) (not (UnsafeTraj ?t)))
     :effect (and (AtConf ?q2) (not (AtConf ?q1)) (not (CanMove))
-                 (increase (total-cost) (Distance ?q1 ?q2))))
+                 (increase (total-cost) (Distance ?q1 ?q2)) (increase (total-cost) (Detour ?t))))
   (:action move_holding
     :parameters (?q1 ?t ?q2 - object ?o - item ?g)
     :precondition (and (HoldingMotion ?q1 ?t ?q2 ?o ?g) (AtConf ?q1) (AtGrasp ?o ?g) (CanMove)
                        (not (UnsafeTraj ?t)))
     :effect (and (AtConf ?q2) (not (AtConf ?q1)) (not (CanMove))
-                 (increase (total-cost) (Distance ?q1 ?q2))))
+                 (increase (total-cost) (Distance ?q1 ?q2)) (increase (total-cost) (Detour ?t))))
   (:action pick
     :parameters (?o - item ?p ?g ?q ?t)
     :precondition (and (Kin ?o ?p ?g ?q ?t) (AtPose ?o ?p) (HandEmpty) (AtConf ?q) (not (UnsafeTraj ?t)))

@@ -125,6 +125,7 @@ def build(problem: str) -> dict:
         "test-cfree-pose-pose": s.cfree_pose_pose,
         "test-cfree-traj-pose": s.cfree_traj_pose,
         "Distance": s.distance,
+        "Detour": s.detour,
     }
     objects = {name: "item" for name in items} | {r: "region" for r in regions}
     on_goals = [goal] if goal[0] == "On" else list(goal[1:])

@@ -42,5 +42,7 @@
     :inputs (?t ?o2 ?p2)
     :domain (and (Traj ?t) (Pose ?o2 ?p2))
     :certified (CFreeTrajPose ?t ?o2 ?p2))
-  ; the cost of a move: joint-space distance
-  (:function (Distance ?q1 ?q2) (and (Conf ?q1) (Conf ?q2))))
+  ; the cost of a move: the joint-space distance between its confs, plus how much longer the
+  ; planned path is than that straight line (0 until a path is planned: an optimistic estimate)
+  (:function (Distance ?q1 ?q2) (and (Conf ?q1) (Conf ?q2)))
+  (:function (Detour ?t) (Traj ?t)))
