@@ -8,7 +8,7 @@ world; :func:`render_plan` draws it.
 from tamp.streams.collision import Attachment, CollisionChecker
 from tamp.streams.execution import Move, Pick, Place, ReplayReport, execute, replay
 from tamp.streams.geometry import Pose
-from tamp.streams.grasps import Grasp, side_grasps, top_grasps
+from tamp.streams.grasps import Grasp, cylinder_side_grasps, side_grasps, top_grasps
 from tamp.streams.kinematics import PandaIK
 from tamp.streams.motion import MotionPlanner, Trajectory
 from tamp.streams.primitives import PickPlaceStreams
@@ -18,4 +18,4 @@ from tamp.streams.world import Region, World
 
 __all__ = ["Attachment", "Camera", "CollisionChecker", "Conf", "Grasp", "Move", "MotionPlanner", "Panda",
            "PandaIK", "Pick", "PickPlaceStreams", "Place", "Pose", "Region", "ReplayReport", "Trajectory",
-           "World", "execute", "render_plan", "replay", "side_grasps", "top_grasps"]
+           "World", "execute", "render_plan", "replay", "side_grasps", "top_grasps", "cylinder_side_grasps"]

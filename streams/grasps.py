@@ -1,4 +1,4 @@
-"""Top and side grasps of boxes, as the object's pose in the tool frame.
+"""Top and side grasps of boxes and cylinders, as the object's pose in the tool frame.
 
 The tool frame's z axis points into the object and the fingers close along its
 y axis, so a grasp is possible when the box's width across the fingers is
@@ -68,19 +68,34 @@ def top_grasps(body: str, size: tuple[float, float, float], depth: float = 0.03,
 
 def side_grasps(body: str, size: tuple[float, float, float], height: float = 0.0, depth: float = 0.02,
                 lift: float = 0.1) -> list[Grasp]:
-    """Grasps from each of the four sides at ``height`` above the centre, in both wrist rolls."""
+    """Grasps from each of the four sides of a box at ``height`` above the centre, in both wrist rolls."""
     sx, sy, sz = size
     grasps = []
     for k in range(4):
-        angle = k * math.pi / 2
-        towards = np.array([math.cos(angle), math.sin(angle), 0.0])  # from the gripper into the box
         extent = sx if k % 2 == 0 else sy
         width = sy if k % 2 == 0 else sx
-        if width > MAX_OPENING - CLEARANCE:
-            continue
-        origin = -towards * (extent / 2 - min(depth, extent / 2)) + np.array([0.0, 0.0, height])
-        y_axis = np.array([-towards[1], towards[0], 0.0])
-        for roll in (1.0, -1.0):
-            y = roll * y_axis
-            grasps.append(_grasp(body, "side", np.cross(y, towards), y, towards, origin, lift))
+        grasps += _side(body, k * math.pi / 2, extent, width, height, depth, lift)
     return grasps
+
+
+def cylinder_side_grasps(body: str, diameter: float, height: float = 0.0, depth: float = 0.02, lift: float = 0.1,
+                         yaws: int = 8) -> list[Grasp]:
+    """Grasps of an upright cylinder from ``yaws`` directions evenly around its axis, at ``height``
+    above its centre, in both wrist rolls: the fingers close across the diameter from any side."""
+    grasps = []
+    for k in range(yaws):
+        grasps += _side(body, 2 * math.pi * k / yaws, diameter, diameter, height, depth, lift)
+    return grasps
+
+
+def _side(body: str, angle: float, extent: float, width: float, height: float, depth: float,
+          lift: float) -> list[Grasp]:
+    """The two side grasps (wrist rolls) approaching horizontally along ``angle``: ``extent`` deep
+    along the approach, ``width`` across the fingers (none if it exceeds the opening)."""
+    if width > MAX_OPENING - CLEARANCE:
+        return []
+    towards = np.array([math.cos(angle), math.sin(angle), 0.0])  # from the gripper into the body
+    origin = -towards * (extent / 2 - min(depth, extent / 2)) + np.array([0.0, 0.0, height])
+    y_axis = np.array([-towards[1], towards[0], 0.0])
+    return [_grasp(body, "side", np.cross(roll * y_axis, towards), roll * y_axis, towards, origin, lift)
+            for roll in (1.0, -1.0)]

@@ -18,7 +18,7 @@ import numpy as np
 
 from tamp.streams.collision import MARGIN, Attachment, CollisionChecker, interpolate
 from tamp.streams.geometry import Pose
-from tamp.streams.grasps import Grasp, side_grasps, top_grasps
+from tamp.streams.grasps import Grasp, cylinder_side_grasps, side_grasps, top_grasps
 from tamp.streams.kinematics import PandaIK
 from tamp.streams.motion import MotionPlanner, Trajectory
 from tamp.streams.placement import contained, sample_placements
@@ -73,8 +73,10 @@ class PickPlaceStreams:
         """The body's grasps (finite), in a seeded random order."""
         size = self.world.size(body)
         kind = self.grasp_kinds.get(body, "both")
+        sides = cylinder_side_grasps(body, size[0]) if self.world.bodies[body].shape == "cylinder" else \
+            side_grasps(body, size)
         grasps = (top_grasps(body, size) if kind in ("top", "both") else []) + \
-                 (side_grasps(body, size) if kind in ("side", "both") else [])
+                 (sides if kind in ("side", "both") else [])
         for i in self.rng.permutation(len(grasps)):
             yield (grasps[i],)
 

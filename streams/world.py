@@ -46,6 +46,7 @@ class BodyInfo:
     movable: bool
     size: tuple[float, float, float] | None = None
     color: tuple[float, float, float, float] = (0.6, 0.6, 0.6, 1.0)
+    shape: str = "urdf"  # "box", "cylinder", "mesh" or "urdf": how it was added
 
 
 @dataclass(frozen=True)
@@ -86,10 +87,11 @@ class World:
     def _record(self, method: str, args: tuple, kwargs: dict) -> None:
         self._recipe.append((method, args, kwargs))
 
-    def _register(self, name: str, uid: int, movable: bool, size=None, color=(0.6, 0.6, 0.6, 1.0)) -> int:
+    def _register(self, name: str, uid: int, movable: bool, size=None, color=(0.6, 0.6, 0.6, 1.0),
+                  shape: str = "urdf") -> int:
         if name in self.bodies:
             raise TampError(f"the world already has a body named '{name}'")
-        self.bodies[name] = BodyInfo(name, uid, movable, size, tuple(color))
+        self.bodies[name] = BodyInfo(name, uid, movable, size, tuple(color), shape)
         self._names[uid] = name
         return uid
 
@@ -103,7 +105,7 @@ class World:
         uid = p.createMultiBody(baseMass=1.0 if movable else 0.0, baseCollisionShapeIndex=col,
                                 baseVisualShapeIndex=vis, basePosition=pose.position,
                                 baseOrientation=pose.quaternion, physicsClientId=self.client)
-        return self._register(name, uid, movable, tuple(size), color)
+        return self._register(name, uid, movable, tuple(size), color, "box")
 
     def add_cylinder(self, name: str, radius: float, height: float, pose: Pose,
                      color: tuple[float, float, float, float] = (0.6, 0.6, 0.6, 1.0), movable: bool = True) -> int:
@@ -115,7 +117,7 @@ class World:
         uid = p.createMultiBody(baseMass=1.0 if movable else 0.0, baseCollisionShapeIndex=col,
                                 baseVisualShapeIndex=vis, basePosition=pose.position,
                                 baseOrientation=pose.quaternion, physicsClientId=self.client)
-        return self._register(name, uid, movable, (2 * radius, 2 * radius, height), color)
+        return self._register(name, uid, movable, (2 * radius, 2 * radius, height), color, "cylinder")
 
     def add_mesh(self, name: str, visual: str, pose: Pose, collision: str | None = None, scale: float = 1.0,
                  color: tuple[float, float, float, float] = (0.6, 0.6, 0.6, 1.0), movable: bool = True) -> int:
@@ -139,7 +141,7 @@ class World:
         uid = p.createMultiBody(baseMass=1.0 if movable else 0.0, baseCollisionShapeIndex=col,
                                 baseVisualShapeIndex=vis, basePosition=pose.position,
                                 baseOrientation=pose.quaternion, physicsClientId=self.client)
-        return self._register(name, uid, movable, tuple(float(v) for v in hi - lo), color)
+        return self._register(name, uid, movable, tuple(float(v) for v in hi - lo), color, "mesh")
 
     def load_urdf(self, name: str, path: str, pose: Pose = Pose(), fixed: bool = True,
                   self_collision: bool = False) -> int:

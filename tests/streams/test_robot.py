@@ -100,6 +100,26 @@ def test_grasps_geometry() -> None:
     assert all(abs(g.tool_pose(Pose()).matrix()[2, 2]) < 1e-9 for g in sides)  # horizontal approach
 
 
+def test_cylinder_side_grasps_come_from_every_direction_around_the_axis() -> None:
+    from tamp.streams import cylinder_side_grasps
+
+    grasps = cylinder_side_grasps("c", 0.06, yaws=8)
+    assert len(grasps) == 16  # 8 directions x 2 wrist rolls
+    directions = set()
+    for g in grasps:
+        tool = g.tool_pose(Pose())  # the cylinder's frame at the origin
+        z_axis = tool.matrix()[:3, 2]
+        assert abs(z_axis[2]) < 1e-9  # horizontal approach
+        # the approach points at the axis, and the fingers (tool y) close across the diameter
+        radial = tool.position[:2] / np.linalg.norm(tool.position[:2])
+        assert np.allclose(z_axis[:2], -radial, atol=1e-9)
+        assert abs(tool.matrix()[:3, 1] @ np.append(radial, 0.0)) < 1e-9
+        assert np.linalg.norm(tool.position[:2]) == pytest.approx(0.03 - 0.02)  # 2 cm deep into the body
+        directions.add(round(math.degrees(math.atan2(-z_axis[1], -z_axis[0]))) % 360)
+    assert directions == {0, 45, 90, 135, 180, 225, 270, 315}
+    assert cylinder_side_grasps("c", 0.09) == []  # wider than the gripper opens
+
+
 def test_collision_checker_scene_self_and_attachment(scene) -> None:
     world, robot = scene
     checker = CollisionChecker(robot)
