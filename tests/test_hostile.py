@@ -240,7 +240,7 @@ def test_a_stream_that_blocks_the_alarm_cannot_hold_the_budget(isolation) -> Non
     doc = json.loads(r.stdout)  # exactly one JSON object
     assert doc["status"] == "timeout"
     if isolation == "auto":  # nothing in-process reaches it: the watchdog ends the process, naming it
-        assert "deaf() at " in doc["message"] and "problem.py:" in doc["message"]
+        assert "hanging() at " in doc["message"] and "problem.py:" in doc["message"]
         assert "ignores interruptions" in r.stderr
     else:  # its worker process is killed at the call's limit and the solve reports as usual
         assert doc["stats"]["streams"]["next"]["errors"] == 1 and doc["stats"]["isolation"]["forks"] == 1
@@ -248,18 +248,23 @@ def test_a_stream_that_blocks_the_alarm_cannot_hold_the_budget(isolation) -> Non
     assert took < 2 * 1.1 + 1 + 1.5  # the budget's 10% + 1 s, and the process's start and load
 
 
-def test_a_second_ctrl_c_ends_a_solve_whose_stream_swallows_the_first() -> None:
+def ctrl_c_twice(command: list[str]) -> tuple[subprocess.Popen, str, str]:
+    """Run ``command``, press Ctrl-C once inside the hanging stream (which swallows it), then again."""
     import signal
     import time
 
-    proc = subprocess.Popen([sys.executable, "-m", "tamp", "solve", str(WALK), "--problem", "hang", "--json"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(3)  # loaded, and inside the hanging stream
     proc.send_signal(signal.SIGINT)
     time.sleep(0.5)
     assert proc.poll() is None  # the stream swallowed it
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=10)
+    return proc, out, err
+
+
+def test_a_second_ctrl_c_ends_a_solve_whose_stream_swallows_the_first() -> None:
+    proc, out, err = ctrl_c_twice([sys.executable, "-m", "tamp", "solve", str(WALK), "--problem", "hang", "--json"])
     assert proc.returncode == 130
     doc = json.loads(out)
     assert doc["status"] == "interrupted" and "hanging() at " in doc["message"]

@@ -132,7 +132,7 @@ def test_through_the_api_a_stream_no_interruption_reaches_is_named_in_the_log() 
         proc.kill()
     err = proc.communicate()[1]
     assert proc.returncode == -signal.SIGKILL
-    assert "did not stop at its time budget (1s): deaf() at " in err and "isolation='process' would stop it" in err
+    assert "did not stop at its time budget (1s): hanging() at " in err and "isolation='process' would stop it" in err
 
 
 @pytest.mark.parametrize("isolation", ["none", "process"])
@@ -161,19 +161,14 @@ def test_panda_solves_one_after_another_give_the_plans_of_solves_alone(isolation
 
 def test_through_the_api_a_second_ctrl_c_stops_a_stream_that_swallowed_the_first() -> None:
     import json
-    import subprocess
     import sys
+
+    from tests.test_hostile import ctrl_c_twice
 
     script = ("import json\nfrom tamp.loading import load\nfrom tamp.api import solve\n"
               f"s = solve(load({str(WALK)!r}, name='hang'))\n"
               "print(json.dumps({'status': s.status.value, 'message': s.message}))\n")
-    proc = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(3)  # loaded, and inside the hanging stream
-    proc.send_signal(signal.SIGINT)
-    time.sleep(0.5)
-    assert proc.poll() is None  # the stream swallowed it
-    proc.send_signal(signal.SIGINT)
-    out, err = proc.communicate(timeout=10)
+    proc, out, err = ctrl_c_twice([sys.executable, "-c", script])
     assert proc.returncode == 0, err  # solve() returned, and the script went on
     assert json.loads(out)["status"] == "interrupted"
 

@@ -28,12 +28,7 @@ def hanging(x):
 
 def deaf(x):
     signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGALRM})  # no in-process limit reaches it
-    while True:
-        try:
-            time.sleep(100)
-        except BaseException:
-            pass
-    yield (x + 1,)
+    yield from hanging(x)
 
 
 def make(sampler, goal):
