@@ -63,7 +63,8 @@ def failing_streams(runtime: Any) -> list[str]:
     out = []
     for name, s in runtime.stats.items():
         if s.calls and s.failures:
-            out.append(f"{name} failed {s.failures} of {s.calls} call(s)" + (f" ({s.errors} raised)" if s.errors else ""))
+            faults = [f"{n} {what}" for n, what in ((s.errors - s.timeouts, "raised"), (s.timeouts, "timed out")) if n]
+            out.append(f"{name} failed {s.failures} of {s.calls} call(s)" + (f" ({', '.join(faults)})" if faults else ""))
     return out
 
 

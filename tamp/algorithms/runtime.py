@@ -40,13 +40,15 @@ class StreamStats:
     successes: int = 0
     failures: int = 0
     outputs: int = 0
-    errors: int = 0
+    errors: int = 0  # calls that raised or timed out
+    timeouts: int = 0  # of those, the calls stopped at their time limit
     time: float = 0.0
     last_error: str = ""  # the message of the last call that raised or timed out
 
     def as_dict(self) -> dict[str, float]:
         return {"calls": self.calls, "successes": self.successes, "failures": self.failures,
-                "outputs": self.outputs, "errors": self.errors, "time": round(self.time, 6)}
+                "outputs": self.outputs, "errors": self.errors, "timeouts": self.timeouts,
+                "time": round(self.time, 6)}
 
 
 @dataclass
@@ -236,6 +238,7 @@ class StreamRuntime:
             raise StreamError(f"stream '{inst.decl.name}' runs in a worker process: {exc}") from None
         except StreamTimeout:
             inst.exhausted = True  # a generator stopped mid-call cannot be resumed
+            stats.timeouts += 1
             return self._failed(inst, f"stream '{inst.decl.name}' did not return within {limit:.3g}s on inputs "
                                 f"{inst.describe(self.table)}", "stopped; treated as a failed sample", None)
         except PASS_THROUGH:

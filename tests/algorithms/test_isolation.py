@@ -55,7 +55,8 @@ def test_on_the_main_thread_a_swallowing_stream_is_stopped_within_the_budget(whi
     problem = load(WALK, name="hang") if which == "hang" else walk(nested)
     s, took = timed(problem, max_time=2)
     assert s.status.value == "timeout" and took < HOLDS
-    assert s.stats["streams"]["next"]["errors"] == 1
+    assert s.stats["streams"]["next"]["errors"] == s.stats["streams"]["next"]["timeouts"] == 1
+    assert "next failed 1 of 1 call(s) (1 timed out)" in s.message
     # it ignored the first interruption: its later calls would run in a worker process
     assert s.stats["isolation"] == {"mode": "auto", "isolated": ["next"], "forks": 0}
 
