@@ -210,15 +210,15 @@ class World:
         itself reports the base's centre of mass, which for the Panda sits 5 cm above its base)."""
         uid = self.uid(name)
         pos, quat = p.getBasePositionAndOrientation(uid, physicsClientId=self.client)
-        return Pose.of(pos, quat) * self._inertial(uid).inverse()
+        return Pose.of(pos, quat) * self.inertial(uid).inverse()
 
     def set_pose(self, name: str, pose: Pose) -> None:
         """Teleport a named body's base link frame to ``pose`` (no physics)."""
         uid = self.uid(name)
-        inertial = pose * self._inertial(uid)
+        inertial = pose * self.inertial(uid)
         p.resetBasePositionAndOrientation(uid, inertial.position, inertial.quaternion, physicsClientId=self.client)
 
-    def _inertial(self, uid: int) -> Pose:
+    def inertial(self, uid: int) -> Pose:
         """The base's centre-of-mass frame in its link frame (identity for boxes and cylinders)."""
         info = p.getDynamicsInfo(uid, -1, physicsClientId=self.client)
         return Pose.of(info[3], info[4])
