@@ -54,6 +54,9 @@ class CollisionChecker:
         self.calls = 0
         rigid = set(RIGID_WITH_HAND)
         self.allowed_self = {(a, b) for a in rigid for b in rigid if a != b}
+        for a, b in self.allowed_self:  # always in contact and never a collision: not computed at all
+            if a < b:  # (link7 and the hand overlap by 2.5 cm: that pair took 13 of a contact pass's 18 us)
+                p.setCollisionFilterPair(robot.uid, robot.uid, a, b, 0, physicsClientId=robot.world.client)
         self.mount: set[int] = set()  # bodies the base link may touch (the table it stands on)
         #: attachment -> (body id, the body's centre-of-mass frame in the tool frame), for place_attachment
         self._held: dict[Attachment, tuple[int, tuple, tuple]] = {}
