@@ -26,7 +26,7 @@ from tamp.algorithms.explain import explain_failure
 from tamp.algorithms.incremental import evaluate_single_calls
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import predicate_polarity
-from tamp.algorithms.runtime import StreamRuntime
+from tamp.algorithms.runtime import StreamRuntime, stream_errors
 from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, guarded
 from tamp.algorithms.skeletons import Skeleton, SkeletonQueue, skeleton_of
 from tamp.algorithms.task import TaskOutcome, build_problem, plan_certificate, plan_steps, relied_atoms, search_task
@@ -254,7 +254,7 @@ class Optimistic:
         so this keeps the optimistic algorithms as complete as the incremental one.
         """
         if closure is not None and not closure.pruned and not closure.incomplete:
-            errors = self.runtime.errors()
+            errors = stream_errors(self.runtime)
             if errors:  # the streams that raised might have produced what is missing: no proof
                 return self.no_plan(Status.FAILED, "no plan found, and none can be proven impossible because "
                                     "streams failed with errors: " + "; ".join(errors) + "; "

@@ -12,7 +12,7 @@ from __future__ import annotations
 import logging
 from typing import Any
 
-from tamp.algorithms.runtime import Instance, StreamRuntime, decl_kind
+from tamp.algorithms.runtime import Instance, StreamRuntime, decl_kind, stream_errors
 from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, guarded
 from tamp.algorithms.task import plan_certificate, build_problem, plan_steps, search_task
 from tamp.planners import SearchStatus
@@ -136,7 +136,7 @@ class Levels:
         why = "every stream is exhausted and no plan exists over the facts they produced"
         if outcome.unreachable_goals:
             why += "; unreachable goal facts: " + ", ".join(outcome.unreachable_goals[:10])
-        errors = runtime.errors()
+        errors = stream_errors(runtime)
         if errors:  # what the failed calls would have produced is unknown: no proof
             return self.no_plan(Status.FAILED, "no plan found, and none can be proven impossible because streams "
                                 "failed with errors: " + "; ".join(errors) + "; " + why)

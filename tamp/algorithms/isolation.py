@@ -17,6 +17,7 @@ from __future__ import annotations
 import ctypes
 import io
 import itertools
+import logging
 import os
 import pickle
 import random
@@ -29,6 +30,8 @@ from typing import Any, Callable, Iterator
 
 from tamp.algorithms.interrupt import StreamTimeout
 from tamp.settings import ISOLATION_MODES
+
+log = logging.getLogger("tamp.streams")
 
 #: seconds between two looks at the clock while a call runs (an interruption lands between them)
 POLL = 0.05
@@ -298,12 +301,14 @@ class Isolation:
         self._worker.deadline = deadline
         return self._worker.function(name)
 
-    def ignored_interruption(self, name: str) -> bool:
-        """Note that ``name`` ignored an interruption; True if it now runs isolated."""
+    def ignored_interruption(self, name: str, times: int) -> None:
+        """Note that ``name`` ignored an interruption (it had to be interrupted ``times`` times):
+        under ``auto``, its later calls run in the worker."""
         if self.mode != "auto" or name in self.names:
-            return False
+            return
         self.names.add(name)
-        return True
+        log.warning("stream '%s' ignored an interruption (it had to be stopped %d times); its later calls run in "
+                    "a worker process", name, times)
 
     def stats(self) -> dict[str, Any]:
         return {"mode": self.mode, "isolated": sorted(self.names),

@@ -79,6 +79,13 @@ class Instance:
         return f"{self.decl.name}({args})"
 
 
+def call_outcome(inst: Instance, outputs_before: int) -> str:
+    """What one call of ``inst`` gave, for the debug log."""
+    if inst.kind == "stream":
+        return f"{len(inst.outputs) - outputs_before} output(s)" + (", exhausted" if inst.exhausted else "")
+    return "a value" if inst.kind == "function" else ("true" if inst.truth else "false")
+
+
 def decl_kind(decl: Decl) -> str:
     """'function', 'predicate', 'test' or 'stream'."""
     if isinstance(decl, FunctionDecl):
@@ -249,14 +256,11 @@ class StreamRuntime:
                                 f"{inst.describe(self.table)}", "treated as a failed sample", exc)
         finally:
             stats.time += time.perf_counter() - start
-            if interrupted is not None and interrupted.escalated and self.isolation.ignored_interruption(inst.decl.name):
-                log.warning("stream '%s' ignored an interruption (it had to be stopped %d times); its later calls "
-                            "run in a worker process", inst.decl.name, interrupted.fired)
+            if interrupted is not None and interrupted.escalated:
+                self.isolation.ignored_interruption(inst.decl.name, interrupted.fired)
         success = len(inst.outputs) > outputs_before if inst.kind == "stream" else bool(produced) or inst.truth
         if log.isEnabledFor(logging.DEBUG):
-            what = {"stream": f"{len(inst.outputs) - outputs_before} output(s)" + (", exhausted" if inst.exhausted else ""),
-                    "function": "a value"}.get(inst.kind, "true" if inst.truth else "false")
-            log.debug("call %s -> %s", self.call_text(inst.decl.name, inst.inputs), what)
+            log.debug("call %s -> %s", self.call_text(inst.decl.name, inst.inputs), call_outcome(inst, outputs_before))
         if success:
             stats.successes += 1
         else:
@@ -333,21 +337,23 @@ class StreamRuntime:
                     if inst is not None and not inst.exhausted:
                         self.call(inst)
 
-    def errors(self) -> list[str]:
-        """One line per stream that raised or timed out: how often, and the last message."""
-        return [f"{name} raised or timed out in {s.errors} of {s.calls} call(s); last: {s.last_error}"
-                for name, s in self.stats.items() if s.errors]
-
-    def broken(self) -> str | None:
-        """A message if some stream raised or timed out on each of its first
-        :data:`BROKEN_AFTER` calls and never succeeded (a bug in it, not bad luck), else None."""
-        bad = [f"{name} raised on all {s.calls} of its calls; last: {s.last_error}"
-               for name, s in self.stats.items() if s.errors >= BROKEN_AFTER and s.successes == 0]
-        return "; ".join(bad) or None
-
     def close(self) -> None:
         """End what the solve started outside itself (the worker process, if any)."""
         self.isolation.close()
 
     def stream_stats(self) -> dict[str, dict[str, float]]:
         return {name: s.as_dict() for name, s in self.stats.items()}
+
+
+def stream_errors(runtime: StreamRuntime) -> list[str]:
+    """One line per stream that raised or timed out: how often, and the last message."""
+    return [f"{name} raised or timed out in {s.errors} of {s.calls} call(s); last: {s.last_error}"
+            for name, s in runtime.stats.items() if s.errors]
+
+
+def broken_streams(runtime: StreamRuntime) -> str | None:
+    """A message if some stream raised or timed out on each of its first :data:`BROKEN_AFTER`
+    calls and never succeeded (a bug in it, not bad luck), else None."""
+    bad = [f"{name} raised on all {s.calls} of its calls; last: {s.last_error}"
+           for name, s in runtime.stats.items() if s.errors >= BROKEN_AFTER and s.successes == 0]
+    return "; ".join(bad) or None

@@ -12,7 +12,7 @@ import time
 from typing import Any, Callable
 
 from tamp.algorithms.interrupt import SolveTimeout, ctrl_c_escalates, time_limit
-from tamp.algorithms.runtime import BrokenStreams, StreamRuntime
+from tamp.algorithms.runtime import BrokenStreams, StreamRuntime, broken_streams
 from tamp.planners import Budget
 from tamp.settings import TIMEOUT_SLACK, Settings
 from tamp.solution import Solution
@@ -52,7 +52,7 @@ class SolveBudget:
     def exceeded(self, runtime: StreamRuntime) -> str | None:
         """Which budget has run out ('iterations', 'time', ...), or None. Raises
         :class:`BrokenStreams` if a stream failed on every one of its first calls."""
-        broken = runtime.broken()
+        broken = broken_streams(runtime)
         if broken:
             raise BrokenStreams(broken)
         s = self.settings
