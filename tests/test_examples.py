@@ -36,3 +36,15 @@ def test_solve_kitchen_checks_and_draws(tmp_path) -> None:
     assert r.returncode == 0, r.stderr
     assert "replay check: collision-free, goal reached" in r.stdout
     assert (tmp_path / "k.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_bench_isolation_prints_the_cost_of_a_worker_and_the_same_plans(tmp_path) -> None:
+    r = run("bench_isolation.py", "--seeds", "2", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    header, *rows = r.stdout.splitlines()
+    assert header.split()[:2] == ["problem", "mode"] and len(rows) == 4
+    for row in rows:
+        name, mode, median, calls, extra, same = row.split()
+        assert name.startswith("blocks2d/") and mode in ("none", "process")
+        assert float(median) > 0 and int(calls) > 0 and same == "2/2"  # a worker changes no plan
+        assert mode == "process" or float(extra) == 0  # the extra time is measured against in-process
