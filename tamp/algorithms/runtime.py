@@ -13,7 +13,7 @@ from typing import Any, Callable, Iterator
 
 from tamp.algorithms.calls import ground_atoms, invoke
 from tamp.algorithms.interrupt import PASS_THROUGH, StreamTimeout, time_limit
-from tamp.algorithms.isolation import Isolation, Unpicklable
+from tamp.algorithms.isolation import Isolation, RemoteIterator, Unpicklable
 from tamp.algorithms.matching import FactIndex, GroundFact, bindings
 from tamp.algorithms.timing import Timers
 from tamp.grounding.incremental import IncrementalGrounder
@@ -232,7 +232,9 @@ class StreamRuntime:
         start = time.perf_counter()
         outputs_before = len(inst.outputs)
         limit = min(self.stream_timeout, self.deadline + TIMEOUT_SLACK - start)
-        isolated = self.isolation.isolated(inst.decl.name)
+        # a generator started in this process before its stream was isolated goes on here, limited here
+        isolated = self.isolation.isolated(inst.decl.name) and (not inst.started
+                                                                 or isinstance(inst.iterator, RemoteIterator))
         if isolated:  # the worker's own deadline ends the call: no in-process limit
             fn = self.isolation.function(inst.decl.name, start + limit)
         interrupted = None

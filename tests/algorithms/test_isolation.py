@@ -200,3 +200,24 @@ def test_the_worker_carries_large_values_ends_late_calls_and_forks_again() -> No
         assert worker.call("big", [3], {}).tolist() == [0.0, 1.0, 2.0] and worker.forks == 2
     finally:
         worker.close()
+
+
+def test_a_generator_started_before_its_stream_was_isolated_stays_limited_in_process() -> None:
+    from tamp.algorithms.runtime import StreamRuntime
+
+    def steps(x):
+        yield (x + 1,)
+        swallow_sleeps()
+        yield (x + 2,)
+
+    runtime = StreamRuntime(walk(steps), stream_timeout=0.5)
+    try:
+        inst = runtime.get_instance(next(d for d in runtime.decls if d.name == "next"), (runtime.table.name(0),))
+        runtime.call(inst)  # started in this process: one output
+        runtime.isolation.ignored_interruption("next", 2)  # as if another instance had ignored one
+        began = time.perf_counter()
+        runtime.call(inst)  # resumes here: under this process's limit, not the worker's
+        assert time.perf_counter() - began < 1.5
+        assert runtime.stats["next"].timeouts == 1 and runtime.isolation.stats()["forks"] == 0
+    finally:
+        runtime.close()
