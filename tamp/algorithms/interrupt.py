@@ -58,7 +58,6 @@ PASS_THROUGH = (KeyboardInterrupt, SolveTimeout, StreamTimeout)
 class Limit:
     """What happened to one limited block: how often it was interrupted, whether it was armed."""
 
-    seconds: float
     fired: int = 0
 
     @property
@@ -78,7 +77,7 @@ def time_limit(seconds: float, error: type[BaseException] = StreamTimeout) -> It
     holds the interpreter (one OMPL solve, say) is interrupted when it returns (in the main thread,
     a blocking call such as ``time.sleep`` is cut short by the signal; in another thread it is not).
     """
-    limit = Limit(seconds)
+    limit = Limit()
     seconds = min(seconds, MAX_TIMER) if math.isfinite(seconds) else seconds  # setitimer overflows beyond
     if not math.isfinite(seconds) or seconds >= MAX_TIMER:
         yield limit

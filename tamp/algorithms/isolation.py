@@ -88,8 +88,7 @@ class Worker:
         self.functions = functions
         self.codec = Codec(functions)
         self.deadline = float("inf")  # of the call under way (perf_counter seconds), set by the caller
-        self.generation = 0  # how many children were forked: a RemoteIterator of an older one is over
-        self.forks = 0
+        self.forks = 0  # children forked so far: a RemoteIterator of an older one is over
         self.pid = 0
         self._to = self._from = -1
 
@@ -103,11 +102,11 @@ class Worker:
         :class:`RemoteIterator`, anything else as a (pickled) value."""
         kind, value = self._request(("call", name, args, kwargs))
         if kind == "iterator":
-            return RemoteIterator(self, value, self.generation)
+            return RemoteIterator(self, value, self.forks)
         return value
 
     def next(self, key: int, generation: int) -> Any:
-        if generation != self.generation or not self.pid:
+        if generation != self.forks or not self.pid:
             raise StopIteration
         kind, value = self._request(("next", key))
         if kind == "stop":
@@ -182,7 +181,6 @@ class Worker:
         os.close(down_r)
         os.close(up_w)
         self.pid, self._to, self._from = pid, down_w, up_r
-        self.generation += 1
         self.forks += 1
 
     def _reap(self) -> str:

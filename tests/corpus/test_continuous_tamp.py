@@ -94,3 +94,14 @@ def test_cli_reads_pddlstream_files_unchanged() -> None:
     assert result["status"] == "solved"
     assert [s["action"] for s in result["plan"]].count("place") >= 2
     assert "Duration" in out.stderr and "warning" in out.stderr  # the function the domain does not list
+
+
+@pytest.mark.parametrize("name,seed", [("tight", 0), ("blocked", 1), ("mirror", 0)])
+def test_streams_in_a_worker_process_give_the_plans_of_streams_in_process(name, seed) -> None:
+    plans = []
+    for isolation in ("none", "process"):
+        s = solve(load_problem(name, seed), seed=seed, max_time=60, isolation=isolation)
+        assert s.status is Status.SOLVED, s.message
+        assert s.stats["isolation"]["forks"] == (isolation == "process")
+        plans.append(s.to_json()["plan"])
+    assert plans[0] == plans[1]
