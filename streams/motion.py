@@ -21,7 +21,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from tamp.errors import TampError
-from tamp.streams.collision import NO_BODIES, Attachment, CollisionChecker
+from tamp.streams.collision import NO_BODIES, Attachment, CollisionChecker, interpolate
 from tamp.streams.robot import Conf, JointLimits, datasheet_limits
 from tamp.streams.timing import TimedPath, time_path
 
@@ -115,6 +115,22 @@ def seed_ompl(seed: int) -> None:
         ou.setLogLevel(level)
 
 
+def state_conf(state) -> Conf:
+    """An OMPL state of the 7-joint space as a :class:`Conf`."""
+    return Conf(tuple(state[i] for i in range(7)))
+
+
+class SegmentValidator(ob.MotionValidator):
+    """OMPL's motion check done by a Python function of the two states."""
+
+    def __init__(self, info: ob.SpaceInformation, check) -> None:
+        super().__init__(info)
+        self._check = check
+
+    def checkMotion(self, a, b) -> bool:  # noqa: N802 - OMPL's name
+        return bool(self._check(a, b))
+
+
 class MotionPlanner:
     """Plans collision-free paths for ``checker``'s robot."""
 
@@ -175,9 +191,15 @@ class MotionPlanner:
 
         checks = [0]
 
-        def valid(state) -> bool:
+        def free(conf: Conf) -> bool:
             checks[0] += 1
-            return not checker.colliding(Conf(tuple(state[i] for i in range(7))), obstacles, attachment, near=near)
+            return not checker.colliding(conf, obstacles, attachment, near=near)
+
+        def valid(state) -> bool:
+            return free(state_conf(state))
+
+        def segment(a, b) -> bool:  # the recheck's own samples, so a repaired segment passes the recheck
+            return all(free(q) for q in interpolate([state_conf(a), state_conf(b)], self.step)[1:])
 
         deadline = time.perf_counter() + self.safety
 
@@ -185,10 +207,11 @@ class MotionPlanner:
             return checks[0] >= self.max_checks or time.perf_counter() >= deadline
 
         # a coarse validity resolution first (fast); a segment that fails the fine recheck (often
-        # the last few centimetres to a grasp, close to the margin) is planned again on its own at
-        # the fine step, keeping the rest of the path
+        # the last centimetres to a grasp, where the hand passes a millimetre from the object) is
+        # planned again on its own, its motions checked at the recheck's own samples (OMPL's
+        # evenly spaced ones can step over a contact a few millirad wide, and return the same
+        # failing segment again), keeping the rest of the path
         path = self._query(start, goal, valid, self.resolution, stop)
-        fine = self.step / self.space.getMaximumExtent()
         for repairs in range(MAX_REPAIRS + 1):
             if path is None:
                 log.debug("motion: no path within %d validity checks", checks[0])
@@ -200,12 +223,13 @@ class MotionPlanner:
             if repairs == MAX_REPAIRS:
                 return None
             log.debug("motion: segment %d of %d failed the fine recheck; planning it again", bad, len(path) - 1)
-            part = None if stop() else self._query(path[bad], path[bad + 1], valid, fine, stop)
+            part = None if stop() else self._query(path[bad], path[bad + 1], valid, self.resolution, stop, segment)
             path = None if part is None else path[:bad] + part + path[bad + 2:]
         return None  # pragma: no cover - the loop returns
 
-    def _query(self, start: Conf, goal: Conf, valid, resolution: float, stop) -> list[Conf] | None:
-        """One OMPL query: a simplified path from ``start`` to ``goal``, or None.
+    def _query(self, start: Conf, goal: Conf, valid, resolution: float, stop, segment=None) -> list[Conf] | None:
+        """One OMPL query: a simplified path from ``start`` to ``goal``, or None. Motions are checked
+        at OMPL's ``resolution``, or by ``segment(state, state)`` if given.
 
         OMPL's generator is reseeded from this planner's seed and query number first, so a query's
         path depends on neither the solves before it in the process nor other planners."""
@@ -213,7 +237,10 @@ class MotionPlanner:
         seed_ompl((self.seed * 1_000_003 + self.queries) % 2_147_483_646 + 1)
         setup = og.SimpleSetup(self.space)
         setup.setStateValidityChecker(valid)
-        setup.getSpaceInformation().setStateValidityCheckingResolution(resolution)
+        info = setup.getSpaceInformation()
+        info.setStateValidityCheckingResolution(resolution)
+        if segment is not None:
+            info.setMotionValidator(SegmentValidator(info, segment))
         s, g = self.space.allocState(), self.space.allocState()
         for i in range(7):
             s[i] = start.values[i]
@@ -223,10 +250,10 @@ class MotionPlanner:
             objective = ob.PathLengthOptimizationObjective(setup.getSpaceInformation())
             objective.setCostThreshold(ob.Cost(float("inf")))
             setup.setOptimizationObjective(objective)
-        setup.setPlanner(PLANNERS[self.planner](setup.getSpaceInformation()))
+        setup.setPlanner(PLANNERS[self.planner](info))
         if not setup.solve(ob.PlannerTerminationCondition(stop)) or not setup.haveExactSolutionPath():
             return None
         setup.simplifySolution()
-        path = [Conf(tuple(st[i] for i in range(7))) for st in setup.getSolutionPath().getStates()]
+        path = [state_conf(st) for st in setup.getSolutionPath().getStates()]
         path[0], path[-1] = start, goal
         return path

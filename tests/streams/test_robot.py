@@ -274,6 +274,37 @@ def test_every_named_planner_finds_a_checked_path(scene, name) -> None:
     assert not checker.path_colliding(list(t.path), fixed, step=0.005)
 
 
+def test_a_contact_between_evenly_spaced_samples_is_planned_around(scene) -> None:
+    """A contact a millirad wide (here a made-up one: joint 1 within 0.5 mrad of -0.01 while
+    joint 2 is near 0.3) lies on the straight line between two confs. The fine recheck's samples
+    (every 0.01 rad in the widest joint) hit it; OMPL's evenly spaced ones, at any resolution
+    that is not a multiple of them, step over it. The failing segment is planned again with the
+    recheck's own samples, so the planner goes around it rather than finding the straight line
+    again (it used to find it again at each repair and then give up)."""
+    world, robot = scene
+    checker = CollisionChecker(robot)
+    checker.mount = {world.uid("table")}
+    fixed = checker.ids(["table"])
+    real = checker.colliding
+
+    def sliver(conf: Conf) -> bool:
+        return abs(conf.values[0] + 0.01) < 0.0005 and abs(conf.values[1] - 0.3) < 0.05
+
+    checker.colliding = lambda conf, *args, **kwargs: sliver(conf) or real(conf, *args, **kwargs)  # type: ignore
+    q1 = Conf((-0.5, 0.3, -0.5, -1.8, 0.0, 2.1, 0.8))
+    q2 = Conf((0.5, 0.3, 0.5, -1.8, 0.0, 2.1, 0.8))
+    line = interpolate([q1, q2], 0.01)
+    assert sum(map(sliver, line)) == 1 and checker.path_colliding([q1, q2], fixed)
+    evenly = [Conf.of(q1.array() + (q2.array() - q1.array()) * j / n) for n in (16, 142) for j in range(n + 1)]
+    assert not any(map(sliver, evenly))  # OMPL's samples (coarse, and fine at 0.01 rad apart) miss it
+    planner = MotionPlanner(checker, seed=3)
+    paths = [planner.plan(q1, q2, fixed) for _ in range(3)]
+    assert all(t is not None for t in paths)
+    for t in paths:
+        assert len(t.path) > 2 and t.start == q1 and t.end == q2
+        assert not any(map(sliver, interpolate(list(t.path), 0.01)))
+
+
 def test_motion_budget_is_work_not_seconds(scene) -> None:
     """A query is stopped by the number of validity checks, not by the clock: a machine that is
     slower by far (here every check sleeps 0.1 ms) finds the same kind of path, and a small check
