@@ -16,6 +16,7 @@
     (FreeMotion ?q1 ?t ?q2) (HoldingMotion ?q1 ?t ?q2 - object ?o - item ?g)
     (Supported ?o - item ?p ?r - region)
     (CFreePosePose ?o - item ?p - object ?o2 - item ?p2) (CFreeTrajPose ?t - object ?o2 - item ?p2)
+    (GraspConf ?o - item ?g ?q) ; the arm at ?q can hold ?o with grasp ?g
     ; fluents
     (AtPose ?o - item ?p) (AtGrasp ?o - item ?g) (HandEmpty) (AtConf ?q) (CanMove)
     (PickedFrom ?o - item ?p) ; ?o is held, taken from ?p: it is not put back there

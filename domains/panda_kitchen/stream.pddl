@@ -12,21 +12,25 @@
     :inputs (?o - item)
     :outputs (?g)
     :certified (Grasp ?o ?g))
-  ; IK: the conf above the grasp and the vertical approach to it
+  ; IK: the conf above the grasp and the vertical approach to it; GraspConf says that the arm
+  ; at ?q can hold ?o with ?g (the ends of every holding motion)
   (:stream inverse-kinematics
     :inputs (?o ?p ?g)
     :domain (and (Pose ?o ?p) (Grasp ?o ?g))
     :outputs (?q ?t)
-    :certified (and (Conf ?q) (Traj ?t) (Kin ?o ?p ?g ?q ?t)))
+    :certified (and (Conf ?q) (Traj ?t) (Kin ?o ?p ?g ?q ?t) (GraspConf ?o ?g ?q)))
   ; motions around the fixed scene (OMPL)
   (:stream plan-free-motion
     :inputs (?q1 ?q2)
     :domain (and (Conf ?q1) (Conf ?q2))
     :outputs (?t)
     :certified (and (Traj ?t) (FreeMotion ?q1 ?t ?q2)))
+  ; a holding motion goes from a pick's conf to a place's, both with the same grasp: only those
+  ; pairs of confs are asked for (with (Conf ?q1) (Conf ?q2) (Grasp ?o ?g), every pair of confs
+  ; with every grasp was: on one kitchen seed the optimistic closure reached 50,800 facts, 8,600 so)
   (:stream plan-holding-motion
     :inputs (?q1 ?q2 ?o ?g)
-    :domain (and (Conf ?q1) (Conf ?q2) (Grasp ?o ?g))
+    :domain (and (GraspConf ?o ?g ?q1) (GraspConf ?o ?g ?q2))
     :outputs (?t)
     :certified (and (Traj ?t) (HoldingMotion ?q1 ?t ?q2 ?o ?g)))
   ; tests
