@@ -92,6 +92,8 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                         done.add(key)
                         continue  # evaluated, or out of outputs: its real facts are known already
                     backoff = real.calls + real.penalty if real is not None else runtime.fluent_backoff(key)
+                    if real is None or not real.calls:
+                        backoff += runtime.blame.backoff(decl.name, inputs)
                     c = max((level(n) for n in inputs), default=0) + 1 + backoff
                     creates_objects = isinstance(decl, StreamDecl) and bool(decl.outputs)
                     if c > limit and creates_objects:  # only new objects are limited; tests and costs follow them

@@ -11,6 +11,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterator
 
+from tamp.algorithms.blame import InputBlame
 from tamp.algorithms.calls import ground_atoms, invoke
 from tamp.algorithms.interrupt import PASS_THROUGH, StreamTimeout, time_limit
 from tamp.algorithms.isolation import Isolation, RemoteIterator, Unpicklable
@@ -124,6 +125,7 @@ class StreamRuntime:
         self._goal: Formula | None = None
         #: (fluent stream, inputs) -> the states in which it gave no output (an optimistic backoff)
         self.fluent_failures: dict[tuple[str, tuple[str, ...]], set] = {}
+        self.blame = InputBlame()  # samplers' inputs that their instances keep failing on
         self.timers = Timers()
         self.grounder = IncrementalGrounder()  # one reachability for every search of this solve
         #: which user functions run in a worker process (see isolation.py); close() ends it
@@ -270,6 +272,8 @@ class StreamRuntime:
             inst.failures += 1
             if inst.context is not None:
                 self.fluent_failed(inst)
+            if inst.failures == 1 and inst.kind == "stream" and not inst.outputs and inst.context is None:
+                self.blame.record(inst.decl.name, inst.inputs, lambda n: self.complexity.get(n, 0) > 0)
         if inst.kind == "stream" and len(inst.outputs) > outputs_before:
             level = self.instance_complexity(inst)
             for name in inst.outputs[-1]:

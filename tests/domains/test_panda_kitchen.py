@@ -243,7 +243,10 @@ def _no_object_put_back(plan) -> bool:
     return True
 
 
-@pytest.mark.parametrize("name, seed", [("rack", 0), ("swap", 0), ("swap", 2)])
+# rack seed 4: the can's side grasp reaches its start but no pose behind the rack; before the input
+# blame (tamp/algorithms/blame.py) the planner asked for one new far pose after another with it
+# and timed out at 60 s
+@pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2)])
 def test_rack_and_swap_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
     from tamp.streams.collision import MARGIN
     from tamp.streams.robot import datasheet_limits
@@ -262,8 +265,12 @@ def test_rack_and_swap_plans_replay_within_limits_clearance_and_timing(name, see
     assert _no_object_put_back(s.plan)
     places = [(st.args[0], st.args[1]) for st in s.plan if st.action == "place"]
     if name == "rack":
-        assert sorted(o for o, _ in places) == ["can", "cup"]
-        assert all(0.51 <= pose.position[0] <= 0.63 for _, pose in places)  # behind the rack, on the far pad
+        # each object ends behind the rack, on the far pad; one may be set down on the counter first
+        # to be grasped another way (seed 0 does so with the can: its first grasp does not reach
+        # the pad), but never twice
+        last = {o: pose for o, pose in places}
+        assert sorted(last) == ["can", "cup"] and len(places) <= 3
+        assert all(0.51 <= pose.position[0] <= 0.63 for pose in last.values())
     else:  # one box waits on the counter while the other takes its pad: three places
         assert len(places) == 3 and places[0][0] == places[2][0] != places[1][0]
 
