@@ -20,6 +20,10 @@ low rack: two posts and a bar across them at 15 cm; what the arm carries must pa
 ``swap``: two boxes stand on two small pads, each holding one box; they trade pads, so one
 of them must wait on the counter first.
 
+``boxed``: a bottle (a cylinder, grasped from the side) stands 6 cm behind one box and 6 cm
+beside another; it goes into the green region. With both boxes there, no side grasp of the
+bottle is clear of them; with the front box gone, four are (moving the other one opens none).
+
 Units are metres and radians. The robot stands at the origin on the counter
 top (z = 0); x points away from the robot.
 """
@@ -74,6 +78,12 @@ def layout(world: World, problem: str) -> tuple[dict, list[str], tuple, dict[str
         items = {"cup": ((0.05, 0.05, 0.10), red, (0.33, -0.15)),
                  "can": (("cylinder", 0.025, 0.12), green, (0.36, 0.05))}
         return items, ["table", "far"], ("and", ("On", "cup", "far"), ("On", "can", "far")), {}
+    if problem == "boxed":  # a bottle boxed in by two blockers, in front of it and beside it (6 cm gaps)
+        world.add_region("green", "counter", (0.30, -0.50), (0.50, -0.30), green)
+        items = {"bottle": (("cylinder", 0.03, 0.18), blue, (0.55, 0.0)),
+                 "front": ((0.06, 0.16, 0.20), red, (0.43, 0.0)),
+                 "side": ((0.16, 0.06, 0.20), red, (0.55, 0.12))}
+        return items, ["table", "green"], ("On", "bottle", "green"), {"bottle": "side"}
     if problem == "swap":  # two boxes on two pads that hold one box each trade places
         world.add_region("pad_a", "counter", (0.40, -0.35), (0.50, -0.25), red)
         world.add_region("pad_b", "counter", (0.40, 0.25), (0.50, 0.35), green)
@@ -178,5 +188,5 @@ def build(problem: str) -> dict:
             "scene": lambda: describe_scene(world, robot), "world": world}
 
 
-problems = {name: (lambda name=name: build(name)) for name in ("kitchen", "sort", "mug", "rack", "swap")}
+problems = {name: (lambda name=name: build(name)) for name in ("kitchen", "sort", "mug", "rack", "swap", "boxed")}
 default = "kitchen"  # each world is built only when its problem is chosen

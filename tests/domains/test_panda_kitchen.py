@@ -246,8 +246,8 @@ def _no_object_put_back(plan) -> bool:
 # rack seed 4: the can's side grasp reaches its start but no pose behind the rack; before the input
 # blame (tamp/algorithms/blame.py) the planner asked for one new far pose after another with it
 # and timed out at 60 s
-@pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2)])
-def test_rack_and_swap_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
+@pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2), ("boxed", 1)])
+def test_rack_swap_and_boxed_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
     from tamp.streams.collision import MARGIN
     from tamp.streams.robot import datasheet_limits
     from tamp.streams.timing import timing_problems
@@ -271,6 +271,9 @@ def test_rack_and_swap_plans_replay_within_limits_clearance_and_timing(name, see
         last = {o: pose for o, pose in places}
         assert sorted(last) == ["can", "cup"] and len(places) <= 3
         assert all(0.51 <= pose.position[0] <= 0.63 for pose in last.values())
+    elif name == "boxed":  # the box in front of the bottle is moved before the bottle is picked
+        picks = [st.args[0] for st in s.plan if st.action == "pick"]
+        assert picks[-1] == "bottle" and "front" in picks[:-1] and places[-1][0] == "bottle"
     else:  # one box waits on the counter while the other takes its pad: three places
         assert len(places) == 3 and places[0][0] == places[2][0] != places[1][0]
 
@@ -280,3 +283,28 @@ def test_the_put_back_check_sees_a_pick_and_place_at_one_pose(kitchen) -> None:
     pick = next(st for st in s.plan if st.action == "pick")
     back = replace(pick, action="place")
     assert not _no_object_put_back([pick, back]) and _no_object_put_back(s.plan)
+
+
+def test_boxed_bottle_can_only_be_grasped_once_the_front_box_is_gone() -> None:
+    """The boxed problem means what its docstring says: with both boxes in place no side grasp of
+    the bottle (IK, approach and all) is clear of them; without the front box some are; without
+    the other box none are."""
+    from tamp.streams import Pose
+
+    problem = tamp.load(KITCHEN, name="boxed", seed=0)
+    streams = problem.implementations["inverse-kinematics"].__self__
+    world = streams.world
+
+    def clear_grasps() -> int:
+        pose, count = world.pose("bottle"), 0
+        for (grasp,) in streams.sample_grasp("bottle"):
+            reached = [r for r in streams.inverse_kinematics("bottle", pose, grasp) if r is not None]
+            count += any(all(streams.cfree_traj_pose(t, box, world.pose(box)) for box in ("front", "side"))
+                         for _, t in reached)
+        return count
+
+    assert clear_grasps() == 0
+    for away, opened in (("front", True), ("side", False)):
+        with world.saved():
+            world.set_pose(away, Pose.of((0.3, -0.45, 0.101)))
+            assert (clear_grasps() > 0) is opened, away
