@@ -20,8 +20,10 @@ if TYPE_CHECKING:  # pragma: no cover
 log = logging.getLogger("tamp.focused")
 
 #: after this many failures of a skeleton for the same reason, the inputs of the failing
-#: instance are sampled afresh too (the skeleton is not bound again unchanged)
-RESAMPLE_INPUTS_AFTER = 3
+#: instance are sampled afresh too (the skeleton is not bound again unchanged). 2, not 3: an IK
+#: instance whose approach hits a box gives the same hand pose on every solution, so its grasp
+#: is what must change (panda_kitchen/boxed seeds 3 and 9 timed out at 60 s with 3)
+RESAMPLE_INPUTS_AFTER = 2
 
 
 class BindStatus(str, enum.Enum):
