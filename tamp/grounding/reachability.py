@@ -64,7 +64,7 @@ def _step(lit: NormLiteral, slot: dict[str, int], known: set[str]) -> _Step:
         if a.startswith("?") and a not in known:
             (same if a in seen else binds).append((k, slot[a]))
             seen.add(a)
-    key = tuple((True, slot[lit.args[k]]) if lit.args[k].startswith("?") else (False, lit.args[k]) for k in bound)
+    key = _terms(tuple(lit.args[k] for k in bound), slot, known)
     return _Step(lit.predicate, bound, key, tuple(binds), tuple(same), len(bound) == len(lit.args))
 
 
@@ -122,11 +122,11 @@ class Reachability:
             atom = self.queue.pop()
             args = atom[1:]
             for ri, i in self.triggers.get(atom[0], ()):
+                if len(args) != len(self.rules[ri].body[i].args):
+                    continue
                 plan = self._plan(ri, i)
                 trigger = plan.trigger
                 assert trigger is not None
-                if len(args) != len(self.rules[ri].body[i].args):
-                    continue
                 vals: list = [None] * plan.slots
                 if any(args[k] != term for k, (is_slot, term) in zip(trigger.bound, trigger.key)):
                     continue  # a constant argument differs
@@ -156,10 +156,12 @@ class Reachability:
             known.update(a for a in rule.body[i].args if a.startswith("?"))
             rest.pop(i)
         steps = []
+
+        def order(lit: NormLiteral) -> tuple[int, int, int]:  # the most bound, then the smallest relation
+            bound = sum(1 for a in lit.args if not a.startswith("?") or a in known)
+            return (-(bound == len(lit.args)), -bound, len(self.atoms.get(lit.predicate, ())))
+
         while rest:
-            def order(lit: NormLiteral) -> tuple[int, int, int]:
-                bound = sum(1 for a in lit.args if not a.startswith("?") or a in known)
-                return (-(bound == len(lit.args)), -bound, len(self.atoms.get(lit.predicate, ())))
             best = min(range(len(rest)), key=lambda j: order(rest[j]))  # the first of equals, as before
             lit = rest.pop(best)
             steps.append(_step(lit, slot, known))
