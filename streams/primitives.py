@@ -3,8 +3,10 @@
 :class:`PickPlaceStreams` bundles one world's IK solver, collision checker and
 motion planner and exposes the usual TAMP streams as methods: placements,
 grasps, IK with an approach, free and holding motions, and the collision
-tests the domain uses under ``not``. Streams treat only the fixed scene as
-obstacles; movable objects are the planner's business, through the tests.
+tests the domain uses under ``not``. Samplers treat only the fixed scene as
+obstacles; movable objects are the planner's business, through the tests. The
+motion streams also take the state's object poses when the stream is declared
+with ``:fluents (AtPose)``, and plan around the objects where they stand.
 Each instance keeps its own random generator: same seed, same samples.
 """
 from __future__ import annotations
@@ -19,6 +21,7 @@ import numpy as np
 from tamp.streams.collision import MARGIN, Attachment, CollisionChecker, interpolate
 from tamp.streams.geometry import Pose
 from tamp.streams.grasps import Grasp, cylinder_side_grasps, side_grasps, top_grasps
+from tamp.streams.hand import SWEEP_STEP, HandProbe
 from tamp.streams.kinematics import PandaIK
 from tamp.streams.motion import MotionPlanner, Trajectory
 from tamp.streams.placement import contained, sample_placements
@@ -63,6 +66,7 @@ class PickPlaceStreams:
         self.fixed = self.checker.ids(n for n in world.fixed() if n != robot.name)
         self.start_poses = {n: world.pose(n) for n in world.movable()}
         self.blockers: dict[str, Pose] = {}  # body -> the last pose at which it blocked a trajectory
+        self.hand = HandProbe(robot)
 
     # --- samplers ---------------------------------------------------------
     def sample_pose(self, body: str, region: str) -> Iterator[tuple[Pose] | None]:
@@ -123,21 +127,29 @@ class PickPlaceStreams:
             return None
         return path
 
-    def plan_free_motion(self, q1: Conf, q2: Conf) -> Iterator[tuple[Trajectory] | None]:
-        """Empty-handed paths from ``q1`` to ``q2`` (retried on failure; see :meth:`_motions`)."""
-        return self._motions(q1, q2, None)
+    def plan_free_motion(self, q1: Conf, q2: Conf, fluents=None) -> Iterator[tuple[Trajectory] | None]:
+        """Empty-handed paths from ``q1`` to ``q2`` (retried on failure; see :meth:`_motions`).
+        With ``fluents`` (the state's ``AtPose`` facts, from a stream declared with
+        ``:fluents (AtPose)``), around the objects where they stand in that state."""
+        return self._motions(q1, q2, None, fluents)
 
-    def plan_holding_motion(self, q1: Conf, q2: Conf, body: str, grasp: Grasp) -> Iterator[tuple[Trajectory] | None]:
-        """Paths holding ``body`` with ``grasp`` (retried on failure; see :meth:`_motions`)."""
-        return self._motions(q1, q2, Attachment(body, grasp.tool_from_object))
+    def plan_holding_motion(self, q1: Conf, q2: Conf, body: str, grasp: Grasp,
+                            fluents=None) -> Iterator[tuple[Trajectory] | None]:
+        """Paths holding ``body`` with ``grasp`` (retried on failure; see :meth:`_motions`);
+        ``fluents`` as for :meth:`plan_free_motion`."""
+        return self._motions(q1, q2, Attachment(body, grasp.tool_from_object), fluents)
 
-    def _motions(self, q1: Conf, q2: Conf, attachment: Attachment | None) -> Iterator[tuple[Trajectory] | None]:
+    def _motions(self, q1: Conf, q2: Conf, attachment: Attachment | None,
+                 fluents=None) -> Iterator[tuple[Trajectory] | None]:
         """Paths around the fixed scene, retried on failure, each call avoiding a different guess
         of where the movable objects will be: first their start poses (objects mostly stay put),
         then the poses at which objects last blocked a trajectory in a collision test (evidence
         from the planner's own tests), then none at all, so that a path which must cross one of
         those poses is still found. Objects that the path's ends touch at a guessed pose must
         have moved, and are not avoided there."""
+        if fluents is not None:
+            yield from self._state_motions(q1, q2, attachment, fluents)
+            return
         guesses = (self._start_guess, self._blocker_guess, lambda: {})
         for attempt in itertools.count():
             with self.world.saved():
@@ -148,6 +160,21 @@ class PickPlaceStreams:
                 stay = [n for n in poses if not (self.checker.robot_touches(q1, n, attachment)
                                                  or self.checker.robot_touches(q2, n, attachment))]
                 obstacles = self.fixed | self.checker.ids(stay)
+                near = self.checker.zone((q1, q2), obstacles, attachment)
+                t = self.motion.plan(q1, q2, obstacles, attachment, near)
+            yield None if t is None else (t,)
+
+    def _state_motions(self, q1: Conf, q2: Conf, attachment: Attachment | None,
+                       fluents) -> Iterator[tuple[Trajectory] | None]:
+        """Paths around the fixed scene and the objects where the state's ``AtPose`` facts put
+        them (the held object aside), retried on failure."""
+        poses = {f[1]: f[2] for f in fluents if f[0].lower() == "atpose"
+                 and (attachment is None or f[1] != attachment.body)}
+        while True:
+            with self.world.saved():
+                for name, pose in poses.items():
+                    self.world.set_pose(name, pose)
+                obstacles = self.fixed | self.checker.ids(poses)
                 near = self.checker.zone((q1, q2), obstacles, attachment)
                 t = self.motion.plan(q1, q2, obstacles, attachment, near)
             yield None if t is None else (t,)
@@ -171,6 +198,28 @@ class PickPlaceStreams:
             self.world.set_pose(b1, p1)
             self.world.set_pose(b2, p2)
             return not self.checker.bodies_touch(b1, b2)
+
+    def cfree_approach_pose(self, body: str, pose: Pose, grasp: Grasp, body2: str, pose2: Pose) -> bool:
+        """The hand coming down onto ``body`` at ``pose`` with ``grasp`` (the grasp's vertical
+        lift, as a pick or a place does it), and ``body`` itself along that lift, do not touch
+        ``body2`` at ``pose2``. Every IK solution of the grasp puts the hand there: when this
+        fails, no arm configuration helps, and the planner learns it from one test, not from
+        the approach trajectories of IK calls one after another. Contact only: the approach
+        may come nearer than the margin to what stands next to the object (see
+        :meth:`CollisionChecker.zone`)."""
+        if body == body2:
+            return True
+        with self.world.saved():
+            self.world.set_pose(body2, pose2)
+            other = self.world.uid(body2)
+            if self.hand.sweep_touches(grasp.approach_pose(pose), grasp.tool_pose(pose), other):
+                return False
+            steps = max(1, int(np.ceil(grasp.lift / SWEEP_STEP)))
+            for i in range(steps + 1):
+                self.world.set_pose(body, Pose.of((0.0, 0.0, grasp.lift * i / steps)) * pose)
+                if self.world.closest_distance_below(body, body2, 0.0):
+                    return False
+        return True
 
     def cfree_traj_pose(self, traj: Trajectory, body: str, pose: Pose) -> bool:
         """The arm (and what it holds) along ``traj`` stays clear of ``body`` at ``pose``."""

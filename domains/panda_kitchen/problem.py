@@ -111,6 +111,7 @@ def build(problem: str) -> dict:
     robot.set_conf(START)
     items, regions, goal, grasp_kinds = layout(world, problem)
     facts = [("Conf", START), ("AtConf", START), ("HandEmpty",), ("CanMove",)]
+    on_goals = [goal] if goal[0] == "On" else list(goal[1:])
     for name, (shape, color, (x, y)) in items.items():
         if shape[0] == "mesh":  # a mesh from pybullet_data, scaled
             world.add_mesh(name, shape[1], Pose.of((x, y, 0.0)), collision=shape[2], scale=shape[3], color=color)
@@ -121,7 +122,12 @@ def build(problem: str) -> dict:
         pose = resting_pose(world, name, "table", x, y, 0.0)
         world.set_pose(name, pose)
         facts += [("Pose", name, pose), ("AtPose", name, pose)]
-        facts += [("Stackable", name, r) for r in regions]
+        # an item goes on the counter (the "table" region, which holds every other region) or into
+        # the regions its goal names; one with no goal there is not offered the small regions:
+        # a blocker set aside in the goal region only crowds it (boxed: the search tried to fit
+        # both boxes and then the bottle into a 20 cm square, for hundreds of samples)
+        wanted = {region for _, body, region in on_goals if body == name}
+        facts += [("Stackable", name, r) for r in regions if r == "table" or r in wanted]
     # the streams draw from their own generator, seeded from `tamp solve --seed`
     s = PickPlaceStreams(world, robot, seed=random.randrange(2 ** 31), grasp_kinds=grasp_kinds,
                          start=START)
@@ -133,12 +139,12 @@ def build(problem: str) -> dict:
         "plan-holding-motion": s.plan_holding_motion,
         "test-supported": s.supported,
         "test-cfree-pose-pose": s.cfree_pose_pose,
+        "test-cfree-approach-pose": s.cfree_approach_pose,
         "test-cfree-traj-pose": s.cfree_traj_pose,
         "Distance": s.distance,
         "Detour": s.detour,
     }
     objects = {name: "item" for name in items} | {r: "region" for r in regions}
-    on_goals = [goal] if goal[0] == "On" else list(goal[1:])
 
     def command(step):
         """The robot command of one plan step."""
