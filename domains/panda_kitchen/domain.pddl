@@ -5,8 +5,6 @@
 ; objects that can move are facts of tests, used under `not`. A place never puts an object
 ; back where its pick took it from: that pair would undo itself, and it would only serve to
 ; re-arm CanMove for a second move in a row.
-; The hand's approach to a grasp is tested once per grasp and object pose (UnsafeApproach):
-; every IK solution puts the hand in the same place.
 (define (domain panda_kitchen)
   (:requirements :strips :typing :equality :negative-preconditions :derived-predicates
                  :existential-preconditions :conditional-effects :action-costs)
@@ -18,13 +16,12 @@
     (FreeMotion ?q1 ?t ?q2) (HoldingMotion ?q1 ?t ?q2 - object ?o - item ?g)
     (Supported ?o - item ?p ?r - region)
     (CFreePosePose ?o - item ?p - object ?o2 - item ?p2) (CFreeTrajPose ?t - object ?o2 - item ?p2)
-    (CFreeApproachPose ?o - item ?p ?g - object ?o2 - item ?p2)
     (GraspConf ?o - item ?g ?q) ; the arm at ?q can hold ?o with grasp ?g
     ; fluents
     (AtPose ?o - item ?p) (AtGrasp ?o - item ?g) (HandEmpty) (AtConf ?q) (CanMove)
     (PickedFrom ?o - item ?p) ; ?o is held, taken from ?p: it is not put back there
     ; derived
-    (On ?o - item ?r - region) (UnsafePose ?o - item ?p) (UnsafeTraj ?t) (UnsafeApproach ?o - item ?p ?g))
+    (On ?o - item ?r - region) (UnsafePose ?o - item ?p) (UnsafeTraj ?t))
   (:functions (total-cost) - number (Distance ?q1 ?q2) - number (Detour ?t) - number)
 
   (:derived (On ?o - item ?r - region)
@@ -38,16 +35,9 @@
     (and (Traj ?t)
          (exists (?o2 - item ?p2) (and (Pose ?o2 ?p2) (AtPose ?o2 ?p2) (not (CFreeTrajPose ?t ?o2 ?p2))))))
 
-  ; the hand coming down onto ?o at ?p with grasp ?g would hit an object at rest (whatever the
-  ; arm's configuration: one test per grasp, not one per IK solution)
-  (:derived (UnsafeApproach ?o - item ?p ?g)
-    (and (Pose ?o ?p) (Grasp ?o ?g)
-         (exists (?o2 - item ?p2) (and (Pose ?o2 ?p2) (AtPose ?o2 ?p2) (not (CFreeApproachPose ?o ?p ?g ?o2 ?p2))))))
-
   (:action move_free
     :parameters (?q1 ?t ?q2)
-    :precondition (and (FreeMotion ?q1 ?t ?q2) (AtConf ?q1) (HandEmpty) (CanMove)
-                       (not (UnsafeTraj ?t)))
+    :precondition (and (FreeMotion ?q1 ?t ?q2) (AtConf ?q1) (HandEmpty) (CanMove) (not (UnsafeTraj ?t)))
     :effect (and (AtConf ?q2) (not (AtConf ?q1)) (not (CanMove))
                  (increase (total-cost) (Distance ?q1 ?q2)) (increase (total-cost) (Detour ?t))))
   (:action move_holding
@@ -58,14 +48,13 @@
                  (increase (total-cost) (Distance ?q1 ?q2)) (increase (total-cost) (Detour ?t))))
   (:action pick
     :parameters (?o - item ?p ?g ?q ?t)
-    :precondition (and (Kin ?o ?p ?g ?q ?t) (AtPose ?o ?p) (HandEmpty) (AtConf ?q)
-                       (not (UnsafeApproach ?o ?p ?g)) (not (UnsafeTraj ?t)))
+    :precondition (and (Kin ?o ?p ?g ?q ?t) (AtPose ?o ?p) (HandEmpty) (AtConf ?q) (not (UnsafeTraj ?t)))
     :effect (and (AtGrasp ?o ?g) (CanMove) (PickedFrom ?o ?p) (not (AtPose ?o ?p)) (not (HandEmpty))
                  (increase (total-cost) 1)))
   (:action place
     :parameters (?o - item ?p ?g ?q ?t)
     :precondition (and (Kin ?o ?p ?g ?q ?t) (AtGrasp ?o ?g) (AtConf ?q) (not (PickedFrom ?o ?p))
-                       (not (UnsafePose ?o ?p)) (not (UnsafeApproach ?o ?p ?g)) (not (UnsafeTraj ?t)))
+                       (not (UnsafePose ?o ?p)) (not (UnsafeTraj ?t)))
     :effect (and (AtPose ?o ?p) (HandEmpty) (CanMove) (not (AtGrasp ?o ?g))
                  (forall (?p2) (when (Pose ?o ?p2) (not (PickedFrom ?o ?p2))))
                  (increase (total-cost) 1))))

@@ -139,7 +139,6 @@ def build(problem: str) -> dict:
         "plan-holding-motion": s.plan_holding_motion,
         "test-supported": s.supported,
         "test-cfree-pose-pose": s.cfree_pose_pose,
-        "test-cfree-approach-pose": s.cfree_approach_pose,
         "test-cfree-traj-pose": s.cfree_traj_pose,
         "Distance": s.distance,
         "Detour": s.detour,

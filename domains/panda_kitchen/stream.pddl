@@ -20,10 +20,10 @@
     :outputs (?q ?t)
     :certified (and (Conf ?q) (Traj ?t) (Kin ?o ?p ?g ?q ?t) (GraspConf ?o ?g ?q)))
   ; motions (OMPL) around the fixed scene, avoiding the objects where they started or last blocked
-  ; a motion. Adding `:fluents (AtPose)` here plans around the objects where the plan's state puts
-  ; them (PickPlaceStreams takes the facts): boxed solved 20 seeds in a median 1.9 s (max 10.6)
-  ; against 4.1 s (20.9), but sort, rack and swap each had a seed 3-10x slower (sort seed 8 timed out
-  ; at 60 s, 55 s of it in the optimistic closure, grounding and state validation, 1.3 s in streams)
+  ; a motion. With `:fluents (AtPose)` added to both motion streams, PickPlaceStreams plans around
+  ; the objects where the plan's state puts them: boxed solved 20 seeds in a median 1.9 s (max
+  ; 10.6) against 4.1 s (20.9), but sort, rack and swap each had a seed 3-10x slower (sort seed 8
+  ; timed out at 60 s: 55 s in the optimistic closure, grounding and validation, 1.3 s in streams)
   (:stream plan-free-motion
     :inputs (?q1 ?q2)
     :domain (and (Conf ?q1) (Conf ?q2))
@@ -46,11 +46,6 @@
     :inputs (?o ?p ?o2 ?p2)
     :domain (and (Pose ?o ?p) (Pose ?o2 ?p2))
     :certified (CFreePosePose ?o ?p ?o2 ?p2))
-  ; the hand coming down onto ?o at ?p with ?g (and ?o along that lift) clears ?o2 at ?p2
-  (:stream test-cfree-approach-pose
-    :inputs (?o ?p ?g ?o2 ?p2)
-    :domain (and (Pose ?o ?p) (Grasp ?o ?g) (Pose ?o2 ?p2))
-    :certified (CFreeApproachPose ?o ?p ?g ?o2 ?p2))
   (:stream test-cfree-traj-pose
     :inputs (?t ?o2 ?p2)
     :domain (and (Traj ?t) (Pose ?o2 ?p2))

@@ -69,11 +69,6 @@ class Binder:
                 roots = {x for x in inputs if x in sk.binding}
                 text = f"test {self.runtime.call_text(decl_name, real_inputs)} said no" if inst is not None else \
                     f"the domain of test {self.runtime.call_text(decl_name, real_inputs)} does not hold"
-                # the values sampled for this skeleton that failed here are set aside (optimistic.py);
-                # also setting aside earlier values that a plan reused made the rooms corpus's plans
-                # 50% dearer (cost 96 against 64) and its searches longer
-                for x in roots:
-                    self.runtime.set_aside(sk.binding[x])
                 if not roots:
                     verdict, why = BindStatus.DEAD, text
                 elif verdict is BindStatus.BOUND:

@@ -136,8 +136,7 @@ class Optimistic:
             with timers.phase("closure"):
                 closure = optimistic_closure(self.runtime, self.stand_ins, self.limit, self.polarity)
             with timers.phase("ground"):
-                problem = build_problem(self.runtime, frozenset(closure.facts), closure.values, self.stand_ins.origin,
-                                        closure.hidden)
+                problem = build_problem(self.runtime, frozenset(closure.facts), closure.values, self.stand_ins.origin)
             self.counts["optimistic_searches"] += 1
             self.last_problem = problem
         else:

@@ -49,31 +49,20 @@ class Closure:
     incomplete: bool = False
     """Some tests on stand-ins were not assumed (the sampler of their input certifies the same
     predicate): then an empty closure proves nothing."""
-    hidden: frozenset[GroundFact] = frozenset()
-    """Real facts left out: they name a value deeper than the limit (see :func:`optimistic_closure`)."""
 
 
 def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                        polarity: dict[str, set[bool]]) -> Closure:
-    """All optimistic facts reachable within complexity ``limit``.
-
-    Real values that failed a test in the binding they were sampled for are set aside: a fact
-    naming one whose complexity plus failures is above ``limit`` is hidden from the optimistic
-    search (:meth:`StreamRuntime.set_aside`). A sampler whose outputs keep failing tests
-    against each other (two boxes in one small region) would otherwise fill the search with
-    real values, and each new pair of them would be a new plan to try."""
+    """All optimistic facts reachable within complexity ``limit``."""
     index = FactIndex()
-    aside = runtime.aside(limit)
-    hidden = frozenset(f for f in runtime.facts if any(a in aside for a in f[1:])) if aside else frozenset()
     for f in runtime.facts:
-        if f not in hidden:
-            index.add(f)
+        index.add(f)
     facts: set[GroundFact] = set()
     values: dict[tuple[str, ...], float] = {}
     complexity: dict[str, int] = {}
     done: set[tuple[str, tuple[str, ...]]] = set()
     test_origin: dict[GroundFact, tuple[str, tuple[str, ...]]] = {}
-    pruned = bool(hidden)
+    pruned = False
     incomplete = False
 
     def level(name: str) -> int:
@@ -132,7 +121,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                             if not new[1]:
                                 test_origin[f] = key
         delta = fresh
-    return Closure(facts, values, pruned, test_origin, incomplete, hidden)
+    return Closure(facts, values, pruned, test_origin, incomplete)
 
 
 def _new_bindings(atoms, index: FactIndex, delta: FactIndex | None):

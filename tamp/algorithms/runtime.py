@@ -121,7 +121,6 @@ class StreamRuntime:
         self.decls: list[Decl] = [*problem.streams.streams, *problem.streams.functions, *problem.streams.predicates]
         self.total_calls = 0
         self.complexity: dict[str, int] = {}
-        self.failed_tests: dict[str, int] = {}  # value -> tests it failed in the bindings it was sampled for
         self._typed_cache: dict[tuple, list[str]] = {}
         self._goal: Formula | None = None
         #: (fluent stream, inputs) -> the states in which it gave no output (an optimistic backoff)
@@ -304,15 +303,6 @@ class StreamRuntime:
     def fluent_backoff(self, key: tuple[str, tuple[str, ...]]) -> int:
         """How many states a fluent stream instance has failed in (its optimistic backoff)."""
         return len(self.fluent_failures.get(key, ()))
-
-    def set_aside(self, name: str) -> None:
-        """Note that value ``name`` failed a test in a binding that sampled it."""
-        self.failed_tests[name] = self.failed_tests.get(name, 0) + 1
-
-    def aside(self, limit: int) -> set[str]:
-        """The values set aside at complexity ``limit``: those whose complexity plus failed tests
-        is above it."""
-        return {n for n, k in self.failed_tests.items() if self.complexity.get(n, 0) + k > limit}
 
     def instance_complexity(self, inst: "Instance") -> int:
         """How deep ``inst`` is: its inputs' complexity plus one, plus its calls so far (the backoff)."""

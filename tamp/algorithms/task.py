@@ -72,9 +72,8 @@ def uses_costs(runtime: StreamRuntime) -> bool:
 
 def build_problem(runtime: StreamRuntime, extra_facts: frozenset[tuple[str, ...]] = frozenset(),
                   extra_values: dict[tuple[str, ...], float] | None = None,
-                  extra_objects: Iterable[str] = (), hidden: frozenset[tuple[str, ...]] = frozenset()) -> Problem:
-    """The PDDL problem of the facts known now (but ``hidden``), plus optional optimistic facts,
-    values and objects."""
+                  extra_objects: Iterable[str] = ()) -> Problem:
+    """The PDDL problem of the facts known now, plus optional optimistic facts, values and objects."""
     domain = runtime.problem.domain
     objects: dict[str, str] = {name: "object" for name in extra_objects}
     for name in runtime.table.names():
@@ -84,7 +83,7 @@ def build_problem(runtime: StreamRuntime, extra_facts: frozenset[tuple[str, ...]
             objects[name] = runtime.problem.object_types.get(name, "object")
         else:
             objects[name] = "object"
-    facts = [f for f in runtime.facts if f[0] != "=" and f not in hidden]
+    facts = [f for f in runtime.facts if f[0] != "="]
     init = frozenset(Atom(f[0], f[1:]) for f in list(facts) + list(extra_facts))
     values = dict(runtime.function_values)
     if extra_values:
