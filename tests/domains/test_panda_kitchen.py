@@ -308,3 +308,15 @@ def test_boxed_bottle_can_only_be_grasped_once_the_front_box_is_gone() -> None:
         with world.saved():
             world.set_pose(away, Pose.of((0.3, -0.45, 0.101)))
             assert (clear_grasps() > 0) is opened, away
+
+
+def test_items_are_offered_the_counter_and_their_goal_regions_only() -> None:
+    """boxed: the bottle may stand on the counter or in the green goal region; the two boxes,
+    which no goal names, only on the counter (which holds the green region too)."""
+    problem = tamp.load(KITCHEN, name="boxed", seed=0)
+    stackable = {(f[1], f[2]) for f in problem.init if f[0].lower() == "stackable"}
+    assert stackable == {("bottle", "table"), ("bottle", "green"), ("front", "table"), ("side", "table")}
+    sort = tamp.load(KITCHEN, name="sort", seed=0)
+    stackable = {(f[1], f[2]) for f in sort.init if f[0].lower() == "stackable"}
+    assert stackable == {("red1", "table"), ("red1", "red"), ("red2", "table"), ("red2", "red"),
+                         ("green1", "table"), ("green1", "green")}
