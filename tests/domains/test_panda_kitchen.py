@@ -233,20 +233,25 @@ def test_mug_a_mesh_and_a_cylinder_into_their_regions() -> None:
 
 
 def _no_object_put_back(plan) -> bool:
-    """No place puts an object back at the pose its pick took it from."""
-    taken: dict[str, object] = {}
+    """No place puts an object back at a pose it stood at before (where a pick took it from, or
+    where an earlier place had put it)."""
+    stood: dict[str, list] = {}
     for st in plan:
         if st.action == "pick":
-            taken[st.args[0]] = st.args[1]
-        elif st.action == "place" and st.args[1] is taken.get(st.args[0]):
-            return False
+            stood.setdefault(st.args[0], []).append(st.args[1])
+        elif st.action == "place":
+            if any(st.args[1] == pose for pose in stood.get(st.args[0], [])):
+                return False
+            stood.setdefault(st.args[0], []).append(st.args[1])
     return True
 
 
 # rack seed 4: the can's side grasp reaches its start but no pose behind the rack; before the input
 # blame (tamp/algorithms/blame.py) the planner asked for one new far pose after another with it
-# and timed out at 60 s
-@pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2), ("boxed", 1)])
+# and timed out at 60 s. boxed seed 4: before Released (a pick never right after a place) its plan
+# put the front box back at its start and took it away again, 19 steps
+@pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2), ("boxed", 1),
+                                        ("boxed", 4)])
 def test_rack_swap_and_boxed_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
     from tamp.streams.collision import MARGIN
     from tamp.streams.robot import datasheet_limits
@@ -282,7 +287,10 @@ def test_the_put_back_check_sees_a_pick_and_place_at_one_pose(kitchen) -> None:
     _, s = kitchen
     pick = next(st for st in s.plan if st.action == "pick")
     back = replace(pick, action="place")
-    assert not _no_object_put_back([pick, back]) and _no_object_put_back(s.plan)
+    place = next(st for st in s.plan if st.action == "place" and st.args[0] == pick.args[0])
+    again = [pick, place, replace(place, action="pick"), back]  # away, and back where it started
+    assert not _no_object_put_back([pick, back]) and not _no_object_put_back(again)
+    assert _no_object_put_back(s.plan) and _no_object_put_back([pick, place])
 
 
 def test_boxed_bottle_can_only_be_grasped_once_the_front_box_is_gone() -> None:
