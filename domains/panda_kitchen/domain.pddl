@@ -4,11 +4,7 @@
 ; the approach (the vertical lift to and from the grasp). Collisions with
 ; objects that can move are facts of tests, used under `not`. A place never puts an object
 ; back where its pick took it from: that pair would undo itself, and it would only serve to
-; re-arm CanMove for a second move in a row. For the same reason a pick never comes right after
-; a place (Released: the hand has just let go, the next action is a move): a place and the
-; pick that undoes it chained two holding motions through the spot an object had started at
-; (boxed seeds 4, 7 and 17: 19-step plans that put the front box back at its start and took
-; it away again).
+; re-arm CanMove for a second move in a row.
 (define (domain panda_kitchen)
   (:requirements :strips :typing :equality :negative-preconditions :derived-predicates
                  :existential-preconditions :conditional-effects :action-costs)
@@ -24,7 +20,6 @@
     ; fluents
     (AtPose ?o - item ?p) (AtGrasp ?o - item ?g) (HandEmpty) (AtConf ?q) (CanMove)
     (PickedFrom ?o - item ?p) ; ?o is held, taken from ?p: it is not put back there
-    (Released) ; the last action was a place: the next is a move
     ; derived
     (On ?o - item ?r - region) (UnsafePose ?o - item ?p) (UnsafeTraj ?t))
   (:functions (total-cost) - number (Distance ?q1 ?q2) - number (Detour ?t) - number)
@@ -43,7 +38,7 @@
   (:action move_free
     :parameters (?q1 ?t ?q2)
     :precondition (and (FreeMotion ?q1 ?t ?q2) (AtConf ?q1) (HandEmpty) (CanMove) (not (UnsafeTraj ?t)))
-    :effect (and (AtConf ?q2) (not (AtConf ?q1)) (not (CanMove)) (not (Released))
+    :effect (and (AtConf ?q2) (not (AtConf ?q1)) (not (CanMove))
                  (increase (total-cost) (Distance ?q1 ?q2)) (increase (total-cost) (Detour ?t))))
   (:action move_holding
     :parameters (?q1 ?t ?q2 - object ?o - item ?g)
@@ -53,14 +48,13 @@
                  (increase (total-cost) (Distance ?q1 ?q2)) (increase (total-cost) (Detour ?t))))
   (:action pick
     :parameters (?o - item ?p ?g ?q ?t)
-    :precondition (and (Kin ?o ?p ?g ?q ?t) (AtPose ?o ?p) (HandEmpty) (AtConf ?q) (not (Released))
-                       (not (UnsafeTraj ?t)))
+    :precondition (and (Kin ?o ?p ?g ?q ?t) (AtPose ?o ?p) (HandEmpty) (AtConf ?q) (not (UnsafeTraj ?t)))
     :effect (and (AtGrasp ?o ?g) (CanMove) (PickedFrom ?o ?p) (not (AtPose ?o ?p)) (not (HandEmpty))
                  (increase (total-cost) 1)))
   (:action place
     :parameters (?o - item ?p ?g ?q ?t)
     :precondition (and (Kin ?o ?p ?g ?q ?t) (AtGrasp ?o ?g) (AtConf ?q) (not (PickedFrom ?o ?p))
                        (not (UnsafePose ?o ?p)) (not (UnsafeTraj ?t)))
-    :effect (and (AtPose ?o ?p) (HandEmpty) (CanMove) (Released) (not (AtGrasp ?o ?g))
+    :effect (and (AtPose ?o ?p) (HandEmpty) (CanMove) (not (AtGrasp ?o ?g))
                  (forall (?p2) (when (Pose ?o ?p2) (not (PickedFrom ?o ?p2))))
                  (increase (total-cost) 1))))

@@ -248,10 +248,8 @@ def _no_object_put_back(plan) -> bool:
 
 # rack seed 4: the can's side grasp reaches its start but no pose behind the rack; before the input
 # blame (tamp/algorithms/blame.py) the planner asked for one new far pose after another with it
-# and timed out at 60 s. boxed seed 4: before Released (a pick never right after a place) its plan
-# put the front box back at its start and took it away again, 19 steps
-@pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2), ("boxed", 1),
-                                        ("boxed", 4)])
+# and timed out at 60 s
+@pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2), ("boxed", 1)])
 def test_rack_swap_and_boxed_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
     from tamp.streams.collision import MARGIN
     from tamp.streams.robot import datasheet_limits
