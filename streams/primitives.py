@@ -147,37 +147,31 @@ class PickPlaceStreams:
         from the planner's own tests), then none at all, so that a path which must cross one of
         those poses is still found. Objects that the path's ends touch at a guessed pose must
         have moved, and are not avoided there."""
-        if fluents is not None:
-            yield from self._state_motions(q1, q2, attachment, fluents)
-            return
+        if fluents is not None:  # where the state puts them, every call
+            poses = {f[1]: f[2] for f in fluents if f[0].lower() == "atpose"
+                     and (attachment is None or f[1] != attachment.body)}
+            while True:
+                t = self._plan_around(q1, q2, attachment, poses, guessed=False)
+                yield None if t is None else (t,)
         guesses = (self._start_guess, self._blocker_guess, lambda: {})
         for attempt in itertools.count():
-            with self.world.saved():
-                poses = {n: p for n, p in guesses[attempt % 3]().items()
-                         if attachment is None or n != attachment.body}
-                for name, pose in poses.items():
-                    self.world.set_pose(name, pose)
-                stay = [n for n in poses if not (self.checker.robot_touches(q1, n, attachment)
-                                                 or self.checker.robot_touches(q2, n, attachment))]
-                obstacles = self.fixed | self.checker.ids(stay)
-                near = self.checker.zone((q1, q2), obstacles, attachment)
-                t = self.motion.plan(q1, q2, obstacles, attachment, near)
+            poses = {n: p for n, p in guesses[attempt % 3]().items()
+                     if attachment is None or n != attachment.body}
+            t = self._plan_around(q1, q2, attachment, poses, guessed=True)
             yield None if t is None else (t,)
 
-    def _state_motions(self, q1: Conf, q2: Conf, attachment: Attachment | None,
-                       fluents) -> Iterator[tuple[Trajectory] | None]:
-        """Paths around the fixed scene and the objects where the state's ``AtPose`` facts put
-        them (the held object aside), retried on failure."""
-        poses = {f[1]: f[2] for f in fluents if f[0].lower() == "atpose"
-                 and (attachment is None or f[1] != attachment.body)}
-        while True:
-            with self.world.saved():
-                for name, pose in poses.items():
-                    self.world.set_pose(name, pose)
-                obstacles = self.fixed | self.checker.ids(poses)
-                near = self.checker.zone((q1, q2), obstacles, attachment)
-                t = self.motion.plan(q1, q2, obstacles, attachment, near)
-            yield None if t is None else (t,)
+    def _plan_around(self, q1: Conf, q2: Conf, attachment: Attachment | None, poses: dict[str, Pose],
+                     guessed: bool) -> Trajectory | None:
+        """One path around the fixed scene and the movable objects at ``poses``; of a ``guessed``
+        pose, an object that the path's ends touch there must have moved, and is not avoided."""
+        with self.world.saved():
+            for name, pose in poses.items():
+                self.world.set_pose(name, pose)
+            stay = [n for n in poses if not guessed or not (self.checker.robot_touches(q1, n, attachment)
+                                                            or self.checker.robot_touches(q2, n, attachment))]
+            obstacles = self.fixed | self.checker.ids(stay)
+            near = self.checker.zone((q1, q2), obstacles, attachment)
+            return self.motion.plan(q1, q2, obstacles, attachment, near)
 
     def _start_guess(self) -> dict[str, Pose]:
         return dict(self.start_poses)
