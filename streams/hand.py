@@ -47,7 +47,6 @@ class HandProbe:
                                             collisionFrameOrientations=orientations, physicsClientId=client)
         self.uid = p.createMultiBody(baseMass=0.0, baseCollisionShapeIndex=shape, basePosition=PARKED,
                                      physicsClientId=client)
-        self.calls = 0
 
     def place(self, tool: Pose) -> None:
         """Put the probe's tool frame at ``tool``."""
@@ -62,7 +61,6 @@ class HandProbe:
         """True when the hand, moved in a straight line from tool pose ``start`` to ``end``
         (same orientation, every :data:`SWEEP_STEP` metres, both ends included), comes within
         ``margin`` of body ``body`` or touches it."""
-        self.calls += 1
         a, b = np.asarray(start.position), np.asarray(end.position)
         n = max(1, int(np.ceil(np.linalg.norm(b - a) / SWEEP_STEP)))
         client = self.world.client

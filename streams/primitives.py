@@ -14,7 +14,7 @@ from __future__ import annotations
 import itertools
 import time
 from dataclasses import dataclass, field
-from typing import Iterator
+from typing import Iterable, Iterator
 
 import numpy as np
 
@@ -66,7 +66,7 @@ class PickPlaceStreams:
         self.fixed = self.checker.ids(n for n in world.fixed() if n != robot.name)
         self.start_poses = {n: world.pose(n) for n in world.movable()}
         self.blockers: dict[str, Pose] = {}  # body -> the last pose at which it blocked a trajectory
-        self.hand = HandProbe(robot)
+        self._hand: HandProbe | None = None  # built on the first approach test (most domains use none)
 
     # --- samplers ---------------------------------------------------------
     def sample_pose(self, body: str, region: str) -> Iterator[tuple[Pose] | None]:
@@ -127,20 +127,21 @@ class PickPlaceStreams:
             return None
         return path
 
-    def plan_free_motion(self, q1: Conf, q2: Conf, fluents=None) -> Iterator[tuple[Trajectory] | None]:
+    def plan_free_motion(self, q1: Conf, q2: Conf,
+                         fluents: Iterable[tuple] | None = None) -> Iterator[tuple[Trajectory] | None]:
         """Empty-handed paths from ``q1`` to ``q2`` (retried on failure; see :meth:`_motions`).
         With ``fluents`` (the state's ``AtPose`` facts, from a stream declared with
         ``:fluents (AtPose)``), around the objects where they stand in that state."""
         return self._motions(q1, q2, None, fluents)
 
     def plan_holding_motion(self, q1: Conf, q2: Conf, body: str, grasp: Grasp,
-                            fluents=None) -> Iterator[tuple[Trajectory] | None]:
+                            fluents: Iterable[tuple] | None = None) -> Iterator[tuple[Trajectory] | None]:
         """Paths holding ``body`` with ``grasp`` (retried on failure; see :meth:`_motions`);
         ``fluents`` as for :meth:`plan_free_motion`."""
         return self._motions(q1, q2, Attachment(body, grasp.tool_from_object), fluents)
 
     def _motions(self, q1: Conf, q2: Conf, attachment: Attachment | None,
-                 fluents=None) -> Iterator[tuple[Trajectory] | None]:
+                 fluents: Iterable[tuple] | None = None) -> Iterator[tuple[Trajectory] | None]:
         """Paths around the fixed scene, retried on failure, each call avoiding a different guess
         of where the movable objects will be: first their start poses (objects mostly stay put),
         then the poses at which objects last blocked a trajectory in a collision test (evidence
@@ -206,7 +207,9 @@ class PickPlaceStreams:
         with self.world.saved():
             self.world.set_pose(body2, pose2)
             other = self.world.uid(body2)
-            if self.hand.sweep_touches(grasp.approach_pose(pose), grasp.tool_pose(pose), other):
+            if self._hand is None:
+                self._hand = HandProbe(self.robot)
+            if self._hand.sweep_touches(grasp.approach_pose(pose), grasp.tool_pose(pose), other):
                 return False
             steps = max(1, int(np.ceil(grasp.lift / SWEEP_STEP)))
             for i in range(steps + 1):
