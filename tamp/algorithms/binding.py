@@ -26,6 +26,18 @@ log = logging.getLogger("tamp.focused")
 RESAMPLE_INPUTS_AFTER = 2
 
 
+def fresh_blame(roots: set[str], fresh: set[str]) -> set[str]:
+    """The values to sample afresh after the values ``fresh``, just made, failed a test against
+    ``roots``: the fresh ones alone if they are among them, and the values bound before them stay.
+    A motion that hits a box at its newly sampled pose is replanned, knowing that pose, rather
+    than sampling the box a new pose too (panda_kitchen/boxed seed 4 looped a box back to its
+    start to reach the bottle, since every new pose of the box cost the skeleton's motion).
+    The binder does this every other time a skeleton's step fails so, and resamples them all in
+    between: a value bound earlier may be what leaves no room (kitchen seed 7 sampled 30 poses
+    of the mustard beside a cracker box that crowded the goal region)."""
+    return (roots & fresh) or roots
+
+
 class BindStatus(str, enum.Enum):
     BOUND = "bound"
     FAILED = "failed"
@@ -146,6 +158,8 @@ class Binder:
                     inst.penalty += 1
                     if inst.penalty % RESAMPLE_INPUTS_AFTER == 0:
                         roots = roots | bound_inputs  # its inputs may be the trouble: sample them afresh too
+                    elif verdict is BindStatus.FAILED and not self._repeated(sk, f"tested {decl_name}{inputs}"):
+                        roots = fresh_blame(roots, set(outs))  # every other time in this skeleton
                     return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
             return BindResult(BindStatus.BOUND)
         finally:
