@@ -78,6 +78,9 @@ def build_parser() -> argparse.ArgumentParser:
     solve.add_argument("--search", default=DEFAULT_SEARCH, choices=sorted(SEARCHES), help="search algorithm")
     solve.add_argument("--heuristic", default=DEFAULT_HEURISTIC, choices=sorted(HEURISTICS), help="heuristic")
     solve.add_argument("--weight", type=positive_float, default=None, help="heuristic weight w (inf for greedy)")
+    solve.add_argument("--improve", type=positive_float, default=Settings().improve,
+                       help="TAMP: states a weighted A* (w=2) may expand for a cheaper plan over the real "
+                            "values once one is found (0: keep the first; default %(default)g)")
     solve.add_argument("--max-time", type=positive_float, default=math.inf, help="time budget in seconds")
     solve.add_argument("--max-expansions", type=positive_float, default=math.inf, help="expansion budget")
     solve.add_argument("--json", action="store_true", help="print exactly one JSON object on stdout")
@@ -389,7 +392,8 @@ def settings_from(args: argparse.Namespace) -> Settings:
                     max_expansions=args.max_expansions, max_iterations=args.max_iterations,
                     max_stream_calls=args.max_stream_calls, strict=args.strict, seed=args.seed,
                     progress=not args.quiet, stream_timeout=args.stream_timeout, isolation=args.isolation,
-                    max_facts=args.max_facts, max_instances=args.max_instances, validate=not args.no_validate)
+                    max_facts=args.max_facts, max_instances=args.max_instances, validate=not args.no_validate,
+                    improve=args.improve)
 
 
 def time_summary(stats: dict[str, Any], most: int = 3) -> str:

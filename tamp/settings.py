@@ -41,6 +41,10 @@ class Settings:
     progress: bool = False
     """Report progress on stderr (one updating line on a terminal, plain lines otherwise)."""
     validate: bool = True
+    improve: float = 20000
+    """TAMP only: once a plan over real values is found, a weighted A* (w = 2) may expand this
+    many states of the same real task for a cheaper one (0: return the first plan found). The
+    first search is greedy; this one weighs what the plan costs. Counted, not timed."""
     isolation: str = "auto"
     """Where stream calls run: ``auto`` (in this process; a stream that ignored an interruption runs
     in a worker process from then on), ``process`` (all in a worker process, killed when a call
@@ -56,7 +60,7 @@ class Settings:
             raise TampError(f"unknown heuristic '{self.heuristic}'", expected="one of " + ", ".join(HEURISTICS))
         if self.isolation not in ISOLATION_MODES:
             raise TampError(f"unknown isolation '{self.isolation}'", expected="one of " + ", ".join(ISOLATION_MODES))
-        for name in ("max_time", "max_expansions", "max_iterations", "max_stream_calls", "stream_timeout", "max_facts",
+        for name in ("improve", "max_time", "max_expansions", "max_iterations", "max_stream_calls", "stream_timeout", "max_facts",
                      "max_instances"):
             value = getattr(self, name)
             if not isinstance(value, (int, float)) or math.isnan(value) or value < 0:

@@ -18,7 +18,8 @@ attempt per skeleton per search round), not timed, so runs are reproducible.
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
 from typing import Any
 
 from tamp.algorithms.binding import Binder, BindStatus
@@ -30,7 +31,7 @@ from tamp.algorithms.runtime import StreamRuntime, stream_errors
 from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, guarded
 from tamp.algorithms.skeletons import Skeleton, SkeletonQueue, skeleton_of
 from tamp.algorithms.task import TaskOutcome, build_problem, plan_certificate, plan_steps, relied_atoms, search_task
-from tamp.planners import SearchStatus
+from tamp.planners import SEARCHES, Budget, SearchStatus
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX
 from tamp.pddl.stream_parser import StreamDecl
 from tamp.planners.task import Operator
@@ -57,6 +58,7 @@ FRUITLESS_LIMITS = 4
 ATTEMPTS_PER_ROUND = 1  # binding attempts each queued skeleton gets per optimistic search, at least
 WORK_PER_ATTEMPT = 1000  # ...plus one per this many units of search work (ground operators + expansions)
 MAX_ATTEMPTS_PER_ROUND = 16
+IMPROVE_WEIGHT = 2.0  # the weighted A* that looks for a cheaper plan over the real values found
 
 
 class Optimistic:
@@ -86,7 +88,7 @@ class Optimistic:
         self.eager_kinds = negative
 
         self.counts = {"optimistic_searches": 0, "real_searches": 0, "skeletons": 0, "bindings": 0,
-                       "incremental_levels": 0}
+                       "incremental_levels": 0, "improved_plans": 0}
         self.fruitless = 0
         self.last_optimistic: TaskOutcome | None = None
         self.last_problem: Any = None
@@ -126,10 +128,14 @@ class Optimistic:
                 "complexity_limit": self.limit}
 
     # -- searches -----------------------------------------------------------
-    def search(self, optimistic: bool) -> tuple[TaskOutcome, Any]:
+    def search(self, optimistic: bool, settings: Settings | None = None,
+               max_expansions: float = math.inf) -> tuple[TaskOutcome, Any]:
         """Ground and search the optimistic task (real facts plus the closure at the current
-        limit) or the real one; returns the outcome and the closure (None for a real search)."""
+        limit) or the real one; returns the outcome and the closure (None for a real search).
+        ``settings`` and ``max_expansions`` override the solve's search and its expansions left."""
         budget = self.budget.search_budget()
+        if max_expansions < budget.max_expansions:
+            budget = Budget(max_time=budget.max_time, max_expansions=max_expansions, start=budget.start)
         closure = None
         timers = self.runtime.timers
         if optimistic:
@@ -144,7 +150,7 @@ class Optimistic:
                 problem = build_problem(self.runtime)
             self.counts["real_searches"] += 1
             self.last_real = problem
-        outcome = search_task(problem, self.runtime, self.settings, budget)
+        outcome = search_task(problem, self.runtime, settings or self.settings, budget)
         self.budget.searched(outcome.expanded)
         if optimistic:
             self.last_optimistic = outcome
@@ -162,11 +168,31 @@ class Optimistic:
         Tests used only negated are evaluated lazily: the plan found is checked for the ones it
         relies on; if one of them comes back false (a collision, say), search again knowing it.
         Each round evaluates at least one new test, so this ends; the plan returned relies on
-        no unevaluated test.
+        no unevaluated test. The first search is the solve's own (greedy by default: it follows
+        its heuristic and does not weigh the cost of the plan so far); a weighted A* then looks
+        for a cheaper plan over the same values, within ``settings.improve`` expansions.
         """
+        found = self._valid_real_plan(None, math.inf)
+        s = self.settings
+        weight = SEARCHES[s.search][1] if s.weight is None else s.weight
+        if found is None or not s.improve or found.cost is None or weight <= IMPROVE_WEIGHT:
+            return found
+        # counted expansions, not time: the same seed gives the same plan
+        better = self._valid_real_plan(self.settings.with_(search="eager", weight=IMPROVE_WEIGHT),
+                                       self.settings.improve, below=found.cost)
+        if better is not None:
+            log.info("  a cheaper plan over the same values: cost %.4g instead of %.4g", better.cost, found.cost)
+            self.counts["improved_plans"] += 1
+            return replace(better, stats=self.stats())
+        return found
+
+    def _valid_real_plan(self, settings: Settings | None, max_expansions: float,
+                         below: float = math.inf) -> Solution | None:
+        """A plan over real values whose lazily evaluated tests hold (see :meth:`real_plan`),
+        costing less than ``below``, or None."""
         while True:
-            outcome, _ = self.search(optimistic=False)
-            if outcome.status is not SearchStatus.SOLVED:
+            outcome, _ = self.search(optimistic=False, settings=settings, max_expansions=max_expansions)
+            if outcome.status is not SearchStatus.SOLVED or not outcome.cost < below - 1e-9:
                 return None
             assert outcome.operators is not None
             if self.negated_tests_hold(outcome.operators, self.last_real):

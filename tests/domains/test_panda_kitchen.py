@@ -248,8 +248,11 @@ def _no_object_put_back(plan) -> bool:
 
 # rack seed 4: the can's side grasp reaches its start but no pose behind the rack; before the input
 # blame (tamp/algorithms/blame.py) the planner asked for one new far pose after another with it
-# and timed out at 60 s
-@pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2), ("boxed", 1)])
+# and timed out at 60 s. boxed seed 4 moved the front box back to its start and out again (19
+# steps), until the binder kept the box's new pose when a motion made after it hit it
+# (tamp/algorithms/binding.py, fresh_blame)
+@pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2), ("boxed", 1),
+                                        ("boxed", 4)])
 def test_rack_swap_and_boxed_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
     from tamp.streams.collision import MARGIN
     from tamp.streams.robot import datasheet_limits
