@@ -250,9 +250,10 @@ def _no_object_put_back(plan) -> bool:
 # blame (tamp/algorithms/blame.py) the planner asked for one new far pose after another with it
 # and timed out at 60 s. boxed seed 4 moved the front box back to its start and out again (19
 # steps), until the binder kept the box's new pose when a motion made after it hit it
-# (tamp/algorithms/binding.py, fresh_blame)
+# (tamp/algorithms/binding.py, fresh_blame); boxed seed 17 did so with the side box until a
+# weighted A* looked for a cheaper plan over the real values found (Optimistic.real_plan)
 @pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2), ("boxed", 1),
-                                        ("boxed", 4)])
+                                        ("boxed", 4), ("boxed", 17)])
 def test_rack_swap_and_boxed_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
     from tamp.streams.collision import MARGIN
     from tamp.streams.robot import datasheet_limits
