@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+from typing import Sequence
 
 import numpy as np
 
@@ -24,12 +25,14 @@ def contained(world: World, body: str, pose: Pose, region: str) -> bool:
 
 
 def sample_placements(world: World, body: str, region: str, rng: np.random.Generator,
-                      fixed: list[str] | None = None, tries: int = 50):
-    """An infinite generator of (pose,) of ``body`` in ``region`` clear of the fixed bodies.
+                      fixed: list[str] | None = None, tries: int = 50, avoid: Sequence[str] = ()):
+    """An infinite generator of (pose,) of ``body`` in ``region`` clear of the fixed bodies and
+    outside the regions ``avoid`` (other than ``region`` itself).
 
     Yields None after ``tries`` rejected samples, so a caller can come back later.
     """
     r = world.regions[region]
+    keep_out = [world.regions[a] for a in avoid if a != region]
     obstacles = [n for n in (fixed if fixed is not None else world.fixed()) if n != r.surface]
     while True:
         found = None
@@ -38,7 +41,8 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
                 x = rng.uniform(r.lower[0], r.upper[0])
                 y = rng.uniform(r.lower[1], r.upper[1])
                 pose = resting_pose(world, body, region, x, y, rng.uniform(-math.pi, math.pi))
-                if not r.contains(world.footprint(body, pose)):
+                footprint = world.footprint(body, pose)
+                if not r.contains(footprint) or any(k.overlaps(footprint) for k in keep_out):
                     continue
                 world.set_pose(body, pose)
                 if any(world.closest_distance_below(body, o, 0.0) for o in obstacles):

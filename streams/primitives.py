@@ -14,7 +14,7 @@ from __future__ import annotations
 import itertools
 import time
 from dataclasses import dataclass, field
-from typing import Iterable, Iterator
+from typing import Iterable, Iterator, Sequence
 
 import numpy as np
 
@@ -46,9 +46,11 @@ class PickPlaceStreams:
     def __init__(self, world: World, robot: Panda, *, seed: int = 0, grasp_kinds: dict[str, str] | None = None,
                  motion_planner: str = "rrtconnect", motion_time: float = 1.0, ik_restarts: int = 20,
                  ik_attempts: int = 3, step: float = 0.01, start: Conf | None = None,
-                 margin: float = MARGIN) -> None:
+                 margin: float = MARGIN, keep_out: dict[str, Sequence[str]] | None = None) -> None:
         """``margin``: the clearance (metres) every motion keeps from obstacles (see
-        :class:`~tamp.streams.collision.CollisionChecker`)."""
+        :class:`~tamp.streams.collision.CollisionChecker`). ``keep_out`` maps a body to regions
+        its placements in any other region stay out of (an object set aside on the counter
+        does not go into another object's goal region)."""
         self.world = world
         self.robot = robot
         self.rng = np.random.default_rng(seed)
@@ -58,6 +60,7 @@ class PickPlaceStreams:
         self.motion = MotionPlanner(self.checker, planner=motion_planner, time_limit=motion_time,
                                     step=step, seed=seed + 1)
         self.grasp_kinds = grasp_kinds or {}
+        self.keep_out = {body: tuple(regions) for body, regions in (keep_out or {}).items()}
         self.ik_restarts = ik_restarts
         self.ik_attempts = ik_attempts
         self.start = start if start is not None else robot.conf()
@@ -70,8 +73,8 @@ class PickPlaceStreams:
 
     # --- samplers ---------------------------------------------------------
     def sample_pose(self, body: str, region: str) -> Iterator[tuple[Pose] | None]:
-        """Placements of ``body`` in ``region`` (infinite)."""
-        return sample_placements(self.world, body, region, self.rng)
+        """Placements of ``body`` in ``region`` (infinite), outside its ``keep_out`` regions."""
+        return sample_placements(self.world, body, region, self.rng, avoid=self.keep_out.get(body, ()))
 
     def sample_grasp(self, body: str) -> Iterator[tuple[Grasp]]:
         """The body's grasps (finite), in a seeded random order."""

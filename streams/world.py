@@ -36,6 +36,12 @@ class Region:
         return bool(np.all(footprint[:, 0] >= self.lower[0]) and np.all(footprint[:, 0] <= self.upper[0])
                     and np.all(footprint[:, 1] >= self.lower[1]) and np.all(footprint[:, 1] <= self.upper[1]))
 
+    def overlaps(self, footprint: np.ndarray) -> bool:
+        """True when the axis-aligned bounds of ``footprint`` meet the rectangle (conservative: a
+        turned footprint's corner region counts)."""
+        return bool(footprint[:, 0].min() < self.upper[0] and footprint[:, 0].max() > self.lower[0]
+                    and footprint[:, 1].min() < self.upper[1] and footprint[:, 1].max() > self.lower[1])
+
 
 @dataclass(frozen=True)
 class BodyInfo:

@@ -112,6 +112,7 @@ def build(problem: str) -> dict:
     items, regions, goal, grasp_kinds = layout(world, problem)
     facts = [("Conf", START), ("AtConf", START), ("HandEmpty",), ("CanMove",)]
     on_goals = [goal] if goal[0] == "On" else list(goal[1:])
+    keep_out: dict[str, list[str]] = {}
     for name, (shape, color, (x, y)) in items.items():
         if shape[0] == "mesh":  # a mesh from pybullet_data, scaled
             world.add_mesh(name, shape[1], Pose.of((x, y, 0.0)), collision=shape[2], scale=shape[3], color=color)
@@ -128,9 +129,11 @@ def build(problem: str) -> dict:
         # both boxes and then the bottle into a 20 cm square, for hundreds of samples)
         wanted = {region for _, body, region in on_goals if body == name}
         facts += [("Stackable", name, r) for r in regions if r == "table" or r in wanted]
+        # ...and set aside on the counter, it stays out of the other items' goal regions
+        keep_out[name] = sorted({region for _, body, region in on_goals} - wanted)
     # the streams draw from their own generator, seeded from `tamp solve --seed`
     s = PickPlaceStreams(world, robot, seed=random.randrange(2 ** 31), grasp_kinds=grasp_kinds,
-                         start=START)
+                         start=START, keep_out=keep_out)
     streams = {
         "sample-pose": s.sample_pose,
         "sample-grasp": s.sample_grasp,

@@ -29,12 +29,15 @@ RESAMPLE_INPUTS_AFTER = 2
 def fresh_blame(roots: set[str], fresh: set[str]) -> set[str]:
     """The values to sample afresh after the values ``fresh``, just made, failed a test against
     ``roots``: the fresh ones alone if they are among them, and the values bound before them stay.
+
     A motion that hits a box at its newly sampled pose is replanned, knowing that pose, rather
     than sampling the box a new pose too (panda_kitchen/boxed seed 4 looped a box back to its
-    start to reach the bottle, since every new pose of the box cost the skeleton's motion).
-    The binder does this every other time a skeleton's step fails so, and resamples them all in
-    between: a value bound earlier may be what leaves no room (kitchen seed 7 sampled 30 poses
-    of the mustard beside a cracker box that crowded the goal region)."""
+    start to reach the bottle, since every new pose of the box cost the skeleton's motion). The
+    binder narrows so every other time a skeleton's step fails, and resamples them all in
+    between: a value bound earlier may be what leaves no room. Over boxed seeds 0-19 the solves
+    made 12,689 stream calls instead of 19,952; over sort's, 11,185 instead of 10,580 (sort
+    seed 1: 1,135 instead of 285), in 66 s instead of 74. Narrowing only when the earlier values
+    came from another stream than the fresh ones did worse on both (13,919 and 12,958)."""
     return (roots & fresh) or roots
 
 

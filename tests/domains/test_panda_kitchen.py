@@ -320,6 +320,29 @@ def test_boxed_bottle_can_only_be_grasped_once_the_front_box_is_gone() -> None:
             assert (clear_grasps() > 0) is opened, away
 
 
+def test_an_item_set_aside_on_the_counter_stays_out_of_the_other_items_goal_regions() -> None:
+    """sort: green1 set aside on the counter never lands in the red goal region, nor red1 in the
+    green one; each still goes into its own goal region. (boxed mirrored, a layout written for a
+    check, timed out at 60 s on one seed of 20: the front box was set aside inside the bottle's
+    goal region, and 51 plans for the bottle there hit it.)"""
+    import itertools
+
+    problem = tamp.load(KITCHEN, name="sort", seed=0)
+    sample = problem.implementations["sample-pose"]
+    world = sample.__self__.world
+    red, green = world.regions["red"], world.regions["green"]
+
+    def poses(body, region):
+        return [s[0] for s in itertools.islice(sample(body, region), 30) if s is not None]
+
+    aside = poses("green1", "table")
+    assert len(aside) >= 20 and not any(red.overlaps(world.footprint("green1", p)) for p in aside)
+    aside = poses("red1", "table")
+    assert len(aside) >= 20 and not any(green.overlaps(world.footprint("red1", p)) for p in aside)
+    assert all(green.contains(world.footprint("green1", p)) for p in poses("green1", "green"))
+    assert sample.__self__.keep_out == {"red1": ("green",), "red2": ("green",), "green1": ("red",)}
+
+
 def test_items_are_offered_the_counter_and_their_goal_regions_only() -> None:
     """boxed: the bottle may stand on the counter or in the green goal region; the two boxes,
     which no goal names, only on the counter (which holds the green region too)."""

@@ -1,0 +1,49 @@
+"""Placements in a region, and the regions a placement stays out of."""
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+
+from tamp.streams import Pose, World
+from tamp.streams.placement import contained, sample_placements
+
+
+@pytest.fixture()
+def world():
+    w = World()
+    w.add_box("counter", (1.0, 1.0, 0.05), Pose.of((0.5, 0.0, -0.025)), movable=False)
+    w.add_region("table", "counter", (0.1, -0.4), (0.9, 0.4))
+    w.add_region("goal", "counter", (0.3, -0.2), (0.7, 0.2))  # half the table's width, the middle
+    w.add_box("box", (0.06, 0.16, 0.2), Pose.of((0.2, 0.3, 0.1)))
+    yield w
+    w.close()
+
+
+def test_overlaps_is_true_when_the_footprint_meets_the_rectangle(world) -> None:
+    goal = world.regions["goal"]
+    assert goal.overlaps(world.footprint("box", Pose.of((0.5, 0.0, 0.1))))  # inside
+    assert goal.overlaps(world.footprint("box", Pose.of((0.28, 0.0, 0.1))))  # across its edge
+    assert not goal.overlaps(world.footprint("box", Pose.of((0.25, 0.0, 0.1))))  # 2 cm short of it
+    assert not goal.overlaps(world.footprint("box", Pose.of((0.5, 0.30, 0.1))))
+
+
+def test_placements_on_the_table_stay_out_of_the_avoided_region(world) -> None:
+    samples = sample_placements(world, "box", "table", np.random.default_rng(0), avoid=["goal"])
+    poses = [s[0] for s in itertools.islice(samples, 40) if s is not None]
+    assert len(poses) >= 30
+    goal = world.regions["goal"]
+    for pose in poses:
+        assert contained(world, "box", pose, "table")
+        assert not goal.overlaps(world.footprint("box", pose))
+    # without the keep-out, a third or more of the table's placements meet the goal region
+    free = sample_placements(world, "box", "table", np.random.default_rng(0))
+    meeting = [s[0] for s in itertools.islice(free, 40) if s and goal.overlaps(world.footprint("box", s[0]))]
+    assert len(meeting) >= 12
+
+
+def test_placements_in_the_avoided_region_itself_are_not_kept_out(world) -> None:
+    samples = sample_placements(world, "box", "goal", np.random.default_rng(0), avoid=["goal"])
+    pose = next(s[0] for s in samples if s is not None)
+    assert contained(world, "box", pose, "goal")
