@@ -93,6 +93,7 @@ class Optimistic:
         self.last_optimistic: TaskOutcome | None = None
         self.last_problem: Any = None
         self.last_real: Any = None
+        self.last_real_task: Any = None  # the grounding of last_real
 
     def eager(self, inst: Any) -> bool:
         """Evaluate functions and tests used under a negation on every value (closed world stays sound);
@@ -129,10 +130,11 @@ class Optimistic:
 
     # -- searches -----------------------------------------------------------
     def search(self, optimistic: bool, settings: Settings | None = None,
-               max_expansions: float = math.inf) -> tuple[TaskOutcome, Any]:
+               max_expansions: float = math.inf, again: bool = False) -> tuple[TaskOutcome, Any]:
         """Ground and search the optimistic task (real facts plus the closure at the current
         limit) or the real one; returns the outcome and the closure (None for a real search).
-        ``settings`` and ``max_expansions`` override the solve's search and its expansions left."""
+        ``settings`` and ``max_expansions`` override the solve's search and its expansions left;
+        ``again`` searches the last real task once more, as it was grounded."""
         budget = self.budget.search_budget()
         if max_expansions < budget.max_expansions:
             budget = Budget(max_time=budget.max_time, max_expansions=max_expansions, start=budget.start)
@@ -145,12 +147,18 @@ class Optimistic:
                 problem = build_problem(self.runtime, frozenset(closure.facts), closure.values, self.stand_ins.origin)
             self.counts["optimistic_searches"] += 1
             self.last_problem = problem
+        elif again:
+            problem = self.last_real
+            self.counts["real_searches"] += 1
         else:
             with timers.phase("ground"):
                 problem = build_problem(self.runtime)
             self.counts["real_searches"] += 1
             self.last_real = problem
-        outcome = search_task(problem, self.runtime, settings or self.settings, budget)
+        outcome = search_task(problem, self.runtime, settings or self.settings, budget,
+                              self.last_real_task if again else None)
+        if not optimistic:
+            self.last_real_task = outcome.task
         self.budget.searched(outcome.expanded)
         if optimistic:
             self.last_optimistic = outcome
@@ -179,7 +187,7 @@ class Optimistic:
             return found
         # counted expansions, not time: the same seed gives the same plan
         better = self._valid_real_plan(self.settings.with_(search="eager", weight=IMPROVE_WEIGHT),
-                                       self.settings.improve, below=found.cost)
+                                       self.settings.improve, below=found.cost, again=True)
         if better is not None:
             log.info("  a cheaper plan over the same values: cost %.4g instead of %.4g", better.cost, found.cost)
             self.counts["improved_plans"] += 1
@@ -187,11 +195,14 @@ class Optimistic:
         return found
 
     def _valid_real_plan(self, settings: Settings | None, max_expansions: float,
-                         below: float = math.inf) -> Solution | None:
+                         below: float = math.inf, again: bool = False) -> Solution | None:
         """A plan over real values whose lazily evaluated tests hold (see :meth:`real_plan`),
-        costing less than ``below``, or None."""
+        costing less than ``below``, or None; ``again``: the first search is of the last real
+        task as grounded (no test has been evaluated since)."""
         while True:
-            outcome, _ = self.search(optimistic=False, settings=settings, max_expansions=max_expansions)
+            outcome, _ = self.search(optimistic=False, settings=settings, max_expansions=max_expansions,
+                                     again=again)
+            again = False
             if outcome.status is not SearchStatus.SOLVED or not outcome.cost < below - 1e-9:
                 return None
             assert outcome.operators is not None

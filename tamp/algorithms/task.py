@@ -93,9 +93,13 @@ def build_problem(runtime: StreamRuntime, extra_facts: frozenset[tuple[str, ...]
                    metric=uses_costs(runtime), filename=runtime.problem.source)
 
 
-def search_task(problem: Problem, runtime: StreamRuntime, settings: Settings, budget: Budget) -> TaskOutcome:
-    """Ground and search ``problem``; the plan is replayed on the grounded task before it is returned."""
+def search_task(problem: Problem, runtime: StreamRuntime, settings: Settings, budget: Budget,
+                task: GroundTask | None = None) -> TaskOutcome:
+    """Ground and search ``problem`` (or search ``task``, its grounding, again); the plan is
+    replayed on the grounded task before it is returned."""
     start = time.perf_counter()
+    if task is not None:
+        return _search_ground(task, runtime, settings, budget, start)
     try:
         with runtime.timers.phase("ground"):
             grounding = runtime.grounder.ground(normalize(runtime.problem.domain, problem))
@@ -108,6 +112,11 @@ def search_task(problem: Problem, runtime: StreamRuntime, settings: Settings, bu
     if grounding.unreachable_goals:
         return TaskOutcome(SearchStatus.UNSOLVABLE, None, None, task, grounding.unreachable_goals,
                            time.perf_counter() - start, 0)
+    return _search_ground(task, runtime, settings, budget, start)
+
+
+def _search_ground(task: GroundTask, runtime: StreamRuntime, settings: Settings, budget: Budget,
+                   start: float) -> TaskOutcome:
     with runtime.timers.phase("search"):
         result = run_search(task, settings.search, settings.heuristic, settings.weight, budget)
     ops = None
