@@ -229,3 +229,17 @@ def test_json_carries_the_scene_of_a_problem_with_a_scene_hook(tmp_path) -> None
     assert json.loads((tmp_path / "o.json").read_text())["scene"] == doc["scene"]
     r = tamp("solve", str(walk), "--problem", "far", "--json", "-q")
     assert "scene" not in json.loads(r.stdout)  # no hook, no key
+
+
+def test_improve_option_keeps_or_replaces_the_first_plan() -> None:
+    """rooms/next seed 1 (a domain in another style): the first plan over real values costs 24.956;
+    the weighted A* over the same values finds one costing 20.956, unless --improve 0."""
+    rooms = ROOT / "tests" / "corpus" / "rooms"
+    first = json.loads(tamp("solve", str(rooms), "--problem", "next", "--seed", "1", "--json", "-q",
+                            "--improve", "0").stdout)
+    better = json.loads(tamp("solve", str(rooms), "--problem", "next", "--seed", "1", "--json", "-q").stdout)
+    assert first["status"] == better["status"] == "solved"
+    assert first["stats"]["improved_plans"] == 0 and better["stats"]["improved_plans"] == 1
+    assert abs(first["cost"] - 24.956) < 1e-6 and abs(better["cost"] - 20.956) < 1e-6
+    r = tamp("solve", str(rooms), "--problem", "next", "--improve", "-1")
+    assert r.returncode == 2 and "expected a number >= 0" in r.stderr
