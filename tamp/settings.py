@@ -43,8 +43,9 @@ class Settings:
     validate: bool = True
     improve: float = 20000
     """TAMP only: once a plan over real values is found, a weighted A* (w = 2) may expand this
-    many states of the same real task for a cheaper one (0: return the first plan found). The
-    first search is greedy; this one weighs what the plan costs. Counted, not timed."""
+    many states of the same real task for a cheaper one, and at most max(2000, 20 x the first
+    search's expansions) (0: return the first plan found). The first search is greedy; this one
+    weighs what the plan costs. Counted, not timed."""
     isolation: str = "auto"
     """Where stream calls run: ``auto`` (in this process; a stream that ignored an interruption runs
     in a worker process from then on), ``process`` (all in a worker process, killed when a call

@@ -59,6 +59,7 @@ ATTEMPTS_PER_ROUND = 1  # binding attempts each queued skeleton gets per optimis
 WORK_PER_ATTEMPT = 1000  # ...plus one per this many units of search work (ground operators + expansions)
 MAX_ATTEMPTS_PER_ROUND = 16
 IMPROVE_WEIGHT = 2.0  # the weighted A* that looks for a cheaper plan over the real values found
+IMPROVE_FACTOR, IMPROVE_FLOOR = 20, 2000  # ...within max(FLOOR, FACTOR x the first search's expansions)
 
 
 class Optimistic:
@@ -180,14 +181,18 @@ class Optimistic:
         its heuristic and does not weigh the cost of the plan so far); a weighted A* then looks
         for a cheaper plan over the same values, within ``settings.improve`` expansions.
         """
+        before = self.budget.expanded
         found = self._valid_real_plan(None, math.inf)
+        first = self.budget.expanded - before
         s = self.settings
         weight = SEARCHES[s.search][1] if s.weight is None else s.weight
         if found is None or not s.improve or found.cost is None or weight <= IMPROVE_WEIGHT:
             return found
-        # counted expansions, not time: the same seed gives the same plan
+        # counted expansions, not time (the same seed gives the same plan), and at most a few
+        # times the first search's, so that a task the greedy search found easy stays cheap
+        cap = min(s.improve, max(IMPROVE_FLOOR, IMPROVE_FACTOR * first))
         better = self._valid_real_plan(self.settings.with_(search="eager", weight=IMPROVE_WEIGHT),
-                                       self.settings.improve, below=found.cost, again=True)
+                                       cap, below=found.cost, again=True)
         if better is not None:
             log.info("  a cheaper plan over the same values: cost %.4g instead of %.4g", better.cost, found.cost)
             self.counts["improved_plans"] += 1
@@ -199,10 +204,11 @@ class Optimistic:
         """A plan over real values whose lazily evaluated tests hold (see :meth:`real_plan`),
         costing less than ``below``, or None; ``again``: the first search is of the last real
         task as grounded (no test has been evaluated since)."""
-        while True:
-            outcome, _ = self.search(optimistic=False, settings=settings, max_expansions=max_expansions,
-                                     again=again)
+        left = max_expansions  # for every round together
+        while left > 0:
+            outcome, _ = self.search(optimistic=False, settings=settings, max_expansions=left, again=again)
             again = False
+            left -= outcome.expanded
             if outcome.status is not SearchStatus.SOLVED or not outcome.cost < below - 1e-9:
                 return None
             assert outcome.operators is not None
@@ -211,6 +217,7 @@ class Optimistic:
                     certificate = plan_certificate(outcome.operators, self.runtime, self.last_real)
                 return Solution(Status.SOLVED, plan_steps(outcome.operators, self.runtime), outcome.cost,
                                 self.stats(), certificate=certificate)
+        return None
 
     def fluent_context(self, sk: Skeleton, step: tuple[str, tuple[str, ...]]) -> tuple | None:
         """The facts over a fluent stream's ``:fluents`` predicates in the state where the plan
