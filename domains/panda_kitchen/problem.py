@@ -24,6 +24,9 @@ of them must wait on the counter first.
 beside another; it goes into the green region. With both boxes there, no side grasp of the
 bottle is clear of them; with the front box gone, four are (moving the other one opens none).
 
+``platform``: a tall box (18 cm) and a can go onto a 16 cm square region on top of a raised
+platform (12 cm high), a region on a fixed body rather than on the counter.
+
 Units are metres and radians. The robot stands at the origin on the counter
 top (z = 0); x points away from the robot.
 """
@@ -84,6 +87,12 @@ def layout(world: World, problem: str) -> tuple[dict, list[str], tuple, dict[str
                  "front": ((0.06, 0.16, 0.20), red, (0.43, 0.0)),
                  "side": ((0.16, 0.06, 0.20), red, (0.55, 0.12))}
         return items, ["table", "green"], ("On", "bottle", "green"), {"bottle": "side"}
+    if problem == "platform":  # a raised platform (12 cm) on the left holds the goal: a tall box and a can
+        world.add_box("platform", (0.20, 0.20, 0.12), Pose.of((0.45, 0.35, 0.06)), WALL, movable=False)
+        world.add_region("top", "platform", (0.37, 0.27), (0.53, 0.43), blue)
+        items = {"tall": ((0.05, 0.05, 0.18), red, (0.50, -0.10)),
+                 "can": (("cylinder", 0.03, 0.10), green, (0.40, -0.25))}
+        return items, ["table", "top"], ("and", ("On", "tall", "top"), ("On", "can", "top")), {}
     if problem == "swap":  # two boxes on two pads that hold one box each trade places
         world.add_region("pad_a", "counter", (0.40, -0.35), (0.50, -0.25), red)
         world.add_region("pad_b", "counter", (0.40, 0.25), (0.50, 0.35), green)
@@ -196,5 +205,6 @@ def build(problem: str) -> dict:
             "scene": lambda: describe_scene(world, robot), "world": world}
 
 
-problems = {name: (lambda name=name: build(name)) for name in ("kitchen", "sort", "mug", "rack", "swap", "boxed")}
+problems = {name: (lambda name=name: build(name))
+            for name in ("kitchen", "sort", "mug", "rack", "swap", "boxed", "platform")}
 default = "kitchen"  # each world is built only when its problem is chosen

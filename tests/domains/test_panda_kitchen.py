@@ -253,8 +253,8 @@ def _no_object_put_back(plan) -> bool:
 # (tamp/algorithms/binding.py, fresh_blame); boxed seed 17 did so with the side box until a
 # weighted A* looked for a cheaper plan over the real values found (Optimistic.real_plan)
 @pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2), ("boxed", 1),
-                                        ("boxed", 4), ("boxed", 17)])
-def test_rack_swap_and_boxed_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
+                                        ("boxed", 4), ("boxed", 17), ("platform", 1)])
+def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
     from tamp.streams.collision import MARGIN
     from tamp.streams.robot import datasheet_limits
     from tamp.streams.timing import timing_problems
@@ -281,6 +281,11 @@ def test_rack_swap_and_boxed_plans_replay_within_limits_clearance_and_timing(nam
     elif name == "boxed":  # the box in front of the bottle is moved before the bottle is picked
         picks = [st.args[0] for st in s.plan if st.action == "pick"]
         assert picks[-1] == "bottle" and "front" in picks[:-1] and places[-1][0] == "bottle"
+    elif name == "platform":  # each object goes straight up onto the platform's top region
+        last = {o: pose for o, pose in places}
+        assert sorted(last) == ["can", "tall"] and len(places) == 2
+        assert all(0.37 <= p.position[0] <= 0.53 and 0.27 <= p.position[1] <= 0.43 and p.position[2] > 0.12
+                   for p in last.values())
     else:  # one box waits on the counter while the other takes its pad: three places
         assert len(places) == 3 and places[0][0] == places[2][0] != places[1][0]
 
