@@ -44,11 +44,16 @@ def make_heuristic(name: str, task: GroundTask, cost_type: str = "normal",
     return factory(task)
 
 
+def search_weight(search: str, weight: float | None = None) -> float:
+    """The heuristic weight the named search runs with: ``weight``, or the search's default."""
+    return SEARCHES[search][1] if weight is None else weight
+
+
 def run_search(task: GroundTask, search: str = DEFAULT_SEARCH, heuristic: str = DEFAULT_HEURISTIC,
                weight: float | None = None, budget: Budget | None = None) -> SearchResult:
     """Search ``task`` with the named search and heuristic within ``budget``."""
-    kind, default_weight, _ = SEARCHES[search]
-    w = default_weight if weight is None else weight
+    kind = SEARCHES[search][0]
+    w = search_weight(search, weight)
     budget = budget or Budget()
     vectors = StateVectors(len(task.facts))
     succ = SuccessorGenerator(task, vectors)

@@ -80,7 +80,8 @@ def build_parser() -> argparse.ArgumentParser:
     solve.add_argument("--weight", type=positive_float, default=None, help="heuristic weight w (inf for greedy)")
     solve.add_argument("--improve", type=positive_float, default=Settings().improve,
                        help="TAMP: states a weighted A* (w=2) may expand for a cheaper plan over the real "
-                            "values once one is found (0: keep the first; default %(default)g)")
+                            "values once one is found, at most 20x the first search's (0: keep the first; "
+                            "default %(default)g)")
     solve.add_argument("--max-time", type=positive_float, default=math.inf, help="time budget in seconds")
     solve.add_argument("--max-expansions", type=positive_float, default=math.inf, help="expansion budget")
     solve.add_argument("--json", action="store_true", help="print exactly one JSON object on stdout")

@@ -30,8 +30,9 @@ from tamp.algorithms.polarity import predicate_polarity
 from tamp.algorithms.runtime import StreamRuntime, stream_errors
 from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, guarded
 from tamp.algorithms.skeletons import Skeleton, SkeletonQueue, skeleton_of
-from tamp.algorithms.task import TaskOutcome, build_problem, plan_certificate, plan_steps, relied_atoms, search_task
-from tamp.planners import SEARCHES, Budget, SearchStatus
+from tamp.algorithms.task import (TaskOutcome, build_problem, improvement, plan_certificate, plan_steps,
+                                  relied_atoms, search_task)
+from tamp.planners import Budget, SearchStatus
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX
 from tamp.pddl.stream_parser import StreamDecl
 from tamp.planners.task import Operator
@@ -58,8 +59,6 @@ FRUITLESS_LIMITS = 4
 ATTEMPTS_PER_ROUND = 1  # binding attempts each queued skeleton gets per optimistic search, at least
 WORK_PER_ATTEMPT = 1000  # ...plus one per this many units of search work (ground operators + expansions)
 MAX_ATTEMPTS_PER_ROUND = 16
-IMPROVE_WEIGHT = 2.0  # the weighted A* that looks for a cheaper plan over the real values found
-IMPROVE_FACTOR, IMPROVE_FLOOR = 20, 2000  # ...within max(FLOOR, FACTOR x the first search's expansions)
 
 
 class Optimistic:
@@ -183,16 +182,10 @@ class Optimistic:
         """
         before = self.budget.expanded
         found = self._valid_real_plan(None, math.inf)
-        first = self.budget.expanded - before
-        s = self.settings
-        weight = SEARCHES[s.search][1] if s.weight is None else s.weight
-        if found is None or not s.improve or found.cost is None or weight <= IMPROVE_WEIGHT:
+        search = improvement(self.settings, self.budget.expanded - before)
+        if found is None or found.cost is None or search is None:
             return found
-        # counted expansions, not time (the same seed gives the same plan), and at most a few
-        # times the first search's, so that a task the greedy search found easy stays cheap
-        cap = min(s.improve, max(IMPROVE_FLOOR, IMPROVE_FACTOR * first))
-        better = self._valid_real_plan(self.settings.with_(search="eager", weight=IMPROVE_WEIGHT),
-                                       cap, below=found.cost, again=True)
+        better = self._valid_real_plan(*search, below=found.cost, again=True)
         if better is not None:
             log.info("  a cheaper plan over the same values: cost %.4g instead of %.4g", better.cost, found.cost)
             self.counts["improved_plans"] += 1

@@ -14,8 +14,8 @@ from typing import Any
 
 from tamp.algorithms.runtime import Instance, StreamRuntime, decl_kind, stream_errors
 from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, guarded
-from tamp.algorithms.task import plan_certificate, build_problem, plan_steps, search_task
-from tamp.planners import SearchStatus
+from tamp.algorithms.task import build_problem, improvement, plan_certificate, plan_steps, search_task
+from tamp.planners import Budget, SearchStatus
 from tamp.errors import TampError
 from tamp.problem import TampProblem
 from tamp.progress import Progress
@@ -76,12 +76,14 @@ class Levels:
                                                 stream_timeout=settings.stream_timeout, isolation=settings.isolation)
         self.progress = Progress(settings.progress)
         self.search_calls = 0
+        self.improved = 0  # plans replaced by a cheaper one over the same values
 
     def budget_ok(self) -> bool:
         return self.budget.calls_left(self.runtime)
 
     def stats(self) -> dict[str, Any]:
-        return common_stats(self.settings, self.budget, self.runtime, self.search_calls)
+        return {**common_stats(self.settings, self.budget, self.runtime, self.search_calls),
+                "improved_plans": self.improved}
 
     def no_plan(self, status: Status, why: str) -> Solution:
         return Solution(status, None, None, self.stats(), why)
@@ -123,6 +125,19 @@ class Levels:
         log.info("iteration %d: %d facts, %d stream calls, search %.3fs: %s", self.budget.iterations,
                  len(runtime.facts), runtime.total_calls, outcome.time, outcome.status.value)
         if outcome.status is SearchStatus.SOLVED:
+            assert outcome.operators is not None and outcome.task is not None
+            search = improvement(self.settings, outcome.expanded)
+            if search is not None:  # every test is evaluated here: a cheaper plan is valid as found
+                settings, cap = search
+                budget = self.budget.search_budget()
+                better = search_task(problem_now, runtime, settings, Budget(
+                    max_time=budget.max_time, start=budget.start, max_expansions=min(cap, budget.max_expansions)),
+                    outcome.task)
+                self.budget.searched(better.expanded)
+                if better.status is SearchStatus.SOLVED and better.cost is not None and better.cost < outcome.cost - 1e-9:
+                    log.info("  a cheaper plan over the same values: cost %.4g instead of %.4g", better.cost, outcome.cost)
+                    self.improved += 1
+                    outcome = better
             assert outcome.operators is not None
             steps = plan_steps(outcome.operators, runtime)
             with runtime.timers.phase("validate"):

@@ -13,7 +13,7 @@ from tamp.pddl.formulas import (
 )
 from tamp.pddl.model import Problem
 from tamp.pddl.stream_parser import effect_predicates
-from tamp.planners import Budget, SearchStatus, run_search
+from tamp.planners import Budget, SearchStatus, run_search, search_weight
 from tamp.planners.task import GroundTask, Operator, replay_plan
 from tamp.settings import Settings
 from tamp.solution import PlanStep
@@ -127,6 +127,22 @@ def _search_ground(task: GroundTask, runtime: StreamRuntime, settings: Settings,
         ops = tuple(task.operators[i] for i in result.plan)
     return TaskOutcome(result.status, ops, result.cost, task, (), time.perf_counter() - start,
                        result.stats.expanded)
+
+
+IMPROVE_WEIGHT = 2.0  # the weighted A* that looks for a cheaper plan over the real values found
+IMPROVE_FACTOR, IMPROVE_FLOOR = 20, 2000  # ...within max(FLOOR, FACTOR x the first search's expansions)
+
+
+def improvement(settings: Settings, first_expanded: int) -> tuple[Settings, int] | None:
+    """The search that looks for a cheaper plan over the same real values once the solve's own
+    search found one (its settings and expansion cap), or None when there is none to make:
+    ``settings.improve`` is 0, or the solve's search already weighs costs (w <= 2). Counted
+    expansions, not time (the same seed gives the same plan), and at most a few times the first
+    search's, so that a task the greedy search found easy stays cheap."""
+    if not settings.improve or search_weight(settings.search, settings.weight) <= IMPROVE_WEIGHT:
+        return None
+    cap = min(settings.improve, max(IMPROVE_FLOOR, IMPROVE_FACTOR * first_expanded))
+    return settings.with_(search="eager", weight=IMPROVE_WEIGHT), int(cap)
 
 
 def plan_steps(ops: tuple[Operator, ...], runtime: StreamRuntime) -> tuple[PlanStep, ...]:

@@ -25,7 +25,7 @@ def detour() -> TampProblem:
     return TampProblem.from_python(DOMAIN, "(define (stream detour))", [("Start",)], ("Done",), {})
 
 
-@pytest.mark.parametrize("algorithm", ["adaptive", "focused"])
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
 def test_the_cheaper_plan_over_the_same_values_replaces_the_greedy_one(algorithm) -> None:
     first = solve(detour(), algorithm=algorithm, improve=0)
     assert [s.action for s in first.plan] == ["shortcut"] and first.cost == 10

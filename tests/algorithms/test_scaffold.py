@@ -30,9 +30,12 @@ def test_max_expansions_zero_stops_a_tamp_solve(algorithm: str) -> None:
 
 @pytest.mark.parametrize("algorithm", ["adaptive", "incremental"])
 def test_expansions_are_summed_over_every_search(algorithm: str) -> None:
-    full = solve(load(BLOCKS2D, name="blocked", seed=1), algorithm=algorithm, seed=1)
+    # improve=0: the cheaper-plan search after the first plan is optional work, which a cut
+    # budget simply skips (the first plan is then returned); without it every expansion counted
+    # here was needed to find a plan
+    full = solve(load(BLOCKS2D, name="blocked", seed=1), algorithm=algorithm, seed=1, improve=0)
     assert full.solved and full.stats["expanded"] > 2
-    cut = solve(load(BLOCKS2D, name="blocked", seed=1), algorithm=algorithm, seed=1,
+    cut = solve(load(BLOCKS2D, name="blocked", seed=1), algorithm=algorithm, seed=1, improve=0,
                 max_expansions=full.stats["expanded"] // 2)
     assert cut.status is Status.TIMEOUT and "expansions" in cut.message
     assert cut.stats["expanded"] <= full.stats["expanded"] // 2 + 1
