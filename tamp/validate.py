@@ -299,3 +299,15 @@ def states_along(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Seq
         state = frozenset((state - dels) | adds)
         states.append(state)
     return states, step_costs
+
+
+def first_revisit(states: Sequence[frozenset[GroundAtom]]) -> tuple[int, int] | None:
+    """The first ``(i, j)``, ``i < j - 1``, such that the state after ``j`` steps holds every fact
+    of the state after ``i`` steps (``states`` as :func:`states_along` gives them), or None: the
+    steps between only gave facts back, a detour (a box set down and picked up again, say, only
+    to enable a second move in a row). A plan with none is loop-free."""
+    for j in range(2, len(states)):
+        for i in range(j - 1):
+            if states[i] <= states[j]:
+                return i, j
+    return None

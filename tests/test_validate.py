@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from tamp.planning import load_pddl
-from tamp.validate import states_along, validate_plan
+from tamp.validate import first_revisit, states_along, validate_plan
 
 DOMAIN = """(define (domain doors) (:requirements :adl :derived-predicates :action-costs)
   (:types room key)
@@ -55,3 +55,17 @@ def test_states_along_applies_effects_and_costs() -> None:
     assert ("at", "r2") in states[1] and ("at", "r1") not in states[1]
     assert ("locked", "r2", "r3") in states[1] and ("locked", "r2", "r3") not in states[2]
     assert costs == [2.0, 1.0]
+
+
+def test_a_plan_that_comes_back_to_a_state_has_a_revisit() -> None:
+    d, p = load_pddl(DOMAIN, PROBLEM.replace("(door r1 r2)", "(door r1 r2) (door r2 r1)").replace(
+        "(= (len r1 r2) 2)", "(= (len r1 r2) 2) (= (len r2 r1) 2)"))
+    there_and_back = [("go", ("r1", "r2")), ("go", ("r2", "r1")), ("go", ("r1", "r2"))]
+    states, _ = states_along(d, p, there_and_back)
+    assert first_revisit(states) == (0, 2)  # back in r1 after two steps
+    # unlocking on the way changed something: at r2 again, but with the door open, no revisit
+    states, _ = states_along(d, p, [("go", ("r1", "r2")), ("unlock", ("k", "r2", "r3")), ("go", ("r2", "r3"))])
+    assert first_revisit(states) is None
+    states, _ = states_along(d, p, [("go", ("r1", "r2")), ("unlock", ("k", "r2", "r3")), ("go", ("r2", "r1")),
+                                    ("go", ("r1", "r2"))])
+    assert first_revisit(states) == (2, 4)  # at r2 with the door open after the unlock, and two steps later

@@ -4,7 +4,11 @@
 ; the approach (the vertical lift to and from the grasp). Collisions with
 ; objects that can move are facts of tests, used under `not`. A place never puts an object
 ; back where its pick took it from: that pair would undo itself, and it would only serve to
-; re-arm CanMove for a second move in a row.
+; re-arm CanMove for a second move in a row. A move costs the joint-space length of its path
+; (radians); a pick or a place costs 2: its approach down and back up (about 0.7 rad and 0.7 s,
+; timed) and the hand closing or opening, against about 0.43 s per radian of a move. At 1, a plan
+; that set a box down and picked it up again, to join two short holding motions instead of one
+; long one, came out cheaper (boxed mirrored, seed 17: 19 steps at 36.3 against 16 at 37.4).
 (define (domain panda_kitchen)
   (:requirements :strips :typing :equality :negative-preconditions :derived-predicates
                  :existential-preconditions :conditional-effects :action-costs)
@@ -50,11 +54,11 @@
     :parameters (?o - item ?p ?g ?q ?t)
     :precondition (and (Kin ?o ?p ?g ?q ?t) (AtPose ?o ?p) (HandEmpty) (AtConf ?q) (not (UnsafeTraj ?t)))
     :effect (and (AtGrasp ?o ?g) (CanMove) (PickedFrom ?o ?p) (not (AtPose ?o ?p)) (not (HandEmpty))
-                 (increase (total-cost) 1)))
+                 (increase (total-cost) 2)))
   (:action place
     :parameters (?o - item ?p ?g ?q ?t)
     :precondition (and (Kin ?o ?p ?g ?q ?t) (AtGrasp ?o ?g) (AtConf ?q) (not (PickedFrom ?o ?p))
                        (not (UnsafePose ?o ?p)) (not (UnsafeTraj ?t)))
     :effect (and (AtPose ?o ?p) (HandEmpty) (CanMove) (not (AtGrasp ?o ?g))
                  (forall (?p2) (when (Pose ?o ?p2) (not (PickedFrom ?o ?p2))))
-                 (increase (total-cost) 1))))
+                 (increase (total-cost) 2))))

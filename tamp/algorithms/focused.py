@@ -40,7 +40,7 @@ from tamp.problem import TampProblem
 from tamp.progress import Progress
 from tamp.settings import Settings
 from tamp.solution import PlanStep, Solution
-from tamp.validate import states_along, validate_plan
+from tamp.validate import first_revisit, states_along, validate_plan
 from tamp.status import Status
 
 log = logging.getLogger("tamp.focused")
@@ -59,6 +59,7 @@ FRUITLESS_LIMITS = 4
 ATTEMPTS_PER_ROUND = 1  # binding attempts each queued skeleton gets per optimistic search, at least
 WORK_PER_ATTEMPT = 1000  # ...plus one per this many units of search work (ground operators + expansions)
 MAX_ATTEMPTS_PER_ROUND = 16
+LOOP_ATTEMPTS = 8  # bindings of the cheaper plan looked for when a plan found has a loop
 
 
 class Optimistic:
@@ -88,7 +89,7 @@ class Optimistic:
         self.eager_kinds = negative
 
         self.counts = {"optimistic_searches": 0, "real_searches": 0, "skeletons": 0, "bindings": 0,
-                       "incremental_levels": 0, "improved_plans": 0}
+                       "incremental_levels": 0, "improved_plans": 0, "loops_refined": 0}
         self.fruitless = 0
         self.last_optimistic: TaskOutcome | None = None
         self.last_problem: Any = None
@@ -130,7 +131,8 @@ class Optimistic:
 
     # -- searches -----------------------------------------------------------
     def search(self, optimistic: bool, settings: Settings | None = None,
-               max_expansions: float = math.inf, again: bool = False) -> tuple[TaskOutcome, Any]:
+               max_expansions: float = math.inf, again: bool = False,
+               shallow: bool = False) -> tuple[TaskOutcome, Any]:
         """Ground and search the optimistic task (real facts plus the closure at the current
         limit) or the real one; returns the outcome and the closure (None for a real search).
         ``settings`` and ``max_expansions`` override the solve's search and its expansions left;
@@ -142,7 +144,7 @@ class Optimistic:
         timers = self.runtime.timers
         if optimistic:
             with timers.phase("closure"):
-                closure = optimistic_closure(self.runtime, self.stand_ins, self.limit, self.polarity)
+                closure = optimistic_closure(self.runtime, self.stand_ins, self.limit, self.polarity, shallow)
             with timers.phase("ground"):
                 problem = build_problem(self.runtime, frozenset(closure.facts), closure.values, self.stand_ins.origin)
             self.counts["optimistic_searches"] += 1
@@ -170,18 +172,27 @@ class Optimistic:
         if not evaluate_single_calls(self.runtime, self.budget_ok, self.eager):
             raise OutOfBudget()
 
-    def real_plan(self) -> Solution | None:
+    def real_plan(self, sk: Skeleton | None = None) -> Solution | None:
         """A plan over real values only, or None.
 
         Tests used only negated are evaluated lazily: the plan found is checked for the ones it
         relies on; if one of them comes back false (a collision, say), search again knowing it.
         Each round evaluates at least one new test, so this ends; the plan returned relies on
         no unevaluated test. The first search is the solve's own (greedy by default: it follows
-        its heuristic and does not weigh the cost of the plan so far); a weighted A* then looks
-        for a cheaper plan over the same values, within ``settings.improve`` expansions.
+        its heuristic and does not weigh the cost of the plan so far). The plan of the skeleton
+        ``sk`` just bound, if valid over its values, competes with it: the greedy search over
+        every value found so far may take a detour that the skeleton does not (on a mirrored
+        boxed layout, it set a box down at its start and picked it up again, 19 steps against
+        the skeleton's 16). A weighted A* then looks for a cheaper plan than the better of the
+        two over the same values, within ``settings.improve`` expansions.
         """
+        bound = self.bound_plan(sk) if sk is not None else None  # first: it may evaluate tests
         before = self.budget.expanded
         found = self._valid_real_plan(None, math.inf)
+        if bound is not None and (found is None or found.cost is None
+                                  or (bound.cost is not None and bound.cost < found.cost - 1e-9)):
+            log.info("  the bound skeleton's plan is cheaper than the search's: cost %.4g", bound.cost)
+            found = replace(bound, stats=self.stats())
         search = improvement(self.settings, self.budget.expanded - before)
         if found is None or found.cost is None or search is None:
             return found
@@ -191,6 +202,59 @@ class Optimistic:
             self.counts["improved_plans"] += 1
             return replace(better, stats=self.stats())
         return found
+
+    def without_loop(self, found: Solution, binder: Binder) -> Solution:
+        """``found``, or a cheaper plan with no loop if ``found`` comes back to a state it was in
+        (:func:`tamp.validate.first_revisit`).
+
+        The greedy optimistic search commits to its first choices; when one turns out wrong it
+        undoes it and plans on, and the plan bound from it repeats the detour: on
+        panda_kitchen's platform, seed 0, the tall box went up onto the platform, where the can
+        had to go, came back to its start, and went up again (15 steps). A weighted A* over
+        the optimistic task (capped as for real plans: :func:`improvement`) looks for a plan
+        cheaper than ``found``; its stream plan gets up to :data:`LOOP_ATTEMPTS` bindings, and a
+        plan over those values replaces ``found`` only if it is cheaper and has no loop. The
+        search runs only for a plan with a loop: a cheaper optimistic plan is most often just a
+        more optimistic one (its stand-ins cost 0), and binding those on blocks2d cost calls and
+        made worse plans. Counted, not timed: the same seed gives the same plan."""
+        search = improvement(self.settings, self.last_optimistic.expanded if self.last_optimistic else 0)
+        if search is None or found.cost is None or not self.has_loop(found):
+            return found
+        limit, self.limit = self.limit, math.inf  # every sampler on real inputs, however often it failed
+        try:
+            outcome, closure = self.search(optimistic=True, settings=search[0], max_expansions=search[1], shallow=True)
+        finally:
+            self.limit = limit
+        if outcome.status is not SearchStatus.SOLVED or outcome.cost is None or not outcome.cost < found.cost - 1e-9:
+            return found
+        assert outcome.operators is not None
+        log.info("  the plan comes back to a state it was in: binding a cheaper optimistic plan (%.4g against %.4g): %s",
+                 outcome.cost, found.cost, self.describe_plan(outcome.operators))
+        sk = skeleton_of(self, outcome.operators, closure, self.last_problem)
+        for _ in range(LOOP_ATTEMPTS if sk is not None else 0):
+            if self.out_of_budget():
+                break
+            result = binder.bind(sk)
+            if result.status is BindStatus.DEAD:
+                break
+            if result.status is not BindStatus.BOUND:
+                continue
+            other = (self.bound_plan(sk) if sk.fluent_steps else None) or self.real_plan(sk)
+            if other is not None and other.cost is not None and other.cost < found.cost - 1e-9 \
+                    and not self.has_loop(other):
+                log.info("  a plan with no loop: cost %.4g instead of %.4g", other.cost, found.cost)
+                self.counts["loops_refined"] += 1
+                return replace(other, stats=self.stats())
+            sk.reset()
+        return replace(found, stats=self.stats())
+
+    def has_loop(self, found: Solution) -> bool:
+        """Whether the plan of ``found`` comes back to a state it was in."""
+        assert found.plan is not None
+        steps = [(s.action, tuple(self.runtime.name_of(a, "plan") for a in s.args)) for s in found.plan]
+        with self.runtime.timers.phase("validate"):
+            states, _ = states_along(self.problem.domain, build_problem(self.runtime), steps)
+        return first_revisit(states) is not None
 
     def _valid_real_plan(self, settings: Settings | None, max_expansions: float,
                          below: float = math.inf, again: bool = False) -> Solution | None:
@@ -367,9 +431,9 @@ def _focused(state: Optimistic) -> Solution:
             bound = result.status is BindStatus.BOUND
         if bound:
             found = state.bound_plan(sk) if sk is not None and sk.fluent_steps else None
-            found = found or state.real_plan()
+            found = found or state.real_plan(sk)
             if found is not None:
-                return found
+                return state.without_loop(found, binder)
             log.info("  no real plan over the bound values yet")
 
 
@@ -416,7 +480,7 @@ def _adaptive(state: Optimistic) -> Solution:
             if new is None:
                 found = state.real_plan()
                 if found is not None:
-                    return found
+                    return state.without_loop(found, binder)
                 continue
             if queue.add(new, grant):
                 log.info("  queued stream plan %d: %s", new.created, new.describe())
@@ -425,9 +489,9 @@ def _adaptive(state: Optimistic) -> Solution:
         log.info("iteration %d: bind stream plan %d (attempt %d): %s%s", state.iterations, sk.created,
                  sk.attempts + 1, result.status.value, f" ({result.reason})" if result.reason else "")
         if result.status is BindStatus.BOUND:
-            found = (state.bound_plan(sk) if sk.fluent_steps else None) or state.real_plan()
+            found = (state.bound_plan(sk) if sk.fluent_steps else None) or state.real_plan(sk)
             if found is not None:
-                return found
+                return state.without_loop(found, binder)
             log.info("  no real plan over the bound values: sampling afresh")
             sk.reset()  # the values did not work together: sample afresh next time
             sk.attempts += 1

@@ -52,8 +52,9 @@ class Closure:
 
 
 def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
-                       polarity: dict[str, set[bool]]) -> Closure:
-    """All optimistic facts reachable within complexity ``limit``."""
+                       polarity: dict[str, set[bool]], shallow: bool = False) -> Closure:
+    """All optimistic facts reachable within complexity ``limit``; ``shallow``: only of samplers
+    whose inputs are all real (one call away from the values known), tests on any."""
     index = FactIndex()
     for f in runtime.facts:
         index.add(f)
@@ -96,8 +97,8 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                         backoff += runtime.blame.backoff(decl.name, inputs)
                     c = max((level(n) for n in inputs), default=0) + 1 + backoff
                     creates_objects = isinstance(decl, StreamDecl) and bool(decl.outputs)
-                    if c > limit and creates_objects:  # only new objects are limited; tests and costs follow them
-                        pruned = True
+                    if creates_objects and (c > limit or shallow and any(map(stand_ins.is_stand_in, inputs))):
+                        pruned = True  # only new objects are limited; tests and costs follow them
                         continue
                     if isinstance(decl, StreamDecl) and decl.is_test and runtime.negated and all(
                             a.predicate in runtime.negated for a in decl.certified):

@@ -43,3 +43,4 @@ def test_a_search_that_weighs_costs_is_not_searched_again() -> None:
 def test_improve_must_be_a_count() -> None:
     with pytest.raises(TampError, match="improve must be a number >= 0"):
         Settings(improve=-1)
+

@@ -251,9 +251,11 @@ def _no_object_put_back(plan) -> bool:
 # and timed out at 60 s. boxed seed 4 moved the front box back to its start and out again (19
 # steps), until the binder kept the box's new pose when a motion made after it hit it
 # (tamp/algorithms/binding.py, fresh_blame); boxed seed 17 did so with the side box until a
-# weighted A* looked for a cheaper plan over the real values found (Optimistic.real_plan)
+# weighted A* looked for a cheaper plan over the real values found (Optimistic.real_plan); platform
+# seed 0 put the tall box on the platform, took it back to its start and went on (15 steps), until
+# a plan that comes back to a state it was in is refined (Optimistic.without_loop)
 @pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2), ("boxed", 1),
-                                        ("boxed", 4), ("boxed", 17), ("platform", 1)])
+                                        ("boxed", 4), ("boxed", 17), ("platform", 0), ("platform", 1)])
 def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
     from tamp.streams.collision import MARGIN
     from tamp.streams.robot import datasheet_limits
@@ -270,6 +272,8 @@ def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_t
         assert timing_problems(timed, limits) == []
         assert all(limits.violations(q.values) == [] for q in timed.waypoints)
     assert _no_object_put_back(s.plan)
+    if (name, seed) == ("platform", 0):
+        assert s.stats["loops_refined"] == 1
     places = [(st.args[0], st.args[1]) for st in s.plan if st.action == "place"]
     if name == "rack":
         # each object ends behind the rack, on the far pad; one may be set down on the counter first
