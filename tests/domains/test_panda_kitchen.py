@@ -49,9 +49,9 @@ def test_kitchen_moves_the_cracker_box_first_and_replays_clean(kitchen) -> None:
     plan = s.stats["plan"]
     assert plan["motions"] == len(s.plan) and plan["duration_s"] > sum(t.timed().duration for t in trajectories) - 1e-6
     assert plan["path_length_rad"] >= sum(t.length() for t in trajectories) - 1e-6
-    # the cost reflects the motion: each move costs its path's joint-space length, a pick or place 1
+    # the cost reflects the motion: each move costs its path's joint-space length, a pick or place 2
     moves = [st.args[1] for st in s.plan if st.action.startswith("move")]
-    assert s.cost == pytest.approx(sum(t.length() for t in moves) + len(s.plan) - len(moves))
+    assert s.cost == pytest.approx(sum(t.length() for t in moves) + 2 * (len(s.plan) - len(moves)))
     from tamp.streams.collision import MARGIN
 
     assert MARGIN <= plan["clearance_m"] <= 0.05  # the replay measured the default 3 mm margin kept
