@@ -16,6 +16,8 @@ from tamp.streams.geometry import Pose, matrix_quat
 from tamp.streams.robot import MAX_OPENING
 
 CLEARANCE = 0.008  # the fingers' margin on the box's width
+FINGERTIP_REACH = 0.013  # how far the fingertips reach past the grasp target (measured: 12.6 mm)
+SURFACE_GAP = 0.005  # ...and how far above what the object stands on they stay, in a top grasp
 
 
 @dataclass(frozen=True)
@@ -51,10 +53,13 @@ def _grasp(body: str, kind: str, x_axis, y_axis, z_axis, origin, lift: float) ->
 
 
 def top_grasps(body: str, size: tuple[float, float, float], depth: float = 0.03, lift: float = 0.1) -> list[Grasp]:
-    """Grasps from above, fingers across the box's x or y side (four yaws)."""
+    """Grasps from above, fingers across the box's x or y side (four yaws), ``depth`` below the top
+    (at most halfway down), and high enough that the fingertips stay clear of what the box stands
+    on: a Lego brick 25 mm tall is held 5.5 mm above its centre, not at it."""
     sx, sy, sz = size
     z_axis = np.array([0.0, 0.0, -1.0])
-    origin = np.array([0.0, 0.0, sz / 2 - min(depth, sz / 2)])
+    height = max(sz / 2 - min(depth, sz / 2), -sz / 2 + FINGERTIP_REACH + SURFACE_GAP)
+    origin = np.array([0.0, 0.0, min(height, sz / 2)])
     grasps = []
     for k in range(4):
         angle = k * math.pi / 2

@@ -18,6 +18,7 @@ from tamp.streams.geometry import Pose
 from tamp.streams.robot import FINGER_JOINTS, FINGER_OPEN, HAND_LINKS, Panda
 
 PARKED = (0.0, 0.0, -100.0)  # metres: where the probe waits, far from any scene
+SLAB = (100.0, 0.0, 0.0)  # metres: the top centre of the support slab, far from the scene and the probe
 SWEEP_STEP = 0.01  # metres between the hand poses checked along an approach
 
 
@@ -47,6 +48,25 @@ class HandProbe:
                                             collisionFrameOrientations=orientations, physicsClientId=client)
         self.uid = p.createMultiBody(baseMass=0.0, baseCollisionShapeIndex=shape, basePosition=PARKED,
                                      physicsClientId=client)
+        self._slab: int | None = None
+
+    def touches_support(self, tool_from_object: Pose, height: float) -> bool:
+        """True when the hand, holding an upright object of ``height`` (metres) with
+        ``tool_from_object``, touches the surface the object stands on: then the grasp fails
+        wherever the object rests (a side grasp of a 25 mm brick). Checked against a slab far
+        from the scene, built on the first call."""
+        client = self.world.client
+        if self._slab is None:
+            half = (1.0, 1.0, 0.01)
+            shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=client)
+            self._slab = p.createMultiBody(baseMass=0.0, baseCollisionShapeIndex=shape,
+                                           basePosition=(SLAB[0], SLAB[1], SLAB[2] - half[2]), physicsClientId=client)
+        standing = Pose.of((SLAB[0], SLAB[1], SLAB[2] + height / 2))  # the object's centre, its base on the slab
+        try:
+            self.place(standing * tool_from_object.inverse())
+            return bool(p.getClosestPoints(self.uid, self._slab, 0.0, physicsClientId=client))
+        finally:
+            self.park()
 
     def place(self, tool: Pose) -> None:
         """Put the probe's tool frame at ``tool``."""

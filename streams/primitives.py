@@ -77,7 +77,8 @@ class PickPlaceStreams:
         return sample_placements(self.world, body, region, self.rng, avoid=self.keep_out.get(body, ()))
 
     def sample_grasp(self, body: str) -> Iterator[tuple[Grasp]]:
-        """The body's grasps (finite), in a seeded random order."""
+        """The body's grasps (finite), in a seeded random order, less those whose hand would touch
+        the surface the body stands on (a side grasp of a low box): no pose of it helps them."""
         size = self.world.size(body)
         kind = self.grasp_kinds.get(body, "both")
         sides = cylinder_side_grasps(body, size[0]) if self.world.bodies[body].shape == "cylinder" else \
@@ -85,7 +86,10 @@ class PickPlaceStreams:
         grasps = (top_grasps(body, size) if kind in ("top", "both") else []) + \
                  (sides if kind in ("side", "both") else [])
         for i in self.rng.permutation(len(grasps)):
-            yield (grasps[i],)
+            if self._hand is None:
+                self._hand = HandProbe(self.robot)
+            if not self._hand.touches_support(grasps[i].tool_from_object, size[2]):
+                yield (grasps[i],)
 
     def inverse_kinematics(self, body: str, pose: Pose, grasp: Grasp) -> Iterator[tuple[Conf, Trajectory] | None]:
         """(approach conf, approach trajectory) for holding ``body`` at ``pose`` with ``grasp``.

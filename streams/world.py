@@ -20,6 +20,8 @@ import pybullet_data
 from tamp.errors import TampError
 from tamp.streams.geometry import Pose
 
+IDENTITY = Pose()
+
 
 @dataclass(frozen=True)
 class Region:
@@ -53,6 +55,10 @@ class BodyInfo:
     size: tuple[float, float, float] | None = None
     color: tuple[float, float, float, float] = (0.6, 0.6, 0.6, 1.0)
     shape: str = "urdf"  # "box", "cylinder", "mesh" or "urdf": how it was added
+    centre: Pose = IDENTITY
+    """Where the body's pose frame sits in its base link frame: the identity, except for a movable
+    URDF, whose pose is that of its bounding box's centre (so it is placed and grasped like a box
+    of its size, as a mesh is)."""
 
 
 @dataclass(frozen=True)
@@ -94,10 +100,10 @@ class World:
         self._recipe.append((method, args, kwargs))
 
     def _register(self, name: str, uid: int, movable: bool, size=None, color=(0.6, 0.6, 0.6, 1.0),
-                  shape: str = "urdf") -> int:
+                  shape: str = "urdf", centre: Pose = IDENTITY) -> int:
         if name in self.bodies:
             raise TampError(f"the world already has a body named '{name}'")
-        self.bodies[name] = BodyInfo(name, uid, movable, size, tuple(color), shape)
+        self.bodies[name] = BodyInfo(name, uid, movable, size, tuple(color), shape, centre)
         self._names[uid] = name
         return uid
 
@@ -151,7 +157,10 @@ class World:
 
     def load_urdf(self, name: str, path: str, pose: Pose = Pose(), fixed: bool = True,
                   self_collision: bool = False) -> int:
-        """Load a URDF (a path, or a file relative to ``pybullet_data``)."""
+        """Load a URDF (a path, or a file relative to ``pybullet_data``) with its base link frame at
+        ``pose``. A movable one (``fixed=False``: an object to pick, such as ``cube_small.urdf`` or
+        ``duck_vhacd.urdf``) is sized by its bounding box in that frame, and from then on its pose
+        (:meth:`pose`, :meth:`set_pose`) is that of the box's centre, as for a mesh."""
         self._record("load_urdf", (name, path, pose), {"fixed": fixed, "self_collision": self_collision})
         full = path if os.path.isabs(path) else data_path(path)
         if not os.path.exists(full):
@@ -159,7 +168,19 @@ class World:
         flags = p.URDF_USE_SELF_COLLISION if self_collision else 0
         uid = p.loadURDF(full, basePosition=pose.position, baseOrientation=pose.quaternion,
                          useFixedBase=fixed, flags=flags, physicsClientId=self.client)
-        return self._register(name, uid, not fixed)
+        if fixed:
+            return self._register(name, uid, False)
+        inertial = self._inertial(uid)
+        base = Pose() * inertial  # the base link frame at the origin: the bounding box in that frame
+        p.resetBasePositionAndOrientation(uid, base.position, base.quaternion, physicsClientId=self.client)
+        boxes = [p.getAABB(uid, link, physicsClientId=self.client)
+                 for link in range(-1, p.getNumJoints(uid, physicsClientId=self.client))]
+        lo = np.min([b[0] for b in boxes], axis=0)
+        hi = np.max([b[1] for b in boxes], axis=0)
+        at = pose * inertial
+        p.resetBasePositionAndOrientation(uid, at.position, at.quaternion, physicsClientId=self.client)
+        return self._register(name, uid, True, tuple(float(v) for v in hi - lo), shape="urdf",
+                              centre=Pose.of(((lo + hi) / 2).tolist()))
 
     def add_region(self, name: str, surface: str, lower: tuple[float, float], upper: tuple[float, float],
                    color: tuple[float, float, float, float] | None = None) -> Region:
@@ -212,20 +233,30 @@ class World:
         return [n for n, b in self.bodies.items() if not b.movable]
 
     def pose(self, name: str) -> Pose:
-        """The pose of a named body's base link frame (for a URDF, the frame it was loaded at; PyBullet
-        itself reports the base's centre of mass, which for the Panda sits 5 cm above its base)."""
+        """The pose of a named body: its base link frame (for a URDF, the frame it was loaded at;
+        PyBullet itself reports the base's centre of mass, which for the Panda sits 5 cm above its
+        base), or for a movable URDF its bounding box's centre (see :meth:`load_urdf`)."""
         uid = self.uid(name)
         pos, quat = p.getBasePositionAndOrientation(uid, physicsClientId=self.client)
         return Pose.of(pos, quat) * self.inertial(uid).inverse()
 
     def set_pose(self, name: str, pose: Pose) -> None:
-        """Teleport a named body's base link frame to ``pose`` (no physics)."""
+        """Teleport a named body to ``pose`` (in the frame :meth:`pose` reports; no physics)."""
         uid = self.uid(name)
         inertial = pose * self.inertial(uid)
         p.resetBasePositionAndOrientation(uid, inertial.position, inertial.quaternion, physicsClientId=self.client)
 
     def inertial(self, uid: int) -> Pose:
-        """The base's centre-of-mass frame in its link frame (identity for boxes and cylinders)."""
+        """PyBullet's base frame (the base's centre of mass) in the body's pose frame: in its base
+        link frame (the identity for boxes and cylinders), or for a movable URDF, from its
+        bounding box's centre."""
+        info = self.bodies.get(self._names.get(uid, ""))
+        if info is None or info.centre is IDENTITY:
+            return self._inertial(uid)
+        return info.centre.inverse() * self._inertial(uid)
+
+    def _inertial(self, uid: int) -> Pose:
+        """The base's centre-of-mass frame in its link frame."""
         info = p.getDynamicsInfo(uid, -1, physicsClientId=self.client)
         return Pose.of(info[3], info[4])
 
@@ -249,7 +280,12 @@ class World:
                              pybullet_data=not os.path.isabs(args[1]))
             else:
                 path = args[1]  # as given: absolute, or relative to pybullet_data
-                entry.update(kind="urdf", path=path, pybullet_data=not os.path.isabs(path))
+                info = self.bodies[name]
+                # the base link frame, where a URDF loader puts it (a movable one's pose is its centre)
+                entry.update(kind="urdf", path=path, pybullet_data=not os.path.isabs(path),
+                             pose=(self.pose(name) * info.centre.inverse()).to_json())
+                if info.size is not None:
+                    entry["size"] = list(info.size)
                 count = p.getNumJoints(self.uid(name), physicsClientId=self.client)
                 if count:
                     entry["joints"] = [s[0] for s in p.getJointStates(self.uid(name), range(count),

@@ -27,6 +27,10 @@ bottle is clear of them; with the front box gone, four are (moving the other one
 ``platform``: a tall box (18 cm) and a can go onto a 16 cm square region on top of a raised
 platform (12 cm high), a region on a fixed body rather than on the counter.
 
+``toys``: three objects loaded from pybullet_data's URDF files, a Jenga block, a Lego brick
+(25 mm tall) and a 5 cm cube, go into a tray region; each is placed and grasped by its
+bounding box, and only from above (the hand would touch the counter in any side grasp).
+
 Units are metres and radians. The robot stands at the origin on the counter
 top (z = 0); x points away from the robot.
 """
@@ -93,6 +97,13 @@ def layout(world: World, problem: str) -> tuple[dict, list[str], tuple, dict[str
         items = {"tall": ((0.05, 0.05, 0.18), red, (0.50, -0.10)),
                  "can": (("cylinder", 0.03, 0.10), green, (0.40, -0.25))}
         return items, ["table", "top"], ("and", ("On", "tall", "top"), ("On", "can", "top")), {}
+    if problem == "toys":  # objects from pybullet_data's URDF files
+        world.add_region("tray", "counter", (0.30, 0.25), (0.50, 0.45), blue)
+        items = {"jenga": (("urdf", "jenga/jenga.urdf"), red, (0.50, -0.15)),
+                 "lego": (("urdf", "lego/lego.urdf"), green, (0.40, 0.0)),
+                 "cube": (("urdf", "cube_small.urdf"), green, (0.55, 0.10))}
+        goal = ("and", ("On", "jenga", "tray"), ("On", "lego", "tray"), ("On", "cube", "tray"))
+        return items, ["table", "tray"], goal, {}
     if problem == "swap":  # two boxes on two pads that hold one box each trade places
         world.add_region("pad_a", "counter", (0.40, -0.35), (0.50, -0.25), red)
         world.add_region("pad_b", "counter", (0.40, 0.25), (0.50, 0.35), green)
@@ -123,7 +134,9 @@ def build(problem: str) -> dict:
     on_goals = [goal] if goal[0] == "On" else list(goal[1:])
     keep_out: dict[str, list[str]] = {}
     for name, (shape, color, (x, y)) in items.items():
-        if shape[0] == "mesh":  # a mesh from pybullet_data, scaled
+        if shape[0] == "urdf":  # a URDF from pybullet_data, placed and grasped by its bounding box
+            world.load_urdf(name, shape[1], Pose.of((x, y, 0.0)), fixed=False)
+        elif shape[0] == "mesh":  # a mesh from pybullet_data, scaled
             world.add_mesh(name, shape[1], Pose.of((x, y, 0.0)), collision=shape[2], scale=shape[3], color=color)
         elif shape[0] == "cylinder":
             world.add_cylinder(name, shape[1], shape[2], Pose.of((x, y, 0.0)), color)
@@ -206,5 +219,5 @@ def build(problem: str) -> dict:
 
 
 problems = {name: (lambda name=name: build(name))
-            for name in ("kitchen", "sort", "mug", "rack", "swap", "boxed", "platform")}
+            for name in ("kitchen", "sort", "mug", "rack", "swap", "boxed", "platform", "toys")}
 default = "kitchen"  # each world is built only when its problem is chosen

@@ -255,7 +255,8 @@ def _no_object_put_back(plan) -> bool:
 # seed 0 put the tall box on the platform, took it back to its start and went on (15 steps), until
 # a plan that comes back to a state it was in is refined (Optimistic.without_loop)
 @pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2), ("boxed", 1),
-                                        ("boxed", 4), ("boxed", 17), ("platform", 0), ("platform", 1)])
+                                        ("boxed", 4), ("boxed", 17), ("platform", 0), ("platform", 1),
+                                        ("toys", 0)])
 def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
     from tamp.streams.collision import MARGIN
     from tamp.streams.robot import datasheet_limits
@@ -290,6 +291,11 @@ def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_t
         assert sorted(last) == ["can", "tall"] and len(places) == 2
         assert all(0.37 <= p.position[0] <= 0.53 and 0.27 <= p.position[1] <= 0.43 and p.position[2] > 0.12
                    for p in last.values())
+    elif name == "toys":  # three URDF objects, each straight into the tray, held from above
+        last = {o: pose for o, pose in places}
+        assert sorted(last) == ["cube", "jenga", "lego"] and len(places) == 3
+        assert all(0.30 <= p.position[0] <= 0.50 and 0.25 <= p.position[1] <= 0.45 for p in last.values())
+        assert {st.args[2].kind for st in s.plan if st.action == "pick"} == {"top"}
     else:  # one box waits on the counter while the other takes its pad: three places
         assert len(places) == 3 and places[0][0] == places[2][0] != places[1][0]
 

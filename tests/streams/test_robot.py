@@ -401,3 +401,45 @@ def test_a_mesh_body_is_centred_on_its_bounding_box_and_clones() -> None:
     assert entry["kind"] == "mesh" and entry["pybullet_data"] and entry["collision"] == "objects/mug_col.obj"
     other.close()
     world.close()
+
+
+def test_a_movable_urdf_is_sized_and_posed_by_its_bounding_box() -> None:
+    import pybullet as p
+
+    world = World()
+    # the duck's mesh is off its link frame: its bounding box's centre is not the frame it loads at
+    world.load_urdf("duck", "duck_vhacd.urdf", Pose.of((0.5, 0.0, 0.2)), fixed=False)
+    box = [np.asarray(v) for v in p.getAABB(world.uid("duck"), physicsClientId=world.client)]
+    assert np.allclose(world.size("duck"), box[1] - box[0], atol=1e-6)
+    assert np.allclose(world.pose("duck").position, (box[0] + box[1]) / 2, atol=1e-6)
+    assert not np.allclose(world.pose("duck").position, (0.5, 0.0, 0.2), atol=0.01)
+    world.set_pose("duck", Pose.of((0.3, 0.1, 0.05)))
+    box = [np.asarray(v) for v in p.getAABB(world.uid("duck"), physicsClientId=world.client)]
+    assert np.allclose((box[0] + box[1]) / 2, (0.3, 0.1, 0.05), atol=1e-6)  # set_pose moves the centre there
+    entry = next(b for b in world.describe()["bodies"] if b["name"] == "duck")
+    other = World()  # an outside tool loading the URDF at the exported pose gets the same body
+    other.load_urdf("duck", entry["path"], Pose.of(entry["pose"]["position"], entry["pose"]["quaternion"]))
+    again = [np.asarray(v) for v in p.getAABB(other.uid("duck"), physicsClientId=other.client)]
+    assert np.allclose(again[0], box[0], atol=1e-5) and entry["size"] == list(world.size("duck"))
+    copy = world.clone()
+    assert np.allclose(copy.pose("duck").position, (0.3, 0.1, 0.05), atol=1e-6)
+    for w in (copy, other, world):
+        w.close()
+
+
+def test_a_low_brick_is_grasped_from_above_only_and_above_its_centre() -> None:
+    from tamp.streams.grasps import FINGERTIP_REACH, SURFACE_GAP
+
+    world = World()
+    world.add_box("table", (1.0, 1.4, 0.05), Pose.of((0.45, 0.0, -0.025)), movable=False)
+    robot = Panda(world)
+    world.load_urdf("lego", "lego/lego.urdf", Pose.of((0.4, 0.0, 0.0125)), fixed=False)
+    world.add_box("tall", (0.05, 0.05, 0.2), Pose.of((0.4, 0.3, 0.1)))
+    s = PickPlaceStreams(world, robot, seed=1)
+    lego = [g for (g,) in s.sample_grasp("lego")]
+    assert sorted(g.kind for g in lego) == ["top"] * 4  # each of the 8 side grasps would touch the table
+    height = world.size("lego")[2]
+    for g in lego:  # the fingertips stay above the table: held 5.5 mm above the brick's centre
+        assert g.tool_from_object.inverse().position[2] == pytest.approx(-height / 2 + FINGERTIP_REACH + SURFACE_GAP)
+    assert {g.kind for (g,) in s.sample_grasp("tall")} == {"top", "side"}  # a tall box keeps its side grasps
+    world.close()
