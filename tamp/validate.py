@@ -311,3 +311,18 @@ def first_revisit(states: Sequence[frozenset[GroundAtom]]) -> tuple[int, int] | 
             if states[i] <= states[j]:
                 return i, j
     return None
+
+
+def first_return(states: Sequence[frozenset[GroundAtom]], objects: Iterable[str],
+                 relevant: Callable[[GroundAtom], bool] = lambda fact: True) -> tuple[str, int, int] | None:
+    """The first ``(o, i, j)`` such that object ``o`` comes back to how it was after ``i`` steps:
+    every ``relevant`` fact that mentions ``o`` then (there is one at least) holds again after
+    ``j`` steps, though they changed in between (a box carried away and later set down where it
+    stood, other boxes having moved meanwhile); None if no object of ``objects`` does."""
+    for o in objects:
+        about = [frozenset(f for f in s if o in f[1:] and relevant(f)) for s in states]
+        for j in range(2, len(about)):
+            for i in range(j - 1):
+                if about[i] and about[i] <= about[j] and any(about[k] != about[i] for k in range(i + 1, j)):
+                    return o, i, j
+    return None

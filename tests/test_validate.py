@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from tamp.planning import load_pddl
-from tamp.validate import first_revisit, states_along, validate_plan
+from tamp.validate import first_return, first_revisit, states_along, validate_plan
 
 DOMAIN = """(define (domain doors) (:requirements :adl :derived-predicates :action-costs)
   (:types room key)
@@ -69,3 +69,25 @@ def test_a_plan_that_comes_back_to_a_state_has_a_revisit() -> None:
     states, _ = states_along(d, p, [("go", ("r1", "r2")), ("unlock", ("k", "r2", "r3")), ("go", ("r2", "r1")),
                                     ("go", ("r1", "r2"))])
     assert first_revisit(states) == (2, 4)  # at r2 with the door open after the unlock, and two steps later
+
+
+def test_an_object_that_comes_back_to_how_it_was_is_a_return() -> None:
+    carry = """(define (domain carry) (:requirements :strips)
+      (:predicates (at ?o ?l) (held ?o) (free))
+      (:action lift :parameters (?o ?l) :precondition (and (at ?o ?l) (free))
+        :effect (and (held ?o) (not (at ?o ?l)) (not (free))))
+      (:action drop :parameters (?o ?l) :precondition (held ?o)
+        :effect (and (at ?o ?l) (free) (not (held ?o)))))"""
+    problem = """(define (problem p) (:domain carry) (:objects a b l1 l2 l3)
+      (:init (at a l1) (at b l2) (free)) (:goal (and (at a l1) (at b l3))))"""
+    d, p = load_pddl(carry, problem)
+    # a is set aside and back at l1 after b moved: the state differs, but a is back where it stood
+    plan = [("lift", ("a", "l1")), ("drop", ("a", "l2")), ("lift", ("b", "l2")), ("drop", ("b", "l3")),
+            ("lift", ("a", "l2")), ("drop", ("a", "l1"))]
+    assert validate_plan(d, p, plan).valid
+    states, _ = states_along(d, p, plan)
+    assert first_revisit(states) is None
+    assert first_return(states, ["a", "b"]) == ("a", 1, 5)  # over every fact: a held again, first
+    # only the facts that matter: `at` facts over l1, a back where it stood; `free` (not about a), none
+    assert first_return(states, ["a"], lambda f: f[0] == "at" and "l1" in f) == ("a", 0, 6)
+    assert first_return(states, ["a"], lambda f: f[0] == "free") is None

@@ -34,13 +34,13 @@ from tamp.algorithms.task import (TaskOutcome, build_problem, improvement, plan_
                                   relied_atoms, search_task)
 from tamp.planners import Budget, SearchStatus
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX
-from tamp.pddl.stream_parser import StreamDecl
+from tamp.pddl.stream_parser import StreamDecl, effect_predicates
 from tamp.planners.task import Operator
 from tamp.problem import TampProblem
 from tamp.progress import Progress
 from tamp.settings import Settings
 from tamp.solution import PlanStep, Solution
-from tamp.validate import first_revisit, states_along, validate_plan
+from tamp.validate import first_return, first_revisit, states_along, validate_plan
 from tamp.status import Status
 
 log = logging.getLogger("tamp.focused")
@@ -204,39 +204,32 @@ class Optimistic:
         return found
 
     def without_loop(self, found: Solution, binder: Binder) -> Solution:
-        """``found``, or a cheaper plan with no loop if ``found`` comes back to a state it was in
-        (:func:`tamp.validate.first_revisit`).
+        """``found``, or a cheaper plan with no loop if ``found`` has one (:meth:`has_loop`).
 
         The greedy optimistic search commits to its first choices; when one turns out wrong it
         undoes it and plans on, and the plan bound from it repeats the detour: on
         panda_kitchen's platform, seed 0, the tall box went up onto the platform, where the can
-        had to go, came back to its start, and went up again (15 steps). A weighted A* over
-        the optimistic task (capped as for real plans: :func:`improvement`) looks for a plan
-        cheaper than ``found``; its stream plan gets up to :data:`LOOP_ATTEMPTS` bindings, and a
-        plan over those values replaces ``found`` only if it is cheaper and has no loop. The
+        had to go, came back to its start, and went up again (15 steps). A weighted A* (capped
+        as for real plans: :func:`improvement`) searches the real values plus one optimistic
+        call of each sampler on them (:meth:`shallow_plan`) for a plan cheaper than ``found``,
+        and its stream plan is bound; a plan over those values replaces ``found`` only if it is
+        cheaper and has no loop. A stream plan that dies (a collision test on values found
+        said no) is searched for again, knowing it: :data:`LOOP_ATTEMPTS` bindings in all. The
         search runs only for a plan with a loop: a cheaper optimistic plan is most often just a
         more optimistic one (its stand-ins cost 0), and binding those on blocks2d cost calls and
         made worse plans. Counted, not timed: the same seed gives the same plan."""
         search = improvement(self.settings, self.last_optimistic.expanded if self.last_optimistic else 0)
         if search is None or found.cost is None or not self.has_loop(found):
             return found
-        limit, self.limit = self.limit, math.inf  # every sampler on real inputs, however often it failed
-        try:
-            outcome, closure = self.search(optimistic=True, settings=search[0], max_expansions=search[1], shallow=True)
-        finally:
-            self.limit = limit
-        if outcome.status is not SearchStatus.SOLVED or outcome.cost is None or not outcome.cost < found.cost - 1e-9:
-            return found
-        assert outcome.operators is not None
-        log.info("  the plan comes back to a state it was in: binding a cheaper optimistic plan (%.4g against %.4g): %s",
-                 outcome.cost, found.cost, self.describe_plan(outcome.operators))
-        sk = skeleton_of(self, outcome.operators, closure, self.last_problem)
-        for _ in range(LOOP_ATTEMPTS if sk is not None else 0):
-            if self.out_of_budget():
+        sk = self.shallow_plan(search, found)
+        for _ in range(LOOP_ATTEMPTS):
+            if sk is None or self.out_of_budget():
                 break
             result = binder.bind(sk)
+            self.report_bind(sk, result.status, result.reason)
             if result.status is BindStatus.DEAD:
-                break
+                sk = self.shallow_plan(search, found)
+                continue
             if result.status is not BindStatus.BOUND:
                 continue
             other = (self.bound_plan(sk) if sk.fluent_steps else None) or self.real_plan(sk)
@@ -248,13 +241,40 @@ class Optimistic:
             sk.reset()
         return replace(found, stats=self.stats())
 
+    def shallow_plan(self, search: tuple[Settings, int], found: Solution) -> Skeleton | None:
+        """The stream plan of an optimistic plan cheaper than ``found`` over the real values and
+        one call of each sampler on real inputs, however often it failed (``search``: the
+        search's settings and expansion cap), or None."""
+        assert found.cost is not None
+        limit, self.limit = self.limit, math.inf
+        try:
+            outcome, closure = self.search(optimistic=True, settings=search[0], max_expansions=search[1], shallow=True)
+        finally:
+            self.limit = limit
+        if outcome.status is not SearchStatus.SOLVED or outcome.cost is None or not outcome.cost < found.cost - 1e-9:
+            return None
+        assert outcome.operators is not None
+        log.info("  the plan has a loop: binding a cheaper optimistic plan (%.4g against %.4g): %s",
+                 outcome.cost, found.cost, self.describe_plan(outcome.operators))
+        return skeleton_of(self, outcome.operators, closure, self.last_problem)
+
     def has_loop(self, found: Solution) -> bool:
-        """Whether the plan of ``found`` comes back to a state it was in."""
+        """Whether the plan of ``found`` comes back to a state it was in, or takes one of the
+        problem's objects back to a value it had (:func:`tamp.validate.first_return` over the
+        fluents that hold a stream's value: a box set down at a pose where it stood, after other
+        boxes moved; not a gripper that is empty again, which is no detour)."""
         assert found.plan is not None
         steps = [(s.action, tuple(self.runtime.name_of(a, "plan") for a in s.args)) for s in found.plan]
+        table = self.runtime.table
+        fluents = effect_predicates(self.problem.domain)
+
+        def valued(fact: tuple[str, ...]) -> bool:
+            return fact[0] in fluents and not all(table.is_symbol(a) for a in fact[1:])
+
         with self.runtime.timers.phase("validate"):
             states, _ = states_along(self.problem.domain, build_problem(self.runtime), steps)
-        return first_revisit(states) is not None
+            symbols = sorted({a for _, args in steps for a in args if table.is_symbol(a)})
+            return first_revisit(states) is not None or first_return(states, symbols, valued) is not None
 
     def _valid_real_plan(self, settings: Settings | None, max_expansions: float,
                          below: float = math.inf, again: bool = False) -> Solution | None:
