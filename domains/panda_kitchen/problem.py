@@ -27,6 +27,9 @@ bottle is clear of them; with the front box gone, four are (moving the other one
 ``platform``: a tall box (18 cm) and a can go onto a 16 cm square region on top of a raised
 platform (12 cm high), a region on a fixed body rather than on the counter.
 
+``crossing``: ``boxed`` mirrored: the side box stands on the robot's right, and the goal region
+is on the left, so the bottle is carried across in front of the robot.
+
 ``toys``: three objects loaded from pybullet_data's URDF files, a Jenga block, a Lego brick
 (25 mm tall) and a 5 cm cube, go into a tray region; each is placed and grasped by its
 bounding box, and only from above (the hand would touch the counter in any side grasp).
@@ -90,6 +93,12 @@ def layout(world: World, problem: str) -> tuple[dict, list[str], tuple, dict[str
         items = {"bottle": (("cylinder", 0.03, 0.18), blue, (0.55, 0.0)),
                  "front": ((0.06, 0.16, 0.20), red, (0.43, 0.0)),
                  "side": ((0.16, 0.06, 0.20), red, (0.55, 0.12))}
+        return items, ["table", "green"], ("On", "bottle", "green"), {"bottle": "side"}
+    if problem == "crossing":  # boxed, mirrored: the side box on the right, the goal region on the left
+        world.add_region("green", "counter", (0.30, 0.30), (0.50, 0.50), green)
+        items = {"bottle": (("cylinder", 0.03, 0.18), blue, (0.55, 0.0)),
+                 "front": ((0.06, 0.16, 0.20), red, (0.43, 0.0)),
+                 "side": ((0.16, 0.06, 0.20), red, (0.55, -0.12))}
         return items, ["table", "green"], ("On", "bottle", "green"), {"bottle": "side"}
     if problem == "platform":  # a raised platform (12 cm) on the left holds the goal: a tall box and a can
         world.add_box("platform", (0.20, 0.20, 0.12), Pose.of((0.45, 0.35, 0.06)), WALL, movable=False)
@@ -219,5 +228,5 @@ def build(problem: str) -> dict:
 
 
 problems = {name: (lambda name=name: build(name))
-            for name in ("kitchen", "sort", "mug", "rack", "swap", "boxed", "platform", "toys")}
+            for name in ("kitchen", "sort", "mug", "rack", "swap", "boxed", "crossing", "platform", "toys")}
 default = "kitchen"  # each world is built only when its problem is chosen

@@ -89,7 +89,8 @@ class Optimistic:
         self.eager_kinds = negative
 
         self.counts = {"optimistic_searches": 0, "real_searches": 0, "skeletons": 0, "bindings": 0,
-                       "incremental_levels": 0, "improved_plans": 0, "loops_refined": 0}
+                       "incremental_levels": 0, "improved_plans": 0, "loops_refined": 0,
+                       "skeleton_plans": 0}
         self.fruitless = 0
         self.last_optimistic: TaskOutcome | None = None
         self.last_problem: Any = None
@@ -192,6 +193,7 @@ class Optimistic:
         if bound is not None and (found is None or found.cost is None
                                   or (bound.cost is not None and bound.cost < found.cost - 1e-9)):
             log.info("  the bound skeleton's plan is cheaper than the search's: cost %.4g", bound.cost)
+            self.counts["skeleton_plans"] += 1
             found = replace(bound, stats=self.stats())
         search = improvement(self.settings, self.budget.expanded - before)
         if found is None or found.cost is None or search is None:

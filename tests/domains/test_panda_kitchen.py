@@ -253,10 +253,12 @@ def _no_object_put_back(plan) -> bool:
 # (tamp/algorithms/binding.py, fresh_blame); boxed seed 17 did so with the side box until a
 # weighted A* looked for a cheaper plan over the real values found (Optimistic.real_plan); platform
 # seed 0 put the tall box on the platform, took it back to its start and went on (15 steps), until
-# a plan that comes back to a state it was in is refined (Optimistic.without_loop)
+# a plan that comes back to a state it was in is refined (Optimistic.without_loop); crossing seed 17
+# set the front box down at its start and picked it up again (19 steps), until the bound skeleton's
+# plan (16 steps) competed with the real search's (Optimistic.real_plan) and a pick cost 2
 @pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2), ("boxed", 1),
                                         ("boxed", 4), ("boxed", 17), ("platform", 0), ("platform", 1),
-                                        ("toys", 0)])
+                                        ("crossing", 17), ("toys", 0)])
 def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
     from tamp.streams.collision import MARGIN
     from tamp.streams.robot import datasheet_limits
@@ -275,6 +277,8 @@ def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_t
     assert _no_object_put_back(s.plan)
     if (name, seed) == ("platform", 0):
         assert s.stats["loops_refined"] == 1
+    if (name, seed) == ("crossing", 17):  # the greedy search set the front box down at its start
+        assert s.stats["skeleton_plans"] == 1  # and picked it up again: the skeleton's plan won
     places = [(st.args[0], st.args[1]) for st in s.plan if st.action == "place"]
     if name == "rack":
         # each object ends behind the rack, on the far pad; one may be set down on the counter first
@@ -283,7 +287,7 @@ def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_t
         last = {o: pose for o, pose in places}
         assert sorted(last) == ["can", "cup"] and len(places) <= 3
         assert all(0.51 <= pose.position[0] <= 0.63 for pose in last.values())
-    elif name == "boxed":  # the box in front of the bottle is moved before the bottle is picked
+    elif name in ("boxed", "crossing"):  # the box in front of the bottle is moved before the bottle is picked
         picks = [st.args[0] for st in s.plan if st.action == "pick"]
         assert picks[-1] == "bottle" and "front" in picks[:-1] and places[-1][0] == "bottle"
     elif name == "platform":  # each object goes straight up onto the platform's top region
