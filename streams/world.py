@@ -171,8 +171,8 @@ class World:
         if fixed:
             return self._register(name, uid, False)
         inertial = self._inertial(uid)
-        base = Pose() * inertial  # the base link frame at the origin: the bounding box in that frame
-        p.resetBasePositionAndOrientation(uid, base.position, base.quaternion, physicsClientId=self.client)
+        # the base link frame at the origin (PyBullet places the base's centre of mass): the box in that frame
+        p.resetBasePositionAndOrientation(uid, inertial.position, inertial.quaternion, physicsClientId=self.client)
         boxes = [p.getAABB(uid, link, physicsClientId=self.client)
                  for link in range(-1, p.getNumJoints(uid, physicsClientId=self.client))]
         lo = np.min([b[0] for b in boxes], axis=0)

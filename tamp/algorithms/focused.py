@@ -32,7 +32,7 @@ from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, gua
 from tamp.algorithms.skeletons import Skeleton, SkeletonQueue, skeleton_of
 from tamp.algorithms.task import (TaskOutcome, build_problem, improvement, plan_certificate, plan_steps,
                                   relied_atoms, search_task)
-from tamp.planners import Budget, SearchStatus
+from tamp.planners import SearchStatus
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX
 from tamp.pddl.stream_parser import StreamDecl, effect_predicates
 from tamp.planners.task import Operator
@@ -138,9 +138,7 @@ class Optimistic:
         limit) or the real one; returns the outcome and the closure (None for a real search).
         ``settings`` and ``max_expansions`` override the solve's search and its expansions left;
         ``again`` searches the last real task once more, as it was grounded."""
-        budget = self.budget.search_budget()
-        if max_expansions < budget.max_expansions:
-            budget = Budget(max_time=budget.max_time, max_expansions=max_expansions, start=budget.start)
+        budget = self.budget.search_budget(max_expansions)
         closure = None
         timers = self.runtime.timers
         if optimistic:
@@ -179,7 +177,9 @@ class Optimistic:
         Tests used only negated are evaluated lazily: the plan found is checked for the ones it
         relies on; if one of them comes back false (a collision, say), search again knowing it.
         Each round evaluates at least one new test, so this ends; the plan returned relies on
-        no unevaluated test. The first search is the solve's own (greedy by default: it follows
+        no unevaluated test. A skeleton with fluent streams gives its own bound plan, if valid:
+        the facts of its fluent streams hold only in the states they were made for, which a
+        search over all facts would not respect. The first search is the solve's own (greedy by default: it follows
         its heuristic and does not weigh the cost of the plan so far). The plan of the skeleton
         ``sk`` just bound, if valid over its values, competes with it: the greedy search over
         every value found so far may take a detour that the skeleton does not (on a mirrored
@@ -187,6 +187,8 @@ class Optimistic:
         the skeleton's 16). A weighted A* then looks for a cheaper plan than the better of the
         two over the same values, within ``settings.improve`` expansions.
         """
+        if sk is not None and sk.fluent_steps:  # its facts hold in its plan's states only: no search
+            return self.bound_plan(sk)
         bound = self.bound_plan(sk) if sk is not None else None  # first: it may evaluate tests
         before = self.budget.expanded
         found = self._valid_real_plan(None, math.inf)
@@ -234,7 +236,7 @@ class Optimistic:
                 continue
             if result.status is not BindStatus.BOUND:
                 continue
-            other = (self.bound_plan(sk) if sk.fluent_steps else None) or self.real_plan(sk)
+            other = self.real_plan(sk)
             if other is not None and other.cost is not None and other.cost < found.cost - 1e-9 \
                     and not self.has_loop(other):
                 log.info("  a plan with no loop: cost %.4g instead of %.4g", other.cost, found.cost)
@@ -452,8 +454,7 @@ def _focused(state: Optimistic) -> Solution:
             state.report_bind(sk, result.status, result.reason)
             bound = result.status is BindStatus.BOUND
         if bound:
-            found = state.bound_plan(sk) if sk is not None and sk.fluent_steps else None
-            found = found or state.real_plan(sk)
+            found = state.real_plan(sk)
             if found is not None:
                 return state.without_loop(found, binder)
             log.info("  no real plan over the bound values yet")
@@ -511,7 +512,7 @@ def _adaptive(state: Optimistic) -> Solution:
         log.info("iteration %d: bind stream plan %d (attempt %d): %s%s", state.iterations, sk.created,
                  sk.attempts + 1, result.status.value, f" ({result.reason})" if result.reason else "")
         if result.status is BindStatus.BOUND:
-            found = (state.bound_plan(sk) if sk.fluent_steps else None) or state.real_plan(sk)
+            found = state.real_plan(sk)
             if found is not None:
                 return state.without_loop(found, binder)
             log.info("  no real plan over the bound values: sampling afresh")

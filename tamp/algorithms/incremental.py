@@ -15,7 +15,7 @@ from typing import Any
 from tamp.algorithms.runtime import Instance, StreamRuntime, decl_kind, stream_errors
 from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, guarded
 from tamp.algorithms.task import build_problem, improvement, plan_certificate, plan_steps, search_task
-from tamp.planners import Budget, SearchStatus
+from tamp.planners import SearchStatus
 from tamp.errors import TampError
 from tamp.problem import TampProblem
 from tamp.progress import Progress
@@ -129,10 +129,7 @@ class Levels:
             search = improvement(self.settings, outcome.expanded)
             if search is not None:  # every test is evaluated here: a cheaper plan is valid as found
                 settings, cap = search
-                budget = self.budget.search_budget()
-                better = search_task(problem_now, runtime, settings, Budget(
-                    max_time=budget.max_time, start=budget.start, max_expansions=min(cap, budget.max_expansions)),
-                    outcome.task)
+                better = search_task(problem_now, runtime, settings, self.budget.search_budget(cap), outcome.task)
                 self.budget.searched(better.expanded)
                 if better.status is SearchStatus.SOLVED and better.cost is not None and better.cost < outcome.cost - 1e-9:
                     log.info("  a cheaper plan over the same values: cost %.4g instead of %.4g", better.cost, outcome.cost)

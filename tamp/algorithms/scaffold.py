@@ -8,6 +8,7 @@ loop under the whole-solve time limit and turns every way of stopping early into
 """
 from __future__ import annotations
 
+import math
 import time
 from typing import Any, Callable
 
@@ -41,10 +42,10 @@ class SolveBudget:
         """Time and stream calls both left: another stream call may be made."""
         return self.time_left() and runtime.total_calls < self.settings.max_stream_calls
 
-    def search_budget(self) -> Budget:
-        """What one search may use: the time and the expansions left."""
+    def search_budget(self, cap: float = math.inf) -> Budget:
+        """What one search may use: the time and the expansions left (at most ``cap`` of them)."""
         return Budget(max_time=max(0.0, self.deadline - time.perf_counter()),
-                      max_expansions=max(0, self.settings.max_expansions - self.expanded))
+                      max_expansions=min(cap, max(0, self.settings.max_expansions - self.expanded)))
 
     def searched(self, expanded: int) -> None:
         self.expanded += expanded
