@@ -46,7 +46,9 @@ class Grasp:
         return f"{self.kind}-grasp({self.body} {x:.2f} {y:.2f} {z:.2f} yaw {math.degrees(self.tool_from_object.yaw()):.0f})"
 
 
-def _grasp(body: str, kind: str, x_axis, y_axis, z_axis, origin, lift: float) -> Grasp:
+def grasp_from_axes(body: str, kind: str, x_axis, y_axis, z_axis, origin, lift: float) -> Grasp:
+    """The grasp whose tool frame, in the object's frame, has these axes (z into the object, y
+    the fingers' closing line) and its origin at ``origin``."""
     rot = np.column_stack([x_axis, y_axis, z_axis])
     object_from_tool = Pose.of(origin, matrix_quat(rot))
     return Grasp(body, kind, object_from_tool.inverse(), lift)
@@ -67,7 +69,7 @@ def top_grasps(body: str, size: tuple[float, float, float], depth: float = 0.03,
         width = sx if k % 2 == 0 else sy
         if width > MAX_OPENING - CLEARANCE:
             continue
-        grasps.append(_grasp(body, "top", np.cross(y_axis, z_axis), y_axis, z_axis, origin, lift))
+        grasps.append(grasp_from_axes(body, "top", np.cross(y_axis, z_axis), y_axis, z_axis, origin, lift))
     return grasps
 
 
@@ -102,5 +104,5 @@ def _side(body: str, angle: float, extent: float, width: float, height: float, d
     towards = np.array([math.cos(angle), math.sin(angle), 0.0])  # from the gripper into the body
     origin = -towards * (extent / 2 - min(depth, extent / 2)) + np.array([0.0, 0.0, height])
     y_axis = np.array([-towards[1], towards[0], 0.0])
-    return [_grasp(body, "side", np.cross(roll * y_axis, towards), roll * y_axis, towards, origin, lift)
+    return [grasp_from_axes(body, "side", np.cross(roll * y_axis, towards), roll * y_axis, towards, origin, lift)
             for roll in (1.0, -1.0)]

@@ -22,6 +22,7 @@ from tamp.streams.collision import MARGIN, Attachment, CollisionChecker, interpo
 from tamp.streams.geometry import Pose
 from tamp.streams.grasps import Grasp, cylinder_side_grasps, side_grasps, top_grasps
 from tamp.streams.hand import SWEEP_STEP, HandProbe
+from tamp.streams.probed_grasps import probed_grasps
 from tamp.streams.kinematics import PandaIK
 from tamp.streams.motion import MotionPlanner, Trajectory
 from tamp.streams.placement import contained, sample_placements
@@ -81,13 +82,16 @@ class PickPlaceStreams:
         the surface the body stands on (a side grasp of a low box): no pose of it helps them."""
         size = self.world.size(body)
         kind = self.grasp_kinds.get(body, "both")
-        sides = cylinder_side_grasps(body, size[0]) if self.world.bodies[body].shape == "cylinder" else \
-            side_grasps(body, size)
-        grasps = (top_grasps(body, size) if kind in ("top", "both") else []) + \
-                 (sides if kind in ("side", "both") else [])
+        kinds = ("top", "side") if kind == "both" else (kind,)
+        if self._hand is None:
+            self._hand = HandProbe(self.robot)
+        shape = self.world.bodies[body].shape
+        if shape in ("mesh", "urdf"):  # probed on the collision shape: a duck is wider than the hand opens
+            grasps = probed_grasps(self.world, self._hand, body, kinds)
+        else:
+            sides = cylinder_side_grasps(body, size[0]) if shape == "cylinder" else side_grasps(body, size)
+            grasps = (top_grasps(body, size) if "top" in kinds else []) + (sides if "side" in kinds else [])
         for i in self.rng.permutation(len(grasps)):
-            if self._hand is None:
-                self._hand = HandProbe(self.robot)
             if not self._hand.touches_support(grasps[i].tool_from_object, size[2]):
                 yield (grasps[i],)
 

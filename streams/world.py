@@ -156,31 +156,40 @@ class World:
         return self._register(name, uid, movable, tuple(float(v) for v in hi - lo), color, "mesh")
 
     def load_urdf(self, name: str, path: str, pose: Pose = Pose(), fixed: bool = True,
-                  self_collision: bool = False) -> int:
+                  self_collision: bool = False, scale: float = 1.0) -> int:
         """Load a URDF (a path, or a file relative to ``pybullet_data``) with its base link frame at
-        ``pose``. A movable one (``fixed=False``: an object to pick, such as ``cube_small.urdf`` or
-        ``duck_vhacd.urdf``) is sized by its bounding box in that frame, and from then on its pose
-        (:meth:`pose`, :meth:`set_pose`) is that of the box's centre, as for a mesh."""
-        self._record("load_urdf", (name, path, pose), {"fixed": fixed, "self_collision": self_collision})
+        ``pose``, scaled by ``scale``.
+
+        A movable one (``fixed=False``: an object to pick, such as ``cube_small.urdf`` or
+        ``duck_vhacd.urdf``) is an upright object from then on: ``pose``'s rotation says how it
+        stands (the duck lies on its side in its file: ``quat_from_euler(roll=math.pi / 2)``
+        stands it up), its size is its bounding box in that orientation, and its pose
+        (:meth:`pose`, :meth:`set_pose`) is that of the box's centre, unrotated, as for a mesh;
+        placements turn it about the vertical."""
+        self._record("load_urdf", (name, path, pose), {"fixed": fixed, "self_collision": self_collision,
+                                                       "scale": scale})
         full = path if os.path.isabs(path) else data_path(path)
         if not os.path.exists(full):
             raise TampError(f"URDF not found: {full}")
         flags = p.URDF_USE_SELF_COLLISION if self_collision else 0
         uid = p.loadURDF(full, basePosition=pose.position, baseOrientation=pose.quaternion,
-                         useFixedBase=fixed, flags=flags, physicsClientId=self.client)
+                         useFixedBase=fixed, flags=flags, globalScaling=scale, physicsClientId=self.client)
         if fixed:
             return self._register(name, uid, False)
         inertial = self._inertial(uid)
-        # the base link frame at the origin (PyBullet places the base's centre of mass): the box in that frame
-        p.resetBasePositionAndOrientation(uid, inertial.position, inertial.quaternion, physicsClientId=self.client)
+        # the base link frame at the origin, turned as it stands (PyBullet places the base's centre
+        # of mass): the bounding box in the world's axes
+        standing = Pose.of((0.0, 0.0, 0.0), pose.quaternion)
+        at = standing * inertial
+        p.resetBasePositionAndOrientation(uid, at.position, at.quaternion, physicsClientId=self.client)
         boxes = [p.getAABB(uid, link, physicsClientId=self.client)
                  for link in range(-1, p.getNumJoints(uid, physicsClientId=self.client))]
         lo = np.min([b[0] for b in boxes], axis=0)
         hi = np.max([b[1] for b in boxes], axis=0)
         at = pose * inertial
         p.resetBasePositionAndOrientation(uid, at.position, at.quaternion, physicsClientId=self.client)
-        return self._register(name, uid, True, tuple(float(v) for v in hi - lo), shape="urdf",
-                              centre=Pose.of(((lo + hi) / 2).tolist()))
+        centre = standing.inverse() * Pose.of(((lo + hi) / 2).tolist())  # the upright box's frame in the link's
+        return self._register(name, uid, True, tuple(float(v) for v in hi - lo), shape="urdf", centre=centre)
 
     def add_region(self, name: str, surface: str, lower: tuple[float, float], upper: tuple[float, float],
                    color: tuple[float, float, float, float] | None = None) -> Region:
@@ -283,7 +292,8 @@ class World:
                 info = self.bodies[name]
                 # the base link frame, where a URDF loader puts it (a movable one's pose is its centre)
                 entry.update(kind="urdf", path=path, pybullet_data=not os.path.isabs(path),
-                             pose=(self.pose(name) * info.centre.inverse()).to_json())
+                             pose=(self.pose(name) * info.centre.inverse()).to_json(),
+                             scale=kwargs.get("scale", 1.0))
                 if info.size is not None:
                     entry["size"] = list(info.size)
                 count = p.getNumJoints(self.uid(name), physicsClientId=self.client)

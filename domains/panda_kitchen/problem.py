@@ -31,16 +31,22 @@ platform (12 cm high), a region on a fixed body rather than on the counter.
 is on the left, so the bottle is carried across in front of the robot.
 
 ``toys``: three objects loaded from pybullet_data's URDF files, a Jenga block, a Lego brick
-(25 mm tall) and a 5 cm cube, go into a tray region; each is placed and grasped by its
-bounding box, and only from above (the hand would touch the counter in any side grasp).
+(25 mm tall) and a 5 cm cube, go into a tray region; each is placed by its bounding box, and
+grasped only from above (the hand would touch the counter in any side grasp).
+
+``nursery``: a rubber duck and a teddy bear (meshes, stood upright: their files lay them on
+their sides) and a 6 cm ball go into a basket. The duck's bounding box is 9.1 cm by 6.6 cm and
+the bear's 8.4 by 7.1: the grasps are found on their collision shapes, not their boxes.
 
 Units are metres and radians. The robot stands at the origin on the counter
 top (z = 0); x points away from the robot.
 """
+import math
 import random
 
 from tamp.streams import Conf, Move, Panda, Pick, PickPlaceStreams, Place, Pose, World, render_plan, replay
 from tamp.streams.execution import plan_quality
+from tamp.streams.geometry import quat_from_euler
 from tamp.streams.render import step_caption
 from tamp.streams.placement import contained, resting_pose
 
@@ -113,6 +119,14 @@ def layout(world: World, problem: str) -> tuple[dict, list[str], tuple, dict[str
                  "cube": (("urdf", "cube_small.urdf"), green, (0.55, 0.10))}
         goal = ("and", ("On", "jenga", "tray"), ("On", "lego", "tray"), ("On", "cube", "tray"))
         return items, ["table", "tray"], goal, {}
+    if problem == "nursery":  # curved mesh objects from pybullet_data, stood upright, into a basket
+        world.add_region("basket", "counter", (0.30, 0.25), (0.50, 0.45), blue)
+        standing = quat_from_euler(roll=math.pi / 2)  # the duck and the bear lie on their sides in their files
+        items = {"duck": (("urdf", "duck_vhacd.urdf", standing), red, (0.50, -0.20)),
+                 "teddy": (("urdf", "teddy_vhacd.urdf", standing), red, (0.42, 0.0)),
+                 "ball": (("urdf", "sphere_small.urdf"), green, (0.58, 0.12))}
+        goal = ("and", ("On", "duck", "basket"), ("On", "teddy", "basket"), ("On", "ball", "basket"))
+        return items, ["table", "basket"], goal, {}
     if problem == "swap":  # two boxes on two pads that hold one box each trade places
         world.add_region("pad_a", "counter", (0.40, -0.35), (0.50, -0.25), red)
         world.add_region("pad_b", "counter", (0.40, 0.25), (0.50, 0.35), green)
@@ -143,8 +157,8 @@ def build(problem: str) -> dict:
     on_goals = [goal] if goal[0] == "On" else list(goal[1:])
     keep_out: dict[str, list[str]] = {}
     for name, (shape, color, (x, y)) in items.items():
-        if shape[0] == "urdf":  # a URDF from pybullet_data, placed and grasped by its bounding box
-            world.load_urdf(name, shape[1], Pose.of((x, y, 0.0)), fixed=False)
+        if shape[0] == "urdf":  # a URDF from pybullet_data (turned as it stands), placed by its bounding box
+            world.load_urdf(name, shape[1], Pose.of((x, y, 0.0), *shape[2:]), fixed=False)
         elif shape[0] == "mesh":  # a mesh from pybullet_data, scaled
             world.add_mesh(name, shape[1], Pose.of((x, y, 0.0)), collision=shape[2], scale=shape[3], color=color)
         elif shape[0] == "cylinder":
@@ -228,5 +242,6 @@ def build(problem: str) -> dict:
 
 
 problems = {name: (lambda name=name: build(name))
-            for name in ("kitchen", "sort", "mug", "rack", "swap", "boxed", "crossing", "platform", "toys")}
+            for name in ("kitchen", "sort", "mug", "rack", "swap", "boxed", "crossing", "platform", "toys",
+                         "nursery")}
 default = "kitchen"  # each world is built only when its problem is chosen

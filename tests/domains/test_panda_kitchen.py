@@ -258,7 +258,7 @@ def _no_object_put_back(plan) -> bool:
 # plan (16 steps) competed with the real search's (Optimistic.real_plan) and a pick cost 2
 @pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2), ("boxed", 1),
                                         ("boxed", 4), ("boxed", 17), ("platform", 0), ("platform", 1),
-                                        ("crossing", 17), ("toys", 0)])
+                                        ("crossing", 17), ("toys", 0), ("nursery", 3)])
 def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
     from tamp.streams.collision import MARGIN
     from tamp.streams.robot import datasheet_limits
@@ -300,6 +300,10 @@ def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_t
         assert sorted(last) == ["cube", "jenga", "lego"] and len(places) == 3
         assert all(0.30 <= p.position[0] <= 0.50 and 0.25 <= p.position[1] <= 0.45 for p in last.values())
         assert {st.args[2].kind for st in s.plan if st.action == "pick"} == {"top"}
+    elif name == "nursery":  # a duck and a bear wider than the hand opens, and a ball, into the basket
+        last = {o: pose for o, pose in places}
+        assert sorted(last) == ["ball", "duck", "teddy"] and len(places) == 3
+        assert all(0.30 <= p.position[0] <= 0.50 and 0.25 <= p.position[1] <= 0.45 for p in last.values())
     else:  # one box waits on the counter while the other takes its pad: three places
         assert len(places) == 3 and places[0][0] == places[2][0] != places[1][0]
 
