@@ -331,3 +331,13 @@ def test_a_link_problem_py_makes_to_an_input_is_caught_after_it_ran(tmp_path) ->
     r = tamp("solve", str(folder), "--problem", "one", "--output", str(target))
     assert r.returncode == 2 and "one of the input files" in r.stderr
     assert (folder / "domain.pddl").read_text() == before
+
+
+def test_a_stream_that_gives_nothing_for_an_object_is_named_when_no_plan_is_found(tmp_path) -> None:
+    # a grasp sampler with no grasp of one block (as for an object wider than the hand opens)
+    folder = copy_blocks2d(tmp_path, ("def sample_grasp(block):\n", "def sample_grasp(block):\n"
+                                      "    if block == 'a':\n        return\n"))
+    r = tamp("solve", str(folder), "--problem", "one", "--json", "--max-time", "4")
+    out = json.loads(r.stdout)
+    assert out["status"] == "timeout" and r.returncode != 0  # poses are infinite: not proven unsolvable
+    assert "streams that gave nothing at all: s-grasp('a')" in out["message"]

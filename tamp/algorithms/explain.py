@@ -68,6 +68,17 @@ def failing_streams(runtime: Any) -> list[str]:
     return out
 
 
+def empty_streams(runtime: Any, limit: int = 5) -> list[str]:
+    """Stream instances on the problem's own objects (no sampled value among their inputs) that
+    ran out without giving a single output and did not raise: a grasp sampler with no grasp of
+    an object too big for the hand. Up to ``limit``, and how many more. An IK stream that finds
+    nothing for one sampled pose is not listed: other poses may do."""
+    empty = [inst.describe(runtime.table) for inst in runtime.instances.values()
+             if inst.kind == "stream" and inst.exhausted and not inst.outputs and inst.calls
+             and not runtime.stats[inst.decl.name].errors and not any(n.startswith("#") for n in inst.inputs)]
+    return sorted(empty)[:limit] + ([f"{len(empty) - limit} more"] if len(empty) > limit else [])
+
+
 def explain_failure(state: Any, proven: bool = False) -> str:
     """A short paragraph: what could not be reached and which streams kept failing."""
     runtime = state.runtime
@@ -84,5 +95,8 @@ def explain_failure(state: Any, proven: bool = False) -> str:
     failing = failing_streams(runtime)
     if failing:
         parts.append("streams that failed: " + "; ".join(failing))
+    empty = empty_streams(runtime)
+    if empty:
+        parts.append("streams that gave nothing at all: " + "; ".join(empty))
     parts.append(f"{runtime.total_calls} stream call(s), {state.iterations} iteration(s)")
     return "; ".join(parts)
