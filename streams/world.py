@@ -74,10 +74,11 @@ def data_path(relative: str) -> str:
     return os.path.join(pybullet_data.getDataPath(), relative)
 
 
-def mesh_bounds(client: int, path: str, scale: list[float]) -> tuple[np.ndarray, np.ndarray]:
-    """The bounding box of a mesh file's collision shape, at ``scale``, in its own frame."""
+def mesh_bounds(client: int, path: str, scale: list[float],
+                turn: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 1.0)) -> tuple[np.ndarray, np.ndarray]:
+    """The bounding box of a mesh file's collision shape, at ``scale``, turned by ``turn``."""
     shape = p.createCollisionShape(p.GEOM_MESH, fileName=path, meshScale=scale, physicsClientId=client)
-    probe = p.createMultiBody(0.0, shape, physicsClientId=client)
+    probe = p.createMultiBody(0.0, shape, baseOrientation=turn, physicsClientId=client)
     lo, hi = (np.asarray(v) for v in p.getAABB(probe, physicsClientId=client))
     p.removeBody(probe, physicsClientId=client)
     return lo, hi
@@ -134,8 +135,9 @@ class World:
     def add_mesh(self, name: str, visual: str, pose: Pose, collision: str | None = None, scale: float = 1.0,
                  color: tuple[float, float, float, float] = (0.6, 0.6, 0.6, 1.0), movable: bool = True) -> int:
         """A body from mesh files (``visual``, and ``collision``, default the same; paths, or files
-        relative to ``pybullet_data`` such as ``objects/mug.obj``), scaled by ``scale``. Its frame is
-        put at the centre of its bounding box, so it is placed and grasped like a box of that size;
+        relative to ``pybullet_data`` such as ``objects/mug.obj``), scaled by ``scale``. ``pose``'s
+        rotation says how the mesh stands (as for :meth:`load_urdf`): the body's frame is upright, at
+        the centre of the standing mesh's bounding box, so it is placed like a box of that size;
         the collision shape of a movable mesh is its convex hull (PyBullet's rule)."""
         self._record("add_mesh", (name, visual, pose), {"collision": collision, "scale": scale, "color": color,
                                                         "movable": movable})
@@ -144,15 +146,16 @@ class World:
             if not os.path.exists(f):
                 raise TampError(f"mesh file not found: {f}")
         scales = [scale] * 3
-        lo, hi = mesh_bounds(self.client, files[1], scales)
+        turn = pose.quaternion
+        lo, hi = mesh_bounds(self.client, files[1], scales, turn)
         offset = (-(lo + hi) / 2).tolist()
         col = p.createCollisionShape(p.GEOM_MESH, fileName=files[1], meshScale=scales, collisionFramePosition=offset,
-                                     physicsClientId=self.client)
+                                     collisionFrameOrientation=turn, physicsClientId=self.client)
         vis = p.createVisualShape(p.GEOM_MESH, fileName=files[0], meshScale=scales, rgbaColor=color,
-                                  visualFramePosition=offset, physicsClientId=self.client)
+                                  visualFramePosition=offset, visualFrameOrientation=turn,
+                                  physicsClientId=self.client)
         uid = p.createMultiBody(baseMass=1.0 if movable else 0.0, baseCollisionShapeIndex=col,
-                                baseVisualShapeIndex=vis, basePosition=pose.position,
-                                baseOrientation=pose.quaternion, physicsClientId=self.client)
+                                baseVisualShapeIndex=vis, basePosition=pose.position, physicsClientId=self.client)
         return self._register(name, uid, movable, tuple(float(v) for v in hi - lo), color, "mesh")
 
     def load_urdf(self, name: str, path: str, pose: Pose = Pose(), fixed: bool = True,
@@ -286,7 +289,7 @@ class World:
             elif method == "add_mesh":
                 entry.update(kind="mesh", visual=args[1], collision=kwargs["collision"] or args[1],
                              scale=kwargs["scale"], size=list(self.size(name)), color=list(kwargs["color"]),
-                             pybullet_data=not os.path.isabs(args[1]))
+                             pybullet_data=not os.path.isabs(args[1]), turn=list(args[2].quaternion))
             else:
                 path = args[1]  # as given: absolute, or relative to pybullet_data
                 info = self.bodies[name]

@@ -248,19 +248,17 @@ def test_a_stream_that_blocks_the_alarm_cannot_hold_the_budget(isolation) -> Non
     assert took < 2 * 1.1 + 1 + 1.5  # the budget's 10% + 1 s, and the process's start and load
 
 
-def ctrl_c_twice(command: list[str], ready: str | None = None) -> tuple[subprocess.Popen, str, str]:
+def ctrl_c_twice(command: list[str]) -> tuple[subprocess.Popen, str, str]:
     """Run ``command``, press Ctrl-C once inside the hanging stream (which swallows it), then again.
-    With ``ready``, the first press waits for that line on stderr (then 1 s), not a fixed 3 s."""
+    The first press waits for the stream's own "hanging" line on stderr (on a loaded machine a
+    fixed wait could press it before the stream runs)."""
     import signal
     import time
 
     proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    if ready is None:
-        time.sleep(3)  # loaded, and inside the hanging stream
-    else:
-        lines = iter(proc.stderr.readline, "")
-        assert any(line.strip() == ready for line in lines)  # (anything logged before it is skipped)
-        time.sleep(1)
+    lines = iter(proc.stderr.readline, "")
+    assert any(line.strip() == "hanging" for line in lines)  # (anything logged before it is skipped)
+    time.sleep(0.3)
     proc.send_signal(signal.SIGINT)
     time.sleep(0.5)
     assert proc.poll() is None  # the stream swallowed it

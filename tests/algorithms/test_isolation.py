@@ -167,10 +167,10 @@ def test_through_the_api_a_second_ctrl_c_stops_a_stream_that_swallowed_the_first
     from tests.test_hostile import ctrl_c_twice
 
     script = ("import json\nfrom tamp.loading import load\nfrom tamp.api import solve\n"
-              f"problem = load({str(WALK)!r}, name='hang')\nimport sys\nprint('ready', file=sys.stderr, flush=True)\n"
+              f"problem = load({str(WALK)!r}, name='hang')\n"
               "s = solve(problem)\n"
               "print(json.dumps({'status': s.status.value, 'message': s.message}))\n")
-    proc, out, err = ctrl_c_twice([sys.executable, "-c", script], ready="ready")
+    proc, out, err = ctrl_c_twice([sys.executable, "-c", script])
     assert proc.returncode == 0, err  # solve() returned, and the script went on
     assert json.loads(out)["status"] == "interrupted"
 

@@ -103,3 +103,20 @@ def test_the_streams_probe_urdf_objects_and_keep_box_grasps_for_boxes(scene) -> 
     duck = [g for (g,) in s.sample_grasp("duck")]
     assert sorted(map(str, duck)) == sorted(map(str, probed_grasps(world, hand, "duck")))
     assert len([g for (g,) in s.sample_grasp("box")]) == 12  # 4 from above and 8 from the sides, as before
+
+
+def test_a_mesh_stood_up_by_its_pose_is_sized_standing_and_exports_its_turn() -> None:
+    world = World()
+    world.add_mesh("flat", "duck.obj", Pose.of((0.5, 0.3, 0.2)), collision="duck_vhacd.obj", scale=0.05)
+    world.add_mesh("duck", "duck.obj", Pose.of((0.5, 0.0, 0.2), STANDING), collision="duck_vhacd.obj", scale=0.05)
+    flat, standing = world.size("flat"), world.size("duck")
+    assert standing[2] == pytest.approx(flat[1], abs=1e-4) and standing[1] == pytest.approx(flat[2], abs=1e-4)
+    assert np.allclose(world.pose("duck").quaternion, (0, 0, 0, 1), atol=1e-9)
+    lo, hi = (np.asarray(v) for v in p.getAABB(world.uid("duck"), physicsClientId=world.client))
+    assert np.allclose((lo + hi) / 2, (0.5, 0.0, 0.2), atol=1e-4)  # the frame is the standing box's centre
+    entry = next(b for b in world.describe()["bodies"] if b["name"] == "duck")
+    assert np.allclose(entry["turn"], STANDING) and entry["size"] == list(standing)
+    copy = world.clone()
+    assert np.allclose(copy.size("duck"), standing)
+    copy.close()
+    world.close()

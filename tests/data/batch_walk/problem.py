@@ -4,6 +4,7 @@ own process, 'hang' sleeps in a stream that swallows every signal,
 import os
 import random
 import signal
+import sys
 import time
 
 
@@ -18,6 +19,7 @@ def crashing(x):
 
 
 def hanging(x):
+    print("hanging", file=sys.stderr, flush=True)  # the Ctrl-C tests wait for this line
     while True:
         try:
             time.sleep(100)
