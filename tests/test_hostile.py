@@ -255,7 +255,8 @@ def ctrl_c_twice(command: list[str]) -> tuple[subprocess.Popen, str, str]:
     import signal
     import time
 
-    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    env = {**os.environ, "PYTHONFAULTHANDLER": "1"}  # on SIGABRT, every thread's stack goes to stderr
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     lines = iter(proc.stderr.readline, "")
     assert any(line.strip() == "hanging" for line in lines)  # (anything logged before it is skipped)
     time.sleep(0.3)
@@ -263,7 +264,12 @@ def ctrl_c_twice(command: list[str]) -> tuple[subprocess.Popen, str, str]:
     time.sleep(0.5)
     assert proc.poll() is None  # the stream swallowed it
     proc.send_signal(signal.SIGINT)
-    out, err = proc.communicate(timeout=10)
+    try:
+        out, err = proc.communicate(timeout=10)
+    except subprocess.TimeoutExpired:  # say where it hung (faulthandler's dump), then fail
+        proc.send_signal(signal.SIGABRT)
+        out, err = proc.communicate(timeout=10)
+        pytest.fail(f"the second Ctrl-C did not end the process; its stderr:\n{err[-4000:]}")
     return proc, out, err
 
 
