@@ -79,14 +79,17 @@ class PickPlaceStreams:
 
     def sample_grasp(self, body: str) -> Iterator[tuple[Grasp]]:
         """The body's grasps (finite), in a seeded random order, less those whose hand would touch
-        the surface the body stands on (a side grasp of a low box): no pose of it helps them."""
+        the surface the body stands on (a side grasp of a low box): no pose of it helps them.
+        Boxes (and URDFs that are one box) and cylinders get their exact grasps
+        (:func:`top_grasps`, :func:`side_grasps`, :func:`cylinder_side_grasps`); meshes and other
+        URDFs get grasps probed on their collision shapes (:func:`probed_grasps`)."""
         size = self.world.size(body)
         kind = self.grasp_kinds.get(body, "both")
         kinds = ("top", "side") if kind == "both" else (kind,)
         if self._hand is None:
             self._hand = HandProbe(self.robot)
         shape = self.world.bodies[body].shape
-        if shape in ("mesh", "urdf"):  # probed on the collision shape: a duck is wider than the hand opens
+        if shape != "cylinder" and not self.world.boxlike(body):  # a mesh: a duck is wider than the hand opens
             grasps = probed_grasps(self.world, self._hand, body, kinds)
         else:
             sides = cylinder_side_grasps(body, size[0]) if shape == "cylinder" else side_grasps(body, size)

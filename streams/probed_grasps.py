@@ -43,14 +43,18 @@ MIN_CONTACTS = 4  # ray pairs of the 9 that must meet the object on both sides
 PATCH = 0.0025  # metres: contacts this close to a pad's outermost one touch the pad
 FRICTION_COS = 0.85  # a contact's surface faces the finger within 32 degrees (a friction cone, mu = 0.6)
 GRID = 7  # top-grasp candidate points along each side of the footprint
+SIDES = 2  # of the grasps kept, side grasps when there are top grasps too
 SPACING = 0.02  # metres: two kept grasps of one hand orientation are at least this far apart
 
 
 def probed_grasps(world: World, hand: HandProbe, body: str, kinds: tuple[str, ...] = ("top", "side"),
-                  depth: float = 0.02, lift: float = 0.1, limit: int = 12) -> list[Grasp]:
+                  depth: float = 0.02, lift: float = 0.1, limit: int = 8) -> list[Grasp]:
     """Up to ``limit`` grasps of ``body`` (a movable mesh or URDF) of the given ``kinds``, found
-    on its collision shape (see the module's text), best first: the closer the grip to the
-    middle of the object's bounding box, the better. Deterministic."""
+    on its collision shape (see the module's text): the best top grasps and the best
+    :data:`SIDES` side grasps, each kind best first (the closer the grip to the middle of the object's bounding box, the better).
+    Deterministic. Fewer grasps, fewer branches: 8 (at most 2 from the side) instead of 12
+    made 865 stream calls instead of 1,294 on the mug problem over seeds 0-9, and 23,066
+    instead of 32,581 on nursery (before placements were packed)."""
     uid = world.uid(body)
     size = np.asarray(world.size(body))
     with world.saved():
@@ -70,13 +74,15 @@ def probed_grasps(world: World, hand: HandProbe, body: str, kinds: tuple[str, ..
                 continue
             found.append((float(np.linalg.norm(point[:2])) + 0.5 * abs(float(point[2])), grasp))
     found.sort(key=lambda entry: entry[0])
-    kept: list[Grasp] = []
+    best: dict[str, list[Grasp]] = {}
     for _, grasp in found:
-        if len(kept) == limit:
-            break
-        if all(not _near(grasp, other) for other in kept):
-            kept.append(grasp)
-    return kept
+        same = best.setdefault(grasp.kind, [])
+        if all(not _near(grasp, other) for other in same):
+            same.append(grasp)
+    # mostly top grasps (fewer of their IK solutions fail), and the best few side grasps
+    tops, sides = best.get("top", []), best.get("side", [])
+    chosen = tops[:limit - min(len(sides), SIDES)]
+    return chosen + sides[:limit - len(chosen)]
 
 
 def _near(a: Grasp, b: Grasp) -> bool:

@@ -69,6 +69,10 @@ class WorldState:
     joints: tuple[tuple[str, tuple[float, ...]], ...]
 
 
+BOXLIKE = 1.3  # a one-box URDF whose bounding box is at most this much bigger is grasped as a box
+# (the Lego brick's box is turned a little in its file: 1.23; a box turned by 45 degrees: 2)
+
+
 def data_path(relative: str) -> str:
     """A file shipped with ``pybullet_data`` (e.g. ``franka_panda/panda.urdf``)."""
     return os.path.join(pybullet_data.getDataPath(), relative)
@@ -307,6 +311,20 @@ class World:
         regions = [{"name": r.name, "surface": r.surface, "lower": list(r.lower), "upper": list(r.upper),
                     "height": r.z} for r in self.regions.values()]
         return {"bodies": bodies, "regions": regions}
+
+    def boxlike(self, name: str) -> bool:
+        """Whether a body is a box (``add_box``), or a URDF whose collision shape is one box nearly
+        filling its bounding box (``cube_small.urdf``, ``jenga/jenga.urdf``): grasped as its box,
+        where a mesh's grasps are probed on its shape."""
+        info = self.bodies[name]
+        if info.shape == "box":
+            return True
+        if info.shape != "urdf" or info.size is None or p.getNumJoints(info.uid, physicsClientId=self.client):
+            return False
+        shapes = p.getCollisionShapeData(info.uid, -1, physicsClientId=self.client)
+        if len(shapes) != 1 or shapes[0][2] != p.GEOM_BOX:
+            return False
+        return float(np.prod(info.size)) <= BOXLIKE * float(np.prod(shapes[0][3]))
 
     def size(self, name: str) -> tuple[float, float, float]:
         """Full extents of a box, cylinder or mesh body (a mesh's bounding box)."""

@@ -47,3 +47,27 @@ def test_placements_in_the_avoided_region_itself_are_not_kept_out(world) -> None
     samples = sample_placements(world, "box", "goal", np.random.default_rng(0), avoid=["goal"])
     pose = next(s[0] for s in samples if s is not None)
     assert contained(world, "box", pose, "goal")
+
+
+def test_in_a_small_region_half_the_placements_are_square_to_it_and_against_its_sides(world) -> None:
+    import math
+
+    from tamp.streams.placement import PACK_GAP
+
+    world.add_region("basket", "counter", (0.3, 0.2), (0.5, 0.4))  # 20 cm: the cube's 7.1 cm diagonal packs
+    world.add_box("cube", (0.05, 0.05, 0.1), Pose.of((0.8, 0.3, 0.05)))
+    samples = sample_placements(world, "cube", "basket", np.random.default_rng(0))
+    poses = [s[0] for s in itertools.islice(samples, 60) if s is not None]
+    r = world.regions["basket"]
+    packed = 0
+    for pose in poses:
+        assert contained(world, "cube", pose, "basket")
+        foot = world.footprint("cube", pose)
+        square = abs(math.sin(2 * pose.yaw())) < 1e-9
+        touching = min(foot[:, 0].min() - r.lower[0], r.upper[0] - foot[:, 0].max(),
+                       foot[:, 1].min() - r.lower[1], r.upper[1] - foot[:, 1].max())
+        packed += square and touching == pytest.approx(PACK_GAP, abs=1e-9)
+    assert 0.3 * len(poses) <= packed <= 0.7 * len(poses) and len(poses) >= 40
+    # on the table, 80 cm wide, placements are uniform: none square to it
+    table = [s[0] for s in itertools.islice(sample_placements(world, "cube", "table", np.random.default_rng(0)), 40) if s]
+    assert all(abs(math.sin(2 * pose.yaw())) > 1e-9 for pose in table)

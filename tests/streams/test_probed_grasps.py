@@ -65,12 +65,14 @@ def test_a_cube_is_held_across_its_faces_never_its_diagonal(scene) -> None:
         assert np.allclose(point[:2], 0.0, atol=1e-6)  # centred between the two faces
 
 
-def test_a_ball_is_held_from_four_closing_directions_at_its_middle(scene) -> None:
+def test_a_ball_is_held_from_several_closing_directions_and_from_the_side(scene) -> None:
     world, _, hand = scene
     world.load_urdf("ball", "sphere_small.urdf", Pose.of((0.5, 0.0, 0.03)), fixed=False)
     grasps = probed_grasps(world, hand, "ball")
-    angles = {round(math.degrees(math.atan2(*closing(g)[0][1::-1])) % 180) for g in grasps}
-    assert angles == {0, 45, 90, 135}  # a round body can be held across any diameter
+    tops = [g for g in grasps if g.kind == "top"]
+    angles = {round(math.degrees(math.atan2(*closing(g)[0][1::-1])) % 180) for g in tops}
+    assert len(angles) >= 3 and angles & {45, 135}  # a round body is held across a diagonal too
+    assert len(tops) == 6 and len(grasps) == 8  # the best 6 from above and 2 from the side
 
 
 def test_a_duck_wider_than_the_hand_opens_is_held_where_it_is_narrow(scene) -> None:
