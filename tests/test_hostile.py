@@ -256,7 +256,13 @@ def ctrl_c_twice(command: list[str]) -> tuple[subprocess.Popen, str, str]:
     import time
 
     env = {**os.environ, "PYTHONFAULTHANDLER": "1"}  # on SIGABRT, every thread's stack goes to stderr
-    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+
+    def as_from_a_terminal() -> None:  # the child starts with Ctrl-C's default action, nothing blocked:
+        signal.signal(signal.SIGINT, signal.SIG_DFL)  # in the full suite (only there, 2 runs of 3) a
+        signal.pthread_sigmask(signal.SIG_SETMASK, set())  # child hung in the stream, never interrupted
+
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+                            preexec_fn=as_from_a_terminal)
     lines = iter(proc.stderr.readline, "")
     assert any(line.strip() == "hanging" for line in lines)  # (anything logged before it is skipped)
     time.sleep(0.3)
