@@ -51,10 +51,11 @@ def probed_grasps(world: World, hand: HandProbe, body: str, kinds: tuple[str, ..
                   depth: float = 0.02, lift: float = 0.1, limit: int = 8) -> list[Grasp]:
     """Up to ``limit`` grasps of ``body`` (a movable mesh or URDF) of the given ``kinds``, found
     on its collision shape (see the module's text): the best top grasps and the best
-    :data:`SIDES` side grasps, each kind best first (the closer the grip to the middle of the object's bounding box, the better).
-    Deterministic. Fewer grasps, fewer branches: 8 (at most 2 from the side) instead of 12
-    made 865 stream calls instead of 1,294 on the mug problem over seeds 0-9, and 23,066
-    instead of 32,581 on nursery (before placements were packed)."""
+    :data:`SIDES` side grasps, each kind best first (the closer the grip to the middle of the
+    object's bounding box, the better). Deterministic. Fewer grasps, fewer branches: 8 (at
+    most 2 from the side) instead of 12 made 865 stream calls instead of 1,294 on the mug
+    problem over seeds 0-9, and 23,066 instead of 32,581 on nursery (before placements were
+    packed)."""
     uid = world.uid(body)
     size = np.asarray(world.size(body))
     with world.saved():

@@ -75,7 +75,8 @@ def empty_streams(runtime: Any, limit: int = 5) -> list[str]:
     nothing for one sampled pose is not listed: other poses may do."""
     empty = [inst.describe(runtime.table) for inst in runtime.instances.values()
              if inst.kind == "stream" and inst.exhausted and not inst.outputs and inst.calls
-             and not runtime.stats[inst.decl.name].errors and not any(n.startswith("#") for n in inst.inputs)]
+             and not runtime.stats[inst.decl.name].errors
+             and not any(n.startswith("#") for n in inst.inputs)]
     return sorted(empty)[:limit] + ([f"{len(empty) - limit} more"] if len(empty) > limit else [])
 
 

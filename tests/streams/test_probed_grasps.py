@@ -40,7 +40,8 @@ def test_a_urdf_stood_up_by_its_pose_keeps_an_upright_frame_and_its_standing_box
     world.set_pose("duck", Pose.from_xyz_yaw(0.3, 0.1, standing[2] / 2, math.pi / 2))
     lo, hi = (np.asarray(v) for v in p.getAABB(world.uid("duck"), physicsClientId=world.client))
     assert lo[2] == pytest.approx(0.0, abs=1e-3)  # it stands on z = 0, turned a quarter: x and y swap
-    assert hi[0] - lo[0] == pytest.approx(standing[1], abs=2e-3) and hi[1] - lo[1] == pytest.approx(standing[0], abs=2e-3)
+    assert hi[0] - lo[0] == pytest.approx(standing[1], abs=2e-3)
+    assert hi[1] - lo[1] == pytest.approx(standing[0], abs=2e-3)
     entry = next(b for b in world.describe()["bodies"] if b["name"] == "duck")
     other = World()  # an outside tool loading the URDF at the exported link pose gets the same body
     other.load_urdf("duck", entry["path"], Pose.of(entry["pose"]["position"], entry["pose"]["quaternion"]))
