@@ -28,15 +28,20 @@ def contained(world: World, body: str, pose: Pose, region: str) -> bool:
 # placements are square to the region and against its sides (:func:`packed_pose`): three uniform
 # placements of a duck, a bear and a ball in a 20 cm basket mostly overlap one another, and the
 # search went through hundreds of bindings. Over seeds 0-9 of the bundled Panda problems, 37,970
-# stream calls instead of 66,833 (nursery 3,273 instead of 23,066; toys 3,654 instead of 8,011).
+# stream calls instead of 66,833 (nursery 3,273 instead of 23,066; toys 3,654 instead of 8,011);
+# with the sides nearer the robot taken three times in four (a far corner may be out of reach),
+# 36,178 (mug 923 instead of 1,670, toys 4,903).
 PACK_RATIO = 3.0
 PACKED = 0.5  # the share of packed placements in such a region
 PACK_GAP = 0.005  # metres between a packed body and the region's side
+NEAR_SIDE = 0.75  # with the robot's base known, the share of packed placements on the sides nearer it
 
 
-def packed_pose(world: World, body: str, region: str, rng: np.random.Generator) -> Pose:
+def packed_pose(world: World, body: str, region: str, rng: np.random.Generator,
+                near: tuple[float, float] | None = None) -> Pose:
     """``body`` square to ``region``'s sides (a quarter turn 0-3 times) and against one or two of
-    them (a side, or a corner): the room left in the region stays in one piece for others."""
+    them (a side, or a corner): the room left in the region stays in one piece for others. With
+    ``near`` (the robot's base), the sides nearer it are taken three times in four."""
     r = world.regions[region]
     turns = int(rng.integers(4))
     half = np.asarray(world.size(body)[:2]) / 2 + PACK_GAP
@@ -48,12 +53,17 @@ def packed_pose(world: World, body: str, region: str, rng: np.random.Generator) 
         lo, hi = r.lower[axis] + half[axis], r.upper[axis] - half[axis]
         if hi < lo:  # wider than the region: no placement square to it fits
             lo = hi = (r.lower[axis] + r.upper[axis]) / 2
-        xy.append((lo if rng.integers(2) == 0 else hi) if pressed[axis] else rng.uniform(lo, hi))
+        low_side = rng.integers(2) == 0
+        if near is not None:  # the side nearer the base, three times in four
+            nearer_low = abs(near[axis] - r.lower[axis]) <= abs(near[axis] - r.upper[axis])
+            low_side = nearer_low if rng.random() < NEAR_SIDE else not nearer_low
+        xy.append((lo if low_side else hi) if pressed[axis] else rng.uniform(lo, hi))
     return resting_pose(world, body, region, xy[0], xy[1], turns * math.pi / 2)
 
 
 def sample_placements(world: World, body: str, region: str, rng: np.random.Generator,
-                      fixed: list[str] | None = None, tries: int = 50, avoid: Sequence[str] = ()):
+                      fixed: list[str] | None = None, tries: int = 50, avoid: Sequence[str] = (),
+                      near: tuple[float, float] | None = None):
     """An infinite generator of (pose,) of ``body`` in ``region`` clear of the fixed bodies and
     outside the regions ``avoid`` (other than ``region`` itself): uniform in position and yaw,
     and in a region small for the body, half of them packed (:func:`packed_pose`).
@@ -70,7 +80,7 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
         with world.saved():
             for _ in range(tries):
                 if pack and rng.random() < PACKED:
-                    pose = packed_pose(world, body, region, rng)
+                    pose = packed_pose(world, body, region, rng, near)
                 else:
                     x = rng.uniform(r.lower[0], r.upper[0])
                     y = rng.uniform(r.lower[1], r.upper[1])

@@ -75,7 +75,8 @@ class PickPlaceStreams:
     # --- samplers ---------------------------------------------------------
     def sample_pose(self, body: str, region: str) -> Iterator[tuple[Pose] | None]:
         """Placements of ``body`` in ``region`` (infinite), outside its ``keep_out`` regions."""
-        return sample_placements(self.world, body, region, self.rng, avoid=self.keep_out.get(body, ()))
+        return sample_placements(self.world, body, region, self.rng, avoid=self.keep_out.get(body, ()),
+                                 near=tuple(self.robot.base.position[:2]))
 
     def sample_grasp(self, body: str) -> Iterator[tuple[Grasp]]:
         """The body's grasps (finite), in a seeded random order, less those whose hand would touch

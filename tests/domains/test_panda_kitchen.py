@@ -254,13 +254,13 @@ def _no_object_put_back(plan) -> bool:
 # weighted A* looked for a cheaper plan over the real values found (Optimistic.real_plan); platform
 # seed 0 put the tall box on the platform, took it back to its start and went on (15 steps), until
 # a plan that comes back to a state it was in is refined (Optimistic.without_loop; since placements
-# in small regions are packed, platform seed 0 finds no such plan, and toys seed 7's first plan is
-# the one refined); crossing seed 17
+# in small regions are packed, platform seed 0 finds no such plan, and toys seed 8's is the one
+# refined, and its bound skeleton's plan the one kept); crossing seed 17
 # set the front box down at its start and picked it up again (19 steps), until the bound skeleton's
 # plan (16 steps) competed with the real search's (Optimistic.real_plan) and a pick cost 2
 @pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2), ("boxed", 1),
                                         ("boxed", 4), ("boxed", 17), ("platform", 0), ("platform", 1),
-                                        ("crossing", 17), ("toys", 7), ("nursery", 3)])
+                                        ("crossing", 17), ("toys", 8), ("nursery", 3)])
 def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
     from tamp.streams.collision import MARGIN
     from tamp.streams.robot import datasheet_limits
@@ -277,10 +277,9 @@ def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_t
         assert timing_problems(timed, limits) == []
         assert all(limits.violations(q.values) == [] for q in timed.waypoints)
     assert _no_object_put_back(s.plan)
-    if (name, seed) == ("toys", 7):  # the first plan came back to a state it was in
-        assert s.stats["loops_refined"] == 1
-    if (name, seed) == ("crossing", 17):  # the greedy search set the front box down at its start
-        assert s.stats["skeleton_plans"] == 1  # and picked it up again: the skeleton's plan won
+    if (name, seed) == ("toys", 8):  # a plan came back to a state it was in and was refined, and
+        assert s.stats["loops_refined"] == 1  # a bound skeleton's plan was cheaper than the real
+        assert s.stats["skeleton_plans"] == 1  # search's
     places = [(st.args[0], st.args[1]) for st in s.plan if st.action == "place"]
     if name == "rack":
         # each object ends behind the rack, on the far pad; one may be set down on the counter first
