@@ -22,10 +22,10 @@ from tamp.streams.collision import MARGIN, Attachment, CollisionChecker, interpo
 from tamp.streams.geometry import Pose
 from tamp.streams.grasps import Grasp, cylinder_side_grasps, side_grasps, top_grasps
 from tamp.streams.hand import SWEEP_STEP, HandProbe
-from tamp.streams.probed_grasps import probed_grasps
 from tamp.streams.kinematics import PandaIK
 from tamp.streams.motion import MotionPlanner, Trajectory
 from tamp.streams.placement import contained, sample_placements
+from tamp.streams.probed_grasps import probed_grasps
 from tamp.streams.robot import Conf, Panda
 from tamp.streams.world import World
 
@@ -90,13 +90,14 @@ class PickPlaceStreams:
         if self._hand is None:
             self._hand = HandProbe(self.robot)
         shape = self.world.bodies[body].shape
-        if shape != "cylinder" and not self.world.boxlike(body):  # a mesh: a duck is wider than the hand opens
+        probed = shape != "cylinder" and not self.world.boxlike(body)  # a mesh: a duck is wider than the hand opens
+        if probed:  # (probed_grasps has checked the support already)
             grasps = probed_grasps(self.world, self._hand, body, kinds)
         else:
             sides = cylinder_side_grasps(body, size[0]) if shape == "cylinder" else side_grasps(body, size)
             grasps = (top_grasps(body, size) if "top" in kinds else []) + (sides if "side" in kinds else [])
         for i in self.rng.permutation(len(grasps)):
-            if not self._hand.touches_support(grasps[i].tool_from_object, size[2]):
+            if probed or not self._hand.touches_support(grasps[i].tool_from_object, size[2]):
                 yield (grasps[i],)
 
     def inverse_kinematics(self, body: str, pose: Pose, grasp: Grasp) -> Iterator[tuple[Conf, Trajectory] | None]:

@@ -76,7 +76,7 @@ def empty_streams(runtime: Any, limit: int = 5) -> list[str]:
     empty = [inst.describe(runtime.table) for inst in runtime.instances.values()
              if inst.kind == "stream" and inst.exhausted and not inst.outputs and inst.calls
              and not runtime.stats[inst.decl.name].errors
-             and not any(n.startswith("#") for n in inst.inputs)]
+             and all(runtime.table.is_symbol(n) for n in inst.inputs)]
     return sorted(empty)[:limit] + ([f"{len(empty) - limit} more"] if len(empty) > limit else [])
 
 
