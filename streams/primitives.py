@@ -29,6 +29,7 @@ from tamp.streams.probed_grasps import probed_grasps
 from tamp.streams.robot import Conf, Panda
 from tamp.streams.world import World
 
+UNREACHABLE = object()  # _ik's answer when no IK restart reaches the approach pose
 MAX_APPROACH_JUMP = 1.0  # rad: an approach whose IK branch flips is not a straight lift
 
 
@@ -104,27 +105,35 @@ class PickPlaceStreams:
         """(approach conf, approach trajectory) for holding ``body`` at ``pose`` with ``grasp``.
 
         Up to ``ik_attempts`` calls, each with ``ik_restarts`` random restarts (the first from the
-        robot's start conf, for natural arm postures); a grasp that none of them reaches is
-        given up (the stream is exhausted), as an unreachable grasp usually stays unreachable.
+        robot's start conf, for natural arm postures). A grasp whose approach pose no restart
+        reaches is given up at once (the stream ends): out of reach stays out of reach (with 20
+        restarts, each grasp of a box at the edge of the reach was solved 10 of 10 times or 0 of
+        10). One reached whose straight approach collides is tried again, as another IK
+        solution may clear it, up to ``ik_attempts`` calls in all.
         """
         for _ in range(self.ik_attempts):
             began = time.perf_counter()
             result = self._ik(body, pose, grasp)
             self.ik_stats.calls += 1
-            self.ik_stats.solved += result is not None
+            self.ik_stats.solved += isinstance(result, tuple)
             self.ik_stats.seconds.append(time.perf_counter() - began)
+            if result is UNREACHABLE:
+                return
             yield result
 
-    def _ik(self, body: str, pose: Pose, grasp: Grasp) -> tuple[Conf, Trajectory] | None:
+    def _ik(self, body: str, pose: Pose, grasp: Grasp) -> tuple[Conf, Trajectory] | object | None:
         """An IK solution (``ik_restarts`` restarts, the first from the start conf) and its
-        approach, if the approach is clear."""
+        approach; None if the approach is not clear, :data:`UNREACHABLE` if no restart reaches
+        the approach pose."""
         # one solution per attempt: trying the next when the approach is blocked made the IK
         # stream 4x slower per call and timed out a sort seed
         attachment = Attachment(body, grasp.tool_from_object)
         with self.world.saved():
             self.world.set_pose(body, pose)
             above = self.ik.solve(grasp.approach_pose(pose), seed=self.start, restarts=self.ik_restarts)
-            path = None if above is None else self._approach(body, pose, grasp, above, attachment)
+            if above is None:
+                return UNREACHABLE
+            path = self._approach(body, pose, grasp, above, attachment)
         return None if path is None else (above, Trajectory(tuple(path), attachment, self.robot.limits))
 
     def _approach(self, body: str, pose: Pose, grasp: Grasp, above: Conf, attachment: Attachment) -> list[Conf] | None:

@@ -24,6 +24,12 @@ log = logging.getLogger("tamp.focused")
 #: instance whose approach hits a box gives the same hand pose on every solution, so its grasp
 #: is what must change (panda_kitchen/boxed seeds 3 and 9 timed out at 60 s with 3)
 RESAMPLE_INPUTS_AFTER = 2
+#: a skeleton that failed this many times at the same step with the same value it did not sample
+#: itself (a value of an earlier binding that its plan is built on) is given up: the values it
+#: samples are not what fails. The search may propose it again, knowing the failures (the
+#: failing stream's backoff and blame have grown). panda_kitchen/rack seed 2 drew a new can pose
+#: 138 times against an approach to the cup, and 89 against one grasp of the can that failed IK
+GIVE_UP_AFTER = 8
 
 
 def fresh_blame(roots: set[str], fresh: set[str]) -> set[str]:
@@ -45,6 +51,7 @@ class BindStatus(str, enum.Enum):
     BOUND = "bound"
     FAILED = "failed"
     DEAD = "dead"
+    GIVEN_UP = "given up"
 
 
 @dataclass(frozen=True)
@@ -62,6 +69,17 @@ class Binder:
         self.state = state
         self.runtime = state.runtime
 
+
+    def _stuck(self, sk: Skeleton, decl_name: str, inputs: tuple[str, ...]) -> bool:
+        """Count a failure of ``decl_name`` on ``inputs`` (stand-ins of the skeleton, or real
+        objects its plan fixed); True once it has failed :data:`GIVE_UP_AFTER` times with the same
+        fixed values, one of them made by a stream, whatever the skeleton sampled for the others."""
+        fixed = tuple("*" if x in sk.binding or self.state.stand_ins.is_stand_in(x) else x for x in inputs)
+        if not any(x != "*" and self.runtime.complexity.get(x, 0) > 0 for x in fixed):
+            return False  # nothing fixed that a stream made (initial values cannot change): go on
+        key = f"stuck {decl_name}{fixed}"
+        sk.failures[key] = sk.failures.get(key, 0) + 1
+        return sk.failures[key] >= GIVE_UP_AFTER
 
     def tests_hold(self, sk: Skeleton) -> tuple[BindStatus, set[str], str]:
         """Evaluate the skeleton's assumed tests whose inputs are all bound (every one of them, not
@@ -88,6 +106,8 @@ class Binder:
                     verdict, why = BindStatus.DEAD, text
                 elif verdict is BindStatus.BOUND:
                     verdict, why = BindStatus.FAILED, text
+                    if self._stuck(sk, decl_name, inputs):
+                        verdict, why = BindStatus.GIVEN_UP, f"{text}, {GIVE_UP_AFTER} times on a value it did not sample"
                 failed_roots |= roots
         return verdict, (set() if verdict is BindStatus.DEAD else failed_roots), why
 
@@ -151,6 +171,8 @@ class Binder:
                                             BindStatus.FAILED if bound_inputs else BindStatus.DEAD,
                                             f"{call} is out of outputs")
                     why = f"{call} returned nothing"
+                    if self._stuck(sk, decl_name, inputs):
+                        return BindResult(BindStatus.GIVEN_UP, f"{why}, {GIVE_UP_AFTER} times on a value it did not sample")
                     if self._repeated(sk, why):  # the same instance keeps failing: resample its inputs
                         return self._unbind(sk, bound_inputs, BindStatus.FAILED, why)
                     return BindResult(BindStatus.FAILED, why)

@@ -231,7 +231,7 @@ class Optimistic:
                 break
             result = binder.bind(sk)
             self.report_bind(sk, result.status, result.reason)
-            if result.status is BindStatus.DEAD:
+            if result.status in (BindStatus.DEAD, BindStatus.GIVEN_UP):
                 sk = self.shallow_plan(search, found)
                 continue
             if result.status is not BindStatus.BOUND:
@@ -518,7 +518,7 @@ def _adaptive(state: Optimistic) -> Solution:
             log.info("  no real plan over the bound values: sampling afresh")
             sk.reset()  # the values did not work together: sample afresh next time
             sk.attempts += 1
-        elif result.status is BindStatus.DEAD:
+        elif result.status in (BindStatus.DEAD, BindStatus.GIVEN_UP):
             queue.drop(sk)
         else:
             sk.attempts += 1

@@ -13,6 +13,8 @@ class FactIndex:
 
     def __init__(self) -> None:
         self.by_pred: dict[str, list[GroundFact]] = {}
+        self.by_arg: dict[tuple[str, int, str], list[GroundFact]] = {}
+        """The facts of a predicate with a given argument at a position, in insertion order."""
         self.all: set[GroundFact] = set()
         self.order: list[GroundFact] = []  # insertion order: iteration never depends on hashing
 
@@ -23,7 +25,27 @@ class FactIndex:
         self.all.add(fact)
         self.order.append(fact)
         self.by_pred.setdefault(fact[0], []).append(fact)
+        by_arg = self.by_arg
+        pred = fact[0]
+        for i in range(1, len(fact)):
+            by_arg.setdefault((pred, i, fact[i]), []).append(fact)
         return True
+
+    def candidates(self, predicate: str, args: Sequence[str], binding: dict[str, str]) -> list[GroundFact]:
+        """The facts of ``predicate`` that can match ``args`` under ``binding``: those agreeing on
+        the most selective bound argument (every fact of the predicate if none is bound), in
+        insertion order."""
+        best = self.by_pred.get(predicate, ())
+        for i, term in enumerate(args, 1):
+            value = binding.get(term) if term.startswith("?") else term
+            if value is None:
+                continue
+            found = self.by_arg.get((predicate, i, value), ())
+            if len(found) < len(best):
+                best = found
+                if not best:
+                    break
+        return best  # type: ignore[return-value]
 
     def __contains__(self, fact: GroundFact) -> bool:
         return fact in self.all
@@ -45,9 +67,9 @@ def bindings(atoms: Sequence[Atom], index: FactIndex, binding: dict[str, str] | 
     def bound(a: Atom) -> int:
         return sum(1 for x in a.args if not x.startswith("?") or x in binding)
 
-    k = max(range(len(atoms)), key=lambda i: (bound(atoms[i]), -i))
+    k = max(range(len(atoms)), key=lambda i: (bound(atoms[i]), -i)) if len(atoms) > 1 else 0
     atom, rest = atoms[k], list(atoms[:k]) + list(atoms[k + 1:])
-    for fact in index.by_pred.get(atom.predicate, ()):
+    for fact in index.candidates(atom.predicate, atom.args, binding):
         if len(fact) != len(atom.args) + 1:
             continue
         extended = dict(binding)

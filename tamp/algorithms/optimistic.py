@@ -25,6 +25,8 @@ class StandIns:
 
     names: dict[StandIn, str] = field(default_factory=dict)
     origin: dict[str, StandIn] = field(default_factory=dict)
+    assumed: dict[tuple[str, tuple[str, ...]], tuple[list[GroundFact], list[str]]] = field(default_factory=dict)
+    """The facts and stand-ins of each stream instance assumed so far (the same every time)."""
 
     def name(self, key: StandIn) -> str:
         found = self.names.get(key)
@@ -76,45 +78,53 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
     # what each sampler certifies about its outputs: a test of the same predicate on such a
     # stand-in is not assumed (the sampler says where its outputs lie; others would need luck)
     certifies = {d.name: {a.predicate for a in d.certified} for d in decls if isinstance(d, StreamDecl) and d.outputs}
+    # per declaration, once: does it make objects, and which predicates does a test certify
+    makes = {d.name: isinstance(d, StreamDecl) and bool(d.outputs) for d in decls}
+    tested = {d.name: {a.predicate for a in d.certified} for d in decls
+              if isinstance(d, StreamDecl) and d.is_test}
+    instances, is_stand_in, origin = runtime.instances, stand_ins.is_stand_in, stand_ins.origin
+    assumed = stand_ins.assumed
     delta: FactIndex | None = None  # facts new since the previous pass (None: the first pass)
     changed = True
     while changed:
         changed = False
         fresh = FactIndex()
         for decl in decls:
+            name, params = decl.name, decl.params
+            creates_objects, test_preds = makes[name], tested.get(name)
             for b in list(_new_bindings(decl.domain, index, delta)):
-                for full in runtime.typed_completions(decl.params, decl.param_types, b):
-                    inputs = tuple(full[p] for p in decl.params)
-                    key = (decl.name, inputs)
+                for full in runtime.typed_completions(params, decl.param_types, b):
+                    inputs = tuple([full[p] for p in params])
+                    key = (name, inputs)
                     if key in done:
                         continue
-                    real = runtime.instances.get(key)
+                    real = instances.get(key)
                     if real is not None and real.exhausted:
                         done.add(key)
                         continue  # evaluated, or out of outputs: its real facts are known already
-                    backoff = real.calls + real.penalty if real is not None else runtime.fluent_backoff(key)
-                    if real is None or not real.calls:
-                        backoff += runtime.blame.backoff(decl.name, inputs)
-                    c = max((level(n) for n in inputs), default=0) + 1 + backoff
-                    creates_objects = isinstance(decl, StreamDecl) and bool(decl.outputs)
-                    if creates_objects and (c > limit or shallow and any(map(stand_ins.is_stand_in, inputs))):
-                        pruned = True  # only new objects are limited; tests and costs follow them
-                        continue
-                    if isinstance(decl, StreamDecl) and decl.is_test and runtime.negated and all(
-                            a.predicate in runtime.negated for a in decl.certified):
-                        done.add(key)  # used only negated: unevaluated answers are helpful with no facts
-                        continue
-                    if isinstance(decl, StreamDecl) and decl.is_test and any(
-                            stand_ins.is_stand_in(x) and certifies.get(stand_ins.origin[x][0], set())
-                            & {a.predicate for a in decl.certified} for x in inputs):
+                    if creates_objects:  # only new objects are limited; tests and costs follow them
+                        backoff = real.calls + real.penalty if real is not None else runtime.fluent_backoff(key)
+                        if real is None or not real.calls:
+                            backoff += runtime.blame.backoff(name, inputs)
+                        c = max((level(n) for n in inputs), default=0) + 1 + backoff
+                        if c > limit or shallow and any(map(is_stand_in, inputs)):
+                            pruned = True
+                            continue
+                    elif test_preds is not None and any(
+                            is_stand_in(x) and certifies.get(origin[x][0], set()) & test_preds for x in inputs):
                         done.add(key)
                         incomplete = True  # not assumed: a plan needing this answer is not in the closure
                         continue
                     done.add(key)
                     changed = True
-                    new = assume(decl, inputs, full, stand_ins, polarity, values)
-                    for name in new[1]:
-                        complexity[name] = c
+                    if creates_objects or test_preds is not None:
+                        new = assumed.get(key)
+                        if new is None:
+                            new = assumed[key] = assume(decl, inputs, full, stand_ins, polarity, values)
+                    else:
+                        new = assume(decl, inputs, full, stand_ins, polarity, values)
+                    for out in new[1]:
+                        complexity[out] = c
                     for f in new[0]:
                         if index.add(f):
                             fresh.add(f)
@@ -127,16 +137,20 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
 
 def _new_bindings(atoms, index: FactIndex, delta: FactIndex | None):
     """Bindings of ``atoms`` in ``index``; after the first pass only those using a fact of ``delta``
-    (semi-naive evaluation: the others were seen in an earlier pass)."""
+    (semi-naive evaluation: the others were seen in an earlier pass), each once: by the first of
+    its atoms that matches a fact of ``delta``."""
     if delta is None or not atoms:
         yield from (bindings(atoms, index) if delta is None else ())
         return
     for i, atom in enumerate(atoms):
         if atom.predicate not in delta.by_pred:
             continue
+        earlier = [a for a in atoms[:i] if a.predicate in delta.by_pred]
         rest = list(atoms[:i]) + list(atoms[i + 1:])
         for b in bindings([atom], delta):
-            yield from bindings(rest, index, b)
+            for full in bindings(rest, index, b):
+                if not any((a.predicate,) + tuple([full.get(x, x) for x in a.args]) in delta.all for a in earlier):
+                    yield full
 
 
 def assume(decl: Decl, inputs: tuple[str, ...], b: dict[str, str], stand_ins: StandIns,

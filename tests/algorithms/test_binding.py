@@ -67,3 +67,56 @@ def test_fresh_blame_keeps_the_values_bound_before() -> None:
     assert fresh_blame({"@t", "@p"}, {"@t"}) == {"@t"}
     assert fresh_blame({"@p"}, {"@t"}) == {"@p"}  # the fresh values are not in the failed test
     assert fresh_blame({"@t", "@p"}, {"@t", "@u"}) == {"@t"}
+
+
+def _carry_state():
+    """The blame test's carry problem: the grasp "short" reaches no far pose, "long" reaches all."""
+    from tamp.algorithms.focused import Optimistic
+    from tamp.settings import Settings
+    from tests.algorithms.test_blame import carry
+
+    state = Optimistic(carry(), Settings(seed=0))
+    return state, state.runtime
+
+
+def test_a_skeleton_fixed_on_a_sampled_value_that_keeps_failing_is_given_up_after_eight_failures() -> None:
+    """A stream plan on the real grasp "short" (made by an earlier call) samples one far pose after
+    another, and IK fails on every one: the eighth failure gives the skeleton up (the search may
+    propose it again) instead of drawing poses until the budget ends."""
+    from tamp.algorithms.binding import GIVE_UP_AFTER, Binder, BindStatus
+    from tamp.algorithms.skeletons import Skeleton
+
+    state, runtime = _carry_state()
+    grasps = runtime.get_instance(state.decls["sample-grasp"], ())
+    runtime.call(grasps)
+    short = grasps.outputs[0][0]
+    assert runtime.table.value(short) == "short" and runtime.complexity[short] > 0
+    p = state.stand_ins.name(("sample-far", (), 0))
+    state.stand_ins.name(("ik", (p, short), 0))
+    sk = Skeleton(key=("carry",), steps=[("sample-far", ()), ("ik", (p, short))])
+    binder = Binder(state)
+    statuses = []
+    for _ in range(20):
+        result = binder.bind(sk)
+        statuses.append(result.status)
+        if result.status is not BindStatus.FAILED:
+            break
+    assert GIVE_UP_AFTER == 8 and statuses == [BindStatus.FAILED] * 7 + [BindStatus.GIVEN_UP]
+    assert "8 times on a value it did not sample" in result.reason and "returned nothing" in result.reason
+
+
+def test_a_skeleton_that_samples_the_failing_value_itself_is_not_given_up() -> None:
+    """The same plan with the grasp a stand-in: the binder resamples the grasp, gets "long", and
+    binds; nothing fixed was made by a stream, so the failures never give it up."""
+    from tamp.algorithms.binding import Binder, BindStatus
+    from tamp.algorithms.skeletons import Skeleton
+
+    state, runtime = _carry_state()
+    g = state.stand_ins.name(("sample-grasp", (), 0))
+    p = state.stand_ins.name(("sample-far", (), 0))
+    state.stand_ins.name(("ik", (p, g), 0))
+    sk = Skeleton(key=("carry",), steps=[("sample-grasp", ()), ("sample-far", ()), ("ik", (p, g))])
+    binder = Binder(state)
+    statuses = [binder.bind(sk).status for _ in range(3)]
+    assert statuses[-1] is BindStatus.BOUND and BindStatus.GIVEN_UP not in statuses
+    assert runtime.table.value(sk.binding[g]) == "long"
