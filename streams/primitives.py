@@ -106,10 +106,11 @@ class PickPlaceStreams:
 
         Up to ``ik_attempts`` calls, each with ``ik_restarts`` random restarts (the first from the
         robot's start conf, for natural arm postures). A grasp whose approach pose no restart
-        reaches is given up at once (the stream ends): out of reach stays out of reach (with 20
-        restarts, each grasp of a box at the edge of the reach was solved 10 of 10 times or 0 of
-        10). One reached whose straight approach collides is tried again, as another IK
-        solution may clear it, up to ``ik_attempts`` calls in all.
+        reaches, in twice ``ik_restarts``, is given up at once (the stream ends): out of reach
+        stays out of reach (with 20 restarts, 8 of 10 grasps of a box at the edge of the reach
+        were solved 10 of 10 times or 0 of 10; on the rack's far pad 5 of 320 grasp and pose
+        pairs between 1 and 9 of 10). One reached whose straight approach collides is tried
+        again, as another IK solution may clear it, up to ``ik_attempts`` calls in all.
         """
         for _ in range(self.ik_attempts):
             began = time.perf_counter()
@@ -131,6 +132,8 @@ class PickPlaceStreams:
         with self.world.saved():
             self.world.set_pose(body, pose)
             above = self.ik.solve(grasp.approach_pose(pose), seed=self.start, restarts=self.ik_restarts)
+            if above is None:  # as many restarts again before the grasp is given up for good
+                above = self.ik.solve(grasp.approach_pose(pose), restarts=self.ik_restarts)
             if above is None:
                 return UNREACHABLE
             path = self._approach(body, pose, grasp, above, attachment)
