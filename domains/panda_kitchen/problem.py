@@ -148,11 +148,13 @@ def layout(world: World, problem: str) -> tuple[dict, list[str], tuple, dict[str
     raise ValueError(problem)  # pragma: no cover - the problems dict lists the names
 
 
-def build(problem: str) -> dict:
-    """The world, the streams and the facts of one problem."""
-    world, robot = counter()
+def build(problem: str, scene=None, arrange=None) -> dict:
+    """The world, the streams and the facts of one problem. ``scene`` (default :func:`counter`)
+    and ``arrange`` (default :func:`layout`) may be replaced by another problem.py's own
+    (examples/random_layouts builds random layouts with them)."""
+    world, robot = (scene or counter)()
     robot.set_conf(START)
-    items, regions, goal, grasp_kinds = layout(world, problem)
+    items, regions, goal, grasp_kinds = (arrange or layout)(world, problem)
     facts = [("Conf", START), ("AtConf", START), ("HandEmpty",), ("CanMove",)]
     on_goals = [goal] if goal[0] == "On" else list(goal[1:])
     keep_out: dict[str, list[str]] = {}

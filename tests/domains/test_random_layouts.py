@@ -1,0 +1,39 @@
+"""examples/random_layouts: random Panda layouts on panda_kitchen's domain, solved and replayed."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import tamp
+
+ROOT = Path(__file__).resolve().parents[2]
+KITCHEN = ROOT / "domains" / "panda_kitchen"
+LAYOUTS = ROOT / "examples" / "random_layouts" / "problem.py"
+
+
+def _load(name: str) -> tamp.TampProblem:
+    return tamp.load(domain=KITCHEN / "domain.pddl", stream=KITCHEN / "stream.pddl", problem=LAYOUTS,
+                     name=name, seed=0)
+
+
+def test_a_layout_is_the_same_every_time_and_layouts_differ() -> None:
+    scenes = [_load(name).hooks["scene"]() for name in ("r0", "r0", "r1")]
+    assert scenes[0] == scenes[1] and scenes[0] != scenes[2]
+    assert scenes[0]["robot"]["base"] != scenes[2]["robot"]["base"]  # the base moves with the layout
+
+
+@pytest.mark.parametrize("name", ["r3", "r15"])
+def test_a_random_layout_is_solved_and_its_plan_replays(name: str) -> None:
+    problem = _load(name)
+    s = tamp.solve(problem, seed=0, max_time=60)
+    assert s.plan is not None, s.message
+    assert tamp.check_plan(problem, s) == []
+    goal = problem.goal
+    wanted = [goal] if goal[0] == "On" else list(goal[1:])
+    regions = {r["name"]: r for r in problem.hooks["scene"]()["regions"]}
+    last = {step.args[0]: step.args[1] for step in s.plan if step.action == "place"}
+    for _, body, region in wanted:  # the last place of each goal object is inside its region
+        x, y = last[body].position[:2]
+        low, high = regions[region]["lower"], regions[region]["upper"]
+        assert low[0] <= x <= high[0] and low[1] <= y <= high[1], (body, region)
