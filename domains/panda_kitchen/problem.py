@@ -43,6 +43,7 @@ top (z = 0); x points away from the robot.
 """
 import math
 import random
+from typing import Callable
 
 from tamp.streams import Conf, Move, Panda, Pick, PickPlaceStreams, Place, Pose, World, render_plan, replay
 from tamp.streams.execution import plan_quality
@@ -148,7 +149,8 @@ def layout(world: World, problem: str) -> tuple[dict, list[str], tuple, dict[str
     raise ValueError(problem)  # pragma: no cover - the problems dict lists the names
 
 
-def build(problem: str, scene=None, arrange=None) -> dict:
+def build(problem: str, scene: Callable[[], tuple[World, Panda]] | None = None,
+          arrange: Callable[[World, str], tuple] | None = None) -> dict:
     """The world, the streams and the facts of one problem. ``scene`` (default :func:`counter`)
     and ``arrange`` (default :func:`layout`) may be replaced by another problem.py's own
     (examples/random_layouts builds random layouts with them)."""

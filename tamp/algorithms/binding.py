@@ -69,7 +69,6 @@ class Binder:
         self.state = state
         self.runtime = state.runtime
 
-
     def _stuck(self, sk: Skeleton, decl_name: str, inputs: tuple[str, ...]) -> bool:
         """Count a failure of ``decl_name`` on ``inputs`` (stand-ins of the skeleton, or real
         objects its plan fixed); True once it has failed :data:`GIVE_UP_AFTER` times with the same

@@ -121,7 +121,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                         new = assumed.get(key)
                         if new is None:
                             new = assumed[key] = assume(decl, inputs, full, stand_ins, polarity, values)
-                    else:
+                    else:  # a function writes its stand-in value into this closure's `values`
                         new = assume(decl, inputs, full, stand_ins, polarity, values)
                     for out in new[1]:
                         complexity[out] = c
