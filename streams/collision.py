@@ -7,7 +7,9 @@ and the held object: any penetration or touch is a collision. Then the
 clearance: the arm and the held object must stay ``margin`` metres away from
 every obstacle (exact closest-point queries, one per obstacle; PyBullet's
 contact points are not reliable at positive distances). Bodies in ``near``
-are exempt from the margin, not from contact. Which bodies those are is one
+are exempt from the margin, not from contact, except that the held object may
+sink up to :data:`RESTING` into them: an object a problem sets exactly on its
+surface touches it where it is picked, and IK's residual puts it a hair lower. Which bodies those are is one
 rule (:meth:`CollisionChecker.zone`): the bodies within ``margin`` +
 :data:`HANDLING` of the arm or the held object at either end of a
 trajectory, that is what a motion starts or ends next to: the object about
@@ -30,6 +32,11 @@ from tamp.streams.robot import HAND_LINKS, TOOL_LINK, Conf, Panda
 RIGID_WITH_HAND = (6,) + HAND_LINKS  # link7 and everything bolted to it
 MARGIN = 0.003  # metres: the default clearance a path keeps from obstacles
 HANDLING = 0.01  # metres beyond the margin: bodies this near a trajectory's ends may be neared
+# metres: how far the held object may sink into a body in ``near`` (an object standing exactly
+# on the counter, z = height / 2, touches it at the grasp; IK stops within 0.1 mm, and with
+# every contact a collision, 20 of 48 grasps of such boxes failed on their first IK call
+# against 11 of 48 lifted 1 mm)
+RESTING = 0.0005
 NO_BODIES: frozenset[int] = frozenset()
 
 
@@ -91,9 +98,10 @@ class CollisionChecker:
         self.place_attachment(attachment)
         held = self.world.uid(attachment.body) if attachment is not None else None
         # the clearance first: a configuration that comes too near is rejected without the broad phase
-        return self._too_close(obstacles - near, held) or self._touching(obstacles, held, self_collisions)
+        return self._too_close(obstacles - near, held) or self._touching(obstacles, held, self_collisions, near)
 
-    def _touching(self, obstacles: frozenset[int], held: int | None, self_collisions: bool) -> bool:
+    def _touching(self, obstacles: frozenset[int], held: int | None, self_collisions: bool,
+                  near: frozenset[int] = NO_BODIES) -> bool:
         client = self.world.client
         robot = self.robot.uid
         p.performCollisionDetection(physicsClientId=client)
@@ -111,7 +119,11 @@ class CollisionChecker:
                 return True
         if held is not None:
             for c in p.getContactPoints(bodyA=held, physicsClientId=client):
-                if c[8] <= 0.0 and c[2] in obstacles and c[2] != held and self._confirmed(c):
+                if c[8] > 0.0 or c[2] not in obstacles or c[2] == held:
+                    continue
+                if c[2] in near and c[8] > -RESTING:  # resting on (or against) what it starts or ends at
+                    continue
+                if self._confirmed(c, -RESTING if c[2] in near else 0.0):
                     return True
         return False
 
@@ -136,12 +148,13 @@ class CollisionChecker:
         points = p.getClosestPoints(a, b, within, physicsClientId=self.world.client)
         return min((pt[8] for pt in points if not (mounted and pt[3] == -1)), default=math.inf)
 
-    def _confirmed(self, c) -> bool:
-        """Recompute one reported contact from scratch. PyBullet keeps contact manifolds between
-        calls, and after a body is teleported out of a deep penetration the stale points can
-        survive ``performCollisionDetection``; a fresh closest-point query is exact."""
+    def _confirmed(self, c, depth: float = 0.0) -> bool:
+        """Recompute one reported contact from scratch: is it deeper than ``depth`` (a distance,
+        zero or negative)? PyBullet keeps contact manifolds between calls, and after a body is
+        teleported out of a deep penetration the stale points can survive
+        ``performCollisionDetection``; a fresh closest-point query is exact."""
         points = p.getClosestPoints(c[1], c[2], 0.0, c[3], c[4], physicsClientId=self.world.client)
-        return any(pt[8] <= 0.0 for pt in points)
+        return any(pt[8] <= depth for pt in points)
 
     def path_colliding(self, path: list[Conf], obstacles: frozenset[int], attachment: Attachment | None = None,
                        step: float = 0.01, near: frozenset[int] = NO_BODIES) -> bool:

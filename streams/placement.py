@@ -18,9 +18,12 @@ def resting_pose(world: World, body: str, region: str, x: float, y: float, yaw: 
 
 
 def contained(world: World, body: str, pose: Pose, region: str) -> bool:
-    """The footprint of ``body`` at ``pose`` lies in ``region`` and the body rests on its surface."""
+    """The footprint of ``body`` at ``pose`` lies in ``region`` and the body rests on its surface:
+    ``GAP`` above it, as placements put it, or on it (a problem may stand an object at exactly
+    half its height)."""
     r = world.regions[region]
-    on_top = abs(pose.position[2] - (r.z + world.size(body)[2] / 2 + GAP)) < 1e-6
+    above = pose.position[2] - (r.z + world.size(body)[2] / 2)
+    on_top = -1e-6 < above < GAP + 1e-6
     return on_top and r.contains(world.footprint(body, pose))
 
 

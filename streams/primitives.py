@@ -124,10 +124,15 @@ class PickPlaceStreams:
 
     def _ik(self, body: str, pose: Pose, grasp: Grasp) -> tuple[Conf, Trajectory] | object | None:
         """An IK solution (``ik_restarts`` restarts, the first from the start conf) and its
-        approach; None if the approach is not clear, :data:`UNREACHABLE` if no restart reaches
-        the approach pose."""
+        approach; None if the approach is not clear, :data:`UNREACHABLE` if
+        the hand's own way down touches the fixed scene (no arm configuration helps) or no
+        restart reaches the approach pose."""
         # one solution per attempt: trying the next when the approach is blocked made the IK
-        # stream 4x slower per call and timed out a sort seed
+        # stream 4x slower per call and timed out a sort seed. (Seeding only the first attempt
+        # from the start conf, the later ones at random, cost 20-70% more calls on platform,
+        # boxed, rack and swap, seeds 0-9, and put an object back on platform seed 2)
+        if self._hand_blocked(pose, grasp):
+            return UNREACHABLE
         attachment = Attachment(body, grasp.tool_from_object)
         with self.world.saved():
             self.world.set_pose(body, pose)
@@ -138,6 +143,15 @@ class PickPlaceStreams:
                 return UNREACHABLE
             path = self._approach(body, pose, grasp, above, attachment)
         return None if path is None else (above, Trajectory(tuple(path), attachment, self.robot.limits))
+
+    def _hand_blocked(self, pose: Pose, grasp: Grasp) -> bool:
+        """The hand, on its straight way down from the approach pose to the grasp of a body at
+        ``pose``, touches a fixed body (a side grasp from between the object and a wall): the
+        same for every IK solution."""
+        if self._hand is None:
+            self._hand = HandProbe(self.robot)
+        start, end = grasp.approach_pose(pose), grasp.tool_pose(pose)
+        return any(self._hand.sweep_touches(start, end, uid) for uid in sorted(self.fixed))
 
     def _approach(self, body: str, pose: Pose, grasp: Grasp, above: Conf, attachment: Attachment) -> list[Conf] | None:
         """The straight approach from ``above`` down to the grasp, if it is clear both ways."""

@@ -71,3 +71,16 @@ def test_in_a_small_region_half_the_placements_are_square_to_it_and_against_its_
     # on the table, 80 cm wide, placements are uniform: none square to it
     table = [s[0] for s in itertools.islice(sample_placements(world, "cube", "table", np.random.default_rng(0)), 40) if s]
     assert all(abs(math.sin(2 * pose.yaw())) > 1e-9 for pose in table)
+
+
+def test_a_body_standing_exactly_on_the_surface_or_a_gap_above_it_is_contained_and_not_higher_or_lower(world) -> None:
+    """A problem may stand a box at exactly half its height (z = 0.1 for the 20 cm box), as
+    placements put it GAP higher: both rest in the region; 2 mm higher floats, 1 mm lower sinks."""
+    from tamp.streams.placement import GAP, resting_pose
+
+    assert contained(world, "box", Pose.of((0.5, 0.0, 0.1)), "goal")
+    assert contained(world, "box", resting_pose(world, "box", "goal", 0.5, 0.0, 0.0), "goal")
+    assert resting_pose(world, "box", "goal", 0.5, 0.0, 0.0).position[2] == pytest.approx(0.1 + GAP)
+    assert not contained(world, "box", Pose.of((0.5, 0.0, 0.1 + GAP + 0.002)), "goal")
+    assert not contained(world, "box", Pose.of((0.5, 0.0, 0.099)), "goal")
+    assert not contained(world, "box", Pose.of((0.5, 0.35, 0.1)), "goal")  # on the surface, out of the region

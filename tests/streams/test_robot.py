@@ -173,6 +173,31 @@ def test_the_margin_is_kept_from_obstacles_and_only_contact_from_near_bodies(sce
         CollisionChecker(robot, margin=-0.001)
 
 
+def test_a_held_object_may_rest_on_a_near_body_within_a_hair_but_not_sink_into_it(scene) -> None:
+    """The box held 0.2 mm into the table (what IK's residual does to a box that a problem set
+    exactly on the table) is no collision when the table is near (a trajectory's end), and is
+    one when it is not; 2 mm into it is a collision either way. The arm itself gets no such
+    allowance."""
+    from tamp.streams.collision import RESTING
+
+    world, robot = scene
+    checker = CollisionChecker(robot)
+    checker.mount = {world.uid("table")}
+    table = checker.ids(["table"])
+    ik = PandaIK(robot.urdf, robot.base)
+    down = Pose.of((0, 0, 0), (1, 0, 0, 0))
+    held = Attachment("box", Pose.of((0.0, 0.0, 0.03)))  # the tool 3 cm below the box's top (5 cm up)
+    for sunk, near_ok in ((0.0002, True), (0.002, False)):
+        assert (sunk < RESTING) == near_ok
+        tool = Pose.of((0.3, -0.3, 0.05 - sunk + 0.03)) * down  # the box's centre 5 cm up, less `sunk`
+        q = ik.solve(tool, seed=Conf(HOME))
+        assert q is not None
+        assert checker.colliding(q, table, held)  # not near: any contact is a collision
+        assert checker.colliding(q, table, held, near=table) is not near_ok
+    fingers_in = ik.solve(Pose.of((0.3, -0.3, 0.005)) * down, seed=Conf(HOME))  # fingertips 8 mm into it
+    assert fingers_in is not None and checker.colliding(fingers_in, table, near=table)
+
+
 def test_replay_reports_a_path_that_passes_closer_than_the_margin(scene) -> None:
     world, robot = scene
     ik = PandaIK(robot.urdf, robot.base)
