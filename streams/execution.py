@@ -219,3 +219,17 @@ def _handled(checker: CollisionChecker, command: Command, others: frozenset[int]
         if isinstance(command, Place):  # the zone of the object where it is set down
             world.set_pose(command.body, command.pose)
         return checker.zone(ends, others) | checker.zone(ends, others - {world.uid(command.body)}, grasped)
+
+
+def describe_scene(world: World, robot: Panda, start: Conf) -> dict:
+    """The initial scene as data, for any other tool to rebuild it and replay a plan:
+    :meth:`World.describe` with the robot at ``start``, plus the robot's name, base pose, start
+    conf and joint limits (what a problem's ``scene`` hook returns, exported as ``--json``'s
+    ``scene``)."""
+    limits = robot.limits
+    with world.saved():
+        robot.set_conf(start)
+        return {**world.describe(), "robot": {
+            "name": robot.name, "base": robot.base.to_json(), "start": start.to_json(),
+            "limits": {"lower": limits.lower, "upper": limits.upper, "velocity": limits.velocity,
+                       "acceleration": limits.acceleration}}}

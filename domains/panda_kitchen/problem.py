@@ -46,7 +46,7 @@ import random
 from typing import Callable
 
 from tamp.streams import Conf, Move, Panda, Pick, PickPlaceStreams, Place, Pose, World, render_plan, replay
-from tamp.streams.execution import plan_quality
+from tamp.streams.execution import describe_scene, plan_quality
 from tamp.streams.geometry import quat_from_euler
 from tamp.streams.render import step_caption
 from tamp.streams.placement import contained, resting_pose
@@ -64,17 +64,6 @@ def counter() -> tuple[World, Panda]:
     robot = Panda(world, "panda", Pose())
     world.add_region("table", "counter", (0.25, -0.6), (0.70, 0.6))
     return world, robot
-
-
-def describe_scene(world: World, robot: Panda) -> dict:
-    """The initial scene as data (bodies, regions, the robot's base, start and limits), for replay elsewhere."""
-    limits = robot.limits
-    with world.saved():
-        robot.set_conf(START)
-        return {**world.describe(), "robot": {
-            "name": robot.name, "base": robot.base.to_json(), "start": START.to_json(),
-            "limits": {"lower": limits.lower, "upper": limits.upper, "velocity": limits.velocity,
-                       "acceleration": limits.acceleration}}}
 
 
 def layout(world: World, problem: str) -> tuple[dict, list[str], tuple, dict[str, str]]:
@@ -242,7 +231,7 @@ def build(problem: str, scene: Callable[[], tuple[World, Panda]] | None = None,
 
     return {"init": facts, "goal": goal, "streams": streams, "objects": objects, "check": check,
             "render": render, "statistics": s.statistics, "plan_statistics": plan_statistics,
-            "scene": lambda: describe_scene(world, robot), "world": world}
+            "scene": lambda: describe_scene(world, robot, START), "world": world}
 
 
 problems = {name: (lambda name=name: build(name))

@@ -23,7 +23,7 @@ import math
 import random
 
 from tamp.streams import Conf, Move, Panda, Pick, PickPlaceStreams, Place, Pose, World, replay
-from tamp.streams.execution import plan_quality
+from tamp.streams.execution import describe_scene, plan_quality
 from tamp.streams.geometry import quat_from_euler
 from tamp.streams.placement import contained
 
@@ -73,12 +73,6 @@ def build(goal_objects: tuple[str, ...]) -> dict:
         report = replay(world, robot.name, READY, commands(plan), in_bin)
         return list(report.problems) + ([] if report.goal_holds else ["the goal does not hold after the plan"])
 
-    def scene() -> dict:
-        with world.saved():
-            robot.set_conf(READY)
-            return {**world.describe(), "robot": {"name": robot.name, "base": robot.base.to_json(),
-                                                  "start": READY.to_json()}}
-
     return {
         "init": facts, "goal": goal, "objects": {**{n: "item" for n in items}, "top": "region", "bin": "region"},
         "streams": {
@@ -87,7 +81,7 @@ def build(goal_objects: tuple[str, ...]) -> dict:
             "plan-holding-motion": streams.plan_holding_motion, "test-supported": streams.supported,
             "test-cfree-pose-pose": streams.cfree_pose_pose, "test-cfree-traj-pose": streams.cfree_traj_pose,
             "Distance": streams.distance, "Detour": streams.detour},
-        "check": check, "scene": scene, "statistics": streams.statistics,
+        "check": check, "scene": lambda: describe_scene(world, robot, READY), "statistics": streams.statistics,
         "plan_statistics": lambda plan: plan_quality(commands(plan)),
     }
 

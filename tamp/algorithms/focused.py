@@ -216,8 +216,11 @@ class Optimistic:
         had to go, came back to its start, and went up again (15 steps). A weighted A* (capped
         as for real plans: :func:`improvement`) searches the real values plus one optimistic
         call of each sampler on them (:meth:`shallow_plan`) for a plan cheaper than ``found``,
-        and its stream plan is bound; a plan over those values replaces ``found`` only if it is
-        cheaper and has no loop. A stream plan that dies (a collision test on values found
+        and its stream plan is bound; a plan over those values replaces ``found`` if it is
+        cheaper, and if it still has a loop the search goes on from it. (Refusing a cheaper plan
+        with a loop kept the 13-step plan of a cabbage taken to the stove, the sink and the stove
+        again on PDDLStream's kuka domain: in the 10-step one the cabbage is picked with the same
+        grasp twice, around its cleaning, and "held with the same grasp again" is a return.) A stream plan that dies (a collision test on values found
         said no) is searched for again, knowing it: :data:`LOOP_ATTEMPTS` bindings in all. The
         search runs only for a plan with a loop: a cheaper optimistic plan is most often just a
         more optimistic one (its stand-ins cost 0), and binding those on blocks2d cost calls and
@@ -237,11 +240,16 @@ class Optimistic:
             if result.status is not BindStatus.BOUND:
                 continue
             other = self.real_plan(sk)
-            if other is not None and other.cost is not None and other.cost < found.cost - 1e-9 \
-                    and not self.has_loop(other):
-                log.info("  a plan with no loop: cost %.4g instead of %.4g", other.cost, found.cost)
+            if other is not None and other.cost is not None and other.cost < found.cost - 1e-9:
+                looped = self.has_loop(other)
+                log.info("  a cheaper plan%s: cost %.4g instead of %.4g", " (a loop still)" if looped else " with no loop",
+                         other.cost, found.cost)
                 self.counts["loops_refined"] += 1
-                return replace(other, stats=self.stats())
+                found = replace(other, stats=self.stats())
+                if not looped:
+                    return found
+                sk = self.shallow_plan(search, found)  # a cheaper one yet
+                continue
             sk.reset()
         return replace(found, stats=self.stats())
 

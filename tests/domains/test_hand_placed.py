@@ -46,3 +46,25 @@ def test_hand_placed_objects_are_picked_and_the_plan_replays() -> None:
     for body in ("box", "duck"):
         x, y = last[body].position[:2]
         assert bin_["lower"][0] <= x <= bin_["upper"][0] and bin_["lower"][1] <= y <= bin_["upper"][1]
+
+
+def test_three_hand_placed_objects_go_into_one_bin_without_being_put_back() -> None:
+    """``tidy``: the box, the can and the duck all end in the bin, 22 cm square; the plan replays
+    and no object is set down where it stood before (a regrasp on the table is allowed)."""
+    problem = _load("tidy")
+    s = tamp.solve(problem, seed=0, max_time=120)
+    assert s.plan is not None, s.message
+    assert tamp.check_plan(problem, s) == []
+    bin_ = next(r for r in problem.hooks["scene"]()["regions"] if r["name"] == "bin")
+    stood = {f[1]: [f[2]] for f in problem.init if f[0] == "AtPose"}
+    last = {}
+    for step in s.plan:
+        if step.action == "place":
+            body, pose = step.args[0], step.args[1]
+            assert all(pose != before for before in stood[body]), f"{body} put back"
+            stood[body].append(pose)
+            last[body] = pose
+    assert sorted(last) == ["box", "can", "duck"]
+    for pose in last.values():
+        x, y = pose.position[:2]
+        assert bin_["lower"][0] <= x <= bin_["upper"][0] and bin_["lower"][1] <= y <= bin_["upper"][1]
