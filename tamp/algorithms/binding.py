@@ -28,7 +28,13 @@ RESAMPLE_INPUTS_AFTER = 2
 #: itself (a value of an earlier binding that its plan is built on) is given up: the values it
 #: samples are not what fails. The search may propose it again, knowing the failures (the
 #: failing stream's backoff and blame have grown). panda_kitchen/rack seed 2 drew a new can pose
-#: 138 times against an approach to the cup, and 89 against one grasp of the can that failed IK
+#: 89 times against one grasp of the can that failed IK. Only a sampler that returns nothing
+#: counts, not a test that says no: a test fails on the values sampled, which may just be
+#: unlucky (blocks2d/clear, where most poses in the goal region collide with the block standing
+#: there, solved 8 of 10 seeds in 30 s when tests counted too, 10 of 10 without; the bundled
+#: Panda problems, seeds 0-9, made the same plans and calls either way; random layouts, seeds
+#: 3-5: 111 of 120 against 112, 75,963 stream calls against 72,580; with test refusals counted
+#: only from 128 on, 111 and 74,912)
 GIVE_UP_AFTER = 8
 
 
@@ -70,7 +76,7 @@ class Binder:
         self.runtime = state.runtime
 
     def _stuck(self, sk: Skeleton, decl_name: str, inputs: tuple[str, ...]) -> bool:
-        """Count a failure of ``decl_name`` on ``inputs`` (stand-ins of the skeleton, or real
+        """Count a failure of the sampler ``decl_name`` on ``inputs`` (stand-ins of the skeleton, or real
         objects its plan fixed); True once it has failed :data:`GIVE_UP_AFTER` times with the same
         fixed values, one of them made by a stream, whatever the skeleton sampled for the others."""
         fixed = tuple("*" if x in sk.binding or self.state.stand_ins.is_stand_in(x) else x for x in inputs)
@@ -105,8 +111,6 @@ class Binder:
                     verdict, why = BindStatus.DEAD, text
                 elif verdict is BindStatus.BOUND:
                     verdict, why = BindStatus.FAILED, text
-                    if self._stuck(sk, decl_name, inputs):
-                        verdict, why = BindStatus.GIVEN_UP, f"{text}, {GIVE_UP_AFTER} times on a value it did not sample"
                 failed_roots |= roots
         return verdict, (set() if verdict is BindStatus.DEAD else failed_roots), why
 

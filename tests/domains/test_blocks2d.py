@@ -125,3 +125,26 @@ def test_forall_form_plans_like_the_derived_form(name: str, tmp_path) -> None:
     assert held is None
     for block, region in GOALS[name].items():
         assert inside(poses[block], MODULE["WIDTHS"][block], MODULE["REGIONS"][region])
+
+
+def test_a_placement_that_a_test_keeps_refusing_is_not_given_up(caplog) -> None:
+    """clear, seed 7: block b must go into blue, where block a, moved there by an earlier step of
+    the same stream plan, leaves little room; the collision test refuses b's sampled poses more
+    than 8 times against a's one pose. Such a skeleton is unlucky, not wrong: it is kept (when a
+    test's refusals gave it up, this seed and seed 0 timed out at 30 s) and the plan simulates."""
+    import logging
+    import re
+
+    caplog.set_level(logging.INFO, logger="tamp")
+    problem = load(DOMAIN, name="clear", seed=7)
+    s = solve(problem, max_time=120, seed=7)
+    assert s.status is Status.SOLVED, s.message
+    poses, held = simulate(s.plan, init_poses("clear"), MODULE["WIDTHS"], MODULE["START"])
+    assert held is None and all(inside(poses[b], MODULE["WIDTHS"][b], MODULE["REGIONS"]["blue"]) for b in "ab")
+    refusals: dict[str, int] = {}
+    for record in caplog.records:
+        found = re.search(r"test t-cfree\(b, #\d+=\S+ \S+, a, (#\d+)=", record.getMessage())
+        if found:
+            refusals[found.group(1)] = refusals.get(found.group(1), 0) + 1
+    assert max(refusals.values()) > 8  # the same pose of a refused b's samples more than 8 times
+    assert not any("given up" in record.getMessage() for record in caplog.records)
