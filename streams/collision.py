@@ -9,8 +9,8 @@ every obstacle (exact closest-point queries, one per obstacle; PyBullet's
 contact points are not reliable at positive distances). Bodies in ``near``
 are exempt from the margin, not from contact, except that the held object may
 sink up to :data:`RESTING` into them: an object a problem sets exactly on its
-surface touches it where it is picked, and IK's residual puts it a hair lower. Which bodies those are is one
-rule (:meth:`CollisionChecker.zone`): the bodies within ``margin`` +
+surface touches it where it is picked, and IK's residual puts it a hair lower.
+Which bodies those are is one rule (:meth:`CollisionChecker.zone`): the bodies within ``margin`` +
 :data:`HANDLING` of the arm or the held object at either end of a
 trajectory, that is what a motion starts or ends next to: the object about
 to be grasped, the surface the held object is set on, its neighbours there.
@@ -119,11 +119,10 @@ class CollisionChecker:
                 return True
         if held is not None:
             for c in p.getContactPoints(bodyA=held, physicsClientId=client):
-                if c[8] > 0.0 or c[2] not in obstacles or c[2] == held:
+                if c[2] not in obstacles or c[2] == held:
                     continue
-                if c[2] in near and c[8] > -RESTING:  # resting on (or against) what it starts or ends at
-                    continue
-                if self._confirmed(c, -RESTING if c[2] in near else 0.0):
+                depth = -RESTING if c[2] in near else 0.0  # it may rest on what it starts or ends at
+                if c[8] <= depth and self._confirmed(c, depth):
                     return True
         return False
 

@@ -124,9 +124,9 @@ class PickPlaceStreams:
 
     def _ik(self, body: str, pose: Pose, grasp: Grasp) -> tuple[Conf, Trajectory] | object | None:
         """An IK solution (``ik_restarts`` restarts, the first from the start conf) and its
-        approach; None if the approach is not clear, :data:`UNREACHABLE` if
-        the hand's own way down touches the fixed scene (no arm configuration helps) or no
-        restart reaches the approach pose."""
+        approach; None if the approach is not clear, :data:`UNREACHABLE` if the hand's own way
+        down touches the fixed scene (no arm configuration helps) or no restart reaches the
+        approach pose."""
         # one solution per attempt: trying the next when the approach is blocked made the IK
         # stream 4x slower per call and timed out a sort seed. (Seeding only the first attempt
         # from the start conf, the later ones at random, cost 20-70% more calls on platform,
