@@ -77,7 +77,7 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
     size = world.size(body)
     pack = math.hypot(size[0], size[1]) > min(r.upper[0] - r.lower[0], r.upper[1] - r.lower[1]) / PACK_RATIO
     keep_out = [world.regions[a] for a in avoid if a != region]
-    obstacles = [n for n in (fixed if fixed is not None else world.fixed()) if n != r.surface]
+    obstacles = [n for n in (fixed if fixed is not None else world.fixed()) if n != r.surface or not r.level]
     while True:
         found = None
         with world.saved():

@@ -25,13 +25,16 @@ IDENTITY = Pose()
 
 @dataclass(frozen=True)
 class Region:
-    """An axis-aligned rectangle ``[lower, upper]`` (x, y) on top of ``surface`` at height ``z``."""
+    """An axis-aligned rectangle ``[lower, upper]`` (x, y) on ``surface`` at height ``z``; ``level``
+    is False when parts of the surface inside the rectangle stand higher (a tray's walls), and then
+    placements must keep clear of the surface too."""
 
     name: str
     surface: str
     lower: tuple[float, float]
     upper: tuple[float, float]
     z: float
+    level: bool = True
 
     def contains(self, footprint: np.ndarray) -> bool:
         """True when every (x, y) corner of ``footprint`` lies inside the rectangle."""
@@ -69,6 +72,8 @@ class WorldState:
     joints: tuple[tuple[str, tuple[float, ...]], ...]
 
 
+REGION_RAYS = 11  # downward rays along each side of a region, to find the surface it lies on
+LEVEL = 0.002  # metres: a surface no higher than this above a region's height within it is level
 BOXLIKE = 1.3  # a one-box URDF whose bounding box is at most this much bigger is grasped as a box
 # (the Lego brick's box is turned a little in its file: 1.23; a box turned by 45 degrees: 2)
 
@@ -200,18 +205,49 @@ class World:
 
     def add_region(self, name: str, surface: str, lower: tuple[float, float], upper: tuple[float, float],
                    color: tuple[float, float, float, float] | None = None) -> Region:
-        """A placement region on the top face of ``surface``; drawn as a thin coloured patch if ``color``."""
+        """A placement region: the rectangle ``[lower, upper]`` (x, y) on the surface of body
+        ``surface`` below it, drawn as a thin coloured patch if ``color``.
+
+        The region's height is where downward rays over the rectangle meet ``surface`` (any of
+        its links; the median, so a table's lip or a tray's walls do not count): the top of a box
+        or of ``table/table.urdf``, the floor of ``tray/traybox.urdf``. Add regions before the
+        objects that stand on them (an object in the way of a ray hides the surface there)."""
         self._record("add_region", (name, surface, lower, upper), {"color": color})
-        lo, hi = p.getAABB(self.uid(surface), physicsClientId=self.client)
-        region = Region(name, surface, tuple(map(float, lower)), tuple(map(float, upper)), float(hi[2]))
+        z, level = self._surface_height(name, surface, lower, upper)
+        region = Region(name, surface, tuple(map(float, lower)), tuple(map(float, upper)), z, level)
         if color is not None:  # visual only: no collision shape
             half = [(upper[0] - lower[0]) / 2, (upper[1] - lower[1]) / 2, 0.0005]
             vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=color, physicsClientId=self.client)
-            centre = [(upper[0] + lower[0]) / 2, (upper[1] + lower[1]) / 2, hi[2] + 0.0005]
+            centre = [(upper[0] + lower[0]) / 2, (upper[1] + lower[1]) / 2, z + 0.0005]
             p.createMultiBody(baseMass=0.0, baseVisualShapeIndex=vis, basePosition=centre,
                               physicsClientId=self.client)
         self.regions[name] = region
         return region
+
+    def _surface_height(self, name: str, surface: str, lower: tuple[float, float],
+                        upper: tuple[float, float]) -> tuple[float, bool]:
+        """(height, level) of body ``surface`` under the rectangle, from a grid of downward rays."""
+        uid = self.uid(surface)
+        if not (lower[0] < upper[0] and lower[1] < upper[1]):
+            raise TampError(f"region '{name}': lower corner {tuple(lower)} is not below and left of "
+                            f"upper corner {tuple(upper)}")
+        boxes = [p.getAABB(uid, link, physicsClientId=self.client)
+                 for link in range(-1, p.getNumJoints(uid, physicsClientId=self.client))]
+        top = max(b[1][2] for b in boxes) + 0.05
+        bottom = min(b[0][2] for b in boxes) - 0.05
+        xs = np.linspace(lower[0], upper[0], REGION_RAYS + 2)[1:-1]
+        ys = np.linspace(lower[1], upper[1], REGION_RAYS + 2)[1:-1]
+        starts = [(x, y, top) for x in xs for y in ys]
+        ends = [(x, y, bottom) for x in xs for y in ys]
+        hits = [h[3][2] for h in p.rayTestBatch(starts, ends, physicsClientId=self.client) if h[0] == uid]
+        if not hits:
+            lo = np.min([b[0] for b in boxes], axis=0)
+            hi = np.max([b[1] for b in boxes], axis=0)
+            raise TampError(f"region '{name}' from {tuple(lower)} to {tuple(upper)} is not over body "
+                            f"'{surface}', which spans x {lo[0]:.3f}..{hi[0]:.3f}, y {lo[1]:.3f}..{hi[1]:.3f} "
+                            "(or other bodies hide it: add regions before the objects on them)")
+        z = float(np.median(hits))
+        return z, max(hits) <= z + LEVEL
 
     def clone(self) -> "World":
         """A fresh, independent world built the same way, in this world's current state."""
