@@ -246,7 +246,7 @@ class World:
             raise TampError(f"region '{name}' from {tuple(lower)} to {tuple(upper)} is not over body "
                             f"'{surface}', which spans x {lo[0]:.3f}..{hi[0]:.3f}, y {lo[1]:.3f}..{hi[1]:.3f} "
                             "(or other bodies hide it: add regions before the objects on them)")
-        z = float(np.median(hits))
+        z = round(float(np.median(hits)), 6)  # to a micrometre: a ray meets a box's top at 1e-17, not 0
         return z, max(hits) <= z + LEVEL
 
     def clone(self) -> "World":

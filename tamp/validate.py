@@ -108,15 +108,24 @@ class _Evaluator(Visitor):
     def anchored(self, f: Exists, b: dict[str, str]) -> Iterable[dict[str, str]] | None:
         """Bindings of an existential's variables drawn from the state facts of one positive atom
         of its conjunction (instead of every combination of objects); None if it has none."""
-        names = {p.name for p in f.params}
         parts = f.body.parts if isinstance(f.body, And) else (f.body,)
-        anchor = next((p for p in parts if isinstance(p, Atom) and p.predicate not in self.axioms
-                       and p.predicate != "=" and not p.predicate.startswith(NEGATED_TEST_PREFIX)
-                       and any(a in names for a in p.args)), None)
+        return self.anchored_on(f.params, parts, b)
+
+    def can_anchor(self, part: Formula, names: set[str]) -> bool:
+        """Whether ``part`` is a basic positive atom on some of the variables ``names``."""
+        return (isinstance(part, Atom) and part.predicate not in self.axioms and part.predicate != "="
+                and not part.predicate.startswith(NEGATED_TEST_PREFIX) and any(a in names for a in part.args))
+
+    def anchored_on(self, params: Sequence[TypedVar], parts: Sequence[Formula],
+                    b: dict[str, str]) -> Iterable[dict[str, str]] | None:
+        """Bindings of ``params`` drawn from the state facts of the first of ``parts`` that
+        :meth:`can_anchor` (the others over every object of their types); None if none can."""
+        names = {p.name for p in params}
+        anchor = next((p for p in parts if self.can_anchor(p, names)), None)
         if anchor is None:
             return None
         outer = {k: v for k, v in b.items() if k not in names}
-        types = {p.name: p.types for p in f.params}
+        types = {p.name: p.types for p in params}
 
         def generate() -> Iterable[dict[str, str]]:
             for fact in self.atoms_with(anchor.predicate):
@@ -128,7 +137,7 @@ class _Evaluator(Visitor):
                     elif outer.get(a, a) != v:
                         break
                 else:
-                    rest = [p for p in f.params if p.name not in nb]
+                    rest = [p for p in params if p.name not in nb]
                     for combo in self.bindings(rest):
                         yield {**nb, **dict(zip((p.name for p in rest), combo))}
         return generate()
@@ -220,8 +229,33 @@ class _Effects(Visitor):
             self.visit(e.effect, b)
 
     def visit_forall_effect(self, e: ForAllEffect, b: dict[str, str]) -> None:
+        anchored = self._anchored(e, b)
+        if anchored is not None:
+            for nb in anchored:
+                self.visit(e.effect, nb)
+            return
         for combo in self.ev.bindings(e.params):
             self.visit(e.effect, {**b, **dict(zip((p.name for p in e.params), combo))})
+
+    def _anchored(self, e: ForAllEffect, b: dict[str, str]) -> Iterable[dict[str, str]] | None:
+        """For ``forall (?x) (when (and (P ?x ...) ...) E)`` with P a basic atom, the bindings of
+        the state's P facts only: for any other object the condition's first conjunct is false,
+        so E does not apply and nothing else is looked up (on panda_kitchen, each place's
+        ``forall (?p2) (when (Pose ?o ?p2) ...)`` went over all 1,300 objects). Not when E
+        increases a cost (the sum's order would change) or P is a compiled negated test."""
+        effect = e.effect
+        if not isinstance(effect, When) or _has_increase(effect.effect):
+            return None
+        cond = effect.condition
+        first = cond.parts[0] if isinstance(cond, And) and cond.parts else cond
+        if not self.ev.can_anchor(first, {p.name for p in e.params}):
+            return None
+        found = list(self.ev.anchored_on(e.params, (first,), b) or ())
+        # in the order of the objects, as over every object: the facts the plan relies on are
+        # then looked up, and listed, in the same order
+        rank = [{o: i for i, o in enumerate(self.ev.objects(p.types))} for p in e.params]
+        found.sort(key=lambda nb: tuple(r[nb[p.name]] for r, p in zip(rank, e.params)))
+        return found
 
     def visit_increase(self, e: Increase, b: dict[str, str]) -> None:
         if isinstance(e.amount, Atom):
@@ -231,6 +265,16 @@ class _Effects(Visitor):
             self.costs.append(self.ev.problem.function_values[key])
         else:
             self.costs.append(e.amount)
+
+
+def _has_increase(e: Effect) -> bool:
+    if isinstance(e, Increase):
+        return True
+    if isinstance(e, AndEffect):
+        return any(_has_increase(p) for p in e.parts)
+    if isinstance(e, (When, ForAllEffect)):
+        return _has_increase(e.effect)
+    return False
 
 
 def validate_plan(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Sequence[str]]],
