@@ -18,6 +18,7 @@ from typing import Iterable, Iterator, Sequence
 
 import numpy as np
 
+from tamp.errors import TampError
 from tamp.streams.collision import MARGIN, Attachment, CollisionChecker, interpolate
 from tamp.streams.geometry import Pose
 from tamp.streams.grasps import Grasp, cylinder_side_grasps, side_grasps, top_grasps
@@ -66,6 +67,10 @@ class PickPlaceStreams:
         self.ik_restarts = ik_restarts
         self.ik_attempts = ik_attempts
         self.start = start if start is not None else robot.conf()
+        outside = robot.limits.violations(self.start.values)
+        if outside:  # every motion from it would fail, and no search could say why
+            raise TampError(f"the start conf {self.start} is outside the arm's joint limits: {'; '.join(outside)} "
+                            "(Franka's datasheet limits unless Panda(..., limits=...) says otherwise)")
         self.step = step
         self.ik_stats = IKStats()
         self.fixed = self.checker.ids(n for n in world.fixed() if n != robot.name)
@@ -189,7 +194,13 @@ class PickPlaceStreams:
         then the poses at which objects last blocked a trajectory in a collision test (evidence
         from the planner's own tests), then none at all, so that a path which must cross one of
         those poses is still found. Objects that the path's ends touch at a guessed pose must
-        have moved, and are not avoided there."""
+        have moved, and are not avoided there. A conf outside the arm's limits (one the problem
+        gave: the streams make none) is an error, not a path that is never found."""
+        for which, q in (("from", q1), ("to", q2)):
+            outside = self.robot.limits.violations(q.values)
+            if outside:
+                raise TampError(f"cannot plan a motion {which} {q}: it is outside the arm's joint limits: "
+                                + "; ".join(outside))
         if fluents is not None:  # where the state puts them, every call
             poses = {f[1]: f[2] for f in fluents if f[0].lower() == "atpose"
                      and (attachment is None or f[1] != attachment.body)}

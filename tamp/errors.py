@@ -126,3 +126,9 @@ class ProblemDefinitionError(TampError):
 
 class StreamError(TampError):
     """A user stream misbehaved: raised, wrong arity, unhashable output, ..."""
+
+
+def exception_text(exc: BaseException) -> str:
+    """``Type: message`` of an exception from user code; a :class:`TampError`'s own message,
+    without the ``error:`` and location its formatted text starts with."""
+    return f"{type(exc).__name__}: {exc.message if isinstance(exc, TampError) else exc}"

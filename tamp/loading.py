@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Iterator
 
-from tamp.errors import DataLocation, ProblemDefinitionError, SourceLocation, TampError
+from tamp.errors import DataLocation, ProblemDefinitionError, SourceLocation, TampError, exception_text
 from tamp.pddl import parse_domain
 from tamp.pddl.stream_parser import parse_streams
 from tamp.problem import TampProblem, empty_spec, make_problem
@@ -89,10 +89,17 @@ def run_problem_module(path: Path) -> dict[str, Any]:
     except KeyboardInterrupt:
         raise
     except BaseException as exc:  # sys.exit() or any BaseException in problem.py is its error, not tamp's end
-        frames = [f for f in traceback.extract_tb(exc.__traceback__) if Path(f.filename) == path]
-        where = (SourceLocation(str(path), frames[-1].lineno or 1, 1, frames[-1].line or "") if frames
-                 else DataLocation(str(path)))
-        raise ProblemDefinitionError(f"loading the problem raised {type(exc).__name__}: {exc}", where) from None
+        raise _raised(exc, path, "loading the problem") from None
+
+
+def _raised(exc: BaseException, path: Path, doing: str) -> ProblemDefinitionError:
+    """The error for ``exc``, raised while ``doing`` (from the problem file ``path``): at the
+    file's last line in the traceback, with tamp's own message (not its formatted text) for a
+    :class:`TampError` raised by the streams' library."""
+    frames = [f for f in traceback.extract_tb(exc.__traceback__) if Path(f.filename).resolve() == path.resolve()]
+    where = (SourceLocation(str(path), frames[-1].lineno or 1, 1, frames[-1].line or "") if frames
+             else DataLocation(str(path)))
+    return ProblemDefinitionError(f"{doing} raised {exception_text(exc)}", where)
 
 
 def load(directory: str | Path | None = None, *, domain: str | Path | None = None,
@@ -148,8 +155,7 @@ def _load_module(domain_path: Path, problem_path: Path, d: Any, spec: Any, name:
             except KeyboardInterrupt:
                 raise
             except BaseException as exc:
-                raise ProblemDefinitionError.at(DataLocation(source), f"building problem '{name}' raised "
-                                             f"{type(exc).__name__}: {exc}") from None
+                raise _raised(exc, problem_path, f"building problem '{name}'") from None
         if not isinstance(entry, dict):
             raise ProblemDefinitionError.at(DataLocation(source, f"problem '{name}'"), f"it is a {type(entry).__name__}",
                                          expected="a dict with init, goal (and streams, objects), or a function "

@@ -58,6 +58,25 @@ def test_errors_in_problem_py_point_at_its_line(tmp_path) -> None:
     assert "syntax error" in info.value.message
 
 
+def test_an_error_building_a_named_problem_points_at_the_line_that_raised_it(tmp_path) -> None:
+    """A build function that raises (here a TampError, as tamp's own libraries raise on bad
+    input): the error is at problem.py's line inside the function, with the error's own message
+    once (not its formatted ``error:`` text inside another)."""
+    folder = tmp_path / "bad"
+    folder.mkdir()
+    for f in ("domain.pddl", "stream.pddl"):
+        (folder / f).write_text((BLOCKS2D / f).read_text())
+    (folder / "problem.py").write_text("from tamp import TampError\n\ndef build():\n    x = 1\n"
+                                       "    raise TampError('the start conf is outside the limits')\n\n"
+                                       "problems = {'one': build}\n")
+    with pytest.raises(TampError) as info:
+        load(folder, name="one")
+    err = info.value
+    assert err.location is not None and err.location.line == 5 and err.location.file.endswith("problem.py")
+    assert err.message == "building problem 'one' raised TampError: the start conf is outside the limits"
+    assert err.format().count("error:") == 1
+
+
 def test_a_problem_py_imports_a_helper_module_from_its_own_folder(tmp_path) -> None:
     import sys
 

@@ -91,3 +91,29 @@ def test_an_object_that_comes_back_to_how_it_was_is_a_return() -> None:
     # only the facts that matter: `at` facts over l1, a back where it stood; `free` (not about a), none
     assert first_return(states, ["a"], lambda f: f[0] == "at" and "l1" in f) == ("a", 0, 6)
     assert first_return(states, ["a"], lambda f: f[0] == "free") is None
+
+
+FORALL_DOMAIN = """(define (domain marks) (:requirements :adl)
+  (:types item tag) (:constants t1 - tag)
+  (:predicates (marked ?i - item) (tagged ?i - item ?t - tag) (keep ?t - tag) (done))
+  (:action clear :parameters (?i - item)
+    :effect (and (done) (forall (?t - tag) (when (and (tagged ?i ?t) (not (keep ?t))) (not (tagged ?i ?t))))))
+  (:action mark-all :parameters ()
+    :effect (forall (?i - item) (when (and (tagged ?i t1) (not (marked ?i))) (marked ?i)))))"""
+FORALL_PROBLEM = """(define (problem p) (:domain marks) (:objects a b c - item t2 t3 - tag)
+  (:init (tagged a t1) (tagged a t3) (tagged b t1) (keep t3))
+  (:goal (done)))"""
+
+
+def test_a_forall_effect_conditioned_on_a_fact_applies_to_exactly_the_objects_with_that_fact() -> None:
+    """``forall (?t) (when (and (tagged ?i ?t) ...) E)`` is applied over the ``tagged`` facts only
+    (not every tag): the same states as over every object, and the facts looked up are those."""
+    d, p = load_pddl(FORALL_DOMAIN, FORALL_PROBLEM)
+    states, _ = states_along(d, p, [("clear", ("a",)), ("mark-all", ())])
+    assert {f for f in states[1] if f[0] == "tagged"} == {("tagged", "a", "t3"), ("tagged", "b", "t1")}
+    assert {f for f in states[2] if f[0] == "marked"} == {("marked", "b")}
+    looked: list[tuple] = []
+    assert validate_plan(d, p, [("clear", ("a",))], observe=lambda atom, value: looked.append((atom, value))).valid
+    # a's two tags, in object order, each with whether it is kept; t2, which a lacks, is not looked up
+    assert [a for a in looked if a[0][0] in ("tagged", "keep")] == [
+        (("tagged", "a", "t1"), True), (("keep", "t1"), False), (("tagged", "a", "t3"), True), (("keep", "t3"), True)]

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any, Callable
 
 from tamp.algorithms.interrupt import PASS_THROUGH
 from tamp.algorithms.matching import GroundFact
-from tamp.errors import StreamError
+from tamp.errors import StreamError, exception_text
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Atom
 from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl
 from tamp.values import UnhashableValue
@@ -47,7 +47,7 @@ def function_value(runtime: "StreamRuntime", inst: "Instance", fn: Callable[...,
     except PASS_THROUGH:
         raise
     except BaseException as exc:  # a cost cannot fail like a sample: stop with the reason
-        raise StreamError(f"function '{decl.name}' raised {type(exc).__name__}: {exc} on {where}") from exc
+        raise StreamError(f"function '{decl.name}' raised {exception_text(exc)} on {where}") from exc
     try:
         if isinstance(value, (bool, str)) or getattr(value, "ndim", 0):
             raise TypeError

@@ -18,7 +18,7 @@ from tamp.algorithms.isolation import Isolation, RemoteIterator, Unpicklable
 from tamp.algorithms.matching import FactIndex, GroundFact, bindings
 from tamp.algorithms.timing import Timers
 from tamp.grounding.incremental import IncrementalGrounder
-from tamp.errors import StreamError
+from tamp.errors import StreamError, exception_text
 from tamp.pddl.formulas import Formula
 from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl, StreamDecl
 from tamp.problem import TampProblem
@@ -256,7 +256,7 @@ class StreamRuntime:
             raise
         except BaseException as exc:  # the user's code failed, whatever it raised: a failed sample unless strict
             inst.exhausted = True
-            return self._failed(inst, f"stream '{inst.decl.name}' raised {type(exc).__name__}: {exc} on inputs "
+            return self._failed(inst, f"stream '{inst.decl.name}' raised {exception_text(exc)} on inputs "
                                 f"{inst.describe(self.table)}", "treated as a failed sample", exc)
         finally:
             stats.time += time.perf_counter() - start
