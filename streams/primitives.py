@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from typing import Iterable, Iterator, Sequence
 
 import numpy as np
+import pybullet as p
 
 from tamp.errors import TampError
 from tamp.streams.collision import MARGIN, Attachment, CollisionChecker, interpolate
@@ -29,6 +30,9 @@ from tamp.streams.placement import contained, sample_placements
 from tamp.streams.probed_grasps import probed_grasps
 from tamp.streams.robot import Conf, Panda
 from tamp.streams.world import World
+
+START_OVERLAP = 0.001  # metres an object may start into another body (a mesh's contact is not exact)
+NO_OBSTACLES: frozenset[int] = frozenset()
 
 UNREACHABLE = object()  # _ik's answer when no IK restart reaches the approach pose
 MAX_APPROACH_JUMP = 1.0  # rad: an approach whose IK branch flips is not a straight lift
@@ -67,16 +71,42 @@ class PickPlaceStreams:
         self.ik_restarts = ik_restarts
         self.ik_attempts = ik_attempts
         self.start = start if start is not None else robot.conf()
-        outside = robot.limits.violations(self.start.values)
-        if outside:  # every motion from it would fail, and no search could say why
-            raise TampError(f"the start conf {self.start} is outside the arm's joint limits: {'; '.join(outside)} "
-                            "(Franka's datasheet limits unless Panda(..., limits=...) says otherwise)")
         self.step = step
         self.ik_stats = IKStats()
         self.fixed = self.checker.ids(n for n in world.fixed() if n != robot.name)
         self.start_poses = {n: world.pose(n) for n in world.movable()}
         self.blockers: dict[str, Pose] = {}  # body -> the last pose at which it blocked a trajectory
         self._hand: HandProbe | None = None  # built on the first approach test (most domains use none)
+        self._check_start()
+
+    def _check_start(self) -> None:
+        """Refuse a start that no plan can leave (every motion from it, or every pick of an
+        object, would fail, and the search could only time out): a start conf outside the arm's
+        limits or touching the scene or itself, or an object more than :data:`START_OVERLAP`
+        into another body."""
+        world, robot, start = self.world, self.robot, self.start
+        outside = robot.limits.violations(start.values)
+        if outside:
+            raise TampError(f"the start conf {start} is outside the arm's joint limits: {'; '.join(outside)} "
+                            "(Franka's datasheet limits unless Panda(..., limits=...) says otherwise)")
+        with world.saved():
+            if self.checker.colliding(start, NO_OBSTACLES):
+                raise TampError(f"the arm at the start conf {start} collides with itself")
+            for name in world.bodies:
+                uid = world.uid(name)
+                if name != robot.name and self.checker.colliding(start, frozenset({uid}), near=frozenset({uid})):
+                    raise TampError(f"the arm at the start conf {start} collides with '{name}'")
+        movable = world.movable()
+        for i, name in enumerate(movable):
+            for other in list(world.fixed()) + movable[i + 1:]:
+                if other == robot.name:
+                    continue
+                points = p.getClosestPoints(world.uid(name), world.uid(other), 0.0, physicsClientId=world.client)
+                depth = -min((pt[8] for pt in points), default=0.0)
+                if depth > START_OVERLAP:
+                    raise TampError(f"'{name}' starts {depth * 1000:.1f} mm into '{other}' (at {world.pose(name)}): "
+                                    "objects start apart, or resting on what they stand on (a box's centre half "
+                                    "its height above the surface)")
 
     # --- samplers ---------------------------------------------------------
     def sample_pose(self, body: str, region: str) -> Iterator[tuple[Pose] | None]:

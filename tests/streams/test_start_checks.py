@@ -1,5 +1,6 @@
-"""A configuration outside the arm's joint limits that a problem gives is an error naming the
-joint, not motions that silently never come."""
+"""A start no plan can leave is an error that says what is wrong, not motions or picks that
+silently never come: a conf outside the arm's joint limits, an arm in the scene, an object in
+another body."""
 from __future__ import annotations
 
 import pytest
@@ -39,3 +40,23 @@ def test_a_motion_from_a_conf_outside_the_limits_raises_and_one_inside_is_planne
     other = Conf((0.3, -0.5, 0.0, -2.0, 0.0, 1.6, 0.785))
     (trajectory,) = next(streams.plan_free_motion(READY, other))
     assert trajectory.path[0] == READY and trajectory.path[-1] == other
+
+
+def test_an_arm_that_starts_in_a_body_is_refused_naming_it(world) -> None:
+    robot = Panda(world)
+    robot.set_conf(READY)
+    hand = robot.tool_pose().position
+    world.add_box("shelf", (0.1, 0.1, 0.02), Pose.of(hand), movable=False)  # right through the hand
+    with pytest.raises(TampError, match=r"the arm at the start conf conf\(0\.00 -0\.79 .*\) collides with 'shelf'"):
+        PickPlaceStreams(world, robot, seed=0, start=READY)
+
+
+def test_an_object_that_starts_in_the_counter_is_refused_and_one_resting_on_it_is_not(world) -> None:
+    robot = Panda(world)
+    world.add_box("box", (0.05, 0.05, 0.1), Pose.of((0.5, 0.0, 0.05)))  # its base exactly on the top
+    world.add_box("sunk", (0.05, 0.05, 0.1), Pose.of((0.5, 0.3, 0.0)))  # its centre at the top: 5 cm in
+    with pytest.raises(TampError, match=r"'sunk' starts 50\.0 mm into 'counter' \(at pose\(0\.500 0\.300 0\.000"):
+        PickPlaceStreams(world, robot, seed=0, start=READY)
+    world.set_pose("sunk", Pose.of((0.5, 0.3, 0.05)))
+    streams = PickPlaceStreams(world, robot, seed=0, start=READY)
+    assert streams.start == READY
