@@ -239,7 +239,15 @@ class World:
         ys = np.linspace(lower[1], upper[1], REGION_RAYS + 2)[1:-1]
         starts = [(x, y, top) for x in xs for y in ys]
         ends = [(x, y, bottom) for x in xs for y in ys]
-        hits = [h[3][2] for h in p.rayTestBatch(starts, ends, physicsClientId=self.client) if h[0] == uid]
+        if self.bodies[surface].movable:
+            raise TampError(f"region '{name}' is on '{surface}', which can move: regions lie on fixed bodies "
+                            "(add it with movable=False, or fixed=True for a URDF)")
+        results = p.rayTestBatch(starts, ends, physicsClientId=self.client)
+        off = [start for start, h in zip(starts, results) if h[0] < 0]
+        if off and len(off) < len(starts):
+            raise TampError(f"region '{name}' from {tuple(lower)} to {tuple(upper)} reaches past the edge of "
+                            f"'{surface}': nothing is under it at (x, y) = ({off[0][0]:.3f}, {off[0][1]:.3f})")
+        hits = [h[3][2] for h in results if h[0] == uid]
         if not hits:
             lo = np.min([b[0] for b in boxes], axis=0)
             hi = np.max([b[1] for b in boxes], axis=0)

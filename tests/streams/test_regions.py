@@ -66,3 +66,14 @@ def test_a_region_not_over_its_surface_is_refused_with_where_the_surface_is(worl
         world.add_region("far", "counter", (2.0, 2.0), (2.5, 2.5))
     with pytest.raises(TampError, match=r"region 'flipped': lower corner \(0\.5, 0\.2\) is not below"):
         world.add_region("flipped", "counter", (0.5, 0.2), (0.3, 0.4))
+
+
+def test_a_region_past_its_surfaces_edge_or_on_a_movable_body_is_refused(world) -> None:
+    world.add_box("counter", (1.0, 1.0, 0.05), Pose.of((0.5, 0.0, -0.025)), movable=False)
+    with pytest.raises(TampError, match=r"region 'edge' from \(0\.8, -0\.2\) to \(1\.3, 0\.2\) reaches past the "
+                                        r"edge of 'counter': nothing is under it at \(x, y\) = \(1\.0"):
+        world.add_region("edge", "counter", (0.8, -0.2), (1.3, 0.2))  # 20 cm of it over the floor
+    world.add_box("crate", (0.3, 0.3, 0.1), Pose.of((0.5, 0.0, 0.05)))
+    with pytest.raises(TampError, match="region 'lid' is on 'crate', which can move"):
+        world.add_region("lid", "crate", (0.4, -0.1), (0.6, 0.1))
+    assert set(world.regions) == set()
