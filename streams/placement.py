@@ -64,6 +64,17 @@ def packed_pose(world: World, body: str, region: str, rng: np.random.Generator,
     return resting_pose(world, body, region, xy[0], xy[1], turns * math.pi / 2)
 
 
+def fits(size: tuple[float, float, float], region) -> bool:
+    """Whether a footprint ``size[0]`` by ``size[1]`` fits inside ``region`` at some yaw (tried
+    every half degree of a quarter turn)."""
+    width, depth = region.upper[0] - region.lower[0], region.upper[1] - region.lower[1]
+    for k in range(181):
+        c, s = abs(math.cos(math.radians(k / 2))), abs(math.sin(math.radians(k / 2)))
+        if size[0] * c + size[1] * s <= width and size[0] * s + size[1] * c <= depth:
+            return True
+    return False
+
+
 def sample_placements(world: World, body: str, region: str, rng: np.random.Generator,
                       fixed: list[str] | None = None, tries: int = 50, avoid: Sequence[str] = (),
                       near: tuple[float, float] | None = None):
@@ -71,10 +82,13 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
     outside the regions ``avoid`` (other than ``region`` itself): uniform in position and yaw,
     and in a region small for the body, half of them packed (:func:`packed_pose`).
 
-    Yields None after ``tries`` rejected samples, so a caller can come back later.
+    Yields None after ``tries`` rejected samples, so a caller can come back later; ends at once
+    (the stream is out of outputs, for good) when the body's footprint fits the region at no yaw.
     """
     r = world.regions[region]
     size = world.size(body)
+    if not fits(size, r):
+        return
     pack = math.hypot(size[0], size[1]) > min(r.upper[0] - r.lower[0], r.upper[1] - r.lower[1]) / PACK_RATIO
     keep_out = [world.regions[a] for a in avoid if a != region]
     obstacles = [n for n in (fixed if fixed is not None else world.fixed()) if n != r.surface or not r.level]

@@ -84,3 +84,14 @@ def test_a_body_standing_exactly_on_the_surface_or_a_gap_above_it_is_contained_a
     assert not contained(world, "box", Pose.of((0.5, 0.0, 0.1 + GAP + 0.002)), "goal")
     assert not contained(world, "box", Pose.of((0.5, 0.0, 0.099)), "goal")
     assert not contained(world, "box", Pose.of((0.5, 0.35, 0.1)), "goal")  # on the surface, out of the region
+
+
+def test_a_body_that_fits_the_region_at_no_yaw_ends_the_sampler_and_one_fitting_turned_does_not(world) -> None:
+    # goal is 40 x 40 cm (diagonal 56.6): a 60 cm bar fits at no yaw, a 42 cm one only turned
+    world.add_box("bar", (0.6, 0.04, 0.04), Pose.of((0.5, -0.35, 0.02)))
+    assert list(sample_placements(world, "bar", "goal", np.random.default_rng(0))) == []
+    world.add_box("rod", (0.42, 0.04, 0.04), Pose.of((0.5, 0.35, 0.02)))
+    poses = [s[0] for s in itertools.islice(sample_placements(world, "rod", "goal", np.random.default_rng(0), tries=500), 5)
+             if s is not None]
+    assert poses and all(contained(world, "rod", pose, "goal") for pose in poses)
+    assert all(0.3 < abs(pose.yaw()) % (np.pi / 2) < 1.27 for pose in poses)  # turned, not square to the region
