@@ -32,6 +32,7 @@ from tamp.streams.robot import Conf, Panda
 from tamp.streams.world import World
 
 START_OVERLAP = 0.001  # metres an object may start into another body (a mesh's contact is not exact)
+STACKED = 0.002  # metres: an object whose bottom is this near another's top, over it, stands on it
 NO_OBSTACLES: frozenset[int] = frozenset()
 
 UNREACHABLE = object()  # _ik's answer when no IK restart reaches the approach pose
@@ -107,6 +108,15 @@ class PickPlaceStreams:
                     raise TampError(f"'{name}' starts {depth * 1000:.1f} mm into '{other}' (at {world.pose(name)}): "
                                     "objects start apart, or resting on what they stand on (a box's centre half "
                                     "its height above the surface)")
+        boxes = {n: np.asarray(p.getAABB(world.uid(n), physicsClientId=world.client)) for n in movable}
+        for top in movable:
+            for below in movable:
+                (lo, hi), (blo, bhi) = boxes[top], boxes[below]
+                overlap = np.minimum(hi[:2], bhi[:2]) - np.maximum(lo[:2], blo[:2])  # of the footprints, x and y
+                if top != below and abs(lo[2] - bhi[2]) <= STACKED and overlap.min() > STACKED:
+                    raise TampError(f"'{top}' starts on '{below}', which can move: the streams model objects "
+                                    f"that stand on fixed surfaces, and picking '{below}' would leave '{top}' in "
+                                    "the air; set it on a fixed body")
 
     # --- samplers ---------------------------------------------------------
     def sample_pose(self, body: str, region: str) -> Iterator[tuple[Pose] | None]:

@@ -60,3 +60,16 @@ def test_an_object_that_starts_in_the_counter_is_refused_and_one_resting_on_it_i
     world.set_pose("sunk", Pose.of((0.5, 0.3, 0.05)))
     streams = PickPlaceStreams(world, robot, seed=0, start=READY)
     assert streams.start == READY
+
+
+def test_an_object_that_starts_on_a_movable_one_is_refused(world) -> None:
+    """Nothing in the streams keeps a box from being picked from under a cube: a stacked start
+    is refused rather than planned into a cube left in the air. Side by side is fine."""
+    robot = Panda(world)
+    world.add_box("box", (0.1, 0.1, 0.1), Pose.of((0.5, 0.0, 0.05)))
+    world.add_box("cube", (0.05, 0.05, 0.05), Pose.of((0.5, 0.0, 0.126)))  # 1 mm over the box
+    world.add_box("beside", (0.05, 0.05, 0.05), Pose.of((0.5, 0.2, 0.025)))
+    with pytest.raises(TampError, match="'cube' starts on 'box', which can move"):
+        PickPlaceStreams(world, robot, seed=0, start=READY)
+    world.set_pose("cube", Pose.of((0.5, -0.2, 0.025)))
+    assert PickPlaceStreams(world, robot, seed=0, start=READY).start == READY
