@@ -14,6 +14,7 @@ when none is chosen.
 """
 from __future__ import annotations
 
+import ast
 import difflib
 import random
 import runpy
@@ -112,9 +113,11 @@ def load(directory: str | Path | None = None, *, domain: str | Path | None = Non
     with a warning (``problem.warnings``); ``strict_pddl`` makes each such leniency an error.
     """
     folder = Path(directory) if directory is not None else None
-    domain_path = Path(domain) if domain else (folder / "domain.pddl" if folder else None)
-    stream_path = Path(stream) if stream else (folder / "stream.pddl" if folder else None)
     problem_path = Path(problem) if problem else (folder / "problem.py" if folder else None)
+    named = named_files(problem_path) if problem_path is not None and problem_path.is_file() and not domain \
+        and not (folder is not None and (folder / "domain.pddl").is_file()) else {}
+    domain_path = Path(domain) if domain else named.get("domain", folder / "domain.pddl" if folder else None)
+    stream_path = Path(stream) if stream else named.get("stream", folder / "stream.pddl" if folder else None)
     if domain_path is None or problem_path is None:
         raise TampError("need a folder, or the domain and problem.py paths")
     if folder is not None and not folder.is_dir():
@@ -196,6 +199,25 @@ def list_problems(problem: str | Path) -> list[tuple[str, str]]:
     return out
 
 
+def named_files(problem: Path) -> dict[str, Path]:
+    """The domain and stream files a problem.py names for itself, read without running it: the
+    string constants ``DOMAIN_PDDL`` and ``STREAM_PDDL`` at its top level, paths relative to its
+    folder (``DOMAIN_PDDL = "../../domains/panda_kitchen/domain.pddl"``). A problem written for
+    another folder's domain is then solved as ``tamp solve FOLDER``. Empty if it names none."""
+    try:
+        tree = ast.parse(problem.read_text(), str(problem))
+    except (OSError, SyntaxError, UnicodeDecodeError, ValueError):
+        return {}  # running it reports what is wrong
+    found: dict[str, Path] = {}
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and len(node.targets) == 1 and isinstance(node.targets[0], ast.Name) \
+                and isinstance(node.value, ast.Constant) and isinstance(node.value.value, str):
+            role = {"DOMAIN_PDDL": "domain", "STREAM_PDDL": "stream"}.get(node.targets[0].id)
+            if role is not None:
+                found[role] = problem.parent / node.value.value
+    return found
+
+
 @dataclass(frozen=True)
 class Source:
     """Where a benchmarked domain's files are: usually one folder, or a problem.py folder solved
@@ -207,8 +229,10 @@ class Source:
 
     @staticmethod
     def of(folder: Path, domain: Path | None = None, stream: Path | None = None) -> "Source":
-        own = folder / "stream.pddl"
-        return Source(folder, domain or folder / "domain.pddl", stream or (own if own.is_file() else None))
+        named = {} if domain or (folder / "domain.pddl").is_file() else named_files(folder / "problem.py")
+        own = named.get("stream", folder / "stream.pddl")
+        return Source(folder, domain or named.get("domain", folder / "domain.pddl"),
+                      stream or (own if own.is_file() else None))
 
     @property
     def label(self) -> str:

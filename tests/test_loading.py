@@ -1,6 +1,7 @@
 """Loading a problem.py (tamp/loading.py): seeds, names, its own errors at its own lines."""
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -96,3 +97,34 @@ def test_a_problem_py_imports_a_helper_module_from_its_own_folder(tmp_path) -> N
     assert (tmp_path / "seen.txt").read_text() == "12"
     assert "helpers" not in sys.modules  # each problem.py saw its own helpers.py, none lingers
     assert str(tmp_path / "a") not in sys.path
+
+
+def test_a_problem_py_may_name_the_domain_files_it_is_written_for(tmp_path) -> None:
+    """``DOMAIN_PDDL`` / ``STREAM_PDDL`` in a problem.py with no domain.pddl beside it: tamp load,
+    ``tamp solve FOLDER`` (its file roles) and ``tamp bench FOLDER`` use them, read without
+    running the file; with neither, the missing domain.pddl is the error."""
+    from tamp.cli import resolve_files
+    from tamp.loading import Source, named_files
+
+    folder = tmp_path / "mine"
+    folder.mkdir()
+    source = (BLOCKS2D / "problem.py").read_text()
+    rel = os.path.relpath(BLOCKS2D, folder)  # the domain folder, relative to the problem's
+    header = f'DOMAIN_PDDL = "{rel}/domain.pddl"\nSTREAM_PDDL = "{rel}/stream.pddl"\n'
+    (folder / "problem.py").write_text(header + source)
+    named = named_files(folder / "problem.py")
+    assert named["domain"].resolve() == (BLOCKS2D / "domain.pddl").resolve()
+    assert named["stream"].resolve() == (BLOCKS2D / "stream.pddl").resolve()
+    problem = load(folder, name="one", seed=0)
+    assert problem.goal and problem.init
+    roles = resolve_files([str(folder)])
+    assert roles["domain"].resolve() == (BLOCKS2D / "domain.pddl").resolve() and roles["python"] == folder / "problem.py"
+    roles = resolve_files([str(folder / "problem.py")])
+    assert roles["stream"].resolve() == (BLOCKS2D / "stream.pddl").resolve()
+    assert Source.of(folder).domain.resolve() == (BLOCKS2D / "domain.pddl").resolve()
+    # read, not run: a file that would exit when run still names its files
+    (folder / "problem.py").write_text(header + "raise SystemExit(3)\n")
+    assert named_files(folder / "problem.py")["domain"] == named["domain"]
+    (folder / "problem.py").write_text(source)
+    with pytest.raises(TampError, match="domain file not found: .*mine/domain.pddl"):
+        load(folder, name="one")

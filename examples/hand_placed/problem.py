@@ -1,8 +1,9 @@
 """Hand-placed objects: a Panda problem written the way a new user writes one, from the public
 API alone (nothing from domains/panda_kitchen/problem.py), on panda_kitchen's domain::
 
-    tamp solve domains/panda_kitchen/domain.pddl domains/panda_kitchen/stream.pddl \\
-        examples/hand_placed/problem.py [--problem two]
+    tamp solve examples/hand_placed [--problem two]
+
+(``DOMAIN_PDDL`` and ``STREAM_PDDL`` below name panda_kitchen's files, so the folder is enough)
 
 What differs from the bundled problems:
 
@@ -27,6 +28,8 @@ from tamp.streams.execution import describe_scene, plan_quality
 from tamp.streams.geometry import quat_from_euler
 from tamp.streams.placement import contained
 
+DOMAIN_PDDL = "../../domains/panda_kitchen/domain.pddl"  # read by tamp without running this file
+STREAM_PDDL = "../../domains/panda_kitchen/stream.pddl"
 READY = Conf((0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785))
 BIN = ((0.30, 0.22), (0.52, 0.44))  # metres: the bin's corners on the table
 

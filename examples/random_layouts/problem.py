@@ -8,10 +8,11 @@ was not tuned on. Layout ``rN`` (N = 0..39) is the panda_kitchen counter with
   the regions and 10 cm apart,
 - a goal putting two or three of them into the regions,
 
-all drawn from ``random.Random(1000 + N)``. The domain and the streams are panda_kitchen's::
+all drawn from ``random.Random(1000 + N)``. The domain and the streams are panda_kitchen's
+(named below in ``DOMAIN_PDDL`` and ``STREAM_PDDL``, so the folder is enough)::
 
-    tamp bench examples/random_layouts --domain domains/panda_kitchen/domain.pddl \\
-        --stream domains/panda_kitchen/stream.pddl --algorithms adaptive --seeds 1 --max-time 30
+    tamp bench examples/random_layouts --algorithms adaptive --seeds 1 --max-time 30
+    tamp solve examples/random_layouts --problem r7
 
 Some layouts may have no plan at all (nothing checks that one exists).
 """
@@ -23,6 +24,9 @@ import random
 from pathlib import Path
 
 from tamp.streams import Panda, Pose, World
+
+DOMAIN_PDDL = "../../domains/panda_kitchen/domain.pddl"  # read by tamp without running this file
+STREAM_PDDL = "../../domains/panda_kitchen/stream.pddl"
 
 _spec = importlib.util.spec_from_file_location(
     "panda_kitchen_problem", Path(__file__).resolve().parents[2] / "domains" / "panda_kitchen" / "problem.py")

@@ -1,7 +1,8 @@
 """Into a tray: a Panda problem built from pybullet_data's furniture, on panda_kitchen's domain::
 
-    tamp solve domains/panda_kitchen/domain.pddl domains/panda_kitchen/stream.pddl \\
-        examples/tray/problem.py [--problem three]
+    tamp solve examples/tray [--problem three]
+
+(``DOMAIN_PDDL`` and ``STREAM_PDDL`` below name panda_kitchen's files, so the folder is enough)
 
 What differs from the bundled problems:
 
@@ -24,6 +25,8 @@ from tamp.streams.execution import describe_scene, plan_quality
 from tamp.streams.geometry import quat_from_euler
 from tamp.streams.placement import contained
 
+DOMAIN_PDDL = "../../domains/panda_kitchen/domain.pddl"  # read by tamp without running this file
+STREAM_PDDL = "../../domains/panda_kitchen/stream.pddl"
 READY = Conf((0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785))
 TABLE_TOP = 0.625  # metres: where table/table.urdf's top is, loaded at the origin
 TRAY = ((0.31, 0.21), (0.59, 0.49))  # the region: the tray's floor inside its walls
