@@ -26,6 +26,9 @@ from tamp.streams import Conf, Move, Panda, Pick, PickPlaceStreams, Place, Pose,
 from tamp.streams.execution import describe_scene, plan_quality
 from tamp.streams.placement import contained
 
+# PDDLStream's files, outside this repository (read, never copied): `tamp solve examples/kuka_panda`
+DOMAIN_PDDL = "../../../shared/pddlstream/pybullet_kuka/domain.pddl"
+STREAM_PDDL = "../../../shared/pddlstream/pybullet_kuka/stream.pddl"
 HOME = Conf((0.0, -0.5, 0.0, -2.2, 0.0, 1.7, 0.785))
 
 
