@@ -45,9 +45,10 @@ import math
 import random
 from typing import Callable
 
-from tamp.streams import Conf, Move, Panda, Pick, PickPlaceStreams, Place, Pose, World, render_plan, replay
+from tamp.streams import Conf, Panda, PickPlaceStreams, Pose, World, render_plan, replay
 from tamp.streams.execution import describe_scene, plan_quality
 from tamp.streams.geometry import quat_from_euler
+from tamp.streams.kitchen import kitchen_commands, kitchen_streams
 from tamp.streams.render import step_caption
 from tamp.streams.placement import contained, resting_pose
 
@@ -172,32 +173,8 @@ def build(problem: str, scene: Callable[[], tuple[World, Panda]] | None = None,
     # the streams draw from their own generator, seeded from `tamp solve --seed`
     s = PickPlaceStreams(world, robot, seed=random.randrange(2 ** 31), grasp_kinds=grasp_kinds,
                          start=START, keep_out=keep_out)
-    streams = {
-        "sample-pose": s.sample_pose,
-        "sample-grasp": s.sample_grasp,
-        "inverse-kinematics": s.inverse_kinematics,
-        "plan-free-motion": s.plan_free_motion,
-        "plan-holding-motion": s.plan_holding_motion,
-        "test-supported": s.supported,
-        "test-cfree-pose-pose": s.cfree_pose_pose,
-        "test-cfree-traj-pose": s.cfree_traj_pose,
-        "Distance": s.distance,
-        "Detour": s.detour,
-    }
+    streams = kitchen_streams(s)
     objects = {name: "item" for name in items} | {r: "region" for r in regions}
-
-    def command(step):
-        """The robot command of one plan step."""
-        a = step.args
-        if step.action in ("move_free", "move_holding"):
-            return Move(a[1])
-        if step.action == "pick":
-            return Pick(a[0], a[2], a[4])
-        return Place(a[0], a[1], a[2], a[4])
-
-    def commands(plan):
-        """The robot commands of a plan's steps."""
-        return [command(step) for step in plan]
 
     def goal_holds(w: World) -> bool:
         return all(contained(w, body, w.pose(body), region) for _, body, region in on_goals)
@@ -210,7 +187,7 @@ def build(problem: str, scene: Callable[[], tuple[World, Panda]] | None = None,
         key = tuple(plan)
         if key not in replays:
             replays.clear()
-            replays[key] = replay(world, robot.name, START, commands(plan), goal_holds)
+            replays[key] = replay(world, robot.name, START, kitchen_commands(plan), goal_holds)
         return replays[key]
 
     def check(plan) -> list[str]:
@@ -220,14 +197,14 @@ def build(problem: str, scene: Callable[[], tuple[World, Panda]] | None = None,
 
     def plan_statistics(plan) -> dict:
         """The plan's duration, path length and motions, and its smallest clearance (metres)."""
-        return {**plan_quality(commands(plan)), "clearance_m": round(replayed(plan).clearance, 4)}
+        return {**plan_quality(kitchen_commands(plan)), "clearance_m": round(replayed(plan).clearance, 4)}
 
     def render(plan, path) -> str:
         """Draw the executed plan into ``path``: a .gif, a .png storyboard or an .html viewer."""
         with world.saved():
             robot.set_conf(START)
             captions = [step_caption(step.action, step.args) for step in plan]
-            return str(render_plan(robot, commands(plan), path, captions))
+            return str(render_plan(robot, kitchen_commands(plan), path, captions))
 
     return {"init": facts, "goal": goal, "streams": streams, "objects": objects, "check": check,
             "render": render, "statistics": s.statistics, "plan_statistics": plan_statistics,

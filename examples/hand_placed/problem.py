@@ -23,9 +23,10 @@ from __future__ import annotations
 import math
 import random
 
-from tamp.streams import Conf, Move, Panda, Pick, PickPlaceStreams, Place, Pose, World, replay
+from tamp.streams import Conf, Panda, PickPlaceStreams, Pose, World
 from tamp.streams.execution import describe_scene, plan_quality
 from tamp.streams.geometry import quat_from_euler
+from tamp.streams.kitchen import kitchen_commands, kitchen_streams, replay_check
 from tamp.streams.placement import contained
 
 DOMAIN_PDDL = "../../domains/panda_kitchen/domain.pddl"  # read by tamp without running this file
@@ -56,36 +57,15 @@ def build(goal_objects: tuple[str, ...]) -> dict:
     streams = PickPlaceStreams(world, robot, seed=random.randrange(2 ** 31), start=READY)
     goal = ("and", *[("On", name, "bin") for name in goal_objects])
 
-    def commands(plan):
-        out = []
-        for step in plan:
-            a = step.args
-            if step.action in ("move_free", "move_holding"):
-                out.append(Move(a[1]))
-            elif step.action == "pick":
-                out.append(Pick(a[0], a[2], a[4]))
-            else:
-                out.append(Place(a[0], a[1], a[2], a[4]))
-        return out
-
     def in_bin(w: World) -> bool:
         return all(contained(w, name, w.pose(name), "bin") for name in goal_objects)
 
-    def check(plan) -> list[str]:
-        """Replay ``plan`` in a fresh copy of the world: the problems found (none: it is good)."""
-        report = replay(world, robot.name, READY, commands(plan), in_bin)
-        return list(report.problems) + ([] if report.goal_holds else ["the goal does not hold after the plan"])
-
     return {
         "init": facts, "goal": goal, "objects": {**{n: "item" for n in items}, "top": "region", "bin": "region"},
-        "streams": {
-            "sample-pose": streams.sample_pose, "sample-grasp": streams.sample_grasp,
-            "inverse-kinematics": streams.inverse_kinematics, "plan-free-motion": streams.plan_free_motion,
-            "plan-holding-motion": streams.plan_holding_motion, "test-supported": streams.supported,
-            "test-cfree-pose-pose": streams.cfree_pose_pose, "test-cfree-traj-pose": streams.cfree_traj_pose,
-            "Distance": streams.distance, "Detour": streams.detour},
-        "check": check, "scene": lambda: describe_scene(world, robot, READY), "statistics": streams.statistics,
-        "plan_statistics": lambda plan: plan_quality(commands(plan)),
+        "streams": kitchen_streams(streams),
+        "check": replay_check(world, robot, READY, in_bin), "scene": lambda: describe_scene(world, robot, READY),
+        "statistics": streams.statistics,
+        "plan_statistics": lambda plan: plan_quality(kitchen_commands(plan)),
     }
 
 
