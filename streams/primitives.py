@@ -33,7 +33,6 @@ from tamp.streams.world import World
 
 START_OVERLAP = 0.001  # metres an object may start into another body (a mesh's contact is not exact)
 STACKED = 0.002  # metres: an object whose bottom is this near another's top, over it, stands on it
-NO_OBSTACLES: frozenset[int] = frozenset()
 
 UNREACHABLE = object()  # _ik's answer when no IK restart reaches the approach pose
 MAX_APPROACH_JUMP = 1.0  # rad: an approach whose IK branch flips is not a straight lift
@@ -83,20 +82,28 @@ class PickPlaceStreams:
     def _check_start(self) -> None:
         """Refuse a start that no plan can leave (every motion from it, or every pick of an
         object, would fail, and the search could only time out): a start conf outside the arm's
-        limits or touching the scene or itself, or an object more than :data:`START_OVERLAP`
-        into another body."""
+        limits or more than :data:`START_OVERLAP` into a body, or an object that far into another
+        body, or one standing on a movable one."""
         world, robot, start = self.world, self.robot, self.start
         outside = robot.limits.violations(start.values)
         if outside:
             raise TampError(f"the start conf {start} is outside the arm's joint limits: {'; '.join(outside)} "
                             "(Franka's datasheet limits unless Panda(..., limits=...) says otherwise)")
+        # closest points, not the contact pass the streams use: that pass keeps contact manifolds
+        # between calls, and queries made here would change what later checks report
         with world.saved():
-            if self.checker.colliding(start, NO_OBSTACLES):
-                raise TampError(f"the arm at the start conf {start} collides with itself")
+            robot.set_conf(start)
             for name in world.bodies:
+                if name == robot.name:
+                    continue
                 uid = world.uid(name)
-                if name != robot.name and self.checker.colliding(start, frozenset({uid}), near=frozenset({uid})):
-                    raise TampError(f"the arm at the start conf {start} collides with '{name}'")
+                points = p.getClosestPoints(robot.uid, uid, 0.0, physicsClientId=world.client)
+                # the base link may stand on (or in) the fixed body it is mounted on
+                hits = [pt for pt in points if pt[8] < -START_OVERLAP
+                        and not (pt[3] == -1 and not world.bodies[name].movable)]
+                if hits:
+                    raise TampError(f"the arm at the start conf {start} collides with '{name}' "
+                                    f"({-min(pt[8] for pt in hits) * 1000:.1f} mm into it)")
         movable = world.movable()
         for i, name in enumerate(movable):
             for other in list(world.fixed()) + movable[i + 1:]:
