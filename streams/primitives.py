@@ -12,6 +12,7 @@ Each instance keeps its own random generator: same seed, same samples.
 from __future__ import annotations
 
 import itertools
+import logging
 import time
 from dataclasses import dataclass, field
 from typing import Iterable, Iterator, Sequence
@@ -28,10 +29,11 @@ from tamp.streams.kinematics import PandaIK
 from tamp.streams.motion import MotionPlanner, Trajectory
 from tamp.streams.placement import contained, sample_placements
 from tamp.streams.probed_grasps import probed_grasps
-from tamp.streams.robot import Conf, Panda
+from tamp.streams.robot import MAX_OPENING, Conf, Panda
 from tamp.streams.world import World
 
 START_OVERLAP = 0.001  # metres an object may start into another body (a mesh's contact is not exact)
+log = logging.getLogger("tamp.streams")
 STACKED = 0.002  # metres: an object whose bottom is this near another's top, over it, stands on it
 
 UNREACHABLE = object()  # _ik's answer when no IK restart reaches the approach pose
@@ -149,9 +151,18 @@ class PickPlaceStreams:
         else:
             sides = cylinder_side_grasps(body, size[0]) if shape == "cylinder" else side_grasps(body, size)
             grasps = (top_grasps(body, size) if "top" in kinds else []) + (sides if "side" in kinds else [])
+        given = 0
         for i in self.rng.permutation(len(grasps)):
             if probed or not self._hand.touches_support(grasps[i].tool_from_object, size[2]):
+                given += 1
                 yield (grasps[i],)
+        if not given:  # the solve can only time out on this body: say why, once, where the user sees it
+            cm = " x ".join(f"{v * 100:.1f}" for v in size)
+            hint = ("its shape was probed for a place the open hand fits around; a mesh that lies on its side "
+                    "in its file may fit standing up (the rotation of its pose at load_urdf or add_mesh)"
+                    if probed else f"the hand opens {MAX_OPENING * 1000:.0f} mm")
+            log.warning("no grasp of '%s' (%s cm, %s grasps) fits the Panda's hand: %s", body, cm,
+                        " or ".join(kinds), hint)
 
     def inverse_kinematics(self, body: str, pose: Pose, grasp: Grasp) -> Iterator[tuple[Conf, Trajectory] | None]:
         """(approach conf, approach trajectory) for holding ``body`` at ``pose`` with ``grasp``.
