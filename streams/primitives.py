@@ -84,8 +84,8 @@ class PickPlaceStreams:
     def _check_start(self) -> None:
         """Refuse a start that no plan can leave (every motion from it, or every pick of an
         object, would fail, and the search could only time out): a start conf outside the arm's
-        limits or more than :data:`START_OVERLAP` into a body, or an object that far into another
-        body, or one standing on a movable one."""
+        limits or more than :data:`START_OVERLAP` into a body or into itself, or an object that
+        far into another body, or one standing on a movable one."""
         world, robot, start = self.world, self.robot, self.start
         outside = robot.limits.violations(start.values)
         if outside:
@@ -95,6 +95,15 @@ class PickPlaceStreams:
         # between calls, and queries made here would change what later checks report
         with world.saved():
             robot.set_conf(start)
+            parents = robot.parents
+            for a, b in itertools.combinations(sorted(parents), 2):
+                if parents[b] == a or parents[a] == b or (a, b) in self.checker.allowed_self:
+                    continue  # joined links touch; the hand's parts are one rigid piece
+                points = p.getClosestPoints(robot.uid, robot.uid, 0.0, linkIndexA=a, linkIndexB=b,
+                                            physicsClientId=world.client)
+                if any(pt[8] < -START_OVERLAP for pt in points):
+                    raise TampError(f"the arm at the start conf {start} collides with itself "
+                                    f"(links {a} and {b})")
             for name in world.bodies:
                 if name == robot.name:
                     continue

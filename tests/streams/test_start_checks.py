@@ -73,3 +73,12 @@ def test_an_object_that_starts_on_a_movable_one_is_refused(world) -> None:
         PickPlaceStreams(world, robot, seed=0, start=READY)
     world.set_pose("cube", Pose.of((0.5, -0.2, 0.025)))
     assert PickPlaceStreams(world, robot, seed=0, start=READY).start == READY
+
+
+def test_an_arm_folded_into_itself_at_the_start_is_refused(world) -> None:
+    robot = Panda(world)
+    folded = Conf((0.0, 0.0, 0.0, -3.0, 0.0, 0.0, 0.785))  # within the limits: the wrist folds onto the forearm
+    assert not robot.limits.violations(folded.values)
+    with pytest.raises(TampError, match=r"the arm at the start conf conf\(0\.00 0\.00 0\.00 -3\.00 .*\) collides with "
+                                        r"itself \(links 4 and 6\)"):
+        PickPlaceStreams(world, robot, seed=0, start=folded)
