@@ -8,14 +8,11 @@ import pytest
 
 import tamp
 
-ROOT = Path(__file__).resolve().parents[2]
-KITCHEN = ROOT / "domains" / "panda_kitchen"
-PROBLEM = ROOT / "examples" / "hand_placed" / "problem.py"
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "hand_placed"  # it names panda_kitchen's files
 
 
 def _load(name: str) -> tamp.TampProblem:
-    return tamp.load(domain=KITCHEN / "domain.pddl", stream=KITCHEN / "stream.pddl", problem=PROBLEM,
-                     name=name, seed=0)
+    return tamp.load(EXAMPLE, name=name, seed=0)
 
 
 def test_the_objects_stand_exactly_on_the_table() -> None:

@@ -7,14 +7,11 @@ import pytest
 
 import tamp
 
-ROOT = Path(__file__).resolve().parents[2]
-KITCHEN = ROOT / "domains" / "panda_kitchen"
-LAYOUTS = ROOT / "examples" / "random_layouts" / "problem.py"
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "random_layouts"  # it names panda_kitchen's files
 
 
 def _load(name: str) -> tamp.TampProblem:
-    return tamp.load(domain=KITCHEN / "domain.pddl", stream=KITCHEN / "stream.pddl", problem=LAYOUTS,
-                     name=name, seed=0)
+    return tamp.load(EXAMPLE, name=name, seed=0)
 
 
 def test_a_layout_is_the_same_every_time_and_layouts_differ() -> None:

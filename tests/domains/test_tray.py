@@ -9,14 +9,11 @@ import pytest
 import tamp
 from tamp.streams.placement import GAP
 
-ROOT = Path(__file__).resolve().parents[2]
-KITCHEN = ROOT / "domains" / "panda_kitchen"
-PROBLEM = ROOT / "examples" / "tray" / "problem.py"
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "tray"  # it names panda_kitchen's files
 
 
 def _load(name: str) -> tamp.TampProblem:
-    return tamp.load(domain=KITCHEN / "domain.pddl", stream=KITCHEN / "stream.pddl", problem=PROBLEM,
-                     name=name, seed=0)
+    return tamp.load(EXAMPLE, name=name, seed=0)
 
 
 def test_the_tray_region_is_its_floor_and_the_table_region_its_top() -> None:
