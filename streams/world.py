@@ -194,10 +194,7 @@ class World:
         standing = Pose.of((0.0, 0.0, 0.0), pose.quaternion)
         at = standing * inertial
         p.resetBasePositionAndOrientation(uid, at.position, at.quaternion, physicsClientId=self.client)
-        boxes = [p.getAABB(uid, link, physicsClientId=self.client)
-                 for link in range(-1, p.getNumJoints(uid, physicsClientId=self.client))]
-        lo = np.min([b[0] for b in boxes], axis=0)
-        hi = np.max([b[1] for b in boxes], axis=0)
+        lo, hi = self._bounds(uid)
         at = pose * inertial
         p.resetBasePositionAndOrientation(uid, at.position, at.quaternion, physicsClientId=self.client)
         centre = standing.inverse() * Pose.of(((lo + hi) / 2).tolist())  # the upright box's frame in the link's
@@ -231,17 +228,14 @@ class World:
         if not (lower[0] < upper[0] and lower[1] < upper[1]):
             raise TampError(f"region '{name}': lower corner {tuple(lower)} is not below and left of "
                             f"upper corner {tuple(upper)}")
-        boxes = [p.getAABB(uid, link, physicsClientId=self.client)
-                 for link in range(-1, p.getNumJoints(uid, physicsClientId=self.client))]
-        top = max(b[1][2] for b in boxes) + 0.05
-        bottom = min(b[0][2] for b in boxes) - 0.05
-        xs = np.linspace(lower[0], upper[0], REGION_RAYS + 2)[1:-1]
-        ys = np.linspace(lower[1], upper[1], REGION_RAYS + 2)[1:-1]
-        starts = [(x, y, top) for x in xs for y in ys]
-        ends = [(x, y, bottom) for x in xs for y in ys]
         if self.bodies[surface].movable:
             raise TampError(f"region '{name}' is on '{surface}', which can move: regions lie on fixed bodies "
                             "(add it with movable=False, or fixed=True for a URDF)")
+        lo, hi = self._bounds(uid)
+        xs = np.linspace(lower[0], upper[0], REGION_RAYS + 2)[1:-1]
+        ys = np.linspace(lower[1], upper[1], REGION_RAYS + 2)[1:-1]
+        starts = [(x, y, hi[2] + 0.05) for x in xs for y in ys]
+        ends = [(x, y, lo[2] - 0.05) for x in xs for y in ys]
         results = p.rayTestBatch(starts, ends, physicsClientId=self.client)
         off = [start for start, h in zip(starts, results) if h[0] < 0]
         if off and len(off) < len(starts):
@@ -249,13 +243,17 @@ class World:
                             f"'{surface}': nothing is under it at (x, y) = ({off[0][0]:.3f}, {off[0][1]:.3f})")
         hits = [h[3][2] for h in results if h[0] == uid]
         if not hits:
-            lo = np.min([b[0] for b in boxes], axis=0)
-            hi = np.max([b[1] for b in boxes], axis=0)
             raise TampError(f"region '{name}' from {tuple(lower)} to {tuple(upper)} is not over body "
                             f"'{surface}', which spans x {lo[0]:.3f}..{hi[0]:.3f}, y {lo[1]:.3f}..{hi[1]:.3f} "
                             "(or other bodies hide it: add regions before the objects on them)")
         z = round(float(np.median(hits)), 6)  # to a micrometre: a ray meets a box's top at 1e-17, not 0
         return z, max(hits) <= z + LEVEL
+
+    def _bounds(self, uid: int) -> tuple[np.ndarray, np.ndarray]:
+        """The bounding box (lower, upper corners) of every link of body ``uid`` together."""
+        boxes = [p.getAABB(uid, link, physicsClientId=self.client)
+                 for link in range(-1, p.getNumJoints(uid, physicsClientId=self.client))]
+        return np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0)
 
     def clone(self) -> "World":
         """A fresh, independent world built the same way, in this world's current state."""

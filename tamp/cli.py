@@ -217,20 +217,15 @@ def resolve_files(files: Sequence[str], need_problem: bool = True) -> dict[str, 
     """The role of each input: domain, problem (PDDL), stream, python (problem.py).
 
     With ``need_problem`` False (``tamp check``), a lone domain or a domain and stream file will do.
-    A problem.py with no domain.pddl beside it may name its files (:func:`tamp.loading.named_files`)."""
-    from tamp.loading import named_files
+    A problem.py's domain and stream files default to :func:`tamp.loading.companion_files`."""
+    from tamp.loading import companion_files
 
     if not files:
         files = [project_defaults()["default-problem"]]
     if len(files) == 1 and Path(files[0]).is_dir():
         folder = Path(files[0])
         if (folder / "problem.py").is_file():
-            roles = {"domain": folder / "domain.pddl", "python": folder / "problem.py"}
-            if (folder / "stream.pddl").is_file():
-                roles["stream"] = folder / "stream.pddl"
-            if not roles["domain"].is_file():  # a problem.py for another folder's domain may name it
-                roles.update(named_files(roles["python"]))
-            return roles
+            return {"python": folder / "problem.py", **companion_files(folder / "problem.py")}
         missing = [n for n in ("domain.pddl", "problem.pddl") if not (folder / n).is_file()]
         if missing:
             raise TampError(f"{folder} has no problem.py, and no {' or '.join(missing)}",
@@ -248,15 +243,7 @@ def resolve_files(files: Sequence[str], need_problem: bool = True) -> dict[str, 
             raise TampError(f"two {role} files: {roles[role]} and {path}")
         roles[role] = path
     if "python" in roles and "domain" not in roles:
-        folder = roles["python"].parent
-        roles["domain"] = folder / "domain.pddl"
-        if "stream" not in roles and (folder / "stream.pddl").is_file():
-            roles["stream"] = folder / "stream.pddl"
-        if not roles["domain"].is_file():
-            named = named_files(roles["python"])
-            roles["domain"] = named.get("domain", roles["domain"])
-            if "stream" not in roles and "stream" in named:
-                roles["stream"] = named["stream"]
+        roles = {**companion_files(roles["python"]), **roles}  # a stream file given is kept
     if "domain" not in roles or (need_problem and not ({"problem", "python"} & set(roles))):
         raise TampError("need a domain and a problem", expected="DIR, or DOMAIN.pddl PROBLEM.pddl, "
                                                                  "or DOMAIN.pddl STREAM.pddl PROBLEM.py")

@@ -114,10 +114,12 @@ def load(directory: str | Path | None = None, *, domain: str | Path | None = Non
     """
     folder = Path(directory) if directory is not None else None
     problem_path = Path(problem) if problem else (folder / "problem.py" if folder else None)
-    named = named_files(problem_path) if problem_path is not None and problem_path.is_file() and not domain \
+    named = named_files(problem_path) if problem_path is not None and not domain \
         and not (folder is not None and (folder / "domain.pddl").is_file()) else {}
     domain_path = Path(domain) if domain else named.get("domain", folder / "domain.pddl" if folder else None)
     stream_path = Path(stream) if stream else named.get("stream", folder / "stream.pddl" if folder else None)
+    if "stream" in named and not named["stream"].exists():
+        raise TampError(f"stream file not found: {named['stream']} (STREAM_PDDL in {problem_path})")
     if domain_path is None or problem_path is None:
         raise TampError("need a folder, or the domain and problem.py paths")
     if folder is not None and not folder.is_dir():
@@ -218,6 +220,17 @@ def named_files(problem: Path) -> dict[str, Path]:
     return found
 
 
+def companion_files(problem: Path) -> dict[str, Path]:
+    """The domain (and stream) files that go with a problem.py: the ``domain.pddl`` beside it and
+    the ``stream.pddl`` if there is one, or, with no ``domain.pddl`` there, those it names
+    (:func:`named_files`)."""
+    folder = problem.parent
+    own = {"domain": folder / "domain.pddl"}
+    if (folder / "stream.pddl").is_file():
+        own["stream"] = folder / "stream.pddl"
+    return own if own["domain"].is_file() else {**own, **named_files(problem)}
+
+
 @dataclass(frozen=True)
 class Source:
     """Where a benchmarked domain's files are: usually one folder, or a problem.py folder solved
@@ -229,10 +242,8 @@ class Source:
 
     @staticmethod
     def of(folder: Path, domain: Path | None = None, stream: Path | None = None) -> "Source":
-        named = {} if domain or (folder / "domain.pddl").is_file() else named_files(folder / "problem.py")
-        own = named.get("stream", folder / "stream.pddl")
-        return Source(folder, domain or named.get("domain", folder / "domain.pddl"),
-                      stream or (own if own.is_file() else None))
+        files = companion_files(folder / "problem.py")
+        return Source(folder, domain or files["domain"], stream or files.get("stream"))
 
     @property
     def label(self) -> str:

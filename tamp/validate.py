@@ -156,6 +156,15 @@ class _Evaluator(Visitor):
             self._sorted.add(predicate)
         return found
 
+    def object_rank(self, types: tuple[str, ...]) -> dict[str, int]:
+        """Each object of ``types`` by its place in :meth:`objects` (kept with the objects, for
+        every step of a plan)."""
+        key = ("rank", types)
+        found = self._objects.get(key)
+        if found is None:
+            found = self._objects[key] = {o: i for i, o in enumerate(self.objects(types))}
+        return found
+
     def object_set(self, types: tuple[str, ...]) -> set[str]:
         found = self._object_sets.get(types)
         if found is None:
@@ -253,7 +262,7 @@ class _Effects(Visitor):
         found = list(self.ev.anchored_on(e.params, (first,), b) or ())
         # in the order of the objects, as over every object: the facts the plan relies on are
         # then looked up, and listed, in the same order
-        rank = [{o: i for i, o in enumerate(self.ev.objects(p.types))} for p in e.params]
+        rank = [self.ev.object_rank(p.types) for p in e.params]
         found.sort(key=lambda nb: tuple(r[nb[p.name]] for r, p in zip(rank, e.params)))
         return found
 

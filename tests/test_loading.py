@@ -125,6 +125,9 @@ def test_a_problem_py_may_name_the_domain_files_it_is_written_for(tmp_path) -> N
     # read, not run: a file that would exit when run still names its files
     (folder / "problem.py").write_text(header + "raise SystemExit(3)\n")
     assert named_files(folder / "problem.py")["domain"] == named["domain"]
+    (folder / "problem.py").write_text(header.replace("stream.pddl", "streams.pddl") + source)
+    with pytest.raises(TampError, match=r"stream file not found: .*streams\.pddl \(STREAM_PDDL in "):
+        load(folder, name="one")  # a misnamed stream file is an error, not a problem with no streams
     (folder / "problem.py").write_text(source)
     with pytest.raises(TampError, match="domain file not found: .*mine/domain.pddl"):
         load(folder, name="one")
