@@ -30,6 +30,14 @@ class InputBlame:
             if sampled(name):
                 self.counts[(stream, i, name)] = self.counts.get((stream, i, name), 0) + 1
 
+    def by_stream(self) -> dict[str, dict[tuple[int, str], int]]:
+        """The counts grouped by stream, ``{stream: {(input position, object): failures}}``, for a
+        caller that asks :meth:`backoff` of many instances at once (the optimistic closure)."""
+        grouped: dict[str, dict[tuple[int, str], int]] = {}
+        for (stream, i, name), n in self.counts.items():
+            grouped.setdefault(stream, {})[(i, name)] = n
+        return grouped
+
     def backoff(self, stream: str, inputs: tuple[str, ...]) -> int:
         """The levels a new instance of ``stream`` on ``inputs`` is deferred by: the failures of
         the most blamed of its inputs."""

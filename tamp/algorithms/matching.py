@@ -31,6 +31,15 @@ class FactIndex:
             by_arg.setdefault((pred, i, fact[i]), []).append(fact)
         return True
 
+    def copy(self) -> "FactIndex":
+        """An independent index of the same facts, in the same order (faster than adding them again)."""
+        other = FactIndex()
+        other.by_pred = {k: list(v) for k, v in self.by_pred.items()}
+        other.by_arg = {k: list(v) for k, v in self.by_arg.items()}
+        other.all = set(self.all)
+        other.order = list(self.order)
+        return other
+
     def candidates(self, predicate: str, args: Sequence[str], binding: dict[str, str]) -> list[GroundFact]:
         """The facts of ``predicate`` that can match ``args`` under ``binding``: those agreeing on
         the most selective bound argument (every fact of the predicate if none is bound), in

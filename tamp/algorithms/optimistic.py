@@ -27,6 +27,8 @@ class StandIns:
     origin: dict[str, StandIn] = field(default_factory=dict)
     assumed: dict[tuple[str, tuple[str, ...]], tuple[list[GroundFact], list[str]]] = field(default_factory=dict)
     """The facts and stand-ins of each stream instance assumed so far (the same every time)."""
+    functions: dict[str, "FunctionValues"] = field(default_factory=dict)
+    """Per cost function, the optimistic values found by the closures so far (see :class:`FunctionValues`)."""
 
     def name(self, key: StandIn) -> str:
         found = self.names.get(key)
@@ -38,6 +40,53 @@ class StandIns:
 
     def is_stand_in(self, name: str) -> bool:
         return name in self.origin
+
+
+@dataclass
+class FunctionValues:
+    """The optimistic values (0) of one cost function, kept across the closures of a solve.
+
+    A function on stand-ins costs 0 wherever its domain holds. Enumerating its domain in every
+    closure cost most of the closure: ``(Distance ?q1 ?q2)`` over ``(Conf ?q1) (Conf ?q2)`` is
+    every pair of configurations, 22,000 per closure late in a random-layout solve. The value of
+    such a key never changes, and a value whose domain does not hold in a closure is never looked
+    up (it makes no fact), so the keys are enumerated once, over the domain facts each closure
+    adds to those seen before (semi-naive, as within a closure). Keys over real objects only are
+    remembered while their instance is not evaluated: they get 0 in a closure only while it is not.
+    """
+
+    seen: FactIndex = field(default_factory=FactIndex)
+    values: dict[tuple[str, ...], float] = field(default_factory=dict)
+    real: dict[tuple[str, ...], tuple[str, ...]] = field(default_factory=dict)
+    """Keys over real objects (head and inputs) whose instance was not exhausted when found -> inputs."""
+
+    def update(self, decl: FunctionDecl, index: FactIndex, is_stand_in) -> None:
+        """Add the keys whose domain holds over ``index`` and was not seen before."""
+        delta = FactIndex()
+        for predicate in dict.fromkeys(a.predicate for a in decl.domain):
+            for fact in index.by_pred.get(predicate, ()):
+                if fact not in self.seen:
+                    delta.add(fact)
+        if not len(delta) and len(self.seen):
+            return
+        first = not len(self.seen)
+        for fact in delta:
+            self.seen.add(fact)
+        name, params = decl.name, decl.params
+        for b in _new_bindings(decl.domain, self.seen, None if first else delta):
+            inputs = tuple([b[p] for p in params])
+            if any(map(is_stand_in, inputs)):
+                self.values[(name,) + inputs] = 0.0
+            else:
+                self.real[(name,) + inputs] = inputs
+
+
+def _enumerated_once(decl: Decl) -> bool:
+    """A cost function whose values :class:`FunctionValues` keeps: untyped, every parameter in its domain."""
+    if not isinstance(decl, FunctionDecl) or any(t != ("object",) for t in decl.param_types):
+        return False
+    bound = {x for a in decl.domain for x in a.args}
+    return all(p in bound for p in decl.params)
 
 
 @dataclass
@@ -57,24 +106,21 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                        polarity: dict[str, set[bool]], shallow: bool = False) -> Closure:
     """All optimistic facts reachable within complexity ``limit``; ``shallow``: only of samplers
     whose inputs are all real (one call away from the values known), tests on any."""
-    index = FactIndex()
-    for f in runtime.facts:
-        index.add(f)
+    index = runtime.facts.copy()
     facts: set[GroundFact] = set()
     values: dict[tuple[str, ...], float] = {}
-    complexity: dict[str, int] = {}
+    levels: dict[str, int] = dict(runtime.complexity)  # each object's complexity, stand-ins' in this closure
     done: set[tuple[str, tuple[str, ...]]] = set()
     test_origin: dict[GroundFact, tuple[str, tuple[str, ...]]] = {}
     pruned = False
     incomplete = False
 
-    def level(name: str) -> int:
-        return complexity.get(name, runtime.complexity.get(name, 0))
-
     # tests used only negated are never assumed (negated.py): not even enumerated
     decls: list[Decl] = [d for d in runtime.decls if not (
         isinstance(d, StreamDecl) and d.is_test and runtime.negated
         and all(a.predicate in runtime.negated for a in d.certified))]
+    once = [d for d in decls if _enumerated_once(d)]
+    decls = [d for d in decls if not _enumerated_once(d)]
     # what each sampler certifies about its outputs: a test of the same predicate on such a
     # stand-in is not assumed (the sampler says where its outputs lie; others would need luck)
     certifies = {d.name: {a.predicate for a in d.certified} for d in decls if isinstance(d, StreamDecl) and d.outputs}
@@ -82,7 +128,10 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
     makes = {d.name: isinstance(d, StreamDecl) and bool(d.outputs) for d in decls}
     tested = {d.name: {a.predicate for a in d.certified} for d in decls
               if isinstance(d, StreamDecl) and d.is_test}
+    # untyped: each binding is its own only completion (runtime.typed_completions returns [b])
+    untyped_decls = {d.name: all(t == ("object",) for t in d.param_types) for d in decls}
     instances, is_stand_in, origin = runtime.instances, stand_ins.is_stand_in, stand_ins.origin
+    blamed, fluent_failures = runtime.blame.by_stream(), runtime.fluent_failures
     assumed = stand_ins.assumed
     delta: FactIndex | None = None  # facts new since the previous pass (None: the first pass)
     changed = True
@@ -92,8 +141,11 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
         for decl in decls:
             name, params = decl.name, decl.params
             creates_objects, test_preds = makes[name], tested.get(name)
+            types = decl.param_types
+            untyped = untyped_decls[name]
+            blamed_here = blamed.get(name)
             for b in list(_new_bindings(decl.domain, index, delta)):
-                for full in runtime.typed_completions(params, decl.param_types, b):
+                for full in ((b,) if untyped else runtime.typed_completions(params, types, b)):
                     inputs = tuple([full[p] for p in params])
                     key = (name, inputs)
                     if key in done:
@@ -103,10 +155,14 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                         done.add(key)
                         continue  # evaluated, or out of outputs: its real facts are known already
                     if creates_objects:  # only new objects are limited; tests and costs follow them
-                        backoff = real.calls + real.penalty if real is not None else runtime.fluent_backoff(key)
-                        if real is None or not real.calls:
-                            backoff += runtime.blame.backoff(name, inputs)
-                        c = max((level(n) for n in inputs), default=0) + 1 + backoff
+                        # (runtime.fluent_backoff and runtime.blame.backoff, with their lookups hoisted)
+                        if real is not None:
+                            backoff = real.calls + real.penalty
+                        else:
+                            backoff = len(fluent_failures.get(key, ())) if fluent_failures else 0
+                        if (real is None or not real.calls) and blamed_here:
+                            backoff += max([blamed_here.get((i, x), 0) for i, x in enumerate(inputs)], default=0)
+                        c = max([levels.get(n, 0) for n in inputs], default=0) + 1 + backoff
                         if c > limit or shallow and any(map(is_stand_in, inputs)):
                             pruned = True
                             continue
@@ -124,7 +180,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                     else:  # a function writes its stand-in value into this closure's `values`
                         new = assume(decl, inputs, full, stand_ins, polarity, values)
                     for out in new[1]:
-                        complexity[out] = c
+                        levels[out] = c
                     for f in new[0]:
                         if index.add(f):
                             fresh.add(f)
@@ -132,6 +188,16 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                             if not new[1]:
                                 test_origin[f] = key
         delta = fresh
+    for decl in once:  # their values, after the facts (a function makes none)
+        memo = stand_ins.functions.setdefault(decl.name, FunctionValues())
+        memo.update(decl, index, is_stand_in)
+        values.update(memo.values)
+        for key, inputs in list(memo.real.items()):
+            real = instances.get((decl.name, inputs))
+            if real is not None and real.exhausted:
+                del memo.real[key]  # evaluated: its real value is known
+            else:
+                values[key] = 0.0
     return Closure(facts, values, pruned, test_origin, incomplete)
 
 

@@ -1,0 +1,90 @@
+"""The optimistic closure's cost-function values: 0 on stand-ins wherever the function's domain
+holds, the real value (not 0) where the function was evaluated, kept across closures."""
+from __future__ import annotations
+
+from itertools import product
+
+from tamp import TampProblem
+
+DOMAIN = """
+(define (domain walk)
+  (:requirements :strips :action-costs)
+  (:predicates (Conf ?q) (At ?q) (Seen ?q))
+  (:functions (total-cost) - number (Dist ?a ?b) - number)
+  (:action move :parameters (?a ?b)
+    :precondition (and (Conf ?a) (Conf ?b) (At ?a))
+    :effect (and (At ?b) (Seen ?b) (not (At ?a)) (increase (total-cost) (Dist ?a ?b)))))
+"""
+
+STREAMS = """
+(define (stream walk)
+  (:stream sample-conf :inputs (?q) :domain (Conf ?q) :outputs (?r) :certified (Conf ?r))
+  (:function (Dist ?a ?b) (and (Conf ?a) (Conf ?b))))
+"""
+
+
+def walk() -> TampProblem:
+    def sample(q):
+        k = 0
+        while True:
+            k += 1
+            yield (f"{q}.{k}",)
+
+    return TampProblem.from_python(DOMAIN, STREAMS, [("Conf", "q0"), ("At", "q0")], ("Seen", "q9"),
+                                   {"sample-conf": sample, "Dist": lambda a, b: 1.0 + len(a) + len(b)},
+                                   objects={"q9": "object"})
+
+
+def expected(closure, runtime, stand_in) -> set[tuple[str, ...]]:
+    """The keys a closure must give 0: both confs in it, and a stand-in among them or not evaluated."""
+    confs = sorted({f[1] for f in closure.facts | set(runtime.facts) if f[0] == "conf"})
+    keys = set()
+    for a, b in product(confs, confs):
+        inst = runtime.instances.get(("dist", (a, b)))
+        if stand_in(a) or stand_in(b) or inst is None or not inst.exhausted:
+            keys.add(("dist", a, b))
+    return keys
+
+
+def test_function_values_on_stand_ins_are_zero_where_the_domain_holds_and_real_values_are_kept() -> None:
+    from tamp.algorithms.optimistic import StandIns, optimistic_closure
+    from tamp.algorithms.runtime import StreamRuntime
+
+    runtime = StreamRuntime(walk())
+    try:
+        decl = {d.name: d for d in runtime.decls}
+        stand_ins = StandIns()
+        first = optimistic_closure(runtime, stand_ins, 2, {})
+        keys = expected(first, runtime, stand_ins.is_stand_in)
+        assert ("dist", "q0", "q0") in keys  # not evaluated yet: assumed 0
+        assert any(k[1].startswith("@") and k[2].startswith("@") for k in keys)  # a pair of stand-ins
+        assert keys <= set(first.values) and all(first.values[k] == 0.0 for k in keys)
+
+        # a real conf, and the function evaluated on every real pair: those keep their real values
+        runtime.call(runtime.get_instance(decl["sample-conf"], ("q0",)))
+        real = sorted({f[1] for f in runtime.facts if f[0] == "conf"})
+        assert len(real) == 2
+        for a, b in product(real, real):
+            runtime.call(runtime.get_instance(decl["dist"], (a, b)))
+        second = optimistic_closure(runtime, stand_ins, 3, {})
+        keys = expected(second, runtime, stand_ins.is_stand_in)
+        new_conf = real[1]
+        assert any(new_conf in k and any(x.startswith("@") for x in k[1:]) for k in keys)  # the new conf's pairs
+        assert keys <= set(second.values) and all(second.values[k] == 0.0 for k in keys)
+        for a, b in product(real, real):  # evaluated: never overwritten by an optimistic 0
+            assert ("dist", a, b) not in second.values
+    finally:
+        runtime.close()
+
+
+def test_a_solve_pays_the_real_distances() -> None:
+    """Costs still come from the function over real confs: of two goals, the cheaper move."""
+    import tamp
+
+    problem = TampProblem.from_python(DOMAIN, STREAMS, [("Conf", "q0"), ("Conf", "a"), ("Conf", "bb"), ("At", "q0")],
+                                      ("or", ("Seen", "a"), ("Seen", "bb")),
+                                      {"sample-conf": lambda q: iter(()), "Dist": lambda x, y: float(len(y))})
+    solution = tamp.solve(problem, seed=0)
+    assert solution.solved
+    assert [(s.action, s.args) for s in solution.plan] == [("move", ("q0", "a"))]
+    assert solution.cost == 1.0
