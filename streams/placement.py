@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -75,12 +75,37 @@ def fits(size: tuple[float, float, float], region) -> bool:
     return False
 
 
+SPREAD_TRIES = 10  # valid placements looked at for one clear of the others' recent ones
+
+
+def footprints_overlap(a: np.ndarray, b: np.ndarray, gap: float = 0.0) -> bool:
+    """Whether two rectangular footprints (four (x, y) corners each, as :meth:`World.footprint`
+    gives) come within ``gap`` of each other: no side of either separates them (the separating
+    axis test)."""
+    for corners in (a, b):
+        for edge in (corners[1] - corners[0], corners[2] - corners[0]):
+            length = float(np.hypot(edge[0], edge[1]))
+            if length == 0.0:
+                continue
+            axis = np.array([-edge[1], edge[0]]) / length
+            pa, pb = a @ axis, b @ axis
+            if pa.max() + gap <= pb.min() or pb.max() + gap <= pa.min():
+                return False
+    return True
+
+
 def sample_placements(world: World, body: str, region: str, rng: np.random.Generator,
                       fixed: list[str] | None = None, tries: int = 50, avoid: Sequence[str] = (),
-                      near: tuple[float, float] | None = None):
+                      near: tuple[float, float] | None = None,
+                      crowd: Callable[[], Sequence[np.ndarray]] | None = None):
     """An infinite generator of (pose,) of ``body`` in ``region`` clear of the fixed bodies and
     outside the regions ``avoid`` (other than ``region`` itself): uniform in position and yaw,
     and in a region small for the body, half of them packed (:func:`packed_pose`).
+
+    ``crowd`` gives footprints that other bodies' placements in the region took lately: of up to
+    :data:`SPREAD_TRIES` valid placements, the first clear of them all is given (else the first
+    valid one). A plan that puts several objects into one region takes the latest placement of
+    each; sampled apart, they fit together more often.
 
     Yields None after ``tries`` rejected samples, so a caller can come back later; ends at once
     (the stream is out of outputs, for good) when the body's footprint fits the region at no yaw.
@@ -94,6 +119,8 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
     obstacles = [n for n in (fixed if fixed is not None else world.fixed()) if n != r.surface or not r.level]
     while True:
         found = None
+        taken = list(crowd()) if crowd is not None else []
+        fallback, valid = None, 0
         with world.saved():
             for _ in range(tries):
                 if pack and rng.random() < PACKED:
@@ -108,6 +135,12 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
                 world.set_pose(body, pose)
                 if any(world.closest_distance_below(body, o, 0.0) for o in obstacles):
                     continue
-                found = pose
-                break
+                if not any(footprints_overlap(footprint, other, PACK_GAP) for other in taken):
+                    found = pose
+                    break
+                fallback = fallback or pose
+                valid += 1
+                if valid >= SPREAD_TRIES:
+                    break
+        found = found or fallback
         yield None if found is None else (found,)

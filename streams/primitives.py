@@ -36,6 +36,7 @@ START_OVERLAP = 0.001  # metres an object may start into another body (a mesh's 
 log = logging.getLogger("tamp.streams")
 STACKED = 0.002  # metres: an object whose bottom is this near another's top, over it, stands on it
 
+RECENT = 3  # of each other body's placements in a region, the latest this many are kept clear of
 UNREACHABLE = object()  # _ik's answer when no IK restart reaches the approach pose
 MAX_APPROACH_JUMP = 1.0  # rad: an approach whose IK branch flips is not a straight lift
 
@@ -70,6 +71,8 @@ class PickPlaceStreams:
                                     step=step, seed=seed + 1)
         self.grasp_kinds = grasp_kinds or {}
         self.keep_out = {body: tuple(regions) for body, regions in (keep_out or {}).items()}
+        #: region -> body -> footprints of the placements given so far (see sample_pose)
+        self._placed: dict[str, dict[str, list[np.ndarray]]] = {}
         self.ik_restarts = ik_restarts
         self.ik_attempts = ik_attempts
         self.start = start if start is not None else robot.conf()
@@ -138,9 +141,19 @@ class PickPlaceStreams:
 
     # --- samplers ---------------------------------------------------------
     def sample_pose(self, body: str, region: str) -> Iterator[tuple[Pose] | None]:
-        """Placements of ``body`` in ``region`` (infinite), outside its ``keep_out`` regions."""
-        return sample_placements(self.world, body, region, self.rng, avoid=self.keep_out.get(body, ()),
-                                 near=tuple(self.robot.base.position[:2]))
+        """Placements of ``body`` in ``region`` (infinite), outside its ``keep_out`` regions, and
+        where they can, clear of the latest :data:`RECENT` placements given to each other body in
+        the region (``crowd`` of :func:`sample_placements`)."""
+        placed = self._placed.setdefault(region, {})
+
+        def crowd() -> list[np.ndarray]:
+            return [fp for other, fps in placed.items() if other != body for fp in fps[-RECENT:]]
+
+        for out in sample_placements(self.world, body, region, self.rng, avoid=self.keep_out.get(body, ()),
+                                     near=tuple(self.robot.base.position[:2]), crowd=crowd):
+            if out is not None:
+                placed.setdefault(body, []).append(self.world.footprint(body, out[0]))
+            yield out
 
     def sample_grasp(self, body: str) -> Iterator[tuple[Grasp]]:
         """The body's grasps (finite), in a seeded random order, less those whose hand would touch

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import itertools
+import math
 
 import numpy as np
 import pytest
@@ -95,3 +96,38 @@ def test_a_body_that_fits_the_region_at_no_yaw_ends_the_sampler_and_one_fitting_
              if s is not None]
     assert poses and all(contained(world, "rod", pose, "goal") for pose in poses)
     assert all(0.3 < abs(pose.yaw()) % (np.pi / 2) < 1.27 for pose in poses)  # turned, not square to the region
+
+
+def test_footprints_overlap_by_separating_axes(world) -> None:
+    from tamp.streams.placement import footprints_overlap
+
+    a = world.footprint("box", Pose.of((0.5, 0.0, 0.1)))  # 6 x 16 cm
+    assert footprints_overlap(a, world.footprint("box", Pose.of((0.55, 0.0, 0.1))))  # 1 cm into it
+    assert not footprints_overlap(a, world.footprint("box", Pose.of((0.57, 0.0, 0.1))))  # 1 cm apart
+    assert footprints_overlap(a, world.footprint("box", Pose.of((0.57, 0.0, 0.1))), gap=0.015)
+    # a 5 cm cube turned 45 degrees off the box's corner (0.53, 0.08): the bounds meet, the shapes do not
+    world.add_box("cube", (0.05, 0.05, 0.05), Pose.of((0.8, 0.3, 0.025)))
+    turned = world.footprint("cube", Pose.from_xyz_yaw(0.56, 0.11, 0.025, math.pi / 4))
+    assert not footprints_overlap(a, turned)
+    assert turned[:, 0].min() < a[:, 0].max() and turned[:, 1].min() < a[:, 1].max()  # (the bounds alone would)
+    assert footprints_overlap(a, world.footprint("cube", Pose.from_xyz_yaw(0.54, 0.09, 0.025, math.pi / 4)))
+
+
+def test_placements_keep_clear_of_the_crowd_where_the_region_has_room(world) -> None:
+    """With another body's footprint in the middle of a 20 cm region, placements keep clear of it
+    when any of their first valid tries does; in a region it fills, they still come (the first valid)."""
+    from tamp.streams.placement import footprints_overlap
+
+    world.add_region("basket", "counter", (0.3, 0.2), (0.5, 0.4))
+    world.add_box("cube", (0.05, 0.05, 0.1), Pose.of((0.8, 0.3, 0.05)))
+    middle = world.footprint("cube", Pose.of((0.4, 0.3, 0.05)))
+    crowded = sample_placements(world, "cube", "basket", np.random.default_rng(0), crowd=lambda: [middle])
+    poses = [s[0] for s in itertools.islice(crowded, 30) if s is not None]
+    assert len(poses) == 30
+    assert not any(footprints_overlap(world.footprint("cube", pose), middle) for pose in poses)
+    alone = [s[0] for s in itertools.islice(sample_placements(world, "cube", "basket", np.random.default_rng(0)), 30) if s]
+    assert sum(footprints_overlap(world.footprint("cube", pose), middle) for pose in alone) >= 5
+    # a crowd over the whole region: placements still come, overlapping it
+    whole = np.array([[0.29, 0.19], [0.29, 0.41], [0.51, 0.19], [0.51, 0.41]])
+    full = sample_placements(world, "cube", "basket", np.random.default_rng(0), crowd=lambda: [whole])
+    assert all(s is not None and contained(world, "cube", s[0], "basket") for s in itertools.islice(full, 5))
