@@ -254,20 +254,34 @@ def _no_object_put_back(plan) -> bool:
 # weighted A* looked for a cheaper plan over the real values found (Optimistic.real_plan); platform
 # seed 0 put the tall box on the platform, took it back to its start and went on (15 steps), until
 # a plan that comes back to a state it was in is refined (Optimistic.without_loop; since placements
-# in small regions are packed, platform seed 0 finds no such plan, and toys seed 8's is the one
-# refined, and its bound skeleton's plan the one kept); crossing seed 17
+# in small regions are packed and spread, no bundled seed 0-19 finds such a plan: see
+# test_a_plan_that_comes_back_to_a_state_it_was_in_is_refined below); crossing seed 17
 # set the front box down at its start and picked it up again (19 steps), until the bound skeleton's
 # plan (16 steps) competed with the real search's (Optimistic.real_plan) and a pick cost 2
 @pytest.mark.parametrize("name, seed", [("rack", 0), ("rack", 4), ("swap", 0), ("swap", 2), ("boxed", 1),
                                         ("boxed", 4), ("boxed", 17), ("platform", 0), ("platform", 1),
                                         ("crossing", 17), ("toys", 8), ("nursery", 3)])
 def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_timing(name, seed) -> None:
+    _check_places(name, _solve_and_check(name, seed, KITCHEN))
+
+
+def test_a_plan_that_comes_back_to_a_state_it_was_in_is_refined() -> None:
+    """Random layout r6, seed 1 (examples/random_layouts): the first real plan comes back to a
+    state it was in; Optimistic.without_loop binds a cheaper stream plan, whose plan is kept (and
+    a bound skeleton's plan beat the real search's). Counted, not timed: the iteration budget
+    only bounds the test."""
+    s = _solve_and_check("r6", 1, KITCHEN.parents[1] / "examples" / "random_layouts", max_iterations=150)
+    assert s.stats["loops_refined"] == 1
+    assert s.stats["skeleton_plans"] == 2
+
+
+def _solve_and_check(name: str, seed: int, folder: Path, **options):
     from tamp.streams.collision import MARGIN
     from tamp.streams.robot import datasheet_limits
     from tamp.streams.timing import timing_problems
 
-    problem = tamp.load(KITCHEN, name=name, seed=seed)
-    s = tamp.solve(problem, max_time=120, seed=seed)
+    problem = tamp.load(folder, name=name, seed=seed)
+    s = tamp.solve(problem, max_time=120, seed=seed, **options)
     assert s.solved, s.message
     assert tamp.check_plan(problem, s) == []  # collisions, clearance, datasheet limits, timing, the goal
     assert s.stats["plan"]["clearance_m"] >= MARGIN
@@ -277,9 +291,11 @@ def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_t
         assert timing_problems(timed, limits) == []
         assert all(limits.violations(q.values) == [] for q in timed.waypoints)
     assert _no_object_put_back(s.plan)
-    if (name, seed) == ("toys", 8):  # a plan came back to a state it was in and was refined, and
-        assert s.stats["loops_refined"] == 1  # a bound skeleton's plan was cheaper than the real
-        assert s.stats["skeleton_plans"] == 1  # search's
+    return s
+
+
+def _check_places(name: str, s) -> None:
+    """What each bundled problem's plan must do with its objects."""
     places = [(st.args[0], st.args[1]) for st in s.plan if st.action == "place"]
     if name == "rack":
         # each object ends behind the rack, on the far pad; one may be set down on the counter first
