@@ -103,8 +103,8 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
     and in a region small for the body, half of them packed (:func:`packed_pose`).
 
     ``crowd`` gives footprints that other bodies' placements in the region took lately: of up to
-    :data:`SPREAD_TRIES` valid placements, the first clear of them all is given (else the first
-    valid one). A plan that puts several objects into one region takes the latest placement of
+    :data:`SPREAD_TRIES` valid placements, the first clear of them all is given (else the first of
+    those that meet the fewest). A plan that puts several objects into one region takes the latest placement of
     each; sampled apart, they fit together more often.
 
     Yields None after ``tries`` rejected samples, so a caller can come back later; ends at once
@@ -135,12 +135,14 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
                 world.set_pose(body, pose)
                 if any(world.closest_distance_below(body, o, 0.0) for o in obstacles):
                     continue
-                if not any(footprints_overlap(footprint, other, PACK_GAP) for other in taken):
+                overlaps = sum(footprints_overlap(footprint, other, PACK_GAP) for other in taken)
+                if not overlaps:
                     found = pose
                     break
-                fallback = fallback or pose
+                if fallback is None or overlaps < fallback[0]:
+                    fallback = (overlaps, pose)
                 valid += 1
                 if valid >= SPREAD_TRIES:
                     break
-        found = found or fallback
+        found = found or (fallback[1] if fallback is not None else None)
         yield None if found is None else (found,)

@@ -115,7 +115,8 @@ def test_footprints_overlap_by_separating_axes(world) -> None:
 
 def test_placements_keep_clear_of_the_crowd_where_the_region_has_room(world) -> None:
     """With another body's footprint in the middle of a 20 cm region, placements keep clear of it
-    when any of their first valid tries does; in a region it fills, they still come (the first valid)."""
+    when any of their first valid tries does; in a region a crowd fills, they still come, meeting
+    as few of the crowd's footprints as they can."""
     from tamp.streams.placement import footprints_overlap
 
     world.add_region("basket", "counter", (0.3, 0.2), (0.5, 0.4))
@@ -131,3 +132,9 @@ def test_placements_keep_clear_of_the_crowd_where_the_region_has_room(world) -> 
     whole = np.array([[0.29, 0.19], [0.29, 0.41], [0.51, 0.19], [0.51, 0.41]])
     full = sample_placements(world, "cube", "basket", np.random.default_rng(0), crowd=lambda: [whole])
     assert all(s is not None and contained(world, "cube", s[0], "basket") for s in itertools.islice(full, 5))
+    # ...and of those, the ones meeting the fewest: clear of the middle one, inside the whole one
+    both = sample_placements(world, "cube", "basket", np.random.default_rng(0), crowd=lambda: [whole, middle])
+    poses = [s[0] for s in itertools.islice(both, 30) if s is not None]
+    assert len(poses) == 30
+    assert all(footprints_overlap(world.footprint("cube", p), whole) for p in poses)
+    assert not any(footprints_overlap(world.footprint("cube", p), middle) for p in poses)
