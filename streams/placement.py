@@ -144,5 +144,6 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
                 valid += 1
                 if valid >= SPREAD_TRIES:
                     break
-        found = found or (fallback[1] if fallback is not None else None)
+        if found is None and fallback is not None:
+            found = fallback[1]
         yield None if found is None else (found,)

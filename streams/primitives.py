@@ -14,6 +14,7 @@ from __future__ import annotations
 import itertools
 import logging
 import time
+from collections import deque
 from dataclasses import dataclass, field
 from typing import Iterable, Iterator, Sequence
 
@@ -71,8 +72,8 @@ class PickPlaceStreams:
                                     step=step, seed=seed + 1)
         self.grasp_kinds = grasp_kinds or {}
         self.keep_out = {body: tuple(regions) for body, regions in (keep_out or {}).items()}
-        #: region -> body -> footprints of the placements given so far (see sample_pose)
-        self._placed: dict[str, dict[str, list[np.ndarray]]] = {}
+        #: region -> body -> footprints of the latest RECENT placements given (see sample_pose)
+        self._placed: dict[str, dict[str, deque[np.ndarray]]] = {}
         self.ik_restarts = ik_restarts
         self.ik_attempts = ik_attempts
         self.start = start if start is not None else robot.conf()
@@ -147,12 +148,12 @@ class PickPlaceStreams:
         placed = self._placed.setdefault(region, {})
 
         def crowd() -> list[np.ndarray]:
-            return [fp for other, fps in placed.items() if other != body for fp in fps[-RECENT:]]
+            return [fp for other, fps in placed.items() if other != body for fp in fps]
 
         for out in sample_placements(self.world, body, region, self.rng, avoid=self.keep_out.get(body, ()),
                                      near=tuple(self.robot.base.position[:2]), crowd=crowd):
             if out is not None:
-                placed.setdefault(body, []).append(self.world.footprint(body, out[0]))
+                placed.setdefault(body, deque(maxlen=RECENT)).append(self.world.footprint(body, out[0]))
             yield out
 
     def sample_grasp(self, body: str) -> Iterator[tuple[Grasp]]:

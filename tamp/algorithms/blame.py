@@ -19,28 +19,28 @@ from typing import Callable
 
 @dataclass
 class InputBlame:
-    """``counts[(stream, input position, object)]``: instances of the stream that failed before
+    """``counts[stream][(input position, object)]``: instances of the stream that failed before
     any output, with that object at that input."""
 
-    counts: dict[tuple[str, int, str], int] = field(default_factory=dict)
+    counts: dict[str, dict[tuple[int, str], int]] = field(default_factory=dict)
 
     def record(self, stream: str, inputs: tuple[str, ...], sampled: Callable[[str], bool]) -> None:
         """An instance of ``stream`` on ``inputs`` failed before giving any output."""
         for i, name in enumerate(inputs):
             if sampled(name):
-                self.counts[(stream, i, name)] = self.counts.get((stream, i, name), 0) + 1
-
-    def by_stream(self) -> dict[str, dict[tuple[int, str], int]]:
-        """The counts grouped by stream, ``{stream: {(input position, object): failures}}``, for a
-        caller that asks :meth:`backoff` of many instances at once (the optimistic closure)."""
-        grouped: dict[str, dict[tuple[int, str], int]] = {}
-        for (stream, i, name), n in self.counts.items():
-            grouped.setdefault(stream, {})[(i, name)] = n
-        return grouped
+                group = self.counts.setdefault(stream, {})
+                group[(i, name)] = group.get((i, name), 0) + 1
 
     def backoff(self, stream: str, inputs: tuple[str, ...]) -> int:
         """The levels a new instance of ``stream`` on ``inputs`` is deferred by: the failures of
         the most blamed of its inputs."""
-        if not self.counts:
-            return 0
-        return max((self.counts.get((stream, i, name), 0) for i, name in enumerate(inputs)), default=0)
+        return worst(self.counts.get(stream), inputs)
+
+
+def worst(group: dict[tuple[int, str], int] | None, inputs: tuple[str, ...]) -> int:
+    """The most failures of one of ``inputs`` in one stream's ``group`` of counts (0 if none):
+    :meth:`InputBlame.backoff`, for a caller that looks the stream's group up once (the
+    optimistic closure)."""
+    if not group:
+        return 0
+    return max([group.get((i, name), 0) for i, name in enumerate(inputs)], default=0)

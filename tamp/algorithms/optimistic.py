@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from tamp.algorithms.blame import worst
 from tamp.algorithms.matching import FactIndex, GroundFact, bindings
 from tamp.algorithms.calls import ground_atoms
 from tamp.algorithms.runtime import Decl, StreamRuntime
@@ -67,9 +68,9 @@ class FunctionValues:
             for fact in index.by_pred.get(predicate, ()):
                 if fact not in self.seen:
                     delta.add(fact)
-        if not len(delta) and len(self.seen):
-            return
         first = not len(self.seen)
+        if not first and not len(delta):
+            return
         for fact in delta:
             self.seen.add(fact)
         name, params = decl.name, decl.params
@@ -120,7 +121,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
         isinstance(d, StreamDecl) and d.is_test and runtime.negated
         and all(a.predicate in runtime.negated for a in d.certified))]
     once = [d for d in decls if _enumerated_once(d)]
-    decls = [d for d in decls if not _enumerated_once(d)]
+    decls = [d for d in decls if d not in once]
     # what each sampler certifies about its outputs: a test of the same predicate on such a
     # stand-in is not assumed (the sampler says where its outputs lie; others would need luck)
     certifies = {d.name: {a.predicate for a in d.certified} for d in decls if isinstance(d, StreamDecl) and d.outputs}
@@ -131,7 +132,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
     # untyped: each binding is its own only completion (runtime.typed_completions returns [b])
     untyped_decls = {d.name: all(t == ("object",) for t in d.param_types) for d in decls}
     instances, is_stand_in, origin = runtime.instances, stand_ins.is_stand_in, stand_ins.origin
-    blamed, fluent_failures = runtime.blame.by_stream(), runtime.fluent_failures
+    blamed, any_fluent_failure = runtime.blame.counts, bool(runtime.fluent_failures)
     assumed = stand_ins.assumed
     delta: FactIndex | None = None  # facts new since the previous pass (None: the first pass)
     changed = True
@@ -155,13 +156,12 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                         done.add(key)
                         continue  # evaluated, or out of outputs: its real facts are known already
                     if creates_objects:  # only new objects are limited; tests and costs follow them
-                        # (runtime.fluent_backoff and runtime.blame.backoff, with their lookups hoisted)
                         if real is not None:
                             backoff = real.calls + real.penalty
                         else:
-                            backoff = len(fluent_failures.get(key, ())) if fluent_failures else 0
-                        if (real is None or not real.calls) and blamed_here:
-                            backoff += max([blamed_here.get((i, x), 0) for i, x in enumerate(inputs)], default=0)
+                            backoff = runtime.fluent_backoff(key) if any_fluent_failure else 0
+                        if (real is None or not real.calls) and blamed_here:  # runtime.blame.backoff
+                            backoff += worst(blamed_here, inputs)
                         c = max([levels.get(n, 0) for n in inputs], default=0) + 1 + backoff
                         if c > limit or shallow and any(map(is_stand_in, inputs)):
                             pruned = True
