@@ -1,5 +1,5 @@
 """Random Panda layouts: problems written by no one, for measuring how tamp does on scenes it
-was not tuned on. Layout ``rN`` (N = 0..39) is the panda_kitchen counter with
+was not tuned on. Layout ``rN`` (N = 0..99) is the panda_kitchen counter with
 
 - the robot's base up to 0.1 m off the origin and turned by up to 0.4 rad,
 - 1-2 goal regions (14-22 cm squares, centres 0.35-0.68 m from the base),
@@ -8,11 +8,18 @@ was not tuned on. Layout ``rN`` (N = 0..39) is the panda_kitchen counter with
   the regions and 10 cm apart,
 - a goal putting two or three of them into the regions,
 
-all drawn from ``random.Random(1000 + N)``. The domain and the streams are panda_kitchen's
+all drawn from ``random.Random(1000 + N)``. Layouts r0-r39 are the ones measured while tamp was
+tuned; r40-r99 were added later, untouched by any tuning. Layout ``cN`` (N = 0..19), *crowded*,
+is drawn the same way from ``random.Random(5000 + N)`` but always puts three objects into one
+goal region of 16-20 cm a side: a packing problem, where the first object placed can leave no
+room for the others (c1 has no plan: one box stands beyond the arm's reach).
+
+The domain and the streams are panda_kitchen's
 (named below in ``DOMAIN_PDDL`` and ``STREAM_PDDL``, so the folder is enough)::
 
     tamp bench examples/random_layouts --algorithms adaptive --seeds 1 --max-time 30
     tamp solve examples/random_layouts --problem r7
+    tamp solve examples/random_layouts --problem c4
 
 Some layouts may have no plan at all (nothing checks that one exists).
 """
@@ -36,9 +43,9 @@ _spec.loader.exec_module(kitchen)
 COLOURS = ((0.9, 0.2, 0.2, 1.0), (0.2, 0.8, 0.2, 1.0), (0.2, 0.3, 0.9, 1.0))
 
 
-def random_layout(n: int) -> dict:
-    """Layout ``n``: its world, streams and facts (see the module docstring)."""
-    rng = random.Random(1000 + n)
+def random_layout(n: int, crowded: bool = False) -> dict:
+    """Layout ``n`` (``crowded``: layout ``cN``): its world, streams and facts (see the module docstring)."""
+    rng = random.Random((5000 if crowded else 1000) + n)
     bx, by, yaw = rng.uniform(-0.1, 0.05), rng.uniform(-0.15, 0.15), rng.uniform(-0.4, 0.4)
 
     def within(x: float, y: float, low: float, high: float) -> bool:
@@ -54,9 +61,10 @@ def random_layout(n: int) -> dict:
 
     def arrange(world: World, _: str):
         regions: list[tuple[float, float, float, float]] = []
-        wanted = rng.choice([1, 2])
+        wanted = 1 if crowded else rng.choice([1, 2])
         while len(regions) < wanted:
-            w, h = rng.uniform(0.14, 0.22), rng.uniform(0.14, 0.22)
+            w, h = (rng.uniform(0.16, 0.20), rng.uniform(0.16, 0.20)) if crowded else \
+                (rng.uniform(0.14, 0.22), rng.uniform(0.14, 0.22))
             x, y = rng.uniform(0.28, 0.62 - w), rng.uniform(-0.55, 0.55 - h)
             if not within(x + w / 2, y + h / 2, 0.35, 0.68):
                 continue
@@ -69,7 +77,7 @@ def random_layout(n: int) -> dict:
             world.add_region(f"goal{i}", "counter", (x0, y0), (x1, y1), COLOURS[i])
             names.append(f"goal{i}")
         items, kinds, spots = {}, {}, []
-        count = rng.choice([2, 3])
+        count = 3 if crowded else rng.choice([2, 3])
         while len(items) < count:
             x, y = rng.uniform(0.30, 0.66), rng.uniform(-0.5, 0.5)
             if not within(x, y, 0.35, 0.75) or any(math.hypot(x - a, y - b) < 0.10 for a, b in spots):
@@ -86,12 +94,13 @@ def random_layout(n: int) -> dict:
                 size = (rng.uniform(0.04, 0.065), rng.uniform(0.04, 0.065), rng.uniform(0.08, 0.18))
                 items[name] = (size, COLOURS[0], (x, y))
         goals = [("On", name, rng.choice(names)) for name in items]
-        if len(goals) > 2 and rng.random() < 0.5:
+        if not crowded and len(goals) > 2 and rng.random() < 0.5:
             goals = goals[:2]
         return items, ["table"] + names, (goals[0] if len(goals) == 1 else ("and", *goals)), kinds
 
-    return kitchen.build(f"r{n}", scene, arrange)
+    return kitchen.build(f"{'c' if crowded else 'r'}{n}", scene, arrange)
 
 
-problems = {f"r{n}": (lambda n=n: random_layout(n)) for n in range(40)}
+problems = {f"r{n}": (lambda n=n: random_layout(n)) for n in range(100)} | \
+    {f"c{n}": (lambda n=n: random_layout(n, crowded=True)) for n in range(20)}
 default = "r0"

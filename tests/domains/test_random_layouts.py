@@ -20,7 +20,19 @@ def test_a_layout_is_the_same_every_time_and_layouts_differ() -> None:
     assert scenes[0]["robot"]["base"] != scenes[2]["robot"]["base"]  # the base moves with the layout
 
 
-@pytest.mark.parametrize("name", ["r3", "r15"])
+def test_a_crowded_layout_puts_three_objects_into_one_small_region() -> None:
+    for name in ("c0", "c7", "c19"):
+        problem = _load(name)
+        scene = problem.hooks["scene"]()
+        goals = [r for r in scene["regions"] if r["name"] != "table"]
+        assert len(goals) == 1
+        (low, high), = [(r["lower"], r["upper"]) for r in goals]
+        assert all(0.16 <= high[i] - low[i] <= 0.20 for i in (0, 1))
+        assert problem.goal == ("and", *[("On", f"obj{i}", goals[0]["name"]) for i in range(3)])
+    assert _load("r99").hooks["scene"]() != _load("r0").hooks["scene"]()
+
+
+@pytest.mark.parametrize("name", ["r3", "r15", "c11"])
 def test_a_random_layout_is_solved_and_its_plan_replays(name: str) -> None:
     problem = _load(name)
     s = tamp.solve(problem, seed=0, max_time=60)
