@@ -1,6 +1,8 @@
 """Matching conjunctions of atoms against a set of ground facts."""
 from __future__ import annotations
 
+from dataclasses import dataclass
+from functools import lru_cache
 from typing import Iterator, Sequence
 
 from tamp.pddl.formulas import Atom
@@ -9,14 +11,20 @@ GroundFact = tuple[str, ...]
 
 
 class FactIndex:
-    """Ground facts by predicate, with lookups by bound argument positions."""
+    """Ground facts by predicate, with lookups by bound argument positions.
+
+    The index of a predicate's argument position is built on its first lookup and brought up to
+    date on each later one: most facts a closure adds (a motion between two configurations) are
+    never looked up by argument, and indexing every position of every fact on insertion cost
+    about a fifth of the optimistic closure."""
 
     def __init__(self) -> None:
         self.by_pred: dict[str, list[GroundFact]] = {}
-        self.by_arg: dict[tuple[str, int, str], list[GroundFact]] = {}
-        """The facts of a predicate with a given argument at a position, in insertion order."""
         self.all: set[GroundFact] = set()
         self.order: list[GroundFact] = []  # insertion order: iteration never depends on hashing
+        #: (predicate, position) -> argument -> the predicate's facts with it there, in insertion
+        #: order; with how many of the predicate's facts (by_pred) it covers so far
+        self._by_arg: dict[tuple[str, int], tuple[dict[str, list[GroundFact]], list[int]]] = {}
 
     def add(self, fact: GroundFact) -> bool:
         """Add ``fact``; True if it is new."""
@@ -25,20 +33,32 @@ class FactIndex:
         self.all.add(fact)
         self.order.append(fact)
         self.by_pred.setdefault(fact[0], []).append(fact)
-        by_arg = self.by_arg
-        pred = fact[0]
-        for i in range(1, len(fact)):
-            by_arg.setdefault((pred, i, fact[i]), []).append(fact)
         return True
 
     def copy(self) -> "FactIndex":
         """An independent index of the same facts, in the same order (faster than adding them again)."""
         other = FactIndex()
         other.by_pred = {k: list(v) for k, v in self.by_pred.items()}
-        other.by_arg = {k: list(v) for k, v in self.by_arg.items()}
         other.all = set(self.all)
         other.order = list(self.order)
+        other._by_arg = {k: ({a: list(fs) for a, fs in table.items()}, [done[0]])
+                         for k, (table, done) in self._by_arg.items()}
         return other
+
+    def with_arg(self, predicate: str, position: int) -> dict[str, list[GroundFact]]:
+        """The facts of ``predicate`` by their argument at ``position`` (1-based), up to date."""
+        key = (predicate, position)
+        entry = self._by_arg.get(key)
+        if entry is None:
+            entry = self._by_arg[key] = ({}, [0])
+        table, done = entry
+        facts = self.by_pred.get(predicate, ())
+        if done[0] < len(facts):
+            for fact in facts[done[0]:]:
+                if position < len(fact):
+                    table.setdefault(fact[position], []).append(fact)
+            done[0] = len(facts)
+        return table
 
     def candidates(self, predicate: str, args: Sequence[str], binding: dict[str, str]) -> list[GroundFact]:
         """The facts of ``predicate`` that can match ``args`` under ``binding``: those agreeing on
@@ -49,7 +69,7 @@ class FactIndex:
             value = binding.get(term) if term.startswith("?") else term
             if value is None:
                 continue
-            found = self.by_arg.get((predicate, i, value), ())
+            found = self.with_arg(predicate, i).get(value, ())
             if len(found) < len(best):
                 best = found
                 if not best:
@@ -66,31 +86,100 @@ class FactIndex:
         return iter(self.order)
 
 
-def bindings(atoms: Sequence[Atom], index: FactIndex, binding: dict[str, str] | None = None) -> Iterator[dict[str, str]]:
-    """Every assignment of the atoms' variables under which all atoms are in ``index``."""
+def bindings(atoms: Sequence[Atom], index: FactIndex, binding: dict[str, str] | None = None) -> list[dict[str, str]]:
+    """Every assignment of the atoms' variables under which all atoms are in ``index``, extending
+    ``binding``: the atom with the most bound arguments is matched first (the earliest of equals),
+    each over the facts agreeing on its most selective bound argument, in insertion order.
+
+    The order of the atoms depends only on which variables are bound, so it is planned once per
+    conjunction and set of bound variables (:func:`_join_plan`); the join is then nested loops."""
     binding = binding or {}
     if not atoms:
-        yield binding
-        return
-    # the atom with the most bound arguments first
-    def bound(a: Atom) -> int:
-        return sum(1 for x in a.args if not x.startswith("?") or x in binding)
+        return [binding]
+    atoms = tuple(atoms)
+    bound = frozenset(x for a in atoms for x in a.args if x in binding)
+    out: list[dict[str, str]] = []
+    _join(_join_plan(atoms, bound), 0, binding, index, out)
+    return out
 
-    k = max(range(len(atoms)), key=lambda i: (bound(atoms[i]), -i)) if len(atoms) > 1 else 0
-    atom, rest = atoms[k], list(atoms[:k]) + list(atoms[k + 1:])
-    for fact in index.candidates(atom.predicate, atom.args, binding):
-        if len(fact) != len(atom.args) + 1:
+
+@dataclass(frozen=True)
+class _JoinStep:
+    """One atom of a planned join: ``known`` are its arguments bound before it (position, a
+    variable?, the variable or the constant), ``binds`` the variables it sets (position, variable),
+    ``same`` a variable's repeats within the atom (position, variable)."""
+
+    predicate: str
+    size: int  # the length of a matching fact (the predicate and its arguments)
+    known: tuple[tuple[int, bool, str], ...]
+    binds: tuple[tuple[int, str], ...]
+    same: tuple[tuple[int, str], ...]
+
+
+@lru_cache(maxsize=4096)
+def _join_plan(atoms: tuple[Atom, ...], bound: frozenset[str]) -> tuple[_JoinStep, ...]:
+    """The order :func:`bindings` matches ``atoms`` in, given the variables ``bound`` before."""
+    known_vars = set(bound)
+    rest = list(atoms)
+    steps = []
+    while rest:
+        def score(a: Atom) -> int:
+            return sum(1 for x in a.args if not x.startswith("?") or x in known_vars)
+
+        k = max(range(len(rest)), key=lambda i: (score(rest[i]), -i)) if len(rest) > 1 else 0
+        atom = rest.pop(k)
+        known, binds, same, mine = [], [], [], set()
+        for pos, term in enumerate(atom.args, 1):
+            if not term.startswith("?"):
+                known.append((pos, False, term))
+            elif term in known_vars:
+                known.append((pos, True, term))
+            elif term in mine:
+                same.append((pos, term))
+            else:
+                mine.add(term)
+                binds.append((pos, term))
+        known_vars |= mine
+        steps.append(_JoinStep(atom.predicate, len(atom.args) + 1, tuple(known), tuple(binds), tuple(same)))
+    return tuple(steps)
+
+
+def _join(steps: tuple[_JoinStep, ...], i: int, binding: dict[str, str], index: FactIndex,
+          out: list[dict[str, str]]) -> None:
+    step = steps[i]
+    pred = step.predicate
+    known = [(pos, binding[x] if is_var else x) for pos, is_var, x in step.known]
+    best = index.by_pred.get(pred, ())
+    chosen = -1
+    for pos, value in known:  # the facts agreeing on the most selective bound argument
+        found = index.with_arg(pred, pos).get(value, ())
+        if len(found) < len(best):
+            best, chosen = found, pos
+            if not best:
+                return
+    checks = [(pos, value) for pos, value in known if pos != chosen]  # the chosen one agrees already
+    size, binds, same = step.size, step.binds, step.same
+    last = i + 1 == len(steps)
+    for fact in best:
+        if len(fact) != size:
             continue
-        extended = dict(binding)
         ok = True
-        for term, value in zip(atom.args, fact[1:]):
-            if term.startswith("?"):
-                have = extended.setdefault(term, value)
-                if have != value:
-                    ok = False
-                    break
-            elif term != value:
+        for pos, value in checks:
+            if fact[pos] != value:
                 ok = False
                 break
-        if ok:
-            yield from bindings(rest, index, extended)
+        if not ok:
+            continue
+        extended = dict(binding)
+        for pos, x in binds:
+            extended[x] = fact[pos]
+        for pos, x in same:
+            if fact[pos] != extended[x]:
+                ok = False
+                break
+        if not ok:
+            continue
+        if last:
+            out.append(extended)
+        else:
+            _join(steps, i + 1, extended, index, out)
