@@ -33,11 +33,34 @@ class Validation:
 Observer = Callable[[GroundAtom, bool], None]
 
 
+class StateIndex:
+    """A state's atoms by predicate, each list sorted (the same order in every process), kept up
+    to date step by step along a plan: rebuilding it from the whole state for every step cost
+    most of a plan's check on a Panda problem with thousands of facts."""
+
+    def __init__(self, state: frozenset[GroundAtom]) -> None:
+        self.by_pred: dict[str, list[GroundAtom]] = {}
+        for atom in state:
+            self.by_pred.setdefault(atom[0], []).append(atom)
+        for atoms in self.by_pred.values():
+            atoms.sort()
+
+    def apply(self, adds: set[GroundAtom], dels: set[GroundAtom], state: frozenset[GroundAtom]) -> None:
+        """Move the index to the state after a step that deleted ``dels`` and added ``adds``
+        (``state``: the state before it)."""
+        for pred in {a[0] for a in adds} | {a[0] for a in dels}:
+            gone = {a for a in dels if a[0] == pred and a not in adds}
+            new = [a for a in adds if a[0] == pred and a not in state]
+            kept = [a for a in self.by_pred.get(pred, []) if a not in gone]
+            self.by_pred[pred] = sorted(kept + new) if new else kept
+
+
 class _Evaluator(Visitor):
     """Evaluates conditions on one state: one rule per formula node; derived predicates on demand."""
 
     def __init__(self, domain: Domain, problem: Problem, state: frozenset[GroundAtom],
-                 observe: Observer | None = None, objects_cache: dict | None = None) -> None:
+                 observe: Observer | None = None, objects_cache: dict | None = None,
+                 index: StateIndex | None = None) -> None:
         self.domain = domain
         self.problem = problem
         self.state = state
@@ -50,14 +73,18 @@ class _Evaluator(Visitor):
         self.current: dict[GroundAtom, bool] = {}
         self.previous: dict[GroundAtom, bool] = {}
         self.depth = 0
-        self._index: dict[str, list[GroundAtom]] | None = None
+        self._index = index  # built on the first lookup when not given
         self._object_sets: dict[tuple[str, ...], set[str]] = {}
 
     def objects(self, types: tuple[str, ...]) -> list[str]:
         found = self._objects.get(types)
         if found is None:
             anc = self.domain.types.ancestors
-            found = [o for o, t in self.problem.objects.items() if any(x in anc(t) for x in types)]
+            of_type: dict[str, bool] = {}  # per type of object (few), not per object (thousands)
+            for t in set(self.problem.objects.values()):
+                ancestors = anc(t)
+                of_type[t] = any(x in ancestors for x in types)
+            found = [o for o, t in self.problem.objects.items() if of_type[t]]
             self._objects[types] = found
         return found
 
@@ -144,17 +171,9 @@ class _Evaluator(Visitor):
 
     def atoms_with(self, predicate: str) -> list[GroundAtom]:
         """The state's atoms of ``predicate``, sorted (the same order in every process)."""
-        index = self._index
-        if index is None:
-            index = self._index = {}
-            for atom in self.state:
-                index.setdefault(atom[0], []).append(atom)
-            self._sorted: set[str] = set()
-        found = index.get(predicate, [])
-        if predicate not in self._sorted:
-            found.sort()
-            self._sorted.add(predicate)
-        return found
+        if self._index is None:
+            self._index = StateIndex(self.state)
+        return self._index.by_pred.get(predicate, [])
 
     def object_rank(self, types: tuple[str, ...]) -> dict[str, int]:
         """Each object of ``types`` by its place in :meth:`objects` (kept with the objects, for
@@ -296,6 +315,7 @@ def validate_plan(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Se
     actions = {a.name: a for a in domain.actions}
     cache: dict = {}
     state = frozenset((a.predicate,) + a.args for a in problem.init)
+    index = StateIndex(state)
     total = 0.0
     for i, (name, args) in enumerate(plan):
         name = name.lower()
@@ -305,7 +325,7 @@ def validate_plan(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Se
             return Validation(False, total, i, f"step {i + 1}: unknown action '{name}'")
         if len(args) != len(action.params):
             return Validation(False, total, i, f"step {i + 1}: ({name}) takes {len(action.params)} arguments")
-        ev = _Evaluator(domain, problem, state, observe, cache)
+        ev = _Evaluator(domain, problem, state, observe, cache, index)
         for p, a in zip(action.params, args):
             if a not in ev.objects(p.types):
                 return Validation(False, total, i, f"step {i + 1}: '{a}' is not an object of type {'/'.join(p.types)}")
@@ -321,8 +341,9 @@ def validate_plan(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Se
         except KeyError as missing:
             return Validation(False, total, i, f"step {i + 1}: no value for {missing.args[0]}")
         total += sum(costs) if problem.metric else 1.0
+        index.apply(adds, dels, state)
         state = frozenset((state - dels) | adds)
-    if not _Evaluator(domain, problem, state, observe, cache).holds(problem.goal, {}):
+    if not _Evaluator(domain, problem, state, observe, cache, index).holds(problem.goal, {}):
         return Validation(False, total, None, "the goal does not hold at the end of the plan")
     return Validation(True, total)
 
@@ -335,11 +356,12 @@ def states_along(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Seq
     actions = {a.name: a for a in domain.actions}
     cache: dict = {}
     state = frozenset((a.predicate,) + a.args for a in problem.init)
+    index = StateIndex(state)
     states = [state]
     step_costs: list[float] = []
     for name, args in plan:
         action = actions[name.lower()]
-        ev = _Evaluator(domain, problem, state, None, cache)
+        ev = _Evaluator(domain, problem, state, None, cache, index)
         b = dict(zip((p.name for p in action.params), args))
         adds: set[GroundAtom] = set()
         dels: set[GroundAtom] = set()
@@ -349,6 +371,7 @@ def states_along(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Seq
         except KeyError:
             pass  # a cost with no value changes no fact
         step_costs.append(sum(costs) if problem.metric else 1.0)
+        index.apply(adds, dels, state)
         state = frozenset((state - dels) | adds)
         states.append(state)
     return states, step_costs
