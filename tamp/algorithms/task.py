@@ -83,14 +83,34 @@ def build_problem(runtime: StreamRuntime, extra_facts: frozenset[tuple[str, ...]
             objects[name] = runtime.problem.object_types.get(name, "object")
         else:
             objects[name] = "object"
-    facts = [f for f in runtime.facts if f[0] != "="]
-    init = frozenset(Atom(f[0], f[1:]) for f in list(facts) + list(extra_facts))
+    init = _real_init(runtime) | frozenset(_atoms(runtime, extra_facts))
     values = dict(runtime.function_values)
     if extra_values:
         values.update(extra_values)
     goal = runtime.goal()
     return Problem(runtime.problem.name, domain.name, objects, init, values, goal,
                    metric=uses_costs(runtime), filename=runtime.problem.source)
+
+
+def _atoms(runtime: StreamRuntime, facts: Iterable[tuple[str, ...]]) -> list[Atom]:
+    """``facts`` as atoms, each made once per solve (a closure's facts recur in every search)."""
+    cache = runtime.atoms
+    out = []
+    for f in facts:
+        atom = cache.get(f)
+        if atom is None:
+            atom = cache[f] = Atom(f[0], f[1:])
+        out.append(atom)
+    return out
+
+
+def _real_init(runtime: StreamRuntime) -> frozenset[Atom]:
+    """The known facts as atoms (not equalities), made again only when facts were added."""
+    count, init = runtime.real_init
+    if count != len(runtime.facts):
+        init = frozenset(_atoms(runtime, (f for f in runtime.facts if f[0] != "=")))
+        runtime.real_init = (len(runtime.facts), init)
+    return init
 
 
 def search_task(problem: Problem, runtime: StreamRuntime, settings: Settings, budget: Budget,
