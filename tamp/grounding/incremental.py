@@ -36,7 +36,13 @@ class Needs:
     absent: tuple[GroundAtom, ...] = ()
 
     def hold(self, statics: set[GroundAtom] | frozenset[GroundAtom]) -> bool:
-        return all(a in statics for a in self.present) and not any(a in statics for a in self.absent)
+        for a in self.present:  # loops, not all()/any() over generators: called per instance per task
+            if a not in statics:
+                return False
+        for a in self.absent:
+            if a in statics:
+                return False
+        return True
 
 
 @dataclass
@@ -246,7 +252,7 @@ class IncrementalGrounder:
         return atom[1:] in self.reach.atoms.get(atom[0], ())
 
     def _build(self, entry: OperatorEntry, statics: set[GroundAtom], task: NormalTask) -> Operator:
-        active = tuple(i for i, c in enumerate(entry.conds) if c[4].hold(statics))
+        active = tuple(i for i, c in enumerate(entry.conds) if c[4].hold(statics)) if entry.conds else ()
         cost = _cost(entry.costs, task) if task.metric else 1.0
         found = entry.cache.get((active, cost))
         if found is not None:
