@@ -117,3 +117,17 @@ def test_a_forall_effect_conditioned_on_a_fact_applies_to_exactly_the_objects_wi
     # a's two tags, in object order, each with whether it is kept; t2, which a lacks, is not looked up
     assert [a for a in looked if a[0][0] in ("tagged", "keep")] == [
         (("tagged", "a", "t1"), True), (("keep", "t1"), False), (("tagged", "a", "t3"), True), (("keep", "t3"), True)]
+
+
+def test_the_state_index_follows_each_step_as_the_state_itself_does() -> None:
+    from tamp.validate import StateIndex
+
+    state = frozenset({("at", "b"), ("at", "a"), ("on", "x", "y"), ("clear", "z")})
+    index = StateIndex(state)
+    assert index.by_pred["at"] == [("at", "a"), ("at", "b")]  # sorted
+    adds, dels = {("at", "c"), ("on", "x", "y"), ("free",)}, {("at", "a"), ("on", "x", "y"), ("clear", "q")}
+    index.apply(adds, dels, state)
+    after = (state - dels) | adds  # PDDL: deletes first, then adds (an atom in both stays)
+    rebuilt = StateIndex(frozenset(after))
+    assert {k: v for k, v in index.by_pred.items() if v} == rebuilt.by_pred
+    assert index.by_pred["on"] == [("on", "x", "y")] and index.by_pred["at"] == [("at", "b"), ("at", "c")]
