@@ -104,8 +104,8 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
 
     ``crowd`` gives footprints that other bodies' placements in the region took lately: of up to
     :data:`SPREAD_TRIES` valid placements, the first clear of them all is given (else the first of
-    those that meet the fewest). A plan that puts several objects into one region takes the latest placement of
-    each; sampled apart, they fit together more often.
+    those that meet the fewest). A plan that puts several objects into one region takes the
+    latest placement of each; sampled apart, they fit together more often.
 
     Yields None after ``tries`` rejected samples, so a caller can come back later; ends at once
     (the stream is out of outputs, for good) when the body's footprint fits the region at no yaw.

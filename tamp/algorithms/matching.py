@@ -60,21 +60,19 @@ class FactIndex:
             done[0] = len(facts)
         return table
 
-    def candidates(self, predicate: str, args: Sequence[str], binding: dict[str, str]) -> list[GroundFact]:
-        """The facts of ``predicate`` that can match ``args`` under ``binding``: those agreeing on
-        the most selective bound argument (every fact of the predicate if none is bound), in
-        insertion order."""
-        best = self.by_pred.get(predicate, ())
-        for i, term in enumerate(args, 1):
-            value = binding.get(term) if term.startswith("?") else term
-            if value is None:
-                continue
-            found = self.with_arg(predicate, i).get(value, ())
+    def candidates(self, predicate: str, known: list[tuple[int, str]]) -> tuple[Sequence[GroundFact], int]:
+        """The facts of ``predicate`` that can agree with the arguments ``known`` (position,
+        value): those agreeing on the most selective of them (every fact of the predicate if none
+        is known), in insertion order; and that position (-1 if none)."""
+        best: Sequence[GroundFact] = self.by_pred.get(predicate, ())
+        chosen = -1
+        for pos, value in known:
+            found = self.with_arg(predicate, pos).get(value, ())
             if len(found) < len(best):
-                best = found
+                best, chosen = found, pos
                 if not best:
                     break
-        return best  # type: ignore[return-value]
+        return best, chosen
 
     def __contains__(self, fact: GroundFact) -> bool:
         return fact in self.all
@@ -149,14 +147,7 @@ def _join(steps: tuple[_JoinStep, ...], i: int, binding: dict[str, str], index: 
     step = steps[i]
     pred = step.predicate
     known = [(pos, binding[x] if is_var else x) for pos, is_var, x in step.known]
-    best = index.by_pred.get(pred, ())
-    chosen = -1
-    for pos, value in known:  # the facts agreeing on the most selective bound argument
-        found = index.with_arg(pred, pos).get(value, ())
-        if len(found) < len(best):
-            best, chosen = found, pos
-            if not best:
-                return
+    best, chosen = index.candidates(pred, known)
     checks = [(pos, value) for pos, value in known if pos != chosen]  # the chosen one agrees already
     size, binds, same = step.size, step.binds, step.same
     last = i + 1 == len(steps)

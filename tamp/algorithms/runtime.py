@@ -19,7 +19,7 @@ from tamp.algorithms.matching import FactIndex, GroundFact, bindings
 from tamp.algorithms.timing import Timers
 from tamp.grounding.incremental import IncrementalGrounder
 from tamp.errors import StreamError, exception_text
-from tamp.pddl.formulas import Formula
+from tamp.pddl.formulas import Atom, Formula
 from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl, StreamDecl
 from tamp.problem import TampProblem
 from tamp.settings import TIMEOUT_SLACK
@@ -128,8 +128,8 @@ class StreamRuntime:
         self.blame = InputBlame()  # samplers' inputs that their instances keep failing on
         self.timers = Timers()
         self.grounder = IncrementalGrounder()  # one reachability for every search of this solve
-        self.atoms: dict[GroundFact, Any] = {}  # fact -> its Atom, for the tasks searched (task.build_problem)
-        self.real_init: tuple[int, frozenset] = (-1, frozenset())  # the known facts as atoms, and how many
+        self.atoms: dict[GroundFact, Atom] = {}  # fact -> its Atom, for the tasks searched (task.build_problem)
+        self.real_init: tuple[int, frozenset[Atom]] = (-1, frozenset())  # the known facts as atoms, and how many
         #: which user functions run in a worker process (see isolation.py); close() ends it
         self.isolation = Isolation(isolation, dict(self.problem.implementations))
         for c in problem.domain.constants:
