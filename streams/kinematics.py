@@ -8,6 +8,7 @@ iterations, are what make it reliable.
 from __future__ import annotations
 
 import time
+from typing import Callable
 
 import numpy as np
 import pinocchio as pin
@@ -47,6 +48,7 @@ class PandaIK:
         self.iterations = iterations
         self.calls = 0
         self.solved = 0
+        self.rejected = 0  # solutions that reached the target but ``accept`` turned down, last solve() call
         self.seconds: list[float] = []  # per solve() call
 
     def forward(self, conf: Conf) -> Pose:
@@ -79,19 +81,24 @@ class PandaIK:
             q = np.clip(q + step, self.lower, self.upper)
         return None
 
-    def solve(self, target: Pose, seed: Conf | None = None, restarts: int = 20) -> Conf | None:
+    def solve(self, target: Pose, seed: Conf | None = None, restarts: int = 20,
+              accept: Callable[[Conf], bool] | None = None) -> Conf | None:
         """A configuration putting the tool at ``target`` (world frame), or None.
 
-        Starts from ``seed`` when given, then from random configurations.
+        Starts from ``seed`` when given, then from random configurations. With ``accept``, a
+        solution it turns down (an arm in collision) counts as a failed restart and the next
+        restart goes on; :attr:`rejected` then says how many were turned down.
         """
         self.calls += 1
+        self.rejected = 0
         began = time.perf_counter()
         try:
-            return self._solve(target, seed, restarts)
+            return self._solve(target, seed, restarts, accept)
         finally:
             self.seconds.append(time.perf_counter() - began)
 
-    def _solve(self, target: Pose, seed: Conf | None, restarts: int) -> Conf | None:
+    def _solve(self, target: Pose, seed: Conf | None, restarts: int,
+               accept: Callable[[Conf], bool] | None = None) -> Conf | None:
         local = self.base_inverse * target
         goal = pin.SE3(local.matrix())
         starts = [seed.array()] if seed is not None else []
@@ -99,6 +106,10 @@ class PandaIK:
             q0 = starts[attempt] if attempt < len(starts) else self.rng.uniform(self.lower, self.upper)
             q = self._descend(np.array(q0, dtype=float), goal)
             if q is not None:
+                conf = Conf.of(q)
+                if accept is not None and not accept(conf):
+                    self.rejected += 1
+                    continue
                 self.solved += 1
-                return Conf.of(q)
+                return conf
         return None

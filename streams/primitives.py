@@ -195,8 +195,11 @@ class PickPlaceStreams:
         reaches, in twice ``ik_restarts``, is given up at once (the stream ends): out of reach
         stays out of reach (with 20 restarts, 8 of 10 grasps of a box at the edge of the reach
         were solved 10 of 10 times or 0 of 10; on the rack's far pad 5 of 320 grasp and pose
-        pairs between 1 and 9 of 10). One reached whose straight approach collides is tried
-        again, as another IK solution may clear it, up to ``ik_attempts`` calls in all.
+        pairs between 1 and 9 of 10). A restart whose solution puts the arm into the fixed scene
+        or the object is turned down and the restarts go on (in a cupboard, 100 of 235 first
+        solutions above a grasp touched a board or the roof). One reached whose straight approach
+        collides is tried again, as another IK solution may clear it, up to ``ik_attempts`` calls
+        in all.
         """
         for _ in range(self.ik_attempts):
             began = time.perf_counter()
@@ -214,19 +217,27 @@ class PickPlaceStreams:
         down touches the fixed scene (no arm configuration helps) or no restart reaches the
         approach pose."""
         # one solution per attempt: trying the next when the approach is blocked made the IK
-        # stream 4x slower per call and timed out a sort seed. (Seeding only the first attempt
+        # stream 4x slower per call and timed out a sort seed; only a solution that touches
+        # something at the approach conf (one contact check) is passed over for the next. (Seeding only the first attempt
         # from the start conf, the later ones at random, cost 20-70% more calls on platform,
         # boxed, rack and swap, seeds 0-9, and put an object back on platform seed 2)
         if self._hand_blocked(pose, grasp):
             return UNREACHABLE
         attachment = Attachment(body, grasp.tool_from_object)
+        touching = self.fixed | {self.world.uid(body)}
+
+        def clear(q: Conf) -> bool:  # the arm above the grasp touches nothing (the margin is the approach's business)
+            return not self.checker.colliding(q, touching, None, near=touching)
+
         with self.world.saved():
             self.world.set_pose(body, pose)
-            above = self.ik.solve(grasp.approach_pose(pose), seed=self.start, restarts=self.ik_restarts)
+            above = self.ik.solve(grasp.approach_pose(pose), seed=self.start, restarts=self.ik_restarts, accept=clear)
+            reached = self.ik.rejected > 0
             if above is None:  # as many restarts again before the grasp is given up for good
-                above = self.ik.solve(grasp.approach_pose(pose), restarts=self.ik_restarts)
+                above = self.ik.solve(grasp.approach_pose(pose), restarts=self.ik_restarts, accept=clear)
+                reached = reached or self.ik.rejected > 0
             if above is None:
-                return UNREACHABLE
+                return None if reached else UNREACHABLE  # reached only in collision: another call may clear it
             path = self._approach(body, pose, grasp, above, attachment)
         return None if path is None else (above, Trajectory(tuple(path), attachment, self.robot.limits))
 

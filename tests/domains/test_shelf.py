@@ -1,0 +1,66 @@
+"""examples/shelf: a cupboard with a roof, open towards the robot; objects go in and come out
+held from the side, the arm reaching in under the roof. Solved on panda_kitchen's domain and
+replayed."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import tamp
+from tamp.streams import Conf
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "shelf"  # it names panda_kitchen's files
+INSIDE = ((0.5, -0.15), (0.68, 0.15))
+
+
+def _load(name: str) -> tamp.TampProblem:
+    return tamp.load(EXAMPLE, name=name, seed=0)
+
+
+def _inside(pose) -> bool:
+    (x0, y0), (x1, y1) = INSIDE
+    x, y, _ = pose.position
+    return x0 <= x <= x1 and y0 <= y <= y1
+
+
+def test_the_box_goes_under_the_roof_held_from_the_side_and_the_plan_replays() -> None:
+    problem = _load("one")
+    s = tamp.solve(problem, seed=0, max_time=60)
+    assert s.plan is not None, s.message
+    assert tamp.check_plan(problem, s) == []  # the boards and roof, limits, clearance, timing
+    last = {step.args[0]: step for step in s.plan if step.action == "place"}
+    assert "box" in last
+    for body, step in last.items():
+        if _inside(step.args[1]):
+            assert step.args[2].kind == "side", (body, step.args[2])  # no top grasp fits under the roof
+    assert _inside(last["box"].args[1])
+
+
+def test_no_top_grasp_is_offered_an_ik_solution_under_the_roof() -> None:
+    problem = _load("store")
+    pick_place = problem.implementations["inverse-kinematics"].__self__
+    pose = next(out[0] for out in pick_place.sample_pose("box", "inside") if out is not None)
+    tops = [g for (g,) in pick_place.sample_grasp("box") if g.kind == "top"]
+    assert tops
+    for grasp in tops:  # the hand's way down meets the roof: given up at once, no output
+        assert list(pick_place.inverse_kinematics("box", pose, grasp)) == []
+
+
+def test_ik_passes_over_a_solution_the_caller_turns_down() -> None:
+    problem = _load("store")
+    ik = problem.implementations["inverse-kinematics"].__self__.ik
+    target = ik.forward(Conf((0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.785)))
+    first = ik.solve(target, restarts=20)
+    assert first is not None and ik.rejected == 0
+    assert ik.solve(target, restarts=5, accept=lambda q: False) is None
+    assert ik.rejected >= 1  # solutions were found and turned down, not missed
+    seen: list[Conf] = []
+
+    def third(q: Conf) -> bool:  # turns down the first two solutions
+        seen.append(q)
+        return len(seen) >= 3
+
+    taken = ik.solve(target, restarts=20, accept=third)
+    assert taken == seen[2] and ik.rejected == 2
+    assert ik.forward(taken).position == pytest.approx(target.position, abs=1e-3)
