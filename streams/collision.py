@@ -128,9 +128,13 @@ class CollisionChecker:
 
     def _too_close(self, obstacles: frozenset[int], held: int | None) -> bool:
         """The arm or the held body is within the margin of one of ``obstacles``."""
-        if self.margin <= 0.0:
+        margin = self.margin
+        if margin <= 0.0:
             return False
-        return any(self._gap(uid, held, self.margin) < self.margin for uid in sorted(obstacles))
+        for uid in sorted(obstacles):
+            if self._gap(uid, held, margin) < margin:
+                return True
+        return False
 
     def _gap(self, uid: int, held: int | None, within: float) -> float:
         """The smallest distance from the arm, and from the held body ``held``, to body ``uid``
@@ -145,6 +149,8 @@ class CollisionChecker:
         """The smallest distance between bodies ``a`` and ``b`` (inf when none is within
         ``within`` metres), leaving out the base link's points if ``b`` is what it is mounted on."""
         points = p.getClosestPoints(a, b, within, physicsClientId=self.world.client)
+        if not points:  # the common case, far apart: no generator to make
+            return math.inf
         return min((pt[8] for pt in points if not (mounted and pt[3] == -1)), default=math.inf)
 
     def _confirmed(self, c, depth: float = 0.0) -> bool:

@@ -266,13 +266,15 @@ def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_t
 
 
 def test_a_plan_that_comes_back_to_a_state_it_was_in_is_refined() -> None:
-    """Random layout r6, seed 1 (examples/random_layouts): the first real plan comes back to a
-    state it was in; Optimistic.without_loop binds a cheaper stream plan, whose plan is kept (and
-    a bound skeleton's plan beat the real search's). Counted, not timed: the iteration budget
-    only bounds the test."""
-    s = _solve_and_check("r6", 1, KITCHEN.parents[1] / "examples" / "random_layouts", max_iterations=150)
+    """Random layout r21, seed 2 (examples/random_layouts): the first real plan comes back to a
+    state it was in; Optimistic.without_loop binds a cheaper stream plan, whose plan is kept (a
+    bound skeleton's plan beat the real search's). Counted, not timed: the iteration budget only
+    bounds the test. (Until placements were given once and IK passed over colliding solutions,
+    r6 seed 1 was the run that showed it; it still refines a loop, but its plan now comes from
+    the real search.)"""
+    s = _solve_and_check("r21", 2, KITCHEN.parents[1] / "examples" / "random_layouts", max_iterations=150)
     assert s.stats["loops_refined"] == 1
-    assert s.stats["skeleton_plans"] == 2
+    assert s.stats["skeleton_plans"] == 1
 
 
 def _solve_and_check(name: str, seed: int, folder: Path, **options):
