@@ -107,10 +107,8 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
     those that meet the fewest). A plan that puts several objects into one region takes the
     latest placement of each; sampled apart, they fit together more often.
 
-    A placement is given once: a packed one that comes up again (a corner, at the same quarter
-    turn) counts as a rejected sample. Yields None after ``tries`` rejected samples, so a caller
-    can come back later; ends at once (the stream is out of outputs, for good) when the body's
-    footprint fits the region at no yaw.
+    Yields None after ``tries`` rejected samples, so a caller can come back later; ends at once
+    (the stream is out of outputs, for good) when the body's footprint fits the region at no yaw.
     """
     r = world.regions[region]
     size = world.size(body)
@@ -119,7 +117,6 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
     pack = math.hypot(size[0], size[1]) > min(r.upper[0] - r.lower[0], r.upper[1] - r.lower[1]) / PACK_RATIO
     keep_out = [world.regions[a] for a in avoid if a != region]
     obstacles = [n for n in (fixed if fixed is not None else world.fixed()) if n != r.surface or not r.level]
-    given: set[Pose] = set()
     while True:
         found = None
         taken = list(crowd()) if crowd is not None else []
@@ -132,8 +129,6 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
                     x = rng.uniform(r.lower[0], r.upper[0])
                     y = rng.uniform(r.lower[1], r.upper[1])
                     pose = resting_pose(world, body, region, x, y, rng.uniform(-math.pi, math.pi))
-                if pose in given:
-                    continue
                 footprint = world.footprint(body, pose)
                 if not r.contains(footprint) or any(k.overlaps(footprint) for k in keep_out):
                     continue
@@ -151,6 +146,4 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
                     break
         if found is None and fallback is not None:
             found = fallback[1]
-        if found is not None:
-            given.add(found)
         yield None if found is None else (found,)

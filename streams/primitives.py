@@ -195,15 +195,16 @@ class PickPlaceStreams:
         reaches, in twice ``ik_restarts``, is given up at once (the stream ends): out of reach
         stays out of reach (with 20 restarts, 8 of 10 grasps of a box at the edge of the reach
         were solved 10 of 10 times or 0 of 10; on the rack's far pad 5 of 320 grasp and pose
-        pairs between 1 and 9 of 10). A restart whose solution puts the arm into the fixed scene
-        or the object is turned down and the restarts go on (in a cupboard, 100 of 235 first
-        solutions above a grasp touched a board or the roof). One reached whose straight approach
-        collides is tried again, as another IK solution may clear it, up to ``ik_attempts`` calls
-        in all.
+        pairs between 1 and 9 of 10). One reached whose straight approach collides is tried
+        again, as another IK solution may clear it, up to ``ik_attempts`` calls in all; from the
+        second call on, a restart whose solution puts the arm into the fixed scene or the object is
+        passed over for the next restart (the first restart starts from the start conf, so a
+        second call would otherwise find the first one's solution again; in a cupboard, 100 of 235
+        first solutions above a grasp touched a board or the roof).
         """
-        for _ in range(self.ik_attempts):
+        for attempt in range(self.ik_attempts):
             began = time.perf_counter()
-            result = self._ik(body, pose, grasp)
+            result = self._ik(body, pose, grasp, passing_over=attempt > 0)
             self.ik_stats.calls += 1
             self.ik_stats.solved += isinstance(result, tuple)
             self.ik_stats.seconds.append(time.perf_counter() - began)
@@ -211,16 +212,20 @@ class PickPlaceStreams:
                 return
             yield result
 
-    def _ik(self, body: str, pose: Pose, grasp: Grasp) -> tuple[Conf, Trajectory] | object | None:
+    def _ik(self, body: str, pose: Pose, grasp: Grasp,
+            passing_over: bool = True) -> tuple[Conf, Trajectory] | object | None:
         """An IK solution (``ik_restarts`` restarts, the first from the start conf) and its
         approach; None if the approach is not clear, :data:`UNREACHABLE` if the hand's own way
         down touches the fixed scene (no arm configuration helps) or no restart reaches the
         approach pose."""
         # one solution per attempt: trying the next when the approach is blocked made the IK
-        # stream 4x slower per call and timed out a sort seed; only a solution that touches
-        # something at the approach conf (one contact check) is passed over for the next. (Seeding only the first attempt
-        # from the start conf, the later ones at random, cost 20-70% more calls on platform,
-        # boxed, rack and swap, seeds 0-9, and put an object back on platform seed 2)
+        # stream 4x slower per call and timed out a sort seed; with ``passing_over`` (calls after
+        # the first) a solution that touches something at the approach conf (one contact check) is
+        # passed over for the next. (Passing over from the first call on: crowded layouts c0-c19,
+        # seeds 1-3, 47 of 60 solved at 30 s against 52 before, and 50 of 60 from the second call.)
+        # (Seeding only the first attempt from the start conf, the later ones at random, cost
+        # 20-70% more calls on platform, boxed, rack and swap, seeds 0-9, and put an object back
+        # on platform seed 2)
         if self._hand_blocked(pose, grasp):
             return UNREACHABLE
         attachment = Attachment(body, grasp.tool_from_object)
@@ -229,12 +234,14 @@ class PickPlaceStreams:
         def clear(q: Conf) -> bool:  # the arm above the grasp touches nothing (the margin is the approach's business)
             return not self.checker.colliding(q, touching, None, near=touching)
 
+        accept = clear if passing_over else None
+
         with self.world.saved():
             self.world.set_pose(body, pose)
-            above = self.ik.solve(grasp.approach_pose(pose), seed=self.start, restarts=self.ik_restarts, accept=clear)
+            above = self.ik.solve(grasp.approach_pose(pose), seed=self.start, restarts=self.ik_restarts, accept=accept)
             reached = self.ik.rejected > 0
             if above is None:  # as many restarts again before the grasp is given up for good
-                above = self.ik.solve(grasp.approach_pose(pose), restarts=self.ik_restarts, accept=clear)
+                above = self.ik.solve(grasp.approach_pose(pose), restarts=self.ik_restarts, accept=accept)
                 reached = reached or self.ik.rejected > 0
             if above is None:
                 return None if reached else UNREACHABLE  # reached only in collision: another call may clear it

@@ -139,15 +139,3 @@ def test_placements_keep_clear_of_the_crowd_where_the_region_has_room(world) -> 
     assert all(footprints_overlap(world.footprint("cube", p), whole) for p in poses)
     assert not any(footprints_overlap(world.footprint("cube", p), middle) for p in poses)
 
-
-def test_a_placement_is_given_once_even_where_packed_corners_come_up_again(world) -> None:
-    # a 5 cm cube in a 14 cm basket, the robot's base near one corner: the packed placements are a
-    # few corners and sides at four quarter turns, and the same corner comes up again and again
-    world.add_region("basket", "counter", (0.3, 0.2), (0.44, 0.34))
-    world.add_box("cube", (0.05, 0.05, 0.1), Pose.of((0.8, 0.3, 0.05)))
-    samples = sample_placements(world, "cube", "basket", np.random.default_rng(3), near=(0.0, 0.0))
-    poses = [s[0] for s in itertools.islice(samples, 120) if s is not None]
-    assert len(poses) >= 100
-    assert len(set(poses)) == len(poses)  # a repeat would be a sample wasted on a known pose
-    corners = [p for p in poses if abs(math.sin(2 * p.yaw())) < 1e-9]
-    assert len(corners) >= 30  # the packed ones are still there, each pose once
