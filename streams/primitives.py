@@ -16,7 +16,7 @@ import logging
 import time
 from collections import deque
 from dataclasses import dataclass, field
-from typing import Iterable, Iterator, Sequence
+from typing import Callable, Iterable, Iterator, Sequence
 
 import numpy as np
 import pybullet as p
@@ -215,26 +215,29 @@ class PickPlaceStreams:
     def _ik(self, body: str, pose: Pose, grasp: Grasp,
             passing_over: bool = True) -> tuple[Conf, Trajectory] | object | None:
         """An IK solution (``ik_restarts`` restarts, the first from the start conf) and its
-        approach; None if the approach is not clear, :data:`UNREACHABLE` if the hand's own way
+        approach; None if the approach is not clear or (``passing_over``) every solution found
+        put the arm into the fixed scene or the object, :data:`UNREACHABLE` if the hand's own way
         down touches the fixed scene (no arm configuration helps) or no restart reaches the
         approach pose."""
         # one solution per attempt: trying the next when the approach is blocked made the IK
         # stream 4x slower per call and timed out a sort seed; with ``passing_over`` (calls after
-        # the first) a solution that touches something at the approach conf (one contact check) is
-        # passed over for the next. (Passing over from the first call on: crowded layouts c0-c19,
-        # seeds 1-3, 47 of 60 solved at 30 s against 52 before, and 50 of 60 from the second call.)
-        # (Seeding only the first attempt from the start conf, the later ones at random, cost
+        # the first) only a solution that touches something at the approach conf (one contact
+        # check) is passed over for the next. Passing over from the first call on: crowded
+        # layouts c0-c19, seeds 1-3, 47 of 60 solved at 30 s against 52 before; from the second,
+        # 50. Seeding only the first attempt from the start conf, the later ones at random, cost
         # 20-70% more calls on platform, boxed, rack and swap, seeds 0-9, and put an object back
-        # on platform seed 2)
+        # on platform seed 2.
         if self._hand_blocked(pose, grasp):
             return UNREACHABLE
         attachment = Attachment(body, grasp.tool_from_object)
-        touching = self.fixed | {self.world.uid(body)}
+        accept: Callable[[Conf], bool] | None = None
+        if passing_over:
+            touching = self.fixed | {self.world.uid(body)}
 
-        def clear(q: Conf) -> bool:  # the arm above the grasp touches nothing (the margin is the approach's business)
-            return not self.checker.colliding(q, touching, None, near=touching)
+            def clear(q: Conf) -> bool:  # the arm above the grasp touches nothing (the margin is the approach's)
+                return not self.checker.colliding(q, touching, None, near=touching)
 
-        accept = clear if passing_over else None
+            accept = clear
 
         with self.world.saved():
             self.world.set_pose(body, pose)

@@ -138,4 +138,3 @@ def test_placements_keep_clear_of_the_crowd_where_the_region_has_room(world) -> 
     assert len(poses) == 30
     assert all(footprints_overlap(world.footprint("cube", p), whole) for p in poses)
     assert not any(footprints_overlap(world.footprint("cube", p), middle) for p in poses)
-
