@@ -27,7 +27,7 @@ from tamp.streams.geometry import Pose
 from tamp.streams.grasps import Grasp, cylinder_side_grasps, side_grasps, top_grasps
 from tamp.streams.hand import SWEEP_STEP, HandProbe
 from tamp.streams.kinematics import PandaIK
-from tamp.streams.motion import MotionPlanner, Trajectory
+from tamp.streams.motion import FALLBACK, MotionPlanner, Trajectory
 from tamp.streams.placement import contained, sample_placements
 from tamp.streams.probed_grasps import probed_grasps
 from tamp.streams.robot import MAX_OPENING, Conf, Panda
@@ -57,8 +57,11 @@ class PickPlaceStreams:
     def __init__(self, world: World, robot: Panda, *, seed: int = 0, grasp_kinds: dict[str, str] | None = None,
                  motion_planner: str = "rrtconnect", motion_time: float = 1.0, ik_restarts: int = 20,
                  ik_attempts: int = 3, step: float = 0.01, start: Conf | None = None,
-                 margin: float = MARGIN, keep_out: dict[str, Sequence[str]] | None = None) -> None:
-        """``margin``: the clearance (metres) every motion keeps from obstacles (see
+                 margin: float = MARGIN, keep_out: dict[str, Sequence[str]] | None = None,
+                 motion_fallback: str | None = FALLBACK) -> None:
+        """``motion_planner`` plans each motion; one it has not solved within
+        :data:`~tamp.streams.motion.FALLBACK_AFTER` checks goes on with ``motion_fallback``
+        (None: no fallback; see :class:`~tamp.streams.motion.MotionPlanner`). ``margin``: the clearance (metres) every motion keeps from obstacles (see
         :class:`~tamp.streams.collision.CollisionChecker`). ``keep_out`` maps a body to regions
         its placements in any other region stay out of (an object set aside on the counter
         does not go into another object's goal region)."""
@@ -69,7 +72,7 @@ class PickPlaceStreams:
         self.checker = CollisionChecker(robot, margin=margin)
         self.checker.mount = {world.uid(n) for n in world.fixed() if n != robot.name}
         self.motion = MotionPlanner(self.checker, planner=motion_planner, time_limit=motion_time,
-                                    step=step, seed=seed + 1)
+                                    step=step, seed=seed + 1, fallback=motion_fallback)
         self.grasp_kinds = grasp_kinds or {}
         self.keep_out = {body: tuple(regions) for body, regions in (keep_out or {}).items()}
         #: region -> body -> footprints of the latest RECENT placements given (see sample_pose)
@@ -407,4 +410,5 @@ class PickPlaceStreams:
                 "ik_seconds": list(self.ik_stats.seconds), "ik_solver_calls": self.ik.calls,
                 "ik_solver_solved": self.ik.solved, "ik_solver_seconds": list(self.ik.seconds),
                 "motion_calls": m.calls, "motion_solved": m.solved, "motion_direct": m.direct,
+                "motion_fallbacks": m.fallbacks,
                 "motion_seconds": list(m.seconds), "collision_checks": self.checker.calls}

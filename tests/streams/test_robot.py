@@ -10,6 +10,7 @@ from tamp import TampError
 from tamp.streams import (Attachment, CollisionChecker, Conf, Move, MotionPlanner, Panda, PandaIK, Pose,
                           PickPlaceStreams, Trajectory, World, replay, side_grasps, top_grasps)
 from tamp.streams.collision import interpolate
+from tamp.streams.motion import state_conf
 from tamp.streams.robot import HOME
 
 
@@ -287,13 +288,53 @@ def around_the_wall(scene):
     return checker, fixed, Conf((-1.2, 0.3, 0.0, -1.8, 0.0, 2.1, 0.8)), Conf((1.2, 0.3, 0.0, -1.8, 0.0, 2.1, 0.8))
 
 
-@pytest.mark.parametrize("name", ["rrtconnect", "rrt", "rrtstar", "bitstar"])
+def test_a_query_not_solved_within_its_first_checks_goes_on_with_the_fallback(scene) -> None:
+    checker, fixed, q1, q2 = around_the_wall(scene)
+    alone = MotionPlanner(checker, fallback=None, seed=4)
+    assert alone.plan(q1, q2, fixed) is not None and alone.stats.fallbacks == 0
+    # no checks for the first planner: it stops at once, and LBKPIECE plans the whole query
+    switched = MotionPlanner(checker, fallback="lbkpiece", fallback_after=0, seed=4)
+    t = switched.plan(q1, q2, fixed)
+    assert switched.stats.fallbacks >= 1
+    assert t is not None and t.start == q1 and t.end == q2
+    assert not checker.path_colliding(list(t.path), fixed, step=0.005)
+    # within the first planner's share, the fallback never runs: the default's path is RRTConnect's
+    default, plain = MotionPlanner(checker, seed=4), MotionPlanner(checker, seed=4, fallback=None)
+    assert default.plan(q1, q2, fixed).path == plain.plan(q1, q2, fixed).path and default.stats.fallbacks == 0
+    with pytest.raises(TampError, match="unknown motion planner 'kpiece9'"):
+        MotionPlanner(checker, fallback="kpiece9")
+    with pytest.raises(TampError, match="not offered"):
+        MotionPlanner(checker, fallback="prm")
+
+
+def test_the_fallback_checks_a_repaired_segment_at_the_rechecks_own_samples(scene) -> None:
+    """A repair query checks motions with the planner's segment function (SegmentValidator):
+    LBKPIECE calls it too, and its path passes the fine recheck."""
+    checker, fixed, q1, q2 = around_the_wall(scene)
+    planner = MotionPlanner(checker, planner="lbkpiece", fallback=None, seed=2)
+    calls = [0]
+
+    def valid(state) -> bool:
+        return not checker.colliding(state_conf(state), fixed)
+
+    def segment(a, b) -> bool:
+        calls[0] += 1
+        return not checker.path_colliding([state_conf(a), state_conf(b)], fixed, step=planner.step)
+
+    checks = checker.calls
+    path = planner._solve("lbkpiece", q1, q2, valid, planner.resolution,
+                          lambda: checker.calls - checks > 20000, segment)
+    assert path is not None and path[0] == q1 and path[-1] == q2 and calls[0] > 0
+    assert not checker.path_colliding(path, fixed, step=planner.step)
+
+
+@pytest.mark.parametrize("name", ["rrtconnect", "rrt", "rrtstar", "bitstar", "lbkpiece"])
 def test_every_named_planner_finds_a_checked_path(scene, name) -> None:
     checker, fixed, q1, q2 = around_the_wall(scene)
     assert not checker.colliding(q1, fixed) and not checker.colliding(q2, fixed)
     assert checker.path_colliding([q1, q2], fixed)  # the wall is in the way of the straight line
     # rrt and rrt* miss about 1 query in 10 within the 20000-check budget: three queries, one path
-    planner = MotionPlanner(checker, planner=name, time_limit=1.0)
+    planner = MotionPlanner(checker, planner=name, time_limit=1.0, fallback=None)
     t = next((t for t in (planner.plan(q1, q2, fixed) for _ in range(3)) if t is not None), None)
     assert t is not None and t.start == q1 and t.end == q2
     assert not checker.path_colliding(list(t.path), fixed, step=0.005)
