@@ -11,10 +11,11 @@ A failed query returns None.
 A query the planner has not solved within ``fallback_after`` checks goes on with
 the ``fallback`` planner (LBKPIECE by default) for the rest of its budget. On 30
 queries into the cupboard of ``examples/shelf`` (``python examples/bench_motion.py
---scene cupboard``), RRTConnect alone solved 26 with 347,000 validity checks;
-RRTConnect for 2,000 checks and then LBKPIECE solved 30 with 319,000. On open
-counters almost every query is solved within 2,000 checks, so its path is
-RRTConnect's, as before.
+--scene cupboard``), RRTConnect alone solved 24, RRTConnect for 2,000 checks and
+then LBKPIECE 27, LBKPIECE alone 30; on 30 queries on the open kitchen counter,
+LBKPIECE alone made three times RRTConnect's validity checks, and the default
+made exactly RRTConnect's: there almost every query is solved within 2,000
+checks, so its path is RRTConnect's, as before.
 """
 from __future__ import annotations
 

@@ -13,7 +13,10 @@ side, and the arm reaches in under the roof.
 - ``one`` (the default): a 12 cm box on the counter goes into the cupboard.
 - ``store``: the box and a can go into the cupboard.
 - ``fetch``: a bottle stands in the cupboard behind a box; the bottle goes to the counter's
-  goal region on the left: the box is in the way of every side grasp of the bottle.
+  goal region on the left: the box is in the way of every side grasp of the bottle. The box's
+  front face is 6 cm wide, so the hand holds it across that face, from the front. (It was 8 cm,
+  as wide as the hand opens: then its only grasps were across its 5 cm depth, from the side
+  boards' side, where no arm conf reaches, and ``fetch`` had no plan.)
 """
 from __future__ import annotations
 
@@ -57,7 +60,7 @@ def build(problem: str) -> dict:
     else:
         world.add_region("left", "counter", (0.25, 0.3), (0.45, 0.5), (0.2, 0.3, 0.9, 1.0))
         world.add_cylinder("bottle", 0.03, 0.16, Pose.of((0.64, 0.0, 0.08)), (0.2, 0.8, 0.2, 1.0))
-        world.add_box("box", (0.05, 0.08, 0.1), Pose.of((0.55, 0.0, 0.05)), (0.9, 0.2, 0.2, 1.0))
+        world.add_box("box", (0.05, 0.06, 0.1), Pose.of((0.55, 0.0, 0.05)), (0.9, 0.2, 0.2, 1.0))
         items, goal = ("bottle", "box"), (("bottle", "left"),)
         regions = {"bottle": ("table", "inside", "left"), "box": ("table", "inside")}
     robot.set_conf(READY)

@@ -64,3 +64,29 @@ def test_ik_passes_over_a_solution_the_caller_turns_down() -> None:
     taken = ik.solve(target, restarts=20, accept=third)
     assert taken == seen[2] and ik.rejected == 2
     assert ik.forward(taken).position == pytest.approx(target.position, abs=1e-3)
+
+
+def test_the_box_in_front_is_taken_out_before_the_bottle_behind_it_and_the_plan_replays() -> None:
+    problem = _load("fetch")
+    s = tamp.solve(problem, seed=0, max_time=60)
+    assert s.plan is not None, s.message
+    assert tamp.check_plan(problem, s) == []
+    picks = [step.args[0] for step in s.plan if step.action == "pick"]
+    assert "box" in picks and "bottle" in picks
+    assert picks.index("box") < picks.index("bottle")  # every way to the bottle's side grasps is past the box
+    box_place = next(step for step in s.plan if step.action == "place" and step.args[0] == "box")
+    assert not _inside(box_place.args[1])  # set down on the counter, out of the way
+    bottle = [step for step in s.plan if step.action in ("pick", "place") and step.args[0] == "bottle"]
+    assert bottle[0].args[2].kind == "side"  # held from the side under the roof
+
+
+def test_the_box_in_front_of_the_bottle_has_a_grasp_the_arm_reaches_under_the_roof() -> None:
+    """Its front face is 6 cm wide: held across it, from the front. (With the 8 cm face the
+    hand opens no wider than, the only grasps were across its 5 cm depth, from the side
+    boards' side, which no arm conf reaches: fetch had no plan.)"""
+    problem = _load("fetch")
+    pick_place = problem.implementations["inverse-kinematics"].__self__
+    pose = pick_place.world.pose("box")
+    reached = [g for (g,) in pick_place.sample_grasp("box")
+               if any(isinstance(out, tuple) for out in pick_place.inverse_kinematics("box", pose, g))]
+    assert reached and all(g.kind == "side" for g in reached)
