@@ -14,6 +14,7 @@ checks. Checks are validity checks (the planners' budget is 20,000 a query).
 from __future__ import annotations
 
 import argparse
+import random
 import runpy
 import statistics
 import time
@@ -26,13 +27,14 @@ from tamp.streams import Conf, MotionPlanner, Pose
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = {"kitchen": (ROOT / "domains" / "panda_kitchen" / "problem.py", "kitchen"),
           "cupboard": (ROOT / "examples" / "shelf" / "problem.py", "fetch")}
-DOWN = (1.0, 0.0, 0.0, 0.0)  # the tool pointing down
+DOWN = (1.0, 0.0, 0.0, 0.0)  # the tool pointing down (x, y, z, w)
 FORWARD = (0.0, 0.7071068, 0.0, 0.7071068)  # the tool pointing along +x, in under the cupboard's roof
 
 
-def queries(streams, n: int, rng: np.random.Generator, scene: str) -> list[tuple[Conf, Conf]]:
-    """Pairs of collision-free confs (random IK branches) whose straight line collides: the
-    queries a planner is needed for."""
+def queries(streams, blocking: frozenset[int], n: int, rng: np.random.Generator,
+            scene: str) -> list[tuple[Conf, Conf]]:
+    """Pairs of confs clear of ``blocking`` (random IK branches) whose straight line collides:
+    the queries a planner is needed for."""
     def counter_point() -> Pose:
         if scene == "cupboard":  # outside the cupboard, on the counter before it or beside it
             x, y = rng.uniform(0.25, 0.45), rng.uniform(-0.5, 0.5)
@@ -46,7 +48,7 @@ def queries(streams, n: int, rng: np.random.Generator, scene: str) -> list[tuple
     def free(target) -> Conf:
         while True:
             q = streams.ik.solve(target())
-            if q is not None and not streams.checker.colliding(q, obstacles(streams)):
+            if q is not None and not streams.checker.colliding(q, blocking):
                 return q
 
     pairs: list[tuple[Conf, Conf]] = []
@@ -55,7 +57,7 @@ def queries(streams, n: int, rng: np.random.Generator, scene: str) -> list[tuple
             ends = [free(inside_point), free(inside_point if len(pairs) % 2 else counter_point)]
         else:
             ends = [free(counter_point), free(counter_point)]
-        if streams.checker.path_colliding(ends, obstacles(streams)):
+        if streams.checker.path_colliding(ends, blocking):
             pairs.append((ends[0], ends[1]))
     return pairs
 
@@ -76,16 +78,18 @@ def main() -> None:
     parser.add_argument("--queries", type=int, default=30)
     parser.add_argument("--time", type=float, default=1.0, help="time budget per query (s), a safety net")
     args = parser.parse_args()
-    path, name = SCENES[args.scene]
+    path, problem_name = SCENES[args.scene]
+    random.seed(0)  # as `tamp solve --seed 0`: problem.py seeds its streams from `random`
     module = runpy.run_path(str(path), run_name="__bench__")
-    problem = module["problems"][name]()
+    problem = module["problems"][problem_name]()
     streams = problem["streams"]["inverse-kinematics"].__self__
     world = streams.world
-    pairs = queries(streams, args.queries, np.random.default_rng(0), args.scene)
+    blocking = obstacles(streams)
+    pairs = queries(streams, blocking, args.queries, np.random.default_rng(0), args.scene)
     print(f"{args.scene}: {len(pairs)} queries whose straight line collides; budget {args.time} s per query")
     print(f"{'planner':34} {'solved':>7} {'median ms':>9} {'mean ms':>9} {'max ms':>9} {'length':>8} {'checks':>9}")
-    rows = [(f"{p} alone", p, None) for p in ("rrtconnect", "lbkpiece", "rrt", "rrtstar", "bitstar")]
-    rows.insert(0, ("rrtconnect, then lbkpiece (default)", "rrtconnect", "lbkpiece"))
+    rows = [("rrtconnect, then lbkpiece (default)", "rrtconnect", "lbkpiece")]
+    rows += [(f"{name} alone", name, None) for name in ("rrtconnect", "lbkpiece", "rrt", "rrtstar", "bitstar")]
     for label, name, fallback in rows:
         planner = MotionPlanner(streams.checker, planner=name, time_limit=args.time, fallback=fallback)
         times, lengths, solved = [], [], 0
@@ -93,7 +97,7 @@ def main() -> None:
         with world.saved():
             for a, b in pairs:
                 began = time.perf_counter()
-                t = planner.plan(a, b, obstacles(streams))
+                t = planner.plan(a, b, blocking)
                 times.append(time.perf_counter() - began)
                 if t is not None:
                     solved += 1

@@ -11,9 +11,9 @@ A failed query returns None.
 A query the planner has not solved within ``fallback_after`` checks goes on with
 the ``fallback`` planner (LBKPIECE by default) for the rest of its budget. On 30
 queries into the cupboard of ``examples/shelf`` (``python examples/bench_motion.py
---scene cupboard``), RRTConnect alone solved 24, RRTConnect for 2,000 checks and
-then LBKPIECE 27, LBKPIECE alone 30; on 30 queries on the open kitchen counter,
-LBKPIECE alone made three times RRTConnect's validity checks, and the default
+--scene cupboard``), RRTConnect alone solved 23, RRTConnect for 2,000 checks and
+then LBKPIECE 28, LBKPIECE alone 29; on 30 queries on the open kitchen counter,
+LBKPIECE alone made 1.6 times RRTConnect's validity checks, and the default
 made exactly RRTConnect's: there almost every query is solved within 2,000
 checks, so its path is RRTConnect's, as before.
 """

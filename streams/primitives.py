@@ -61,7 +61,8 @@ class PickPlaceStreams:
                  motion_fallback: str | None = FALLBACK) -> None:
         """``motion_planner`` plans each motion; one it has not solved within
         :data:`~tamp.streams.motion.FALLBACK_AFTER` checks goes on with ``motion_fallback``
-        (None: no fallback; see :class:`~tamp.streams.motion.MotionPlanner`). ``margin``: the clearance (metres) every motion keeps from obstacles (see
+        (None: no fallback; see :class:`~tamp.streams.motion.MotionPlanner`). ``margin``: the
+        clearance (metres) every motion keeps from obstacles (see
         :class:`~tamp.streams.collision.CollisionChecker`). ``keep_out`` maps a body to regions
         its placements in any other region stay out of (an object set aside on the counter
         does not go into another object's goal region)."""
