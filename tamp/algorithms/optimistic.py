@@ -9,6 +9,7 @@ use them under a negation); cost functions on stand-ins are assumed 0.
 """
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field
 
 from tamp.algorithms.blame import worst
@@ -74,12 +75,68 @@ class FunctionValues:
         for fact in delta:
             self.seen.add(fact)
         name, params = decl.name, decl.params
-        for b in _new_bindings(decl.domain, self.seen, None if first else delta):
-            inputs = tuple([b[p] for p in params])
+        if _independent(decl.domain):
+            found = _product_inputs(decl.domain, params, self.seen, None if first else delta)
+        else:
+            found = (tuple([b[p] for p in params]) for b in _new_bindings(decl.domain, self.seen,
+                                                                          None if first else delta))
+        values, real = self.values, self.real
+        for inputs in found:
             if any(map(is_stand_in, inputs)):
-                self.values[(name,) + inputs] = 0.0
+                values[(name,) + inputs] = 0.0
             else:
-                self.real[(name,) + inputs] = inputs
+                real[(name,) + inputs] = inputs
+
+
+def _independent(atoms) -> bool:
+    """Whether ``atoms`` share no variable and each has distinct variables only (no constant,
+    no repeat): their bindings are the product of each atom's facts, as ``(Conf ?q1) (Conf ?q2)``."""
+    seen: set[str] = set()
+    for a in atoms:
+        if not all(x.startswith("?") for x in a.args) or len(set(a.args)) != len(a.args) or seen & set(a.args):
+            return False
+        seen |= set(a.args)
+    return bool(atoms)
+
+
+def _product_inputs(atoms, params, index: FactIndex, delta: FactIndex | None):
+    """The inputs (values of ``params``) of :func:`_new_bindings` over :func:`_independent`
+    ``atoms``, in the same order, made as a product of each atom's facts: on a random layout the
+    bindings of ``(Distance ?q1 ?q2)``, a million after a shallow closure, took 7 of a solve's 37 s."""
+    where = {}
+    for i, a in enumerate(atoms):
+        for pos, x in enumerate(a.args, 1):
+            where[x] = (i, pos)
+    spots = [where[p] for p in params]
+
+    def facts(source: FactIndex, atom) -> list[GroundFact]:
+        size = len(atom.args) + 1
+        return [f for f in source.by_pred.get(atom.predicate, ()) if len(f) == size]
+
+    if delta is None:
+        lists = [facts(index, a) for a in atoms]
+        for combo in itertools.product(*lists):
+            yield tuple([combo[k][pos] for k, pos in spots])
+        return
+    for i, atom in enumerate(atoms):
+        if atom.predicate not in delta.by_pred:
+            continue
+        # as _new_bindings: the new facts of atom i outermost, the other atoms in their order;
+        # an earlier atom with a new fact took those bindings already
+        order = [i] + [j for j in range(len(atoms)) if j != i]
+        lists = []
+        for j in order:
+            other = atoms[j]
+            if j == i:
+                lists.append(facts(delta, other))
+            elif j < i and other.predicate in delta.by_pred:
+                lists.append([f for f in facts(index, other) if f not in delta.all])
+            else:
+                lists.append(facts(index, other))
+        slot = {j: n for n, j in enumerate(order)}
+        at = [(slot[k], pos) for k, pos in spots]
+        for combo in itertools.product(*lists):
+            yield tuple([combo[n][pos] for n, pos in at])
 
 
 def _enumerated_once(decl: Decl) -> bool:
@@ -135,17 +192,29 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
     blamed, any_fluent_failure = runtime.blame.counts, bool(runtime.fluent_failures)
     assumed = stand_ins.assumed
     delta: FactIndex | None = None  # facts new since the previous pass (None: the first pass)
+    # shallow: a sampler's inputs must all be real, so its domain is matched against the facts
+    # over real objects only (in the same order: the same bindings as matching every fact and
+    # passing over those with a stand-in, without enumerating them; on a random layout a shallow
+    # closure met 2.4 million such bindings, every pair of IK stand-in confs, in 7.5 s)
+    real_index = runtime.facts.copy() if shallow else None
+    real_delta: FactIndex | None = None
     changed = True
     while changed:
         changed = False
         fresh = FactIndex()
+        real_fresh = FactIndex()
         for decl in decls:
             name, params = decl.name, decl.params
             creates_objects, test_preds = makes[name], tested.get(name)
             types = decl.param_types
             untyped = untyped_decls[name]
             blamed_here = blamed.get(name)
-            for b in list(_new_bindings(decl.domain, index, delta)):
+            if shallow and creates_objects:
+                assert real_index is not None
+                matched = _new_bindings(decl.domain, real_index, real_delta)
+            else:
+                matched = _new_bindings(decl.domain, index, delta)
+            for b in list(matched):
                 for full in ((b,) if untyped else runtime.typed_completions(params, types, b)):
                     inputs = tuple([full[p] for p in params])
                     key = (name, inputs)
@@ -187,7 +256,11 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                             facts.add(f)
                             if not new[1]:
                                 test_origin[f] = key
+                            if real_index is not None and not any(map(is_stand_in, f[1:])):
+                                real_index.add(f)
+                                real_fresh.add(f)
         delta = fresh
+        real_delta = real_fresh
     for decl in once:  # their values, after the facts (a function makes none)
         memo = stand_ins.functions.setdefault(decl.name, FunctionValues())
         memo.update(decl, index, is_stand_in)
@@ -198,7 +271,8 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                 del memo.real[key]  # evaluated: its real value is known
             else:
                 values[key] = 0.0
-    return Closure(facts, values, pruned, test_origin, incomplete)
+    # a shallow closure leaves out every sampler on a stand-in: it never proves anything
+    return Closure(facts, values, pruned or (shallow and bool(stand_ins.origin)), test_origin, incomplete)
 
 
 def _new_bindings(atoms, index: FactIndex, delta: FactIndex | None):

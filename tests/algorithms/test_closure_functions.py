@@ -88,3 +88,52 @@ def test_a_solve_pays_the_real_distances() -> None:
     assert solution.solved
     assert [(s.action, s.args) for s in solution.plan] == [("move", ("q0", "a"))]
     assert solution.cost == 1.0
+
+
+def test_product_inputs_give_the_generic_bindings_in_the_same_order() -> None:
+    """The product path for domains like ``(Conf ?q1) (Conf ?q2)`` lists the same inputs, in the
+    same order, as the generic semi-naive join, on a first pass and on later passes (new facts
+    of one atom or of both), with three atoms, and with the params in another order."""
+    import random as rnd
+
+    from tamp.algorithms.matching import FactIndex
+    from tamp.algorithms.optimistic import _independent, _new_bindings, _product_inputs
+    from tamp.pddl.formulas import Atom
+
+    shapes = [
+        ((Atom("conf", ("?a",)), Atom("conf", ("?b",))), ("?a", "?b")),
+        ((Atom("conf", ("?a",)), Atom("conf", ("?b",))), ("?b", "?a")),
+        ((Atom("pose", ("?o", "?p")), Atom("conf", ("?q",)), Atom("traj", ("?t",))), ("?q", "?o", "?t", "?p")),
+    ]
+    assert not _independent((Atom("conf", ("?a",)), Atom("kin", ("?a", "?b"))))  # shared variable
+    assert not _independent((Atom("pose", ("?o", "?o")),))  # a repeat
+    draw = rnd.Random(3)
+    sizes: list[int] = []
+    for atoms, params in shapes:
+        assert _independent(atoms)
+        seen = FactIndex()
+        for step in range(6):
+            delta = FactIndex()
+            for _ in range(draw.randint(0, 9)):
+                pred = draw.choice(["conf", "pose", "traj"])
+                fact = (pred, f"o{draw.randint(0, 3)}", f"v{draw.randint(0, 40)}") if pred == "pose" else \
+                    (pred, f"v{draw.randint(0, 40)}")
+                if fact not in seen:
+                    delta.add(fact)
+            for fact in delta:
+                seen.add(fact)
+            first = step == 0
+            generic = [tuple(b[p] for p in params) for b in _new_bindings(atoms, seen, None if first else delta)]
+            product_ = list(_product_inputs(atoms, params, seen, None if first else delta))
+            assert product_ == generic
+            sizes.append(len(generic))
+            assert step == 0 or len(set(generic)) == len(generic)  # each binding once
+    assert sum(1 for n in sizes if n > 3) >= 4  # passes that had bindings to order
+    # new facts of the second atom: they are the outer loop there, as in the generic join
+    atoms = (Atom("conf", ("?a",)), Atom("conf", ("?b",)))
+    seen, delta = FactIndex(), FactIndex()
+    for q in "xyzw":
+        seen.add(("conf", q))
+    for q in "zw":
+        delta.add(("conf", q))
+    assert list(_product_inputs(atoms, ("?a", "?b"), seen, delta))[-4:] == [("x", "z"), ("y", "z"), ("x", "w"), ("y", "w")]
