@@ -81,6 +81,7 @@ class IncrementalGrounder:
         self.levels: dict[str, int] = {}
         self.fact_id: dict[GroundAtom, int] = {}
         self.facts: list[GroundAtom] = []
+        self.names: list[str] = []  # each fact's name, made once (a task lists every fact by name)
         self.added: set[GroundAtom] = set()  # atoms given to the reachability so far
         self.processed: dict = {}  # rule key -> bindings already turned into entries
         self.operators: dict[tuple, OperatorEntry] = {}
@@ -95,6 +96,7 @@ class IncrementalGrounder:
         if fid is None:
             fid = self.fact_id[atom] = len(self.facts)
             self.facts.append(atom)
+            self.names.append(atom_name(atom[0], atom[1:]))
         return fid
 
     def is_fluent(self, lit: NormLiteral) -> bool:
@@ -237,7 +239,7 @@ class IncrementalGrounder:
             if atom[0] in task.fluent_predicates:
                 init_mask |= 1 << self.intern(atom)
         ground_task = GroundTask(
-            facts=tuple(atom_name(*_split_name(a)) for a in self.facts),
+            facts=tuple(self.names),
             init=init_mask,
             goal_pos=tuple(sorted(set(goal_pos))),
             goal_neg=tuple(sorted(set(goal_neg))),
@@ -269,10 +271,6 @@ class IncrementalGrounder:
                       merge_conditional(conds), cost)
         entry.cache[(active, cost)] = op
         return op
-
-
-def _split_name(atom: GroundAtom) -> tuple[str, tuple[str, ...]]:
-    return atom[0], atom[1:]
 
 
 def _cost(terms: tuple, task: NormalTask) -> float:

@@ -184,8 +184,12 @@ class Normalizer:
 
     def objects_by_type(self, used: set[str]) -> dict[str, tuple[str, ...]]:
         by_type: dict[str, list[str]] = {}
+        ancestors: dict[str, frozenset[str]] = {}  # per type, once: a TAMP task has thousands of objects
         for obj, t in self.problem.objects.items():
-            for anc in self.domain.types.ancestors(t):
+            found = ancestors.get(t)
+            if found is None:
+                found = ancestors[t] = self.domain.types.ancestors(t)
+            for anc in found:
                 by_type.setdefault(anc, []).append(obj)
         result = {TYPE_PREFIX + t: tuple(objs) for t, objs in by_type.items()}
         for name in used:
