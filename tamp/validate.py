@@ -34,16 +34,26 @@ Observer = Callable[[GroundAtom, bool], None]
 
 
 class StateIndex:
-    """A state's atoms by predicate, each list sorted (the same order in every process), kept up
-    to date step by step along a plan: rebuilding it from the whole state for every step cost
-    most of a plan's check on a Panda problem with thousands of facts."""
+    """A state's atoms by predicate, kept up to date step by step along a plan: rebuilding it
+    from the whole state for every step cost most of a plan's check on a Panda problem with
+    thousands of facts. A predicate's list is sorted (the same order in every process) when it
+    is first asked for: a check looks up a few predicates of the thousands of facts it is given."""
 
     def __init__(self, state: frozenset[GroundAtom]) -> None:
-        self.by_pred: dict[str, list[GroundAtom]] = {}
+        self._groups: dict[str, list[GroundAtom]] = {}
         for atom in state:
-            self.by_pred.setdefault(atom[0], []).append(atom)
-        for atoms in self.by_pred.values():
-            atoms.sort()
+            self._groups.setdefault(atom[0], []).append(atom)
+        self._sorted: set[str] = set()
+
+    def atoms(self, predicate: str) -> list[GroundAtom]:
+        """The state's atoms of ``predicate``, sorted."""
+        found = self._groups.get(predicate)
+        if found is None:
+            return []
+        if predicate not in self._sorted:
+            found.sort()
+            self._sorted.add(predicate)
+        return found
 
     def apply(self, adds: set[GroundAtom], dels: set[GroundAtom], state: frozenset[GroundAtom]) -> None:
         """Move the index to the state after a step that deleted ``dels`` and added ``adds``
@@ -51,8 +61,10 @@ class StateIndex:
         for pred in {a[0] for a in adds} | {a[0] for a in dels}:
             gone = {a for a in dels if a[0] == pred and a not in adds}
             new = [a for a in adds if a[0] == pred and a not in state]
-            kept = [a for a in self.by_pred.get(pred, []) if a not in gone]
-            self.by_pred[pred] = sorted(kept + new) if new else kept
+            kept = [a for a in self._groups.get(pred, []) if a not in gone]
+            if new:
+                kept = sorted(kept + new) if pred in self._sorted else kept + new
+            self._groups[pred] = kept
 
 
 class _Evaluator(Visitor):
@@ -173,7 +185,7 @@ class _Evaluator(Visitor):
         """The state's atoms of ``predicate``, sorted (the same order in every process)."""
         if self._index is None:
             self._index = StateIndex(self.state)
-        return self._index.by_pred.get(predicate, [])
+        return self._index.atoms(predicate)
 
     def object_rank(self, types: tuple[str, ...]) -> dict[str, int]:
         """Each object of ``types`` by its place in :meth:`objects` (kept with the objects, for

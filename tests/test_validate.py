@@ -122,12 +122,15 @@ def test_a_forall_effect_conditioned_on_a_fact_applies_to_exactly_the_objects_wi
 def test_the_state_index_follows_each_step_as_the_state_itself_does() -> None:
     from tamp.validate import StateIndex
 
-    state = frozenset({("at", "b"), ("at", "a"), ("on", "x", "y"), ("clear", "z")})
+    state = frozenset({("at", "b"), ("at", "a"), ("on", "x", "y"), ("clear", "z"), ("near", "b"), ("near", "a")})
     index = StateIndex(state)
-    assert index.by_pred["at"] == [("at", "a"), ("at", "b")]  # sorted
-    adds, dels = {("at", "c"), ("on", "x", "y"), ("free",)}, {("at", "a"), ("on", "x", "y"), ("clear", "q")}
+    assert index.atoms("at") == [("at", "a"), ("at", "b")]  # sorted
+    adds = {("at", "c"), ("on", "x", "y"), ("free",), ("near", "0")}
+    dels = {("at", "a"), ("on", "x", "y"), ("clear", "q"), ("near", "b")}
     index.apply(adds, dels, state)
     after = (state - dels) | adds  # PDDL: deletes first, then adds (an atom in both stays)
     rebuilt = StateIndex(frozenset(after))
-    assert {k: v for k, v in index.by_pred.items() if v} == rebuilt.by_pred
-    assert index.by_pred["on"] == [("on", "x", "y")] and index.by_pred["at"] == [("at", "b"), ("at", "c")]
+    for pred in ("at", "on", "clear", "free", "near", "none"):  # "near": sorted only after the step
+        assert index.atoms(pred) == rebuilt.atoms(pred) == sorted(a for a in after if a[0] == pred)
+    assert index.atoms("on") == [("on", "x", "y")] and index.atoms("at") == [("at", "b"), ("at", "c")]
+    assert index.atoms("near") == [("near", "0"), ("near", "a")]
