@@ -137,3 +137,32 @@ def test_product_inputs_give_the_generic_bindings_in_the_same_order() -> None:
     for q in "zw":
         delta.add(("conf", q))
     assert list(_product_inputs(atoms, ("?a", "?b"), seen, delta))[-4:] == [("x", "z"), ("y", "z"), ("x", "w"), ("y", "w")]
+
+
+def test_a_shallow_closure_calls_samplers_on_real_values_only_and_proves_nothing() -> None:
+    """shallow=True (the loop refinement's search): one optimistic call of each sampler on real
+    inputs, none on a stand-in, at any limit; its closure is never taken as a proof."""
+    from tamp.algorithms.optimistic import StandIns, optimistic_closure
+    from tamp.algorithms.runtime import StreamRuntime
+
+    runtime = StreamRuntime(walk())
+    try:
+        decl = {d.name: d for d in runtime.decls}
+        gen = runtime.get_instance(decl["sample-conf"], ("q0",))
+        runtime.call(gen)
+        runtime.call(gen)  # real confs q0, q0.1, q0.2
+        real = sorted(f[1] for f in runtime.facts if f[0] == "conf")
+        assert real == ["q0", "q0.1", "q0.2"]
+        stand_ins = StandIns()
+        deep = optimistic_closure(runtime, stand_ins, 10, {})
+        shallow = optimistic_closure(runtime, stand_ins, 10 ** 9, {}, shallow=True)
+        made = {stand_ins.origin[f[1]][1] for f in shallow.facts if f[0] == "conf"}
+        assert made == {(q,) for q in real}  # one stand-in per real conf, none on a stand-in
+        assert all(not stand_ins.is_stand_in(x) for (x,) in made)
+        assert {f for f in deep.facts if f[0] == "conf"} > {f for f in shallow.facts if f[0] == "conf"}
+        assert shallow.pruned and deep.pruned  # the limit cut the deep one off; shallow is never a proof
+        # a stand-in's distances to the real confs are 0 there too (cost functions are not samplers)
+        outs = [f[1] for f in shallow.facts if f[0] == "conf"]
+        assert outs and all(shallow.values[("dist", s, q)] == 0.0 for s in outs for q in real)
+    finally:
+        runtime.close()
