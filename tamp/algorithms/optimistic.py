@@ -188,6 +188,11 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
               if isinstance(d, StreamDecl) and d.is_test}
     # untyped: each binding is its own only completion (runtime.typed_completions returns [b])
     untyped_decls = {d.name: all(t == ("object",) for t in d.param_types) for d in decls}
+    # untyped, over independent domain atoms binding exactly its inputs ((Conf ?q1) (Conf ?q2)):
+    # its inputs are made as a product of each atom's facts, in the generic join's order, without
+    # a binding dict per pair (on a cupboard solve, 1.7 million such pairs in 72 closures)
+    product = {d.name for d in decls if untyped_decls[d.name] and _independent(d.domain)
+               and {x for a in d.domain for x in a.args} == set(d.params)}
     instances, is_stand_in, origin = runtime.instances, stand_ins.is_stand_in, stand_ins.origin
     blamed, any_fluent_failure = runtime.blame.counts, bool(runtime.fluent_failures)
     assumed = stand_ins.assumed
@@ -211,54 +216,59 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
             blamed_here = blamed.get(name)
             if shallow and creates_objects:
                 assert real_index is not None
-                matched = _new_bindings(decl.domain, real_index, real_delta)
+                source, since = real_index, real_delta
             else:
-                matched = _new_bindings(decl.domain, index, delta)
-            for b in list(matched):
-                for full in ((b,) if untyped else runtime.typed_completions(params, types, b)):
-                    inputs = tuple([full[p] for p in params])
-                    key = (name, inputs)
-                    if key in done:
-                        continue
-                    real = instances.get(key)
-                    if real is not None and real.exhausted:
-                        done.add(key)
-                        continue  # evaluated, or out of outputs: its real facts are known already
-                    if creates_objects:  # only new objects are limited; tests and costs follow them
-                        if real is not None:
-                            backoff = real.calls + real.penalty
-                        else:
-                            backoff = runtime.fluent_backoff(key) if any_fluent_failure else 0
-                        if (real is None or not real.calls) and blamed_here:  # runtime.blame.backoff
-                            backoff += worst(blamed_here, inputs)
-                        c = max([levels.get(n, 0) for n in inputs], default=0) + 1 + backoff
-                        if c > limit or shallow and any(map(is_stand_in, inputs)):
-                            pruned = True
-                            continue
-                    elif test_preds is not None and any(
-                            is_stand_in(x) and certifies.get(origin[x][0], set()) & test_preds for x in inputs):
-                        done.add(key)
-                        incomplete = True  # not assumed: a plan needing this answer is not in the closure
-                        continue
+                source, since = index, delta
+            matched: list[tuple[tuple[str, ...], dict[str, str] | None]]
+            if name in product:  # the binding of each, made only for an instance it assumes
+                matched = [(inputs, None) for inputs in _product_inputs(decl.domain, params, source, since)]
+            else:
+                matched = [(tuple([full[p] for p in params]), full) for b in list(_new_bindings(decl.domain, source, since))
+                           for full in ((b,) if untyped else runtime.typed_completions(params, types, b))]
+            for inputs, full in matched:
+                key = (name, inputs)
+                if key in done:
+                    continue
+                real = instances.get(key)
+                if real is not None and real.exhausted:
                     done.add(key)
-                    changed = True
-                    if creates_objects or test_preds is not None:
-                        new = assumed.get(key)
-                        if new is None:
-                            new = assumed[key] = assume(decl, inputs, full, stand_ins, polarity, values)
-                    else:  # a function writes its stand-in value into this closure's `values`
-                        new = assume(decl, inputs, full, stand_ins, polarity, values)
-                    for out in new[1]:
-                        levels[out] = c
-                    for f in new[0]:
-                        if index.add(f):
-                            fresh.add(f)
-                            facts.add(f)
-                            if not new[1]:
-                                test_origin[f] = key
-                            if real_index is not None and not any(map(is_stand_in, f[1:])):
-                                real_index.add(f)
-                                real_fresh.add(f)
+                    continue  # evaluated, or out of outputs: its real facts are known already
+                if creates_objects:  # only new objects are limited; tests and costs follow them
+                    if real is not None:
+                        backoff = real.calls + real.penalty
+                    else:
+                        backoff = runtime.fluent_backoff(key) if any_fluent_failure else 0
+                    if (real is None or not real.calls) and blamed_here:  # runtime.blame.backoff
+                        backoff += worst(blamed_here, inputs)
+                    c = max([levels.get(n, 0) for n in inputs], default=0) + 1 + backoff
+                    if c > limit or shallow and any(map(is_stand_in, inputs)):
+                        pruned = True
+                        continue
+                elif test_preds is not None and any(
+                        is_stand_in(x) and certifies.get(origin[x][0], set()) & test_preds for x in inputs):
+                    done.add(key)
+                    incomplete = True  # not assumed: a plan needing this answer is not in the closure
+                    continue
+                done.add(key)
+                changed = True
+                if creates_objects or test_preds is not None:
+                    new = assumed.get(key)
+                    if new is None:
+                        new = assumed[key] = assume(decl, inputs, full or dict(zip(params, inputs)),
+                                                    stand_ins, polarity, values)
+                else:  # a function writes its stand-in value into this closure's `values`
+                    new = assume(decl, inputs, full or dict(zip(params, inputs)), stand_ins, polarity, values)
+                for out in new[1]:
+                    levels[out] = c
+                for f in new[0]:
+                    if index.add(f):
+                        fresh.add(f)
+                        facts.add(f)
+                        if not new[1]:
+                            test_origin[f] = key
+                        if real_index is not None and not any(map(is_stand_in, f[1:])):
+                            real_index.add(f)
+                            real_fresh.add(f)
         delta = fresh
         real_delta = real_fresh
     for decl in once:  # their values, after the facts (a function makes none)

@@ -166,3 +166,70 @@ def test_a_shallow_closure_calls_samplers_on_real_values_only_and_proves_nothing
         assert outs and all(shallow.values[("dist", s, q)] == 0.0 for s in outs for q in real)
     finally:
         runtime.close()
+
+
+MOTION_STREAMS = """
+(define (stream walk)
+  (:stream sample-conf :inputs (?q) :domain (Conf ?q) :outputs (?r) :certified (Conf ?r))
+  (:stream plan-motion :inputs (?a ?b) :domain (and (Conf ?a) (Conf ?b)) :outputs (?t)
+    :certified (and (Traj ?t) (Motion ?a ?t ?b)))
+  (:stream test-apart :inputs (?a ?b) :domain (and (Conf ?a) (Conf ?b)) :certified (Apart ?a ?b))
+  (:function (Dist ?a ?b) (and (Conf ?a) (Conf ?b))))
+"""
+
+MOTION_DOMAIN = """
+(define (domain walk)
+  (:requirements :strips :action-costs)
+  (:predicates (Conf ?q) (At ?q) (Seen ?q) (Traj ?t) (Motion ?a ?t ?b) (Apart ?a ?b))
+  (:functions (total-cost) - number (Dist ?a ?b) - number)
+  (:action move :parameters (?a ?t ?b)
+    :precondition (and (Motion ?a ?t ?b) (Apart ?a ?b) (At ?a))
+    :effect (and (At ?b) (Seen ?b) (not (At ?a)) (increase (total-cost) (Dist ?a ?b)))))
+"""
+
+
+def test_a_sampler_over_independent_atoms_assumes_what_the_generic_join_would_in_its_order(monkeypatch) -> None:
+    """Samplers and tests whose domain is a product ((Conf ?a) (Conf ?b)) are matched without
+    a binding per pair: the closures (facts, values, what was cut off) and the stand-ins, named
+    in the order they were made, are those of the generic join, closure after closure."""
+    from tamp.algorithms import optimistic
+    from tamp.algorithms.runtime import StreamRuntime
+
+    def sample(q):
+        k = 0
+        while True:
+            k += 1
+            yield (f"{q}.{k}",)
+
+    def run() -> list:
+        problem = TampProblem.from_python(
+            MOTION_DOMAIN, MOTION_STREAMS, [("Conf", "q0"), ("Conf", "q1"), ("At", "q0")], ("Seen", "q9"),
+            {"sample-conf": sample, "plan-motion": lambda a, b: iter([(f"{a}-{b}",)]),
+             "test-apart": lambda a, b: a != b, "Dist": lambda a, b: 1.0},
+            objects={"q9": "object"})
+        runtime = StreamRuntime(problem)
+        try:
+            decl = {d.name: d for d in runtime.decls}
+            stand_ins = optimistic.StandIns()
+            seen = []
+            for limit in (1, 2, 3):
+                closure = optimistic.optimistic_closure(runtime, stand_ins, limit, {})
+                seen.append((closure.facts, closure.values, closure.pruned, closure.test_origin,
+                             list(stand_ins.names.items())))
+                # real values between closures: a conf, a motion, a test
+                runtime.call(runtime.get_instance(decl["sample-conf"], ("q0",)))
+                runtime.call(runtime.get_instance(decl["plan-motion"], ("q0", "q1")))
+                runtime.call(runtime.get_instance(decl["test-apart"], ("q1", "q0")))
+            shallow = optimistic.optimistic_closure(runtime, stand_ins, 10, {}, shallow=True)
+            seen.append((shallow.facts, shallow.values, shallow.pruned, list(stand_ins.names.items())))
+            return seen
+        finally:
+            runtime.close()
+
+    fast = run()
+    monkeypatch.setattr(optimistic, "_independent", lambda atoms: False)
+    generic = run()
+    assert fast == generic
+    names = fast[-1][-1]
+    assert sum(1 for key, _ in names if key[0] == "plan-motion") > 20  # pairs of stand-ins were assumed
+    assert fast[0][2] and len(fast[2][0]) > len(fast[0][0])  # the limit cut off, then let in more
