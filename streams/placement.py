@@ -40,11 +40,46 @@ PACK_GAP = 0.005  # metres between a packed body and the region's side
 NEAR_SIDE = 0.75  # with the robot's base known, the share of packed placements on the sides nearer it
 
 
+WALL_REACH = 0.1  # metres beyond a region's side in which a fixed body keeps a hand from it (the Panda's hand is 20 cm long)
+
+
+def walled_sides(world: World, body: str, region: str, walls: Sequence[str]) -> tuple[tuple[bool, bool], ...]:
+    """For each axis (x, y), whether ``region``'s lower and upper sides have one of the fixed
+    bodies ``walls`` (not the region's surface) standing within :data:`WALL_REACH` beyond them
+    and rising beside ``body`` standing in the region, from below its top to above its middle (a
+    cupboard's side board, not its roof): a body pressed against such a side leaves no room for a
+    hand on that side."""
+    r = world.regions[region]
+    height = world.size(body)[2]
+    rise, top = r.z + height / 2, r.z + height
+    lower, upper = np.asarray(r.lower), np.asarray(r.upper)
+    sides = [[False, False], [False, False]]
+    for name in walls:
+        if name == r.surface:
+            continue
+        lo, hi = world.bounds(name)
+        if hi[2] <= rise or lo[2] >= top:
+            continue
+        for axis in range(2):
+            other = 1 - axis
+            if hi[other] <= lower[other] or lo[other] >= upper[other]:
+                continue  # not alongside this axis's sides
+            if hi[axis] > lower[axis] - WALL_REACH and lo[axis] <= lower[axis]:
+                sides[axis][0] = True
+            if lo[axis] < upper[axis] + WALL_REACH and hi[axis] >= upper[axis]:
+                sides[axis][1] = True
+    return tuple((a, b) for a, b in sides)
+
+
 def packed_pose(world: World, body: str, region: str, rng: np.random.Generator,
-                near: tuple[float, float] | None = None) -> Pose:
+                near: tuple[float, float] | None = None,
+                walled: tuple[tuple[bool, bool], ...] = ((False, False), (False, False))) -> Pose:
     """``body`` square to ``region``'s sides (a quarter turn 0-3 times) and against one or two of
     them (a side, or a corner): the room left in the region stays in one piece for others. With
-    ``near`` (the robot's base), the sides nearer it are taken three times in four."""
+    ``near`` (the robot's base), the sides nearer it are taken three times in four. A side in
+    ``walled`` (see :func:`walled_sides`) is not pressed against: the other side of its axis is,
+    or, both walled, the body stands anywhere along the axis. In a region with no walled side the
+    poses and random draws are those of before walls were looked at."""
     r = world.regions[region]
     turns = int(rng.integers(4))
     half = np.asarray(world.size(body)[:2]) / 2 + PACK_GAP
@@ -60,6 +95,11 @@ def packed_pose(world: World, body: str, region: str, rng: np.random.Generator,
         if near is not None:  # the side nearer the base, three times in four
             nearer_low = abs(near[axis] - r.lower[axis]) <= abs(near[axis] - r.upper[axis])
             low_side = nearer_low if rng.random() < NEAR_SIDE else not nearer_low
+        if walled[axis][0] and walled[axis][1]:
+            xy.append(rng.uniform(lo, hi))
+            continue
+        if walled[axis][0 if low_side else 1]:
+            low_side = not low_side
         xy.append((lo if low_side else hi) if pressed[axis] else rng.uniform(lo, hi))
     return resting_pose(world, body, region, xy[0], xy[1], turns * math.pi / 2)
 
@@ -97,7 +137,8 @@ def footprints_overlap(a: np.ndarray, b: np.ndarray, gap: float = 0.0) -> bool:
 def sample_placements(world: World, body: str, region: str, rng: np.random.Generator,
                       fixed: list[str] | None = None, tries: int = 50, avoid: Sequence[str] = (),
                       near: tuple[float, float] | None = None,
-                      crowd: Callable[[], Sequence[np.ndarray]] | None = None):
+                      crowd: Callable[[], Sequence[np.ndarray]] | None = None,
+                      walls: Sequence[str] = ()):
     """An infinite generator of (pose,) of ``body`` in ``region`` clear of the fixed bodies and
     outside the regions ``avoid`` (other than ``region`` itself): uniform in position and yaw,
     and in a region small for the body, half of them packed (:func:`packed_pose`).
@@ -106,6 +147,10 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
     :data:`SPREAD_TRIES` valid placements, the first clear of them all is given (else the first of
     those that meet the fewest). A plan that puts several objects into one region takes the
     latest placement of each; sampled apart, they fit together more often.
+
+    ``walls``: fixed bodies that may stand beside the region's sides (not the robot); a packed
+    placement is not pressed against a side one of them walls (:func:`walled_sides`): in a
+    cupboard, a box against a side board had no grasp an arm reaches.
 
     Yields None after ``tries`` rejected samples, so a caller can come back later; ends at once
     (the stream is out of outputs, for good) when the body's footprint fits the region at no yaw.
@@ -116,6 +161,7 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
         return
     pack = math.hypot(size[0], size[1]) > min(r.upper[0] - r.lower[0], r.upper[1] - r.lower[1]) / PACK_RATIO
     keep_out = [world.regions[a] for a in avoid if a != region]
+    walled = walled_sides(world, body, region, walls) if pack else ((False, False), (False, False))
     obstacles = [n for n in (fixed if fixed is not None else world.fixed()) if n != r.surface or not r.level]
     while True:
         found = None
@@ -124,7 +170,7 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
         with world.saved():
             for _ in range(tries):
                 if pack and rng.random() < PACKED:
-                    pose = packed_pose(world, body, region, rng, near)
+                    pose = packed_pose(world, body, region, rng, near, walled)
                 else:
                     x = rng.uniform(r.lower[0], r.upper[0])
                     y = rng.uniform(r.lower[1], r.upper[1])

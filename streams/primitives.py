@@ -84,6 +84,7 @@ class PickPlaceStreams:
         self.step = step
         self.ik_stats = IKStats()
         self.fixed = self.checker.ids(n for n in world.fixed() if n != robot.name)
+        self.walls = tuple(n for n in world.fixed() if n != robot.name)  # what may wall a region's side
         self.start_poses = {n: world.pose(n) for n in world.movable()}
         self.blockers: dict[str, Pose] = {}  # body -> the last pose at which it blocked a trajectory
         self._hand: HandProbe | None = None  # built on the first approach test (most domains use none)
@@ -155,7 +156,8 @@ class PickPlaceStreams:
             return [fp for other, fps in placed.items() if other != body for fp in fps]
 
         for out in sample_placements(self.world, body, region, self.rng, avoid=self.keep_out.get(body, ()),
-                                     near=tuple(self.robot.base.position[:2]), crowd=crowd):
+                                     near=tuple(self.robot.base.position[:2]), crowd=crowd,
+                                     walls=self.walls):
             if out is not None:
                 placed.setdefault(body, deque(maxlen=RECENT)).append(self.world.footprint(body, out[0]))
             yield out

@@ -249,6 +249,10 @@ class World:
         z = round(float(np.median(hits)), 6)  # to a micrometre: a ray meets a box's top at 1e-17, not 0
         return z, max(hits) <= z + LEVEL
 
+    def bounds(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """The axis-aligned bounding box (lower, upper corners) of body ``name`` where it stands."""
+        return self._bounds(self.uid(name))
+
     def _bounds(self, uid: int) -> tuple[np.ndarray, np.ndarray]:
         """The bounding box (lower, upper corners) of every link of body ``uid`` together."""
         boxes = [p.getAABB(uid, link, physicsClientId=self.client)

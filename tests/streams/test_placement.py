@@ -138,3 +138,70 @@ def test_placements_keep_clear_of_the_crowd_where_the_region_has_room(world) -> 
     assert len(poses) == 30
     assert all(footprints_overlap(world.footprint("cube", p), whole) for p in poses)
     assert not any(footprints_overlap(world.footprint("cube", p), middle) for p in poses)
+
+
+def cupboard_world() -> World:
+    """A counter, and on it a cupboard open towards -x: side boards, a back board, a roof 32 cm up,
+    a 2 cm lip in front of it; its floor between the boards is the region ``inside``."""
+    w = World()
+    w.add_box("counter", (1.0, 1.4, 0.05), Pose.of((0.45, 0.0, -0.025)), movable=False)
+    for name, size, xyz in (("left_board", (0.3, 0.02, 0.32), (0.6, 0.2, 0.16)),
+                            ("right_board", (0.3, 0.02, 0.32), (0.6, -0.2, 0.16)),
+                            ("back_board", (0.02, 0.42, 0.32), (0.76, 0.0, 0.16)),
+                            ("roof", (0.32, 0.42, 0.02), (0.61, 0.0, 0.33)),
+                            ("lip", (0.02, 0.42, 0.02), (0.44, 0.0, 0.01))):
+        w.add_box(name, size, Pose.of(xyz), movable=False)
+    w.add_region("inside", "counter", (0.5, -0.15), (0.68, 0.15))
+    w.add_box("box", (0.05, 0.05, 0.12), Pose.of((0.3, 0.5, 0.06)))
+    return w
+
+
+def test_walled_sides_are_the_boards_beside_a_region_not_a_roof_over_it_or_a_low_lip() -> None:
+    from tamp.streams.placement import walled_sides
+
+    w = cupboard_world()
+    try:
+        walls = ("counter", "left_board", "right_board", "back_board", "roof", "lip")
+        # front (x low): open (the roof is above the box, the lip lower than its middle); back: the
+        # back board 7 cm behind; both y sides: the boards 4 cm beyond
+        assert walled_sides(w, "box", "inside", walls) == ((False, True), (True, True))
+        assert walled_sides(w, "box", "inside", ("roof", "lip")) == ((False, False), (False, False))
+        assert walled_sides(w, "box", "inside", ("left_board",)) == ((False, False), (False, True))
+    finally:
+        w.close()
+
+
+def test_packed_placements_are_not_pressed_against_a_walled_side() -> None:
+    """In a cupboard, a box pressed against a side board leaves no room for the hand (no arm conf
+    reached one such box in 24 tries): with the boards as walls, packed placements press the box
+    against the open front only; without, a third of them go against the boards."""
+    from tamp.streams.placement import PACK_GAP
+
+    w = cupboard_world()
+    try:
+        r = w.regions["inside"]
+        walls = ("counter", "left_board", "right_board", "back_board", "roof", "lip")
+
+        def sides(poses):
+            counts = {"front": 0, "back": 0, "boards": 0}
+            for pose in poses:
+                assert contained(w, "box", pose, "inside")
+                foot = w.footprint("box", pose)
+                if abs(math.sin(2 * pose.yaw())) > 1e-9:
+                    continue  # turned: a uniform placement
+                counts["front"] += foot[:, 0].min() - r.lower[0] == pytest.approx(PACK_GAP, abs=1e-9)
+                counts["back"] += r.upper[0] - foot[:, 0].max() == pytest.approx(PACK_GAP, abs=1e-9)
+                counts["boards"] += min(foot[:, 1].min() - r.lower[1],
+                                        r.upper[1] - foot[:, 1].max()) == pytest.approx(PACK_GAP, abs=1e-9)
+            return counts
+
+        walled = [s[0] for s in itertools.islice(sample_placements(w, "box", "inside", np.random.default_rng(0),
+                                                                   near=(0.0, 0.0), walls=walls), 90) if s]
+        open_ = [s[0] for s in itertools.islice(sample_placements(w, "box", "inside", np.random.default_rng(0),
+                                                                  near=(0.0, 0.0)), 90) if s]
+        assert len(walled) == len(open_) == 90
+        with_walls, without = sides(walled), sides(open_)
+        assert with_walls["boards"] == 0 and with_walls["back"] == 0 and with_walls["front"] >= 20
+        assert without["boards"] >= 15 and without["back"] >= 3
+    finally:
+        w.close()
