@@ -76,10 +76,13 @@ def packed_pose(world: World, body: str, region: str, rng: np.random.Generator,
                 walled: tuple[tuple[bool, bool], ...] = ((False, False), (False, False))) -> Pose:
     """``body`` square to ``region``'s sides (a quarter turn 0-3 times) and against one or two of
     them (a side, or a corner): the room left in the region stays in one piece for others. With
-    ``near`` (the robot's base), the sides nearer it are taken three times in four. A side in
-    ``walled`` (see :func:`walled_sides`) is not pressed against: the other side of its axis is,
-    or, both walled, the body stands anywhere along the axis. In a region with no walled side the
-    poses and random draws are those of before walls were looked at."""
+    ``near`` (the robot's base), the sides nearer it are taken three times in four. Along an
+    axis whose two sides are ``walled`` (see :func:`walled_sides`: the region is a slot between
+    two boards), the body is pressed against neither but stands anywhere along it: against a
+    board it had no grasp the arm reaches. One walled side is pressed against as an open one
+    (it keeps the object out of the way; avoiding a wall behind the counter cost the bundled
+    ``crossing`` 6,495 stream calls over seeds 0-9 against 5,029). Along other axes the poses and
+    random draws are those of before walls were looked at."""
     r = world.regions[region]
     turns = int(rng.integers(4))
     half = np.asarray(world.size(body)[:2]) / 2 + PACK_GAP
@@ -95,11 +98,9 @@ def packed_pose(world: World, body: str, region: str, rng: np.random.Generator,
         if near is not None:  # the side nearer the base, three times in four
             nearer_low = abs(near[axis] - r.lower[axis]) <= abs(near[axis] - r.upper[axis])
             low_side = nearer_low if rng.random() < NEAR_SIDE else not nearer_low
-        if walled[axis][0] and walled[axis][1]:
+        if walled[axis][0] and walled[axis][1]:  # a slot between two walls: along it, anywhere
             xy.append(rng.uniform(lo, hi))
             continue
-        if walled[axis][0 if low_side else 1]:
-            low_side = not low_side
         xy.append((lo if low_side else hi) if pressed[axis] else rng.uniform(lo, hi))
     return resting_pose(world, body, region, xy[0], xy[1], turns * math.pi / 2)
 
@@ -148,8 +149,8 @@ def sample_placements(world: World, body: str, region: str, rng: np.random.Gener
     those that meet the fewest). A plan that puts several objects into one region takes the
     latest placement of each; sampled apart, they fit together more often.
 
-    ``walls``: fixed bodies that may stand beside the region's sides (not the robot); a packed
-    placement is not pressed against a side one of them walls (:func:`walled_sides`): in a
+    ``walls``: fixed bodies that may stand beside the region's sides (not the robot); between
+    two of them, a packed placement is pressed against neither (:func:`packed_pose`): in a
     cupboard, a box against a side board had no grasp an arm reaches.
 
     Yields None after ``tries`` rejected samples, so a caller can come back later; ends at once

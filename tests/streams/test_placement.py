@@ -174,7 +174,8 @@ def test_walled_sides_are_the_boards_beside_a_region_not_a_roof_over_it_or_a_low
 def test_packed_placements_are_not_pressed_against_a_walled_side() -> None:
     """In a cupboard, a box pressed against a side board leaves no room for the hand (no arm conf
     reached one such box in 24 tries): with the boards as walls, packed placements press the box
-    against the open front only; without, a third of them go against the boards."""
+    against neither board, and against the front or the back (one wall: pressed as before);
+    without, a third of them go against the boards."""
     from tamp.streams.placement import PACK_GAP
 
     w = cupboard_world()
@@ -201,7 +202,7 @@ def test_packed_placements_are_not_pressed_against_a_walled_side() -> None:
                                                                   near=(0.0, 0.0)), 90) if s]
         assert len(walled) == len(open_) == 90
         with_walls, without = sides(walled), sides(open_)
-        assert with_walls["boards"] == 0 and with_walls["back"] == 0 and with_walls["front"] >= 20
+        assert with_walls["boards"] == 0 and with_walls["front"] >= 20 and with_walls["back"] >= 3
         assert without["boards"] >= 15 and without["back"] >= 3
     finally:
         w.close()
