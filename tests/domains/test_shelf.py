@@ -90,3 +90,16 @@ def test_the_box_in_front_of_the_bottle_has_a_grasp_the_arm_reaches_under_the_ro
     reached = [g for (g,) in pick_place.sample_grasp("box")
                if any(isinstance(out, tuple) for out in pick_place.inverse_kinematics("box", pose, g))]
     assert reached and all(g.kind == "side" for g in reached)
+
+
+def test_both_objects_go_into_the_cupboard_placed_clear_of_its_side_boards_and_the_plan_replays() -> None:
+    """``store``, seed 7: the box and the can both inside, in 21 iterations. Before packed
+    placements kept off the side boards (streams/placement.py, walled_sides), 7 of 8 of a seed's
+    placements inside went against a board, where no arm conf reaches a grasp, and ``store``
+    solved 1 of 10 seeds at 90 s. Counted, not timed: the iteration budget bounds the test."""
+    problem = tamp.load(EXAMPLE, name="store", seed=7)
+    s = tamp.solve(problem, seed=7, max_time=120, max_iterations=60)
+    assert s.plan is not None, s.message
+    assert tamp.check_plan(problem, s) == []
+    last = {step.args[0]: step.args[1] for step in s.plan if step.action == "place"}
+    assert sorted(last) == ["box", "can"] and all(_inside(pose) for pose in last.values())
