@@ -28,8 +28,9 @@ RESAMPLE_INPUTS_AFTER = 2
 #: itself (a value of an earlier binding that its plan is built on) is given up: the values it
 #: samples are not what fails. The search may propose it again, knowing the failures (the
 #: failing stream's backoff and blame have grown). panda_kitchen/rack seed 2 drew a new can pose
-#: 89 times against one grasp of the can that failed IK. Only a sampler that returns nothing
-#: counts, not a test that says no: a test fails on the values sampled, which may just be
+#: 89 times against one grasp of the can that failed IK. Only a sampler that returns nothing,
+#: or ends with no output (examples/bays seed 9 drew 679 poses in a bay against a top grasp that
+#: the roof blocks, the IK stream ending at once on each, and timed out), counts, not a test that says no: a test fails on the values sampled, which may just be
 #: unlucky (blocks2d/clear, where most poses in the goal region collide with the block standing
 #: there, solved 8 of 10 seeds in 30 s when tests counted too, 10 of 10 without; the bundled
 #: Panda problems, seeds 0-9, made the same plans and calls either way; random layouts, seeds
@@ -170,6 +171,9 @@ class Binder:
                 state.counts["bindings"] += 1
                 if len(inst.outputs) == before:
                     if inst.exhausted:
+                        if bound_inputs and self._stuck(sk, decl_name, inputs):  # as a sampler that returns nothing
+                            return BindResult(BindStatus.GIVEN_UP, f"{call} is out of outputs, {GIVE_UP_AFTER} "
+                                              "times on a value it did not sample")
                         return self._unbind(sk, bound_inputs,
                                             BindStatus.FAILED if bound_inputs else BindStatus.DEAD,
                                             f"{call} is out of outputs")

@@ -120,3 +120,44 @@ def test_a_skeleton_that_samples_the_failing_value_itself_is_not_given_up() -> N
     statuses = [binder.bind(sk).status for _ in range(3)]
     assert statuses[-1] is BindStatus.BOUND and BindStatus.GIVEN_UP not in statuses
     assert runtime.table.value(sk.binding[g]) == "long"
+
+
+def test_a_skeleton_fixed_on_a_value_whose_sampler_ends_at_once_is_given_up_too() -> None:
+    """As above, but IK with "short" at a far pose ends at once, without output (the Panda's IK
+    stream gives a grasp up so when the hand's way down meets a roof): its instance is out of
+    outputs on every new pose. Counted as a sampler that returns nothing: given up at the eighth
+    (a cupboard's bay, examples/bays seed 9, drew 679 poses against one top grasp and timed out)."""
+    from tamp.algorithms.binding import GIVE_UP_AFTER, Binder, BindStatus
+    from tamp.algorithms.focused import Optimistic
+    from tamp.algorithms.skeletons import Skeleton
+    from tamp.settings import Settings
+    from tests.algorithms import test_blame
+
+    def ik(p, g):
+        if g == "short" and p != "start":
+            return  # out of reach for good: no output, the stream ends
+        yield (f"q({p},{g})",)
+
+    base = test_blame.carry()
+    problem = TampProblem.from_python(test_blame.DOMAIN, test_blame.STREAMS, list(base.init), base.goal,
+                                      {**base.implementations, "ik": ik})
+    state = Optimistic(problem, Settings(seed=0))
+    runtime = state.runtime
+    grasps = runtime.get_instance(state.decls["sample-grasp"], ())
+    runtime.call(grasps)
+    short = grasps.outputs[0][0]
+    assert runtime.table.value(short) == "short"
+    p = state.stand_ins.name(("sample-far", (), 0))
+    state.stand_ins.name(("ik", (p, short), 0))
+    sk = Skeleton(key=("carry",), steps=[("sample-far", ()), ("ik", (p, short))])
+    binder = Binder(state)
+    statuses, reasons = [], []
+    for _ in range(20):
+        result = binder.bind(sk)
+        statuses.append(result.status)
+        reasons.append(result.reason)
+        if result.status is not BindStatus.FAILED:
+            break
+    assert statuses == [BindStatus.FAILED] * (GIVE_UP_AFTER - 1) + [BindStatus.GIVEN_UP]
+    assert all("is out of outputs" in why for why in reasons)
+    assert f"{GIVE_UP_AFTER} times on a value it did not sample" in reasons[-1]
