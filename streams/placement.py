@@ -68,7 +68,7 @@ def walled_sides(world: World, body: str, region: str, walls: Sequence[str]) -> 
                 sides[axis][0] = True
             if lo[axis] < upper[axis] + WALL_REACH and hi[axis] >= upper[axis]:
                 sides[axis][1] = True
-    return tuple((a, b) for a, b in sides)
+    return tuple(tuple(pair) for pair in sides)
 
 
 def packed_pose(world: World, body: str, region: str, rng: np.random.Generator,

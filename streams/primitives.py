@@ -83,8 +83,9 @@ class PickPlaceStreams:
         self.start = start if start is not None else robot.conf()
         self.step = step
         self.ik_stats = IKStats()
-        self.fixed = self.checker.ids(n for n in world.fixed() if n != robot.name)
-        self.walls = tuple(n for n in world.fixed() if n != robot.name)  # what may wall a region's side
+        scene = tuple(n for n in world.fixed() if n != robot.name)
+        self.fixed = self.checker.ids(scene)
+        self.walls = scene  # the fixed bodies that may wall a region's side
         self.start_poses = {n: world.pose(n) for n in world.movable()}
         self.blockers: dict[str, Pose] = {}  # body -> the last pose at which it blocked a trajectory
         self._hand: HandProbe | None = None  # built on the first approach test (most domains use none)

@@ -30,7 +30,8 @@ RESAMPLE_INPUTS_AFTER = 2
 #: failing stream's backoff and blame have grown). panda_kitchen/rack seed 2 drew a new can pose
 #: 89 times against one grasp of the can that failed IK. Only a sampler that returns nothing,
 #: or ends with no output (examples/bays seed 9 drew 679 poses in a bay against a top grasp that
-#: the roof blocks, the IK stream ending at once on each, and timed out), counts, not a test that says no: a test fails on the values sampled, which may just be
+#: the roof blocks, the IK stream ending at once on each, and timed out), counts, not a test that
+#: says no: a test fails on the values sampled, which may just be
 #: unlucky (blocks2d/clear, where most poses in the goal region collide with the block standing
 #: there, solved 8 of 10 seeds in 30 s when tests counted too, 10 of 10 without; the bundled
 #: Panda problems, seeds 0-9, made the same plans and calls either way; random layouts, seeds
