@@ -62,6 +62,9 @@ class BodyInfo:
     """Where the body's pose frame sits in its base link frame: the identity, except for a movable
     URDF, whose pose is that of its bounding box's centre (so it is placed and grasped like a box
     of its size, as a mesh is)."""
+    shape_frame: Pose = IDENTITY
+    """For a mesh: where its files' frame sits in the body's pose frame (the standing mesh's
+    bounding box's centre, upright; exported by :meth:`World.describe` as ``frame``)."""
 
 
 @dataclass(frozen=True)
@@ -110,10 +113,10 @@ class World:
         self._recipe.append((method, args, kwargs))
 
     def _register(self, name: str, uid: int, movable: bool, size=None, color=(0.6, 0.6, 0.6, 1.0),
-                  shape: str = "urdf", centre: Pose = IDENTITY) -> int:
+                  shape: str = "urdf", centre: Pose = IDENTITY, shape_frame: Pose = IDENTITY) -> int:
         if name in self.bodies:
             raise TampError(f"the world already has a body named '{name}'")
-        self.bodies[name] = BodyInfo(name, uid, movable, size, tuple(color), shape, centre)
+        self.bodies[name] = BodyInfo(name, uid, movable, size, tuple(color), shape, centre, shape_frame)
         self._names[uid] = name
         return uid
 
@@ -165,7 +168,8 @@ class World:
                                   physicsClientId=self.client)
         uid = p.createMultiBody(baseMass=1.0 if movable else 0.0, baseCollisionShapeIndex=col,
                                 baseVisualShapeIndex=vis, basePosition=pose.position, physicsClientId=self.client)
-        return self._register(name, uid, movable, tuple(float(v) for v in hi - lo), color, "mesh")
+        return self._register(name, uid, movable, tuple(float(v) for v in hi - lo), color, "mesh",
+                              shape_frame=Pose.of(offset, turn))
 
     def load_urdf(self, name: str, path: str, pose: Pose = Pose(), fixed: bool = True,
                   self_collision: bool = False, scale: float = 1.0) -> int:
@@ -324,8 +328,12 @@ class World:
 
     def describe(self) -> dict:
         """The scene as data, for any other tool to rebuild it: every body (a box with its size, a
-        cylinder with radius and height, or a URDF with its file), where it is now, whether it is
-        movable, its colour; every region (its surface, bounds and height); robots' joint positions."""
+        cylinder with radius and height, a mesh or a URDF with its files), where it is now, whether
+        it is movable, its colour; every region (its surface, bounds and height); robots' joint
+        positions. A body's ``pose`` is the frame plans' poses and grasps refer to, except for a
+        URDF, whose ``pose`` is its base link frame (where a URDF loader puts it); a mesh's or a
+        URDF's ``frame`` is where its files' frame (the mesh's, the base link's) sits in the frame
+        plans use (``examples/replay_json.py`` rebuilds a scene from this alone)."""
         bodies = []
         for method, args, kwargs in self._recipe:
             if method == "add_region":
@@ -339,14 +347,15 @@ class World:
             elif method == "add_mesh":
                 entry.update(kind="mesh", visual=args[1], collision=kwargs["collision"] or args[1],
                              scale=kwargs["scale"], size=list(self.size(name)), color=list(kwargs["color"]),
-                             pybullet_data=not os.path.isabs(args[1]), turn=list(args[2].quaternion))
+                             pybullet_data=not os.path.isabs(args[1]), turn=list(args[2].quaternion),
+                             frame=self.bodies[name].shape_frame.to_json())
             else:
                 path = args[1]  # as given: absolute, or relative to pybullet_data
                 info = self.bodies[name]
                 # the base link frame, where a URDF loader puts it (a movable one's pose is its centre)
                 entry.update(kind="urdf", path=path, pybullet_data=not os.path.isabs(path),
                              pose=(self.pose(name) * info.centre.inverse()).to_json(),
-                             scale=kwargs.get("scale", 1.0))
+                             frame=info.centre.inverse().to_json(), scale=kwargs.get("scale", 1.0))
                 if info.size is not None:
                     entry["size"] = list(info.size)
                 count = p.getNumJoints(self.uid(name), physicsClientId=self.client)

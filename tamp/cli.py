@@ -338,9 +338,11 @@ def solve_command(args: argparse.Namespace, out: Any) -> int:
         problem = load(domain=roles["domain"], stream=roles.get("stream"), problem=roles["python"],
                        name=args.problem, seed=args.seed, strict_pddl=args.strict_pddl)
         guard_outputs(args, roles)  # again: problem.py may have made a link to an input meanwhile
+        from tamp.solution import to_jsonable
+
+        extra["goal"] = to_jsonable(problem.goal)
         if "scene" in problem.hooks:  # the initial scene as data, before solving (a failing hook fails first)
             from tamp.api import call_hook
-            from tamp.solution import to_jsonable
 
             extra["scene"] = to_jsonable(call_hook(problem, "scene"))
         if args.render is not None and "render" not in problem.hooks:  # say so before solving, not after

@@ -46,7 +46,8 @@ def test_json_is_one_object_with_the_documented_keys() -> None:
     r = tamp("solve", str(BLOCKS2D), "--seed", "1", "--json")
     assert r.returncode == 0
     doc = json.loads(r.stdout)
-    assert set(doc) == {"status", "plan", "cost", "stats", "message", "certificate"}
+    assert set(doc) == {"status", "plan", "cost", "stats", "message", "certificate", "goal"}
+    assert doc["goal"] == ["In", "a", "red"]  # the problem's goal, for a tool replaying the plan
     assert doc["status"] == "solved"
     step = doc["plan"][0]
     assert step["action"] == "move" and isinstance(step["args"][0], list) and isinstance(step["args"][0][0], float)

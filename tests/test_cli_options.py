@@ -69,7 +69,8 @@ def test_output_file_is_the_json_document(tmp_path) -> None:
     assert r.returncode == 0, r.stderr
     doc = json.loads(out.read_text())
     assert doc["status"] == "solved" and doc["plan"][0]["action"] == "move"
-    assert set(doc) == {"status", "plan", "cost", "stats", "message", "certificate"}
+    assert set(doc) == {"status", "plan", "cost", "stats", "message", "certificate", "goal"}
+    assert doc["goal"] == ["In", "a", "red"]  # the problem's goal, for a tool replaying the plan
     assert doc["stats"]["streams"]["s-pose"]["calls"] >= 1
     assert r.stdout.strip().splitlines()[-1].startswith("; cost = ")  # stdout keeps the plain plan
 

@@ -48,3 +48,20 @@ def test_bench_isolation_prints_the_cost_of_a_worker_and_the_same_plans(tmp_path
         assert name.startswith("blocks2d/") and mode in ("none", "process")
         assert float(median) > 0 and int(calls) > 0 and same == "2/2"  # a worker changes no plan
         assert mode == "process" or float(extra) == 0  # the extra time is measured against in-process
+
+
+def test_replay_json_replays_a_plan_file_and_exits_1_on_a_fault(tmp_path) -> None:
+    import json
+
+    solved = subprocess.run([sys.executable, "-m", "tamp", "solve", "--json", "--seed", "1"], capture_output=True,
+                            text=True, timeout=300, cwd=tmp_path)
+    assert solved.returncode == 0, solved.stderr
+    (tmp_path / "plan.json").write_text(solved.stdout)
+    r = run("replay_json.py", "plan.json", cwd=tmp_path)
+    assert r.returncode == 0 and r.stdout.endswith("steps replayed: ok\n"), r.stdout + r.stderr
+    doc = json.loads(solved.stdout)
+    doc["scene"]["robot"]["start"][1] += 0.1  # the first motion no longer starts where the arm is
+    (tmp_path / "bad.json").write_text(json.dumps(doc))
+    r = run("replay_json.py", "bad.json", cwd=tmp_path)
+    assert r.returncode == 1 and "step 1 (move_free): the arm is 1.00e-01 rad from the action's conf" in r.stdout
+    assert r.stdout.endswith("problem(s)\n")

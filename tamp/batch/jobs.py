@@ -65,11 +65,12 @@ def solve_job(files: Files, job: Job, settings: Settings) -> dict[str, Any]:
 
     began = time.perf_counter()
     printed = io.StringIO()
-    scene = None
+    scene = goal = None
     with contextlib.redirect_stdout(printed):
         try:
             problem = load(domain=files.domain, stream=files.stream, problem=files.problem, name=job.problem,
                            seed=job.seed)
+            goal = to_jsonable(problem.goal)
             result = solve(problem, settings.with_(seed=job.seed, progress=False))
             if settings.validate:
                 result = replay_checked(problem, result)
@@ -78,7 +79,7 @@ def solve_job(files: Files, job: Job, settings: Settings) -> dict[str, Any]:
             document = result.to_json()
         except TampError as err:
             document = Solution(Status.ERROR, None, None, {}, err.format()).to_json()
-    record = {"problem": job.problem, "seed": job.seed, **document, "scene": scene,
+    record = {"problem": job.problem, "seed": job.seed, **document, "goal": goal, "scene": scene,
               "options": options_of(settings), "time": round(time.perf_counter() - began, 6)}
     if printed.getvalue():
         record["stdout"] = printed.getvalue()[-OUTPUT_KEPT:]
@@ -107,7 +108,7 @@ def worker_main() -> None:
 def failure(job: Job, settings: Settings, status: str, message: str, seconds: float | None) -> dict[str, Any]:
     """The record of a run that gave no result of its own."""
     return {"problem": job.problem, "seed": job.seed, "status": status, "plan": None, "cost": None, "stats": {},
-            "message": message, "certificate": [], "scene": None, "options": options_of(settings),
+            "message": message, "certificate": [], "goal": None, "scene": None, "options": options_of(settings),
             "time": None if seconds is None else round(seconds, 6)}
 
 
