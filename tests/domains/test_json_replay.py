@@ -50,11 +50,15 @@ def kitchen() -> dict:
     (KITCHEN, "nursery", 1),  # URDF meshes off their link frames: the duck and the bear
     (KITCHEN, "toys", 2),  # one-box URDFs and a Lego brick
     (ROOT / "examples" / "tray", "two", 0),  # pybullet_data's table and tray as surfaces
+    (ROOT / "examples" / "pedestal", "three", 0),  # the base on a pedestal, turned; a side table higher
+    (ROOT / "examples" / "pedestal", "back", 1),  # the tables behind the robot
 ])
 def test_a_plan_replays_from_its_json_alone(folder: Path, problem: str, seed: int) -> None:
     doc = _solve(folder, problem, seed)
     assert doc["goal"][0] == "and" and all(atom[0] == "On" for atom in doc["goal"][1:])
     assert replayer.replay(doc) == []
+    placed = {s["args"][0] for s in doc["plan"] if s["action"] == "place"}
+    assert placed >= {atom[1] for atom in doc["goal"][1:]}
     kinds = {b["kind"] for b in doc["scene"]["bodies"] if b["movable"]}
     assert kinds & {"mesh", "urdf", "cylinder"}
 
