@@ -2,6 +2,7 @@
 
     tamp solve domains/panda_kitchen --problem mug --json > plan.json
     python examples/replay_json.py plan.json
+    python examples/replay_json.py runs.jsonl    # every solved run of a `tamp batch --out` file
 
 What another tool needs to run a plan is in the JSON document: ``scene`` (every body with its
 geometry and start pose, the regions, the robot's base, start conf and limits), ``goal`` and
@@ -334,13 +335,24 @@ def main(argv: list[str]) -> int:
         print(__doc__.split("\n\n")[1], file=sys.stderr)
         return 2
     with open(argv[0]) as f:
-        doc = json.load(f)
-    problems = replay(doc)
-    for line in problems:
-        print(line)
-    steps = len(doc.get("plan") or [])
-    print(f"{steps} steps replayed: {'ok' if not problems else f'{len(problems)} problem(s)'}")
-    return 1 if problems else 0
+        text = f.read()
+    try:
+        docs = [json.loads(text)]
+    except json.JSONDecodeError:  # a `tamp batch --out` file: one record per line
+        docs = [json.loads(line) for line in text.splitlines() if line.strip()]
+    faulty = 0
+    for doc in docs:
+        label = f"{doc['problem']} seed {doc['seed']}: " if "problem" in doc and len(docs) > 1 else ""
+        if len(docs) > 1 and doc.get("status") != "solved":
+            print(f"{label}not solved ({doc.get('status')}), not replayed")
+            continue
+        problems = replay(doc)
+        faulty += bool(problems)
+        for line in problems:
+            print(label + line)
+        steps = len(doc.get("plan") or [])
+        print(f"{label}{steps} steps replayed: {'ok' if not problems else f'{len(problems)} problem(s)'}")
+    return 1 if faulty else 0
 
 
 if __name__ == "__main__":

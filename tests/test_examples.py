@@ -65,3 +65,22 @@ def test_replay_json_replays_a_plan_file_and_exits_1_on_a_fault(tmp_path) -> Non
     r = run("replay_json.py", "bad.json", cwd=tmp_path)
     assert r.returncode == 1 and "step 1 (move_free): the arm is 1.00e-01 rad from the action's conf" in r.stdout
     assert r.stdout.endswith("problem(s)\n")
+
+
+def test_replay_json_reads_a_batch_file_record_by_record(tmp_path) -> None:
+    import json
+
+    solved = subprocess.run([sys.executable, "-m", "tamp", "solve", "--json", "--seed", "2"], capture_output=True,
+                            text=True, timeout=300, cwd=tmp_path)
+    good = {"problem": "kitchen", "seed": 2, **json.loads(solved.stdout)}
+    bad = json.loads(json.dumps(good))
+    bad["seed"] = 3
+    bad["goal"] = ["and", ["On", "cracker", "blue"]]
+    lost = {"problem": "kitchen", "seed": 4, "status": "timeout", "plan": None}
+    (tmp_path / "runs.jsonl").write_text("".join(json.dumps(d) + "\n" for d in (good, bad, lost)))
+    r = run("replay_json.py", "runs.jsonl", cwd=tmp_path)
+    lines = r.stdout.splitlines()
+    assert r.returncode == 1, r.stdout + r.stderr
+    assert lines[0] == f"kitchen seed 2: {len(good['plan'])} steps replayed: ok"
+    assert lines[1].startswith("kitchen seed 3: goal (On cracker blue) does not hold")
+    assert lines[-1] == "kitchen seed 4: not solved (timeout), not replayed"
