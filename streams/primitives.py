@@ -37,6 +37,7 @@ START_OVERLAP = 0.001  # metres an object may start into another body (a mesh's 
 log = logging.getLogger("tamp.streams")
 STACKED = 0.002  # metres: an object whose bottom is this near another's top, over it, stands on it
 
+PLACEMENT_TRIES = 10  # placements drawn in one sample_pose call before it gives none (each hand-blocked)
 RECENT = 3  # of each other body's placements in a region, the latest this many are kept clear of
 UNREACHABLE = object()  # _ik's answer when no IK restart reaches the approach pose
 MAX_APPROACH_JUMP = 1.0  # rad: an approach whose IK branch flips is not a straight lift
@@ -58,15 +59,19 @@ class PickPlaceStreams:
                  motion_planner: str = "rrtconnect", motion_time: float = 1.0, ik_restarts: int = 20,
                  ik_attempts: int = 3, step: float = 0.01, start: Conf | None = None,
                  margin: float = MARGIN, keep_out: dict[str, Sequence[str]] | None = None,
-                 motion_fallback: str | None = FALLBACK) -> None:
+                 motion_fallback: str | None = FALLBACK, reachable_placements: bool = False) -> None:
         """``motion_planner`` plans each motion; one it has not solved within
         :data:`~tamp.streams.motion.FALLBACK_AFTER` checks goes on with ``motion_fallback``
         (None: no fallback; see :class:`~tamp.streams.motion.MotionPlanner`). ``margin``: the
         clearance (metres) every motion keeps from obstacles (see
         :class:`~tamp.streams.collision.CollisionChecker`). ``keep_out`` maps a body to regions
         its placements in any other region stay out of (an object set aside on the counter
-        does not go into another object's goal region)."""
+        does not go into another object's goal region). ``reachable_placements``: ``sample_pose``
+        passes over placements where no grasp's hand clears the fixed scene on its way down
+        (inside a deep bin, all but its middle; off by default: on the cupboard layouts it lost
+        runs, see the README's *Measured figures*)."""
         self.world = world
+        self.reachable_placements = reachable_placements
         self.robot = robot
         self.rng = np.random.default_rng(seed)
         self.ik = PandaIK(robot.urdf, robot.base, rng=np.random.default_rng(seed + 1), limits=robot.limits)
@@ -89,6 +94,9 @@ class PickPlaceStreams:
         self.start_poses = {n: world.pose(n) for n in world.movable()}
         self.blockers: dict[str, Pose] = {}  # body -> the last pose at which it blocked a trajectory
         self._hand: HandProbe | None = None  # built on the first approach test (most domains use none)
+        self._candidates: dict[str, list[Grasp]] = {}  # body -> every grasp considered, in a fixed order
+        self._offered: dict[str, list[Grasp]] = {}  # body -> the grasps sample_grasp gives
+        self.hand_blocked_placements = 0  # placements passed over: no grasp's hand clears the fixed scene
         self._check_start()
 
     def _check_start(self) -> None:
@@ -156,12 +164,25 @@ class PickPlaceStreams:
         def crowd() -> list[np.ndarray]:
             return [fp for other, fps in placed.items() if other != body for fp in fps]
 
+        tries = 0
         for out in sample_placements(self.world, body, region, self.rng, avoid=self.keep_out.get(body, ()),
                                      near=tuple(self.robot.base.position[:2]), crowd=crowd,
                                      walls=self.walls):
+            if out is not None and self.reachable_placements and not self._graspable(body, out[0]):
+                self.hand_blocked_placements += 1
+                tries += 1
+                if tries < PLACEMENT_TRIES:
+                    continue  # no hand can come down onto it there: neither a place nor a pick can use it
+                out = None
+            tries = 0
             if out is not None:
                 placed.setdefault(body, deque(maxlen=RECENT)).append(self.world.footprint(body, out[0]))
             yield out
+
+    def _graspable(self, body: str, pose: Pose) -> bool:
+        """Some grasp of ``body`` at ``pose`` has a hand whose straight way down clears the fixed
+        scene (the same for every IK solution, see :meth:`_hand_blocked`)."""
+        return any(not self._hand_blocked(pose, grasp) for grasp in self._grasp_set(body))
 
     def sample_grasp(self, body: str) -> Iterator[tuple[Grasp]]:
         """The body's grasps (finite), in a seeded random order, less those whose hand would touch
@@ -172,15 +193,9 @@ class PickPlaceStreams:
         size = self.world.size(body)
         kind = self.grasp_kinds.get(body, "both")
         kinds = ("top", "side") if kind == "both" else (kind,)
-        if self._hand is None:
-            self._hand = HandProbe(self.robot)
         shape = self.world.bodies[body].shape
         probed = shape != "cylinder" and not self.world.boxlike(body)  # a mesh: a duck is wider than the hand opens
-        if probed:  # (probed_grasps has checked the support already)
-            grasps = probed_grasps(self.world, self._hand, body, kinds)
-        else:
-            sides = cylinder_side_grasps(body, size[0]) if shape == "cylinder" else side_grasps(body, size)
-            grasps = (top_grasps(body, size) if "top" in kinds else []) + (sides if "side" in kinds else [])
+        grasps = self._grasp_candidates(body)
         given = 0
         for i in self.rng.permutation(len(grasps)):
             if probed or not self._hand.touches_support(grasps[i].tool_from_object, size[2]):
@@ -193,6 +208,34 @@ class PickPlaceStreams:
                     if probed else f"the hand opens {MAX_OPENING * 1000:.0f} mm")
             log.warning("no grasp of '%s' (%s cm, %s grasps) fits the Panda's hand: %s", body, cm,
                         " or ".join(kinds), hint)
+
+    def _grasp_candidates(self, body: str) -> list[Grasp]:
+        """Every grasp :meth:`sample_grasp` considers for ``body``, in a fixed order (made once)."""
+        found = self._candidates.get(body)
+        if found is None:
+            size = self.world.size(body)
+            kind = self.grasp_kinds.get(body, "both")
+            kinds = ("top", "side") if kind == "both" else (kind,)
+            if self._hand is None:
+                self._hand = HandProbe(self.robot)
+            shape = self.world.bodies[body].shape
+            if shape != "cylinder" and not self.world.boxlike(body):  # (probed_grasps checks the support)
+                found = probed_grasps(self.world, self._hand, body, kinds)
+            else:
+                sides = cylinder_side_grasps(body, size[0]) if shape == "cylinder" else side_grasps(body, size)
+                found = (top_grasps(body, size) if "top" in kinds else []) + (sides if "side" in kinds else [])
+            self._candidates[body] = found
+        return found
+
+    def _grasp_set(self, body: str) -> list[Grasp]:
+        """The grasps :meth:`sample_grasp` gives ``body`` (those whose hand clears its support)."""
+        found = self._offered.get(body)
+        if found is None:
+            size = self.world.size(body)
+            probed = self.world.bodies[body].shape != "cylinder" and not self.world.boxlike(body)
+            found = self._offered[body] = [g for g in self._grasp_candidates(body) if probed or
+                                           not self._hand.touches_support(g.tool_from_object, size[2])]
+        return found
 
     def inverse_kinematics(self, body: str, pose: Pose, grasp: Grasp) -> Iterator[tuple[Conf, Trajectory] | None]:
         """(approach conf, approach trajectory) for holding ``body`` at ``pose`` with ``grasp``.
@@ -408,11 +451,13 @@ class PickPlaceStreams:
         return max(0.0, traj.length() - cls.distance(traj.start, traj.end))
 
     def statistics(self) -> dict:
-        """IK and motion counters as data."""
+        """IK and motion counters as data (and the placements passed over because no grasp's hand
+        could come down onto them)."""
         m = self.motion.stats
         return {"ik_calls": self.ik_stats.calls, "ik_solved": self.ik_stats.solved,
                 "ik_seconds": list(self.ik_stats.seconds), "ik_solver_calls": self.ik.calls,
                 "ik_solver_solved": self.ik.solved, "ik_solver_seconds": list(self.ik.seconds),
                 "motion_calls": m.calls, "motion_solved": m.solved, "motion_direct": m.direct,
                 "motion_fallbacks": m.fallbacks,
-                "motion_seconds": list(m.seconds), "collision_checks": self.checker.calls}
+                "motion_seconds": list(m.seconds), "collision_checks": self.checker.calls,
+                "hand_blocked_placements": self.hand_blocked_placements}
