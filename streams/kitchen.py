@@ -64,3 +64,29 @@ def replay_check(world: World, robot: Panda, start: Conf, goal_holds: Callable[[
         return list(report.problems) + ([] if report.goal_holds else ["the goal does not hold after the plan"])
 
     return check
+
+
+def kitchen_problem(world: World, robot: Panda, start: Conf, items: Sequence[str], regions: Sequence[str],
+                    goal_pairs: Sequence[tuple[str, str]], seed: int, **options: Any) -> dict[str, Any]:
+    """A problem.py's problem on panda_kitchen's domain from a built world: the robot at
+    ``start``, every item at its current pose and stackable in every one of ``regions``, the goal
+    ``(On item region)`` of each of ``goal_pairs``; the streams (``options`` go to
+    :class:`PickPlaceStreams`), the replay check, the scene and the statistics hooks."""
+    from tamp.streams.execution import describe_scene, plan_quality
+    from tamp.streams.placement import contained
+
+    robot.set_conf(start)
+    facts: list[tuple] = [("Conf", start), ("AtConf", start), ("HandEmpty",), ("CanMove",)]
+    for name in items:
+        pose = world.pose(name)
+        facts += [("Pose", name, pose), ("AtPose", name, pose)] + [("Stackable", name, r) for r in regions]
+    streams = PickPlaceStreams(world, robot, seed=seed, start=start, **options)
+
+    def goal_holds(w: World) -> bool:
+        return all(contained(w, n, w.pose(n), r) for n, r in goal_pairs)
+
+    return {"init": facts, "goal": ("and", *[("On", n, r) for n, r in goal_pairs]),
+            "objects": {**{n: "item" for n in items}, **{r: "region" for r in regions}},
+            "streams": kitchen_streams(streams), "check": replay_check(world, robot, start, goal_holds),
+            "scene": lambda: describe_scene(world, robot, start), "statistics": streams.statistics,
+            "plan_statistics": lambda plan: plan_quality(kitchen_commands(plan))}

@@ -16,10 +16,8 @@ from __future__ import annotations
 
 import random
 
-from tamp.streams import Conf, Panda, PickPlaceStreams, Pose, World
-from tamp.streams.execution import describe_scene, plan_quality
-from tamp.streams.kitchen import kitchen_commands, kitchen_streams, replay_check
-from tamp.streams.placement import contained
+from tamp.streams import Conf, Panda, Pose, World
+from tamp.streams.kitchen import kitchen_problem
 
 DOMAIN_PDDL = "../../domains/panda_kitchen/domain.pddl"  # read by tamp without running this file
 STREAM_PDDL = "../../domains/panda_kitchen/stream.pddl"
@@ -45,22 +43,9 @@ def build(goal_objects: tuple[str, ...], wall: float = 0.12, x: float = 0.5, y: 
     world.add_cylinder("can", 0.03, 0.10, Pose.of((0.6, -0.1, 0.051)))
     world.load_urdf("cube", "cube_small.urdf", Pose.of((0.4, -0.05, 0.1)), fixed=False)
     world.set_pose("cube", Pose.of((0.4, -0.05, world.size("cube")[2] / 2 + 0.001)))
-    robot.set_conf(READY)
-    items = ("box", "can", "cube")
-    facts = [("Conf", READY), ("AtConf", READY), ("HandEmpty",), ("CanMove",)]
-    for name in items:
-        pose = world.pose(name)
-        facts += [("Pose", name, pose), ("AtPose", name, pose), ("Stackable", name, "top"), ("Stackable", name, "bin")]
-    streams = PickPlaceStreams(world, robot, seed=random.randrange(2 ** 31), start=READY, reachable_placements=True)
-    goal = ("and", *[("On", name, "bin") for name in goal_objects])
-
-    def done(w: World) -> bool:
-        return all(contained(w, n, w.pose(n), "bin") for n in goal_objects)
-
-    return {"init": facts, "goal": goal, "objects": {**{n: "item" for n in items}, "top": "region", "bin": "region"},
-            "streams": kitchen_streams(streams), "check": replay_check(world, robot, READY, done),
-            "scene": lambda: describe_scene(world, robot, READY), "statistics": streams.statistics,
-            "plan_statistics": lambda plan: plan_quality(kitchen_commands(plan))}
+    return kitchen_problem(world, robot, READY, ("box", "can", "cube"), ("top", "bin"),
+                           [(name, "bin") for name in goal_objects], random.randrange(2 ** 31),
+                           reachable_placements=True)
 
 
 problems = {"box": lambda: build(("box",)), "two": lambda: build(("box", "can")),

@@ -20,10 +20,8 @@ from __future__ import annotations
 import math
 import random
 
-from tamp.streams import Conf, Panda, PickPlaceStreams, Pose, World
-from tamp.streams.execution import describe_scene, plan_quality
-from tamp.streams.kitchen import kitchen_commands, kitchen_streams, replay_check
-from tamp.streams.placement import contained
+from tamp.streams import Conf, Panda, Pose, World
+from tamp.streams.kitchen import kitchen_problem
 
 DOMAIN_PDDL = "../../domains/panda_kitchen/domain.pddl"  # read by tamp without running this file
 STREAM_PDDL = "../../domains/panda_kitchen/stream.pddl"
@@ -44,22 +42,8 @@ def build(goal_objects: tuple[str, ...], side_z: float = 0.45, yaw: float = math
     world.add_cylinder("can", 0.03, 0.12, Pose.of((0.1, 0.65, 0.35 + 0.061)))
     world.add_mesh("mug", "objects/mug.obj", Pose.of((0.2, 0.5, 0.4)), collision="objects/mug_col.obj", scale=0.6)
     world.set_pose("mug", Pose.of((0.2, 0.5, 0.35 + world.size("mug")[2] / 2 + 0.001)))
-    robot.set_conf(READY)
-    items = ("box", "can", "mug")
-    facts = [("Conf", READY), ("AtConf", READY), ("HandEmpty",), ("CanMove",)]
-    for name in items:
-        pose = world.pose(name)
-        facts += [("Pose", name, pose), ("AtPose", name, pose), ("Stackable", name, "top"), ("Stackable", name, "goal")]
-    streams = PickPlaceStreams(world, robot, seed=random.randrange(2 ** 31), start=READY)
-    goal = ("and", *[("On", name, "goal") for name in goal_objects])
-
-    def done(w: World) -> bool:
-        return all(contained(w, n, w.pose(n), "goal") for n in goal_objects)
-
-    return {"init": facts, "goal": goal, "objects": {**{n: "item" for n in items}, "top": "region", "goal": "region"},
-            "streams": kitchen_streams(streams), "check": replay_check(world, robot, READY, done),
-            "scene": lambda: describe_scene(world, robot, READY), "statistics": streams.statistics,
-            "plan_statistics": lambda plan: plan_quality(kitchen_commands(plan))}
+    return kitchen_problem(world, robot, READY, ("box", "can", "mug"), ("top", "goal"),
+                           [(name, "goal") for name in goal_objects], random.randrange(2 ** 31))
 
 
 problems = {"two": lambda: build(("box", "can")), "three": lambda: build(("box", "can", "mug")),
