@@ -71,14 +71,14 @@ class Scene:
         self.regions = {r["name"]: r for r in scene["regions"]}
         robot = scene["robot"]
         self.robot = self.ids[robot["name"]]
-        names = {p.getJointInfo(self.robot, j, physicsClientId=self.client)[1].decode(): j
-                 for j in range(p.getNumJoints(self.robot, physicsClientId=self.client))}
-        links = {p.getJointInfo(self.robot, j, physicsClientId=self.client)[12].decode(): j
-                 for j in range(p.getNumJoints(self.robot, physicsClientId=self.client))}
+        joints = [p.getJointInfo(self.robot, j, physicsClientId=self.client)
+                  for j in range(p.getNumJoints(self.robot, physicsClientId=self.client))]
+        names = {info[1].decode(): info[0] for info in joints}
+        links = {info[12].decode(): info[0] for info in joints}  # a link's index is its joint's
+        parents = {info[0]: info[16] for info in joints}
         self.arm = [names[f"panda_joint{i}"] for i in range(1, 8)]
         self.tool = links["panda_grasptarget"]
         self.links = links
-        parents = {j: p.getJointInfo(self.robot, j, physicsClientId=self.client)[16] for j in links.values()}
         hand = {links[n] for n in HAND}
         self.self_pairs = [(a, b) for a in links.values() for b in links.values()
                            if a < b and parents[b] != a and parents[a] != b and not (a in hand and b in hand)]

@@ -71,7 +71,6 @@ class PickPlaceStreams:
         (inside a deep bin, all but its middle; off by default: on the cupboard layouts it lost
         runs, see the README's *Measured figures*)."""
         self.world = world
-        self.reachable_placements = reachable_placements
         self.robot = robot
         self.rng = np.random.default_rng(seed)
         self.ik = PandaIK(robot.urdf, robot.base, rng=np.random.default_rng(seed + 1), limits=robot.limits)
@@ -81,6 +80,7 @@ class PickPlaceStreams:
                                     step=step, seed=seed + 1, fallback=motion_fallback)
         self.grasp_kinds = grasp_kinds or {}
         self.keep_out = {body: tuple(regions) for body, regions in (keep_out or {}).items()}
+        self.reachable_placements = reachable_placements
         #: region -> body -> footprints of the latest RECENT placements given (see sample_pose)
         self._placed: dict[str, dict[str, deque[np.ndarray]]] = {}
         self.ik_restarts = ik_restarts
@@ -94,8 +94,7 @@ class PickPlaceStreams:
         self.start_poses = {n: world.pose(n) for n in world.movable()}
         self.blockers: dict[str, Pose] = {}  # body -> the last pose at which it blocked a trajectory
         self._hand: HandProbe | None = None  # built on the first approach test (most domains use none)
-        self._candidates: dict[str, list[Grasp]] = {}  # body -> every grasp considered, in a fixed order
-        self._offered: dict[str, list[Grasp]] = {}  # body -> the grasps sample_grasp gives
+        self._candidates: dict[str, tuple[list[Grasp], list[bool]]] = {}  # body -> _grasps(body)
         self.hand_blocked_placements = 0  # placements passed over: no grasp's hand clears the fixed scene
         self._check_start()
 
@@ -182,7 +181,8 @@ class PickPlaceStreams:
     def _graspable(self, body: str, pose: Pose) -> bool:
         """Some grasp of ``body`` at ``pose`` has a hand whose straight way down clears the fixed
         scene (the same for every IK solution, see :meth:`_hand_blocked`)."""
-        return any(not self._hand_blocked(pose, grasp) for grasp in self._grasp_set(body))
+        grasps, offered = self._grasps(body)
+        return any(ok and not self._hand_blocked(pose, g) for g, ok in zip(grasps, offered))
 
     def sample_grasp(self, body: str) -> Iterator[tuple[Grasp]]:
         """The body's grasps (finite), in a seeded random order, less those whose hand would touch
@@ -190,18 +190,17 @@ class PickPlaceStreams:
         Boxes (and URDFs that are one box) and cylinders get their exact grasps
         (:func:`top_grasps`, :func:`side_grasps`, :func:`cylinder_side_grasps`); meshes and other
         URDFs get grasps probed on their collision shapes (:func:`probed_grasps`)."""
-        size = self.world.size(body)
-        kind = self.grasp_kinds.get(body, "both")
-        kinds = ("top", "side") if kind == "both" else (kind,)
-        shape = self.world.bodies[body].shape
-        probed = shape != "cylinder" and not self.world.boxlike(body)  # a mesh: a duck is wider than the hand opens
-        grasps = self._grasp_candidates(body)
+        grasps, offered = self._grasps(body)
         given = 0
-        for i in self.rng.permutation(len(grasps)):
-            if probed or not self._hand.touches_support(grasps[i].tool_from_object, size[2]):
+        for i in self.rng.permutation(len(grasps)):  # over every candidate: the same draws as ever
+            if offered[i]:
                 given += 1
                 yield (grasps[i],)
         if not given:  # the solve can only time out on this body: say why, once, where the user sees it
+            size = self.world.size(body)
+            kind = self.grasp_kinds.get(body, "both")
+            kinds = ("top", "side") if kind == "both" else (kind,)
+            probed = self.world.bodies[body].shape != "cylinder" and not self.world.boxlike(body)
             cm = " x ".join(f"{v * 100:.1f}" for v in size)
             hint = ("its shape was probed for a place the open hand fits around; a mesh that lies on its side "
                     "in its file may fit standing up (the rotation of its pose at load_urdf or add_mesh)"
@@ -209,8 +208,10 @@ class PickPlaceStreams:
             log.warning("no grasp of '%s' (%s cm, %s grasps) fits the Panda's hand: %s", body, cm,
                         " or ".join(kinds), hint)
 
-    def _grasp_candidates(self, body: str) -> list[Grasp]:
-        """Every grasp :meth:`sample_grasp` considers for ``body``, in a fixed order (made once)."""
+    def _grasps(self, body: str) -> tuple[list[Grasp], list[bool]]:
+        """Every grasp :meth:`sample_grasp` considers for ``body``, in a fixed order, and which of
+        them it gives (not those whose hand would touch the surface the body stands on; probed
+        grasps have been checked for that already). Made once per body."""
         found = self._candidates.get(body)
         if found is None:
             size = self.world.size(body)
@@ -219,22 +220,14 @@ class PickPlaceStreams:
             if self._hand is None:
                 self._hand = HandProbe(self.robot)
             shape = self.world.bodies[body].shape
-            if shape != "cylinder" and not self.world.boxlike(body):  # (probed_grasps checks the support)
-                found = probed_grasps(self.world, self._hand, body, kinds)
+            if shape != "cylinder" and not self.world.boxlike(body):  # a mesh: a duck is wider than the hand opens
+                grasps = probed_grasps(self.world, self._hand, body, kinds)
+                offered = [True] * len(grasps)
             else:
                 sides = cylinder_side_grasps(body, size[0]) if shape == "cylinder" else side_grasps(body, size)
-                found = (top_grasps(body, size) if "top" in kinds else []) + (sides if "side" in kinds else [])
-            self._candidates[body] = found
-        return found
-
-    def _grasp_set(self, body: str) -> list[Grasp]:
-        """The grasps :meth:`sample_grasp` gives ``body`` (those whose hand clears its support)."""
-        found = self._offered.get(body)
-        if found is None:
-            size = self.world.size(body)
-            probed = self.world.bodies[body].shape != "cylinder" and not self.world.boxlike(body)
-            found = self._offered[body] = [g for g in self._grasp_candidates(body) if probed or
-                                           not self._hand.touches_support(g.tool_from_object, size[2])]
+                grasps = (top_grasps(body, size) if "top" in kinds else []) + (sides if "side" in kinds else [])
+                offered = [not self._hand.touches_support(g.tool_from_object, size[2]) for g in grasps]
+            found = self._candidates[body] = (grasps, offered)
         return found
 
     def inverse_kinematics(self, body: str, pose: Pose, grasp: Grasp) -> Iterator[tuple[Conf, Trajectory] | None]:
