@@ -9,7 +9,7 @@ deletes first, then adds).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable, Iterable, Sequence
+from typing import AbstractSet as Set, Callable, Iterable, Sequence
 
 from tamp.pddl.formulas import (
     And, AndEffect, Atom, Effect, Exists, ForAll, ForAllEffect, Formula, Imply, Increase, Literal,
@@ -39,7 +39,7 @@ class StateIndex:
     thousands of facts. A predicate's list is sorted (the same order in every process) when it
     is first asked for: a check looks up a few predicates of the thousands of facts it is given."""
 
-    def __init__(self, state: frozenset[GroundAtom]) -> None:
+    def __init__(self, state: Set[GroundAtom]) -> None:
         self._groups: dict[str, list[GroundAtom]] = {}
         for atom in state:
             self._groups.setdefault(atom[0], []).append(atom)
@@ -55,7 +55,7 @@ class StateIndex:
             self._sorted.add(predicate)
         return found
 
-    def apply(self, adds: set[GroundAtom], dels: set[GroundAtom], state: frozenset[GroundAtom]) -> None:
+    def apply(self, adds: set[GroundAtom], dels: set[GroundAtom], state: Set[GroundAtom]) -> None:
         """Move the index to the state after a step that deleted ``dels`` and added ``adds``
         (``state``: the state before it)."""
         for pred in {a[0] for a in adds} | {a[0] for a in dels}:
@@ -70,7 +70,7 @@ class StateIndex:
 class _Evaluator(Visitor):
     """Evaluates conditions on one state: one rule per formula node; derived predicates on demand."""
 
-    def __init__(self, domain: Domain, problem: Problem, state: frozenset[GroundAtom],
+    def __init__(self, domain: Domain, problem: Problem, state: Set[GroundAtom],
                  observe: Observer | None = None, objects_cache: dict | None = None,
                  index: StateIndex | None = None) -> None:
         self.domain = domain
@@ -326,7 +326,9 @@ def validate_plan(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Se
     """
     actions = {a.name: a for a in domain.actions}
     cache: dict = {}
-    state = frozenset((a.predicate,) + a.args for a in problem.init)
+    # one set, changed in place step by step (each step's evaluator is done with it by then):
+    # a new frozenset per step copied thousands of optimistic facts for every step
+    state = {(a.predicate,) + a.args for a in problem.init}
     index = StateIndex(state)
     total = 0.0
     for i, (name, args) in enumerate(plan):
@@ -354,7 +356,8 @@ def validate_plan(domain: Domain, problem: Problem, plan: Sequence[tuple[str, Se
             return Validation(False, total, i, f"step {i + 1}: no value for {missing.args[0]}")
         total += sum(costs) if problem.metric else 1.0
         index.apply(adds, dels, state)
-        state = frozenset((state - dels) | adds)
+        state.difference_update(dels)
+        state.update(adds)  # an atom both deleted and added stays (PDDL: add after delete)
     if not _Evaluator(domain, problem, state, observe, cache, index).holds(problem.goal, {}):
         return Validation(False, total, None, "the goal does not hold at the end of the plan")
     return Validation(True, total)

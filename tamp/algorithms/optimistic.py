@@ -99,10 +99,13 @@ def _independent(atoms) -> bool:
     return bool(atoms)
 
 
-def _product_inputs(atoms, params, index: FactIndex, delta: FactIndex | None):
+def _product_inputs(atoms, params, index: FactIndex, delta: FactIndex | None, keep=None, dropped=None):
     """The inputs (values of ``params``) of :func:`_new_bindings` over :func:`_independent`
     ``atoms``, in the same order, made as a product of each atom's facts: on a random layout the
-    bindings of ``(Distance ?q1 ?q2)``, a million after a shallow closure, took 7 of a solve's 37 s."""
+    bindings of ``(Distance ?q1 ?q2)``, a million after a shallow closure, took 7 of a solve's 37 s.
+
+    With ``keep`` (a test on a fact), only facts it keeps take part, in the same order; a fact it
+    drops that would have made some inputs is recorded by setting ``dropped[0]`` true."""
     where = {}
     for i, a in enumerate(atoms):
         for pos, x in enumerate(a.args, 1):
@@ -112,6 +115,20 @@ def _product_inputs(atoms, params, index: FactIndex, delta: FactIndex | None):
     def facts(source: FactIndex, atom) -> list[GroundFact]:
         size = len(atom.args) + 1
         return [f for f in source.by_pred.get(atom.predicate, ()) if len(f) == size]
+
+    if keep is not None:
+        unfiltered = facts
+
+        def facts(source: FactIndex, atom) -> list[GroundFact]:  # noqa: F811  (the same, filtered)
+            return [f for f in unfiltered(source, atom) if keep(f)]
+
+        if dropped is not None and not dropped[0]:
+            # did the filter leave out an input that the product would have made? (over every
+            # fact seen: an over-estimate after the first pass, which only makes a closure say
+            # it was cut off, never that it was complete)
+            full = [unfiltered(index, a) for a in atoms]
+            if all(full) and any(len(facts(index, a)) < len(fs) for a, fs in zip(atoms, full)):
+                dropped[0] = True
 
     if delta is None:
         lists = [facts(index, a) for a in atoms]
@@ -221,7 +238,20 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                 source, since = index, delta
             matched: list[tuple[tuple[str, ...], dict[str, str] | None]]
             if name in product:  # the binding of each, made only for an instance it assumes
-                matched = [(inputs, None) for inputs in _product_inputs(decl.domain, params, source, since)]
+                # a sampler's inputs at the limit already give it a complexity over the limit
+                # (its backoff only adds): facts on such objects are left out of its product
+                # (on a cupboard solve, most of a million pairs of configurations per search)
+                keep = None
+                if creates_objects:
+                    def keep(f, _levels=levels, _limit=limit):
+                        for x in f[1:]:
+                            if _levels.get(x, 0) >= _limit:
+                                return False
+                        return True
+                dropped = [False]
+                matched = [(inputs, None) for inputs in
+                           _product_inputs(decl.domain, params, source, since, keep, dropped)]
+                pruned = pruned or dropped[0]
             else:
                 matched = [(tuple([full[p] for p in params]), full) for b in list(_new_bindings(decl.domain, source, since))
                            for full in ((b,) if untyped else runtime.typed_completions(params, types, b))]
