@@ -23,6 +23,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from tamp.algorithms.binding import Binder, BindStatus
+from tamp.algorithms.calls import ground_atoms
 from tamp.algorithms.explain import explain_failure
 from tamp.algorithms.incremental import evaluate_single_calls
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
@@ -87,6 +88,16 @@ class Optimistic:
         # tests used only negated are not here: they are evaluated lazily, for the plans that need them
         negative = {p for p, signs in self.polarity.items() if False in signs}
         self.eager_kinds = negative
+        # test -> the samplers certifying one of its predicates: such a test on a value one of them
+        # made is evaluated at once (see eager)
+        self.placing: dict[str, frozenset[str]] = {}
+        for d in self.runtime.decls:
+            if isinstance(d, StreamDecl) and d.is_test and not d.rule:
+                preds = {a.predicate for a in d.certified}
+                makers = frozenset(s.name for s in self.runtime.decls if isinstance(s, StreamDecl) and s.outputs
+                                   and preds & {a.predicate for a in s.certified})
+                if makers:
+                    self.placing[d.name] = makers
 
         self.counts = {"optimistic_searches": 0, "real_searches": 0, "skeletons": 0, "bindings": 0,
                        "incremental_levels": 0, "improved_plans": 0, "loops_refined": 0,
@@ -99,12 +110,31 @@ class Optimistic:
 
     def eager(self, inst: Any) -> bool:
         """Evaluate functions and tests used under a negation on every value (closed world stays sound);
-        tests used only positively stay lazy: a plan needs them true, so they are checked per skeleton."""
+        tests used only positively stay lazy: a plan needs them true, so they are checked per skeleton.
+
+        Except a test of a predicate that a sampler certifies of its outputs, on a value such a
+        sampler made (``test-supported`` of a pose that ``sample-pose`` drew in another region): it
+        would hold only by luck, as for a stand-in of that sampler, which the closure does not
+        assume it of, but the value is real, so it is evaluated rather than assumed. Assumed, it
+        made searches plan to place a box at a pose drawn for the other bay, one skeleton and one
+        search per such pose (examples/bays both seeds 4, 5 and 8: 15, 20 and 15 of 67-81 searches).
+        An instance without inputs asks about the declaration (may any of its instances be eager?)."""
         if inst.kind == "function" or getattr(inst.decl, "rule", False):  # rules cost nothing
             return True
         decl = inst.decl
         certified = [decl.name] if inst.kind == "predicate" else [a.predicate for a in decl.certified]
-        return any(p in self.eager_kinds for p in certified)
+        if any(p in self.eager_kinds for p in certified):
+            return True
+        makers = self.placing.get(decl.name)
+        if makers is None:
+            return False
+        if not inst.inputs:
+            return True
+        made_by = self.runtime.made_by
+        if not any(made_by.get(x) in makers for x in inst.inputs):
+            return False
+        facts = ground_atoms(decl.certified, dict(zip(decl.inputs, inst.inputs)))
+        return not all(f in self.runtime.facts for f in facts)  # what its maker certified already
 
     # -- budget -------------------------------------------------------------
     @property

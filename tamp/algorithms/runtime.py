@@ -121,6 +121,7 @@ class StreamRuntime:
         self.decls: list[Decl] = [*problem.streams.streams, *problem.streams.functions, *problem.streams.predicates]
         self.total_calls = 0
         self.complexity: dict[str, int] = {}
+        self.made_by: dict[str, str] = {}  # an object a stream made -> the first stream that made it
         self._typed_cache: dict[tuple, list[str]] = {}
         self._goal: Formula | None = None
         #: (fluent stream, inputs) -> the states in which it gave no output (an optimistic backoff)
@@ -280,6 +281,7 @@ class StreamRuntime:
             level = self.instance_complexity(inst)
             for name in inst.outputs[-1]:
                 self.complexity.setdefault(name, level)
+                self.made_by.setdefault(name, inst.decl.name)
         return produced
 
     def _failed(self, inst: Instance, message: str, outcome: str, exc: BaseException | None) -> list[GroundFact]:
