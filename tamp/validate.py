@@ -404,6 +404,29 @@ def first_revisit(states: Sequence[frozenset[GroundAtom]]) -> tuple[int, int] | 
     return None
 
 
+def first_undo(states: Sequence[frozenset[GroundAtom]], objects: Iterable[str],
+               relevant: Callable[[GroundAtom], bool] = lambda fact: True) -> tuple[str, int] | None:
+    """The first ``(o, k)`` such that the next step to change object ``o`` after step ``k``
+    (steps counted from 0) undoes what step ``k`` did to it: it gives back a ``relevant`` fact
+    of ``o`` that step ``k`` took away, and takes away one that step ``k`` gave (an object set
+    down and picked up again with the same grasp, maybe after the arm moved). None if no step
+    does. Unlike :func:`first_return`, facts of ``o`` that the later step adds anew do not hide
+    it (a domain's record of where an object was picked from)."""
+    found: list[tuple[int, str]] = []
+    for o in objects:
+        about = [frozenset(f for f in s if o in f[1:] and relevant(f)) for s in states]
+        changes = [k for k in range(len(about) - 1) if about[k + 1] != about[k]]  # steps that change o
+        for k, nxt in zip(changes, changes[1:]):
+            before, after, then = about[k], about[k + 1], about[nxt + 1]
+            if (before - after) & then and (after - before) - then:
+                found.append((k, o))
+                break
+    if not found:
+        return None
+    k, o = min(found)
+    return o, k
+
+
 def first_return(states: Sequence[frozenset[GroundAtom]], objects: Iterable[str],
                  relevant: Callable[[GroundAtom], bool] = lambda fact: True) -> tuple[str, int, int] | None:
     """The first ``(o, i, j)`` such that object ``o`` comes back to how it was after ``i`` steps:

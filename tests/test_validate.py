@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from tamp.planning import load_pddl
-from tamp.validate import first_return, first_revisit, states_along, validate_plan
+from tamp.validate import first_return, first_revisit, first_undo, states_along, validate_plan
 
 DOMAIN = """(define (domain doors) (:requirements :adl :derived-predicates :action-costs)
   (:types room key)
@@ -91,6 +91,35 @@ def test_an_object_that_comes_back_to_how_it_was_is_a_return() -> None:
     # only the facts that matter: `at` facts over l1, a back where it stood; `free` (not about a), none
     assert first_return(states, ["a"], lambda f: f[0] == "at" and "l1" in f) == ("a", 0, 6)
     assert first_return(states, ["a"], lambda f: f[0] == "free") is None
+
+
+def test_a_step_that_undoes_the_one_before_for_an_object_is_an_undo() -> None:
+    """Set down and picked up again at once: a record of where it was picked from (`from`)
+    differs after the second pick, which hides it from first_return, not from first_undo."""
+    carry = """(define (domain carry) (:requirements :strips)
+      (:predicates (at ?o ?l) (held ?o) (free) (from ?o ?l))
+      (:action lift :parameters (?o ?l) :precondition (and (at ?o ?l) (free))
+        :effect (and (held ?o) (from ?o ?l) (not (at ?o ?l)) (not (free))))
+      (:action drop :parameters (?o ?l ?k) :precondition (and (held ?o) (from ?o ?k))
+        :effect (and (at ?o ?l) (free) (not (held ?o)) (not (from ?o ?k)))))"""
+    problem = """(define (problem p) (:domain carry) (:objects a l1 l2 l3)
+      (:init (at a l1) (free)) (:goal (at a l3)))"""
+    d, p = load_pddl(carry, problem)
+    detour = [("lift", ("a", "l1")), ("drop", ("a", "l2", "l1")), ("lift", ("a", "l2")), ("drop", ("a", "l3", "l2"))]
+    assert validate_plan(d, p, detour).valid
+    states, _ = states_along(d, p, detour)
+    assert first_revisit(states) is None and first_return(states, ["a"]) is None
+    assert first_undo(states, ["a"]) == ("a", 1)  # step 2 (drop at l2) is undone by step 3
+    straight = [("lift", ("a", "l1")), ("drop", ("a", "l3", "l1"))]
+    assert first_undo(states_along(d, p, straight)[0], ["a"]) is None
+    # only `at` facts: the drop's `at a l2` is taken away again, but no `at` fact comes back
+    assert first_undo(states, ["a"], lambda f: f[0] == "at") is None
+    # steps that leave a as it is (b moved in between) do not hide it
+    d, p = load_pddl(carry, problem.replace("(:objects a l1 l2 l3)", "(:objects a b l1 l2 l3 l4)")
+                     .replace("(free))", "(free) (at b l4))"))
+    between = detour[:2] + [("lift", ("b", "l4")), ("drop", ("b", "l1", "l4"))] + detour[2:]
+    assert validate_plan(d, p, between).valid
+    assert first_undo(states_along(d, p, between)[0], ["a", "b"]) == ("a", 1)
 
 
 FORALL_DOMAIN = """(define (domain marks) (:requirements :adl)
