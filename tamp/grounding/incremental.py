@@ -89,6 +89,7 @@ class IncrementalGrounder:
         self.rounds = 0
         self._order: list[tuple] | None = []  # the operator keys sorted (None: to be sorted again)
         self._axiom_order: list[tuple] | None = []  # the same for axiom rules
+        self._unique: set[int] = set()  # actions whose operators can never repeat one another
 
     # -- ids ----------------------------------------------------------------
     def intern(self, atom: GroundAtom) -> int:
@@ -108,6 +109,11 @@ class IncrementalGrounder:
         self.variable_preds = task.fluent_predicates | task.derived_predicates
         rules, self.complex_effects = make_rules(task)
         self.levels = stratify(task)
+        names = [a.name for a in task.actions]
+        # an action whose variables are its parameters gives each binding its own arguments; if
+        # no other normalized action has its name, none of its operators can repeat another
+        self._unique = {ai for ai, a in enumerate(task.actions)
+                        if set(a.variables) == set(a.params) and names.count(a.name) == 1}
         # absent static facts are checked per task (a fact absent now may be present in the
         # union): the union's reachability never blocks on them, only on (in)equality
         self.reach = Reachability(rules, (), lambda atom: False)
@@ -210,6 +216,7 @@ class IncrementalGrounder:
         statics = {a for a in init if a[0] not in self.variable_preds}
         operators = []
         seen = set()
+        unique = self._unique
         if self._order is None:
             self._order = sorted(self.operators)
         for key in self._order:
@@ -217,6 +224,9 @@ class IncrementalGrounder:
             if not entry.needs.hold(statics):
                 continue
             op = self._build(entry, statics, task)
+            if key[0] in unique:
+                operators.append(op)
+                continue
             ident = (op.name, op.args, op.pre, op.neg, op.add, op.delete, op.cond)
             if ident not in seen:
                 seen.add(ident)

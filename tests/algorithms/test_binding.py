@@ -161,3 +161,45 @@ def test_a_skeleton_fixed_on_a_value_whose_sampler_ends_at_once_is_given_up_too(
     assert statuses == [BindStatus.FAILED] * (GIVE_UP_AFTER - 1) + [BindStatus.GIVEN_UP]
     assert all("is out of outputs" in why for why in reasons)
     assert f"{GIVE_UP_AFTER} times on a value it did not sample" in reasons[-1]
+
+
+FAIL_FIRST_DOMAIN = """
+(define (domain fetch)
+  (:requirements :strips)
+  (:predicates (Obj ?o) (Conf ?q) (Motion ?o ?q ?t) (Held ?o ?g) (Done))
+  (:action go :parameters (?o ?q ?t ?g)
+    :precondition (and (Obj ?o) (Conf ?q) (Motion ?o ?q ?t) (Held ?o ?g))
+    :effect (Done)))
+"""
+
+FAIL_FIRST_STREAMS = """
+(define (stream fetch)
+  (:stream motion :inputs (?o ?q) :domain (and (Obj ?o) (Conf ?q)) :outputs (?t) :certified (Motion ?o ?q ?t))
+  (:stream grasp :inputs (?o) :domain (Obj ?o) :outputs (?g) :certified (Held ?o ?g)))
+"""
+
+
+def test_the_step_likeliest_to_fail_is_bound_first() -> None:
+    """Five objects, only the last of which has a grasp; each plan needs a motion (which always
+    succeeds) and a grasp of one object, the motion first in the plan. Once grasps are known to
+    fail, a skeleton's grasp is asked for before its motion: the motion is planned for the first
+    object (no counts yet: plan order) and for the one that has a grasp, not for the other three."""
+    calls: dict[str, list] = {"motion": [], "grasp": []}
+
+    def motion(o, q):
+        calls["motion"].append(o)
+        yield (f"t({o})",)
+
+    def grasp(o):
+        calls["grasp"].append(o)
+        if o == "o5":
+            yield (f"g({o})",)
+
+    objects = [f"o{i}" for i in range(1, 6)]
+    problem = TampProblem.from_python(FAIL_FIRST_DOMAIN, FAIL_FIRST_STREAMS,
+                                      [("Conf", "q0")] + [("Obj", o) for o in objects], ("Done",),
+                                      {"motion": motion, "grasp": grasp})
+    s = solve(problem, algorithm="adaptive", seed=0, max_time=20)
+    assert s.plan is not None and [(st.action, st.args) for st in s.plan] == [("go", ("o5", "q0", "t(o5)", "g(o5)"))]
+    assert sorted(calls["grasp"]) == objects
+    assert len(calls["motion"]) == 2 and calls["motion"][-1] == "o5"
