@@ -22,6 +22,7 @@ import numpy as np
 import pybullet as p
 
 from tamp.errors import TampError
+from tamp.problem import costly
 from tamp.streams.collision import MARGIN, Attachment, CollisionChecker, interpolate
 from tamp.streams.geometry import Pose
 from tamp.streams.grasps import Grasp, cylinder_side_grasps, side_grasps, top_grasps
@@ -319,6 +320,7 @@ class PickPlaceStreams:
             return None
         return path
 
+    @costly  # a motion plan takes 10-100 times an IK call: a skeleton binds it after its IKs
     def plan_free_motion(self, q1: Conf, q2: Conf,
                          fluents: Iterable[tuple] | None = None) -> Iterator[tuple[Trajectory] | None]:
         """Empty-handed paths from ``q1`` to ``q2`` (retried on failure; see :meth:`_motions`).
@@ -326,6 +328,7 @@ class PickPlaceStreams:
         ``:fluents (AtPose)``), around the objects where they stand in that state."""
         return self._motions(q1, q2, None, fluents)
 
+    @costly
     def plan_holding_motion(self, q1: Conf, q2: Conf, body: str, grasp: Grasp,
                             fluents: Iterable[tuple] | None = None) -> Iterator[tuple[Trajectory] | None]:
         """Paths holding ``body`` with ``grasp`` (retried on failure; see :meth:`_motions`);

@@ -200,55 +200,39 @@ class Binder:
             state.evaluate()
 
     def order(self, sk: Skeleton) -> list:
-        """The skeleton's steps in the order to call them: inputs before outputs, and among the
-        steps ready, the one likeliest to fail first (fail first: a binding that dies on an IK
-        instance should not have planned a motion before it).
-
-        A step's chance of success is its stream's so far in this solve, (successes + 1) /
-        (calls + 2): counts, never times, so the same seed gives the same order. A ready step is
-        scored 1 / (1 - p), the expected calls per failure found (unit costs), or with one of the
-        steps it alone makes ready (a pose and the IK on it), 2 / (1 - p p'); the lowest score
-        goes first, the earlier in the plan among equals. Steps of fluent streams stay last, in
-        their order (their state needs the other values)."""
+        """The skeleton's steps in the order to call them: the plan's order (inputs before
+        outputs), except that a step of a stream marked :func:`tamp.costly` waits while another
+        step is ready. An IK that fails is then found before the motions to and from it are
+        planned (on the two-bay cupboard, most of the stream time went to motions of skeletons
+        that died on a later IK). Unmarked streams keep the plan's order: ordering every stream
+        by its success count so far (fail first) cost PDDLStream's ``continuous_tamp`` ``dual``
+        and the ``rooms`` corpus domain searches and runs, as their cheap samplers then made
+        fewer values per binding attempt."""
         steps = sk.steps
-        stand_ins, stats = self.state.stand_ins, self.runtime.stats
-        late_set = set(sk.fluent_steps)
-        for step in steps:  # and what is made from them (as skeleton_of put them last)
-            if any(stand_ins.is_stand_in(x) and stand_ins.origin[x][:2] in late_set for x in step[1]):
-                late_set.add(step)
-        late = [s for s in steps if s in late_set]
-        todo = [s for s in steps if s not in late_set]
-        if len(todo) < 2:
-            return todo + late
-        chance: dict[str, float] = {}
-        for name, _ in todo:
-            if name not in chance:
-                st = stats.get(name)
-                chance[name] = (st.successes + 1) / (st.calls + 2) if st is not None else 0.5
+        impls = self.runtime.problem.implementations
+        costly = {name for name, _ in steps if getattr(impls.get(name), "tamp_costly", False)}
+        if not costly:
+            return list(steps)
+        stand_ins = self.state.stand_ins
         made_by = {}  # stand-in -> the step that makes it
-        for step in todo:
+        for step in steps:
             for i in range(len(self.state.decls[step[0]].outputs)):
                 made_by[stand_ins.names[(step[0], step[1], i)]] = step
-        needs = {step: {made_by[x] for x in step[1] if x in made_by} for step in todo}
+        needs = {step: {made_by[x] for x in step[1] if x in made_by} for step in steps}
+        late = set(sk.fluent_steps)  # fluent streams and what is made from them stay last, in order
+        for step in steps:
+            if needs[step] & late:
+                late.add(step)
+        todo = [s for s in steps if s not in late]
         done: set = set()
         out = []
         while todo:
             ready = [s for s in todo if needs[s] <= done]
-            best, best_score = ready[0], None
-            for step in ready:
-                p = chance[step[0]]
-                score = 1.0 / (1.0 - p) if p < 1.0 else float("inf")
-                for child in todo:
-                    if step in needs[child] and needs[child] <= done | {step}:
-                        q = p * chance[child[0]]
-                        if q < 1.0:
-                            score = min(score, 2.0 / (1.0 - q))
-                if best_score is None or score < best_score:
-                    best, best_score = step, score
+            best = next((s for s in ready if s[0] not in costly), ready[0])
             out.append(best)
             done.add(best)
             todo.remove(best)
-        return out + late
+        return out + [s for s in steps if s in late]
 
     @staticmethod
     def _bind_outputs(sk: Skeleton, outs: list[str], values: tuple[str, ...], step: tuple, inst: object,

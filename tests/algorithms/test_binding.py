@@ -179,12 +179,10 @@ FAIL_FIRST_STREAMS = """
 """
 
 
-def test_the_step_likeliest_to_fail_is_bound_first() -> None:
-    """Five objects, only the last of which has a grasp; each plan needs a motion (which always
-    succeeds) and a grasp of one object, the motion first in the plan. Once grasps are known to
-    fail, a skeleton's grasp is asked for before its motion: the motion is planned for the first
-    object (no counts yet: plan order) and for the one that has a grasp, not for the other three."""
-    calls: dict[str, list] = {"motion": [], "grasp": []}
+def fetch(calls: dict[str, list], mark_costly: bool) -> TampProblem:
+    """Five objects, only the last of which has a grasp; a plan needs a motion (which always
+    succeeds) and a grasp of one object, the motion first in the plan."""
+    from tamp import costly
 
     def motion(o, q):
         calls["motion"].append(o)
@@ -196,10 +194,38 @@ def test_the_step_likeliest_to_fail_is_bound_first() -> None:
             yield (f"g({o})",)
 
     objects = [f"o{i}" for i in range(1, 6)]
-    problem = TampProblem.from_python(FAIL_FIRST_DOMAIN, FAIL_FIRST_STREAMS,
-                                      [("Conf", "q0")] + [("Obj", o) for o in objects], ("Done",),
-                                      {"motion": motion, "grasp": grasp})
-    s = solve(problem, algorithm="adaptive", seed=0, max_time=20)
-    assert s.plan is not None and [(st.action, st.args) for st in s.plan] == [("go", ("o5", "q0", "t(o5)", "g(o5)"))]
-    assert sorted(calls["grasp"]) == objects
-    assert len(calls["motion"]) == 2 and calls["motion"][-1] == "o5"
+    return TampProblem.from_python(FAIL_FIRST_DOMAIN, FAIL_FIRST_STREAMS,
+                                   [("Conf", "q0")] + [("Obj", o) for o in objects], ("Done",),
+                                   {"motion": costly(motion) if mark_costly else motion, "grasp": grasp})
+
+
+def test_a_costly_stream_is_bound_after_the_steps_ready_with_it() -> None:
+    """With the motion marked costly, each skeleton asks for its grasp first: a motion is planned
+    only for the object that has a grasp. Unmarked, the plan's order plans a motion for every
+    object tried."""
+    objects = [f"o{i}" for i in range(1, 6)]
+    for mark, motions in ((True, ["o5"]), (False, objects)):
+        calls: dict[str, list] = {"motion": [], "grasp": []}
+        s = solve(fetch(calls, mark), algorithm="adaptive", seed=0, max_time=20)
+        assert s.plan is not None
+        assert [(st.action, st.args) for st in s.plan] == [("go", ("o5", "q0", "t(o5)", "g(o5)"))]
+        assert sorted(calls["grasp"]) == objects
+        assert sorted(calls["motion"]) == motions, mark
+
+
+def test_costly_keeps_a_function_and_wraps_a_bound_method() -> None:
+    import inspect
+
+    from tamp import costly
+
+    def f(a, b):
+        return a + b
+
+    class Planner:
+        def plan(self, q1, q2):
+            return (q1, q2)
+
+    assert costly(f) is f and f.tamp_costly
+    wrapped = costly(Planner().plan)
+    assert wrapped.tamp_costly and wrapped(1, 2) == (1, 2)
+    assert list(inspect.signature(wrapped).parameters) == ["q1", "q2"]
