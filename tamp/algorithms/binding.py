@@ -8,6 +8,7 @@ own objects failed for good), with the reason in words for ``-v``.
 from __future__ import annotations
 
 import enum
+import math
 import logging
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -200,20 +201,28 @@ class Binder:
             state.evaluate()
 
     def order(self, sk: Skeleton) -> list:
-        """The skeleton's steps in the order to call them: the plan's order (inputs before
-        outputs), except that a step of a stream marked :func:`tamp.costly` waits while another
-        step is ready. An IK that fails is then found before the motions to and from it are
-        planned (on the two-bay cupboard, most of the stream time went to motions of skeletons
-        that died on a later IK). Unmarked streams keep the plan's order: ordering every stream
-        by its success count so far (fail first) cost PDDLStream's ``continuous_tamp`` ``dual``
-        and the ``rooms`` corpus domain searches and runs, as their cheap samplers then made
-        fewer values per binding attempt."""
+        """The skeleton's steps in the order to call them: inputs before outputs, and, in a
+        skeleton with a step of a stream marked :func:`tamp.costly` (a motion planner), among the
+        steps ready the one likeliest to fail first, costly ones last: a binding that dies on an
+        IK should not have planned the motions to and from it first.
+
+        A step's chance of success is its stream's so far in this solve, (successes + 1) /
+        (calls + 2): counts, never times, so the same seed gives the same order. A ready step is
+        scored 1 / (1 - p), the expected calls per failure found, or with one of the steps it
+        alone makes ready (a pose and the IK on it) 2 / (1 - p p'); a costly step scores
+        infinity; the lowest goes first, the earlier in the plan among equals. Steps of fluent
+        streams stay last, in their order (their state needs the other values).
+
+        With no costly step the plan's order is kept: ordering the steps of every domain so (or
+        the steps on real values first) lost runs of the ``rooms`` corpus domain and slowed
+        PDDLStream's ``continuous_tamp`` ``dual`` (its cheap samplers made fewer values per
+        binding attempt, so more searches were needed)."""
         steps = sk.steps
         impls = self.runtime.problem.implementations
         costly = {name for name, _ in steps if getattr(impls.get(name), "tamp_costly", False)}
         if not costly:
             return list(steps)
-        stand_ins = self.state.stand_ins
+        stand_ins, stats = self.state.stand_ins, self.runtime.stats
         made_by = {}  # stand-in -> the step that makes it
         for step in steps:
             for i in range(len(self.state.decls[step[0]].outputs)):
@@ -224,11 +233,27 @@ class Binder:
             if needs[step] & late:
                 late.add(step)
         todo = [s for s in steps if s not in late]
+        chance: dict[str, float] = {}
+        for name, _ in todo:
+            if name not in chance:
+                st = stats.get(name)
+                chance[name] = (st.successes + 1) / (st.calls + 2) if st is not None else 0.5
         done: set = set()
         out = []
         while todo:
             ready = [s for s in todo if needs[s] <= done]
-            best = next((s for s in ready if s[0] not in costly), ready[0])
+            best, best_score = ready[0], None
+            for step in ready:
+                if step[0] in costly:
+                    score = math.inf
+                else:
+                    p = chance[step[0]]
+                    score = 1.0 / (1.0 - p)
+                    for child in todo:
+                        if child[0] not in costly and step in needs[child] and needs[child] <= done | {step}:
+                            score = min(score, 2.0 / (1.0 - p * chance[child[0]]))
+                if best_score is None or score < best_score:
+                    best, best_score = step, score
             out.append(best)
             done.add(best)
             todo.remove(best)
