@@ -266,13 +266,13 @@ def test_rack_swap_boxed_and_platform_plans_replay_within_limits_clearance_and_t
 
 
 def test_a_plan_that_comes_back_to_a_state_it_was_in_is_refined() -> None:
-    """Random layout r13, seed 1 (examples/random_layouts): the first real plan comes back to a
+    """Random layout r6, seed 1 (examples/random_layouts): the first real plan comes back to a
     state it was in; Optimistic.without_loop binds a cheaper stream plan, whose plan is kept (a
     bound skeleton's plan beat the real search's). Counted, not timed: the iteration budget only
-    bounds the test. (Until IK passed over colliding solutions, r6 seed 1 was the run that
-    showed it; then r21 seed 2, until tests of a sampler's own predicate were evaluated at once
-    on its values: its first real plan has no loop now.)"""
-    s = _solve_and_check("r13", 1, KITCHEN.parents[1] / "examples" / "random_layouts", max_iterations=200)
+    bounds the test. (r6 seed 1 showed it until IK passed over colliding solutions; then r21
+    seed 2, until tests of a sampler's own predicate were evaluated at once on its values; then
+    r13 seed 1, until a skeleton with motions was bound likeliest-to-fail first.)"""
+    s = _solve_and_check("r6", 1, KITCHEN.parents[1] / "examples" / "random_layouts", max_iterations=200)
     assert s.stats["loops_refined"] == 1
     assert s.stats["skeleton_plans"] == 1
 
