@@ -7,8 +7,9 @@ made, so that a solve starts from a consistent problem.
 from __future__ import annotations
 
 import difflib
-import math
+import functools
 import inspect
+import math
 from dataclasses import dataclass, field, replace
 from typing import Any, Callable, Iterator, Mapping, Sequence
 
@@ -22,24 +23,23 @@ Fact = tuple[Any, ...]
 
 
 def costly(fn: Callable[..., Any]) -> Callable[..., Any]:
-    """Mark a stream's callable as costly to call (a motion planner): when a skeleton is bound,
-    its steps wait while a step of another stream is ready, so that a cheaper step that fails
-    (an IK) is found first. Use as a decorator, on a function or a method; given a bound method
-    or another callable that takes no attributes, it returns a wrapper that calls it (with the
-    same signature). The mark changes only the order of calls within a binding attempt."""
+    """Mark a stream's callable as costly to call (a motion planner): a skeleton with a step of
+    such a stream is bound likeliest-to-fail first and costly steps last (see
+    :meth:`tamp.algorithms.binding.Binder.order`), so that a cheap step that fails (an IK) is
+    found before the costly ones are called. Use as a decorator, on a function or a method;
+    given a bound method or another callable that takes no attributes, it returns a wrapper that
+    calls it (with the same signature). The mark changes only the order of calls within a
+    binding attempt."""
     try:
         fn.tamp_costly = True  # type: ignore[attr-defined]
         return fn
     except AttributeError:
-        import functools
-
         @functools.wraps(fn)
         def call(*args: Any, **kwargs: Any) -> Any:
             return fn(*args, **kwargs)
 
         call.tamp_costly = True  # type: ignore[attr-defined]
         return call
-
 
 
 @dataclass(frozen=True)

@@ -8,8 +8,8 @@ own objects failed for good), with the reason in words for ``-v``.
 from __future__ import annotations
 
 import enum
-import math
 import logging
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 

@@ -166,27 +166,32 @@ def test_a_skeleton_fixed_on_a_value_whose_sampler_ends_at_once_is_given_up_too(
 FAIL_FIRST_DOMAIN = """
 (define (domain fetch)
   (:requirements :strips)
-  (:predicates (Obj ?o) (Conf ?q) (Motion ?o ?q ?t) (Held ?o ?g) (Done))
-  (:action go :parameters (?o ?q ?t ?g)
-    :precondition (and (Obj ?o) (Conf ?q) (Motion ?o ?q ?t) (Held ?o ?g))
+  (:predicates (Obj ?o) (Conf ?q) (Motion ?o ?q ?t) (Spot ?o ?p) (Held ?o ?g) (Done))
+  (:action go :parameters (?o ?q ?t ?p ?g)
+    :precondition (and (Obj ?o) (Conf ?q) (Motion ?o ?q ?t) (Spot ?o ?p) (Held ?o ?g))
     :effect (Done)))
 """
 
 FAIL_FIRST_STREAMS = """
 (define (stream fetch)
   (:stream motion :inputs (?o ?q) :domain (and (Obj ?o) (Conf ?q)) :outputs (?t) :certified (Motion ?o ?q ?t))
+  (:stream spot :inputs (?o) :domain (Obj ?o) :outputs (?p) :certified (Spot ?o ?p))
   (:stream grasp :inputs (?o) :domain (Obj ?o) :outputs (?g) :certified (Held ?o ?g)))
 """
 
 
 def fetch(calls: dict[str, list], mark_costly: bool) -> TampProblem:
-    """Five objects, only the last of which has a grasp; a plan needs a motion (which always
-    succeeds) and a grasp of one object, the motion first in the plan."""
+    """Five objects, only the last of which has a grasp; a plan needs a motion and a spot (both
+    always found) and a grasp of one object, in that order in the plan."""
     from tamp import costly
 
     def motion(o, q):
         calls["motion"].append(o)
         yield (f"t({o})",)
+
+    def spot(o):
+        calls["spot"].append(o)
+        yield (f"p({o})",)
 
     def grasp(o):
         calls["grasp"].append(o)
@@ -196,21 +201,28 @@ def fetch(calls: dict[str, list], mark_costly: bool) -> TampProblem:
     objects = [f"o{i}" for i in range(1, 6)]
     return TampProblem.from_python(FAIL_FIRST_DOMAIN, FAIL_FIRST_STREAMS,
                                    [("Conf", "q0")] + [("Obj", o) for o in objects], ("Done",),
-                                   {"motion": costly(motion) if mark_costly else motion, "grasp": grasp})
+                                   {"motion": costly(motion) if mark_costly else motion, "spot": spot, "grasp": grasp})
 
 
 def test_a_costly_stream_is_bound_after_the_steps_ready_with_it() -> None:
-    """With the motion marked costly, each skeleton asks for its grasp first: a motion is planned
-    only for the object that has a grasp. Unmarked, the plan's order plans a motion for every
-    object tried."""
+    """With the motion marked costly, a skeleton asks for its motion last, and once grasps have
+    failed more often than spots, for its grasp before its spot (likeliest to fail first): a
+    motion is planned only for the object that has a grasp, a spot drawn only for the first
+    object tried (no counts yet: the plan's order) and for that one. Unmarked, the plan's order
+    plans a motion and draws a spot for every object tried."""
     objects = [f"o{i}" for i in range(1, 6)]
-    for mark, motions in ((True, ["o5"]), (False, objects)):
-        calls: dict[str, list] = {"motion": [], "grasp": []}
+    for mark in (True, False):
+        calls: dict[str, list] = {"motion": [], "spot": [], "grasp": []}
         s = solve(fetch(calls, mark), algorithm="adaptive", seed=0, max_time=20)
         assert s.plan is not None
-        assert [(st.action, st.args) for st in s.plan] == [("go", ("o5", "q0", "t(o5)", "g(o5)"))]
+        assert [(st.action, st.args) for st in s.plan] == [("go", ("o5", "q0", "t(o5)", "p(o5)", "g(o5)"))]
         assert sorted(calls["grasp"]) == objects
-        assert sorted(calls["motion"]) == motions, mark
+        if mark:
+            assert sorted(calls["motion"]) == ["o5"]
+            assert len(calls["spot"]) == 2 and calls["spot"][-1] == "o5"
+        else:
+            assert sorted(calls["motion"]) == objects
+            assert sorted(calls["spot"]) == objects
 
 
 def test_costly_keeps_a_function_and_wraps_a_bound_method() -> None:
