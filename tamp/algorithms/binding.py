@@ -17,6 +17,7 @@ from tamp.algorithms.skeletons import Skeleton
 
 if TYPE_CHECKING:  # pragma: no cover
     from tamp.algorithms.focused import Optimistic
+    from tamp.algorithms.runtime import Instance
 
 log = logging.getLogger("tamp.focused")
 
@@ -69,6 +70,9 @@ class BindResult:
 
     status: BindStatus
     reason: str = ""
+    culprit: "Instance | None" = None
+    """For ``dead``: the instance on the problem's own values (or values found earlier) whose
+    failure killed the skeleton, if a sampler's."""
 
 
 class Binder:
@@ -160,25 +164,40 @@ class Binder:
                     if verdict is not BindStatus.BOUND:
                         return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
                     continue
+                if inst is not None and inst.exhausted and used < len(inst.outputs):
+                    # outputs made for another skeleton (or a sweep) that this one has not tried:
+                    # its stand-in was planned with an optimistic value instead (a motion's
+                    # stand-in length is lower than the real one's), and no new output will come
+                    self._bind_existing(sk, key, used, outs, inst, (decl_name, inputs), context)
+                    verdict, roots, why = self.tests_hold(sk)
+                    if verdict is not BindStatus.BOUND:
+                        return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
+                    continue
                 if inst is None or inst.exhausted:
                     if inst is not None and context is not None:  # the closure's backoff for it grows
                         self.runtime.fluent_failed(inst)
                     why = f"{call} is out of outputs" if inst is not None else f"the domain of {call} does not hold"
                     return self._unbind(sk, bound_inputs, BindStatus.FAILED if bound_inputs else BindStatus.DEAD,
-                                        why)
+                                        why, inst)
                 if not state.budget_ok():
                     return BindResult(BindStatus.FAILED, "out of budget")
                 before = len(inst.outputs)
                 self.runtime.call(inst)
                 state.counts["bindings"] += 1
                 if len(inst.outputs) == before:
+                    if inst.exhausted and used < len(inst.outputs):  # no new one: one made before
+                        self._bind_existing(sk, key, used, outs, inst, (decl_name, inputs), context)
+                        verdict, roots, why = self.tests_hold(sk)
+                        if verdict is not BindStatus.BOUND:
+                            return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
+                        continue
                     if inst.exhausted:
                         if bound_inputs and self._stuck(sk, decl_name, inputs):  # as a sampler that returns nothing
                             return BindResult(BindStatus.GIVEN_UP, f"{call} is out of outputs, {GIVE_UP_AFTER} "
                                               "times on a value it did not sample")
                         return self._unbind(sk, bound_inputs,
                                             BindStatus.FAILED if bound_inputs else BindStatus.DEAD,
-                                            f"{call} is out of outputs")
+                                            f"{call} is out of outputs", inst)
                     why = f"{call} returned nothing"
                     if self._stuck(sk, decl_name, inputs):
                         return BindResult(BindStatus.GIVEN_UP, f"{why}, {GIVE_UP_AFTER} times on a value it did not sample")
@@ -259,6 +278,12 @@ class Binder:
             todo.remove(best)
         return out + [s for s in steps if s in late]
 
+    def _bind_existing(self, sk: Skeleton, key: tuple, used: int, outs: list[str], inst: "Instance",
+                       step: tuple, context: object) -> None:
+        """Bind the step to the instance's output ``used``, one this skeleton has not tried."""
+        sk.used[key] = used + 1
+        self._bind_outputs(sk, outs, inst.outputs[used], step, inst, context)
+
     @staticmethod
     def _bind_outputs(sk: Skeleton, outs: list[str], values: tuple[str, ...], step: tuple, inst: object,
                       context: object) -> None:
@@ -272,7 +297,8 @@ class Binder:
         sk.failures[reason] = sk.failures.get(reason, 0) + 1
         return sk.failures[reason] % RESAMPLE_INPUTS_AFTER == 0
 
-    def _unbind(self, sk: Skeleton, roots: set[str], verdict: BindStatus, why: str) -> BindResult:
+    def _unbind(self, sk: Skeleton, roots: set[str], verdict: BindStatus, why: str,
+                culprit: "Instance | None" = None) -> BindResult:
         """Forget the values of ``roots`` and of every stand-in computed from them."""
         gone = set(roots)
         for decl_name, inputs in sk.steps:
@@ -284,4 +310,4 @@ class Binder:
         for step in [s for s in sk.fluent_instances if any(
                 self.state.stand_ins.names[(s[0], s[1], i)] in gone for i in range(len(self.state.decls[s[0]].outputs)))]:
             del sk.fluent_instances[step]
-        return BindResult(verdict, why)
+        return BindResult(verdict, why, culprit if verdict is BindStatus.DEAD else None)

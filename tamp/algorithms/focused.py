@@ -101,7 +101,7 @@ class Optimistic:
 
         self.counts = {"optimistic_searches": 0, "real_searches": 0, "skeletons": 0, "bindings": 0,
                        "incremental_levels": 0, "improved_plans": 0, "loops_refined": 0,
-                       "skeleton_plans": 0}
+                       "skeleton_plans": 0, "swept": 0}
         self.fruitless = 0
         self.last_optimistic: TaskOutcome | None = None
         self.last_problem: Any = None
@@ -440,6 +440,30 @@ class Optimistic:
             self.counts["incremental_levels"] += 1
         return None
 
+    def sweep(self, culprit: Any, calls: int) -> None:
+        """After a skeleton died on ``culprit``, an instance of a sampler on values already known,
+        call up to ``calls`` instances of the same sampler on known values that were never called
+        (those sharing the most inputs with ``culprit`` first)."""
+        decl = culprit.decl
+        impl = self.runtime.problem.implementations.get(decl.name)
+        if calls <= 0 or getattr(impl, "tamp_costly", False) or getattr(decl, "fluents", ()):
+            return
+        self.runtime.instantiate(lambda d: d.name == decl.name)
+        mine = set(culprit.inputs)
+        todo = [i for i in self.runtime.instances.values()
+                if i.decl.name == decl.name and i.calls == 0 and not i.exhausted and i.context is None]
+        todo.sort(key=lambda i: -len(mine & set(i.inputs)))
+        called = 0
+        for inst in todo[:calls]:
+            if not self.budget_ok():
+                break
+            self.runtime.call(inst)
+            called += 1
+        if called:
+            log.info("  called %d more instance(s) of %s on known values", called, decl.name)
+            self.counts["swept"] += called
+            self.evaluate()
+
     def describe_plan(self, ops: tuple[Operator, ...]) -> str:
         """An optimistic plan for ``-v``: real objects with their values, stand-ins by name."""
         table = self.runtime.table
@@ -509,6 +533,7 @@ def _adaptive(state: Optimistic) -> Solution:
     queue = SkeletonQueue()
     binder = Binder(state)
     searched_version: tuple[int, int] | None = None
+    work = 0
     while True:
         why = state.out_of_budget()
         if why:
@@ -562,5 +587,7 @@ def _adaptive(state: Optimistic) -> Solution:
             sk.attempts += 1
         elif result.status in (BindStatus.DEAD, BindStatus.GIVEN_UP):
             queue.drop(sk)
+            if result.culprit is not None:
+                state.sweep(result.culprit, work // WORK_PER_ATTEMPT)
         else:
             sk.attempts += 1

@@ -241,3 +241,87 @@ def test_costly_keeps_a_function_and_wraps_a_bound_method() -> None:
     wrapped = costly(Planner().plan)
     assert wrapped.tamp_costly and wrapped(1, 2) == (1, 2)
     assert list(inspect.signature(wrapped).parameters) == ["q1", "q2"]
+
+
+SWEEP_DOMAIN = """
+(define (domain pick-any)
+  (:requirements :strips)
+  (:predicates (Pose ?o ?p) (Kin ?o ?p ?q) (Picked))
+  (:action pick :parameters (?o ?p ?q) :precondition (Kin ?o ?p ?q) :effect (Picked)))
+"""
+
+SWEEP_STREAMS = """
+(define (stream pick-any)
+  (:stream ik :inputs (?o ?p) :domain (Pose ?o ?p) :outputs (?q) :certified (Kin ?o ?p ?q)))
+"""
+
+
+def pick_any(calls: list[str], reachable: str) -> TampProblem:
+    """Twelve objects at known poses; the IK of every one but ``reachable`` ends at once with
+    no solution (out of reach), so each skeleton on another object dies on its first call."""
+
+    def ik(o, p):
+        calls.append(o)
+        if o == reachable:
+            yield (f"q({o})",)
+
+    init = [("Pose", f"o{i}", f"p{i}") for i in range(1, 13)]
+    return TampProblem.from_python(SWEEP_DOMAIN, SWEEP_STREAMS, init, ("Picked",), {"ik": ik})
+
+
+def test_a_skeleton_dead_on_a_sampler_over_known_values_calls_its_untried_instances(monkeypatch) -> None:
+    """When a skeleton dies on an instance over known values (an IK at an object's own pose),
+    other instances of that sampler over known values are called before the next search, up to
+    the last search's work (operators + expansions) / WORK_PER_ATTEMPT: the next search then
+    knows which of them fail, instead of proposing them one per search. Here the work is below
+    one unit, so nothing is swept and the search proposes object after object; with one call
+    per unit of work, the first dead skeleton has all eleven others called at once."""
+    from tamp.algorithms import focused
+
+    for per_call in (focused.WORK_PER_ATTEMPT, 1):
+        monkeypatch.setattr(focused, "WORK_PER_ATTEMPT", per_call)
+        calls: list[str] = []
+        s = solve(pick_any(calls, "o7"), algorithm="adaptive", seed=0, max_time=20)
+        assert s.plan is not None and [(st.action, st.args) for st in s.plan] == [("pick", ("o7", "p7", "q(o7)"))]
+        assert sorted(calls) == sorted(set(calls))  # each IK called once
+        if per_call == 1:
+            assert s.stats["swept"] == 11 and len(calls) == 12
+            assert s.stats["optimistic_searches"] == 2  # the first proposes a dead object, the second o7
+        else:
+            assert s.stats["swept"] == 0
+            assert s.stats["optimistic_searches"] == len(calls) == 10  # o1, o10, o11, o12, o2, ..., o7
+
+
+def test_a_step_whose_instance_another_caller_exhausted_binds_an_output_made_before() -> None:
+    """A skeleton planned with a stand-in for an instance that was then called by another
+    skeleton (or a sweep) until it ended binds that caller's output, which it has not tried,
+    instead of dying: the search had planned with the stand-in because its optimistic values
+    (a motion's length 0) were cheaper than the real ones."""
+    from tamp.algorithms.binding import Binder, BindStatus
+    from tamp.algorithms.focused import Optimistic
+    from tamp.algorithms.skeletons import skeleton_of
+    from tamp.settings import Settings
+
+    domain = """(define (domain one-motion) (:requirements :strips)
+      (:predicates (Conf ?q) (Motion ?q ?t) (Done))
+      (:action go :parameters (?q ?t) :precondition (Motion ?q ?t) :effect (Done)))"""
+    streams = """(define (stream one-motion)
+      (:stream motion :inputs (?q) :domain (Conf ?q) :outputs (?t) :certified (Motion ?q ?t)))"""
+    problem = TampProblem.from_python(domain, streams, [("Conf", "q0")], ("Done",),
+                                      {"motion": lambda q: iter([(f"t({q})",)])})
+    state = Optimistic(problem, Settings(seed=0))
+    state.evaluate()
+    outcome, closure = state.search(optimistic=True)
+    sk = skeleton_of(state, outcome.operators, closure, state.last_problem)
+    assert sk is not None and sk.steps == [("motion", ("q0",))]
+    inst = state.runtime.get_instance(state.decls["motion"], ("q0",))
+    state.runtime.call(inst)
+    state.runtime.call(inst)  # the generator ends: no more outputs
+    assert inst.exhausted and len(inst.outputs) == 1
+    result = Binder(state).bind(sk)
+    assert result.status is BindStatus.BOUND
+    stand_in = state.stand_ins.names[("motion", ("q0",), 0)]
+    assert state.runtime.table.value(sk.binding[stand_in]) == "t(q0)"
+    sk.reset()  # every output tried once: now it is out of outputs
+    sk.used[("motion", ("q0",), None)] = 1
+    assert Binder(state).bind(sk).status is BindStatus.DEAD
