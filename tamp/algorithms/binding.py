@@ -164,11 +164,9 @@ class Binder:
                     if verdict is not BindStatus.BOUND:
                         return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
                     continue
-                if inst is not None and inst.exhausted and used < len(inst.outputs):
-                    # outputs made for another skeleton (or a sweep) that this one has not tried:
-                    # its stand-in was planned with an optimistic value instead (a motion's
-                    # stand-in length is lower than the real one's), and no new output will come
-                    self._bind_existing(sk, key, used, outs, inst, (decl_name, inputs), context)
+                swept = self._swept_output(inst, used)
+                if swept is not None and inst.exhausted:
+                    self._bind_existing(sk, key, swept, outs, inst, (decl_name, inputs), context)
                     verdict, roots, why = self.tests_hold(sk)
                     if verdict is not BindStatus.BOUND:
                         return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
@@ -185,8 +183,8 @@ class Binder:
                 self.runtime.call(inst)
                 state.counts["bindings"] += 1
                 if len(inst.outputs) == before:
-                    if inst.exhausted and used < len(inst.outputs):  # no new one: one made before
-                        self._bind_existing(sk, key, used, outs, inst, (decl_name, inputs), context)
+                    if inst.exhausted and swept is not None:  # no new one: one a sweep made
+                        self._bind_existing(sk, key, swept, outs, inst, (decl_name, inputs), context)
                         verdict, roots, why = self.tests_hold(sk)
                         if verdict is not BindStatus.BOUND:
                             return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
@@ -278,11 +276,23 @@ class Binder:
             todo.remove(best)
         return out + [s for s in steps if s in late]
 
-    def _bind_existing(self, sk: Skeleton, key: tuple, used: int, outs: list[str], inst: "Instance",
+    def _swept_output(self, inst: "Instance | None", used: int) -> int | None:
+        """The first output of ``inst`` from ``used`` on that a sweep (:meth:`Optimistic.sweep`)
+        made, or None. A step whose instance a sweep called until it ended binds such an output
+        rather than dying: the search planned with the step's stand-in because its optimistic
+        values cost 0 (a motion's length; ``rooms`` ``across`` seed 8 timed out so). Outputs
+        that other skeletons made are not bound so: the search passed over them because they
+        failed a test its plan needs (binding them anyway cost blocks2d ``clear`` seed 7 and
+        ``fluent2d`` ``over`` seed 0 ten times the searches)."""
+        if inst is None or inst.context is not None:
+            return None
+        return next((i for i in self.state.swept.get((inst.decl.name, inst.inputs), ()) if i >= used), None)
+
+    def _bind_existing(self, sk: Skeleton, key: tuple, index: int, outs: list[str], inst: "Instance",
                        step: tuple, context: object) -> None:
-        """Bind the step to the instance's output ``used``, one this skeleton has not tried."""
-        sk.used[key] = used + 1
-        self._bind_outputs(sk, outs, inst.outputs[used], step, inst, context)
+        """Bind the step to the instance's output ``index``, one this skeleton has not tried."""
+        sk.used[key] = index + 1
+        self._bind_outputs(sk, outs, inst.outputs[index], step, inst, context)
 
     @staticmethod
     def _bind_outputs(sk: Skeleton, outs: list[str], values: tuple[str, ...], step: tuple, inst: object,

@@ -103,6 +103,8 @@ class Optimistic:
                        "incremental_levels": 0, "improved_plans": 0, "loops_refined": 0,
                        "skeleton_plans": 0, "swept": 0}
         self.fruitless = 0
+        #: (sampler, inputs) -> the indices of its outputs that a sweep made (see :meth:`sweep`)
+        self.swept: dict[tuple[str, tuple[str, ...]], list[int]] = {}
         self.last_optimistic: TaskOutcome | None = None
         self.last_problem: Any = None
         self.last_real: Any = None
@@ -457,8 +459,11 @@ class Optimistic:
         for inst in todo[:calls]:
             if not self.budget_ok():
                 break
+            before = len(inst.outputs)
             self.runtime.call(inst)
             called += 1
+            if len(inst.outputs) > before:
+                self.swept.setdefault((decl.name, inst.inputs), []).extend(range(before, len(inst.outputs)))
         if called:
             log.info("  called %d more instance(s) of %s on known values", called, decl.name)
             self.counts["swept"] += called

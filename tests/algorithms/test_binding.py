@@ -292,11 +292,11 @@ def test_a_skeleton_dead_on_a_sampler_over_known_values_calls_its_untried_instan
             assert s.stats["optimistic_searches"] == len(calls) == 10  # o1, o10, o11, o12, o2, ..., o7
 
 
-def test_a_step_whose_instance_another_caller_exhausted_binds_an_output_made_before() -> None:
-    """A skeleton planned with a stand-in for an instance that was then called by another
-    skeleton (or a sweep) until it ended binds that caller's output, which it has not tried,
-    instead of dying: the search had planned with the stand-in because its optimistic values
-    (a motion's length 0) were cheaper than the real ones."""
+def test_a_step_whose_instance_a_sweep_exhausted_binds_the_sweeps_output() -> None:
+    """A skeleton planned with a stand-in for an instance that a sweep then called until it
+    ended binds the sweep's output, which it has not tried, instead of dying (the search had
+    planned with the stand-in because its optimistic values, a motion's length 0, were cheaper
+    than the real ones). An output another skeleton made is not bound so: the step dies."""
     from tamp.algorithms.binding import Binder, BindStatus
     from tamp.algorithms.focused import Optimistic
     from tamp.algorithms.skeletons import skeleton_of
@@ -307,21 +307,29 @@ def test_a_step_whose_instance_another_caller_exhausted_binds_an_output_made_bef
       (:action go :parameters (?q ?t) :precondition (Motion ?q ?t) :effect (Done)))"""
     streams = """(define (stream one-motion)
       (:stream motion :inputs (?q) :domain (Conf ?q) :outputs (?t) :certified (Motion ?q ?t)))"""
-    problem = TampProblem.from_python(domain, streams, [("Conf", "q0")], ("Done",),
-                                      {"motion": lambda q: iter([(f"t({q})",)])})
-    state = Optimistic(problem, Settings(seed=0))
-    state.evaluate()
-    outcome, closure = state.search(optimistic=True)
-    sk = skeleton_of(state, outcome.operators, closure, state.last_problem)
-    assert sk is not None and sk.steps == [("motion", ("q0",))]
-    inst = state.runtime.get_instance(state.decls["motion"], ("q0",))
-    state.runtime.call(inst)
-    state.runtime.call(inst)  # the generator ends: no more outputs
-    assert inst.exhausted and len(inst.outputs) == 1
-    result = Binder(state).bind(sk)
-    assert result.status is BindStatus.BOUND
-    stand_in = state.stand_ins.names[("motion", ("q0",), 0)]
-    assert state.runtime.table.value(sk.binding[stand_in]) == "t(q0)"
-    sk.reset()  # every output tried once: now it is out of outputs
-    sk.used[("motion", ("q0",), None)] = 1
-    assert Binder(state).bind(sk).status is BindStatus.DEAD
+    for by_sweep in (True, False):
+        problem = TampProblem.from_python(domain, streams, [("Conf", "q0")], ("Done",),
+                                          {"motion": lambda q: iter([(f"t({q})",)])})
+        state = Optimistic(problem, Settings(seed=0))
+        state.evaluate()
+        outcome, closure = state.search(optimistic=True)
+        sk = skeleton_of(state, outcome.operators, closure, state.last_problem)
+        assert sk is not None and sk.steps == [("motion", ("q0",))]
+        inst = state.runtime.get_instance(state.decls["motion"], ("q0",))
+        if by_sweep:
+            state.sweep(inst, 10)
+            assert state.counts["swept"] == 1 and state.swept == {("motion", ("q0",)): [0]}
+        else:
+            state.runtime.call(inst)
+        state.runtime.call(inst)  # the generator ends: no more outputs
+        assert inst.exhausted and len(inst.outputs) == 1
+        result = Binder(state).bind(sk)
+        if not by_sweep:
+            assert result.status is BindStatus.DEAD and "is out of outputs" in result.reason
+            continue
+        assert result.status is BindStatus.BOUND
+        stand_in = state.stand_ins.names[("motion", ("q0",), 0)]
+        assert state.runtime.table.value(sk.binding[stand_in]) == "t(q0)"
+        sk.reset()  # the sweep's output tried once: now the step is out of outputs
+        sk.used[("motion", ("q0",), None)] = 1
+        assert Binder(state).bind(sk).status is BindStatus.DEAD
