@@ -414,17 +414,63 @@ def first_undo(states: Sequence[frozenset[GroundAtom]], objects: Iterable[str],
     it (a domain's record of where an object was picked from)."""
     found: list[tuple[int, str]] = []
     for o in objects:
-        about = [frozenset(f for f in s if o in f[1:] and relevant(f)) for s in states]
-        changes = [k for k in range(len(about) - 1) if about[k + 1] != about[k]]  # steps that change o
+        about, changes = _changes_of(states, o, relevant)
         for k, nxt in zip(changes, changes[1:]):
             before, after, then = about[k], about[k + 1], about[nxt + 1]
             if (before - after) & then and (after - before) - then:
                 found.append((k, o))
                 break
+    return _earliest(found)
+
+
+def _changes_of(states: Sequence[frozenset[GroundAtom]], o: str, relevant: Callable[[GroundAtom], bool]
+                ) -> tuple[list[frozenset[GroundAtom]], list[int]]:
+    """The ``relevant`` facts of ``o`` in each state, and the steps that change them."""
+    about = [frozenset(f for f in s if o in f[1:] and relevant(f)) for s in states]
+    return about, [k for k in range(len(about) - 1) if about[k + 1] != about[k]]
+
+
+def _earliest(found: list[tuple[int, str]]) -> tuple[str, int] | None:
+    """The ``(object, step)`` of the earliest step found (the first object among equals)."""
     if not found:
         return None
     k, o = min(found)
     return o, k
+
+
+def first_double_move(states: Sequence[frozenset[GroundAtom]], objects: Iterable[str],
+                      relevant: Callable[[GroundAtom], bool] = lambda fact: True) -> tuple[str, int] | None:
+    """The first ``(o, k)`` such that object ``o`` is changed by four steps in a row, the first
+    of them step ``k`` (counted from 0), during which nothing else changes but ``o``'s own facts
+    and facts that mention none of ``objects`` (a robot's configuration, an empty gripper), and
+    after the second and the fourth of them ``o`` is as it was before the first in kind (the
+    same predicates over its ``relevant`` facts, other values) and differs after the second:
+    ``o`` was moved twice in a row (picked, set down, picked up again with another grasp and set
+    down elsewhere), which :func:`first_undo` does not see as the second pick's grasp differs.
+    A change of anything else in between (another object moved, ``o`` cleaned at a sink) is a
+    reason for the second move, so none is reported then. None if no object is so moved."""
+    names = list(objects)
+    others = set(names)
+    found: list[tuple[int, str]] = []
+    for o in names:
+        about, changes = _changes_of(states, o, relevant)
+        kinds = [frozenset(f[0] for f in a) for a in about]
+        changing = set(changes)
+
+        def alone(k: int) -> bool:
+            """Step k changes symbol-free facts only, or (a step that changes o) o's facts too."""
+            for f in states[k] ^ states[k + 1]:
+                mentioned = others.intersection(f[1:])
+                if mentioned and (mentioned != {o} or k not in changing):
+                    return False
+            return True
+
+        for c0, c1, c2, c3 in zip(changes, changes[1:], changes[2:], changes[3:]):
+            if kinds[c0] == kinds[c1 + 1] == kinds[c3 + 1] and kinds[c0 + 1] == kinds[c2 + 1] \
+                    and about[c1 + 1] != about[c0] and all(alone(k) for k in range(c0, c3 + 1)):
+                found.append((c0, o))
+                break
+    return _earliest(found)
 
 
 def first_return(states: Sequence[frozenset[GroundAtom]], objects: Iterable[str],

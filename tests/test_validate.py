@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from tamp.planning import load_pddl
-from tamp.validate import first_return, first_revisit, first_undo, states_along, validate_plan
+from tamp.validate import first_double_move, first_return, first_revisit, first_undo, states_along, validate_plan
 
 DOMAIN = """(define (domain doors) (:requirements :adl :derived-predicates :action-costs)
   (:types room key)
@@ -120,6 +120,37 @@ def test_a_step_that_undoes_the_one_before_for_an_object_is_an_undo() -> None:
     between = detour[:2] + [("lift", ("b", "l4")), ("drop", ("b", "l1", "l4"))] + detour[2:]
     assert validate_plan(d, p, between).valid
     assert first_undo(states_along(d, p, between)[0], ["a", "b"]) == ("a", 1)
+
+
+REGRASP_DOMAIN = """(define (domain regrasp) (:requirements :strips)
+  (:predicates (at ?o ?l) (held ?o ?g) (free) (clean ?o) (conf ?q))
+  (:action lift :parameters (?o ?l ?g) :precondition (and (at ?o ?l) (free))
+    :effect (and (held ?o ?g) (not (at ?o ?l)) (not (free))))
+  (:action drop :parameters (?o ?l ?g) :precondition (held ?o ?g)
+    :effect (and (at ?o ?l) (free) (not (held ?o ?g))))
+  (:action go :parameters (?q1 ?q2) :precondition (conf ?q1) :effect (and (conf ?q2) (not (conf ?q1))))
+  (:action wash :parameters (?o ?l) :precondition (at ?o ?l) :effect (clean ?o)))"""
+REGRASP_PROBLEM = """(define (problem p) (:domain regrasp) (:objects a b l1 l2 l3 l4 g1 g2 q1 q2)
+  (:init (at a l1) (at b l4) (free) (conf q1)) (:goal (at a l3)))"""
+
+
+def test_an_object_moved_twice_in_a_row_with_another_grasp_is_a_double_move() -> None:
+    """Set down and picked up again with another grasp, then set down elsewhere, the arm moving
+    in between: first_undo does not see it (the grasp differs), first_double_move does; not when
+    something else changes between (another object moved, the object washed), nor for one move."""
+    d, p = load_pddl(REGRASP_DOMAIN, REGRASP_PROBLEM)
+    twice = [("lift", ("a", "l1", "g1")), ("go", ("q1", "q2")), ("drop", ("a", "l2", "g1")), ("go", ("q2", "q1")),
+             ("lift", ("a", "l2", "g2")), ("drop", ("a", "l3", "g2"))]
+    assert validate_plan(d, p, twice).valid
+    states, _ = states_along(d, p, twice)
+    assert first_undo(states, ["a", "b"]) is None and first_return(states, ["a", "b"]) is None
+    assert first_double_move(states, ["a", "b"]) == ("a", 0)
+    once = [("lift", ("a", "l1", "g1")), ("go", ("q1", "q2")), ("drop", ("a", "l3", "g1"))]
+    assert first_double_move(states_along(d, p, once)[0], ["a", "b"]) is None
+    for between in ([("lift", ("b", "l4", "g1")), ("drop", ("b", "l1", "g1"))], [("wash", ("a", "l2"))]):
+        plan = twice[:3] + between + twice[3:]
+        assert validate_plan(d, p, plan).valid
+        assert first_double_move(states_along(d, p, plan)[0], ["a", "b"]) is None, between
 
 
 FORALL_DOMAIN = """(define (domain marks) (:requirements :adl)

@@ -41,7 +41,7 @@ from tamp.problem import TampProblem
 from tamp.progress import Progress
 from tamp.settings import Settings
 from tamp.solution import PlanStep, Solution
-from tamp.validate import first_return, first_revisit, first_undo, states_along, validate_plan
+from tamp.validate import first_double_move, first_return, first_revisit, first_undo, states_along, validate_plan
 from tamp.status import Status
 
 log = logging.getLogger("tamp.focused")
@@ -309,7 +309,9 @@ class Optimistic:
         boxes moved; not a gripper that is empty again, which is no detour), or has a step that
         undoes the object's step before (:func:`tamp.validate.first_undo`: a can set down and
         picked up again with the same grasp, to be set down elsewhere: shelf store seeds 12 and
-        13, where the second pick's ``PickedFrom`` hid the return)."""
+        13, where the second pick's ``PickedFrom`` hid the return), or moves one object twice in
+        a row with nothing else changing between (:func:`tamp.validate.first_double_move`: the
+        second pick with another grasp)."""
         assert found.plan is not None
         steps = [(s.action, tuple(self.runtime.name_of(a, "plan") for a in s.args)) for s in found.plan]
         table = self.runtime.table
@@ -322,7 +324,8 @@ class Optimistic:
             states, _ = states_along(self.problem.domain, build_problem(self.runtime), steps)
             symbols = sorted({a for _, args in steps for a in args if table.is_symbol(a)})
             return (first_revisit(states) is not None or first_return(states, symbols, valued) is not None
-                    or first_undo(states, symbols, valued) is not None)
+                    or first_undo(states, symbols, valued) is not None
+                    or first_double_move(states, symbols, valued) is not None)
 
     def _valid_real_plan(self, settings: Settings | None, max_expansions: float,
                          below: float = math.inf, again: bool = False) -> Solution | None:
