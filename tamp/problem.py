@@ -42,6 +42,11 @@ def costly(fn: Callable[..., Any]) -> Callable[..., Any]:
         return call
 
 
+def is_costly(fn: Any) -> bool:
+    """Whether a stream's callable (None for a rule) was marked with :func:`costly`."""
+    return bool(getattr(fn, "tamp_costly", False))
+
+
 @dataclass(frozen=True)
 class TampProblem:
     """The inputs of a solve. ``implementations`` maps lower-cased declared names to callables."""

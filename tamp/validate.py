@@ -450,7 +450,8 @@ def first_double_move(states: Sequence[frozenset[GroundAtom]], objects: Iterable
     A change of anything else in between (another object moved, ``o`` cleaned at a sink) is a
     reason for the second move, so none is reported then. None if no object is so moved."""
     names = list(objects)
-    others = set(names)
+    symbols = set(names)
+    diffs = [states[k] ^ states[k + 1] for k in range(len(states) - 1)]  # the facts each step changes
     found: list[tuple[int, str]] = []
     for o in names:
         about, changes = _changes_of(states, o, relevant)
@@ -459,8 +460,8 @@ def first_double_move(states: Sequence[frozenset[GroundAtom]], objects: Iterable
 
         def alone(k: int) -> bool:
             """Step k changes symbol-free facts only, or (a step that changes o) o's facts too."""
-            for f in states[k] ^ states[k + 1]:
-                mentioned = others.intersection(f[1:])
+            for f in diffs[k]:
+                mentioned = symbols.intersection(f[1:])
                 if mentioned and (mentioned != {o} or k not in changing):
                     return False
             return True

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from tamp.algorithms.skeletons import Skeleton
+from tamp.problem import is_costly
 
 if TYPE_CHECKING:  # pragma: no cover
     from tamp.algorithms.focused import Optimistic
@@ -158,18 +159,15 @@ class Binder:
                     # a fluent stream's outputs are facts of its state only, never real facts that
                     # later searches could use: this skeleton tries those it has not tried yet (made
                     # for another skeleton, or before an unbinding) before asking for more
-                    sk.used[key] = used + 1
-                    self._bind_outputs(sk, outs, inst.outputs[used], (decl_name, inputs), inst, context)
-                    verdict, roots, why = self.tests_hold(sk)
-                    if verdict is not BindStatus.BOUND:
-                        return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
+                    failed = self._take(sk, key, used, outs, inst, (decl_name, inputs), context, call)
+                    if failed is not None:
+                        return failed
                     continue
                 swept = self._swept_output(inst, used)
                 if swept is not None and inst.exhausted:
-                    self._bind_existing(sk, key, swept, outs, inst, (decl_name, inputs), context)
-                    verdict, roots, why = self.tests_hold(sk)
-                    if verdict is not BindStatus.BOUND:
-                        return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
+                    failed = self._take(sk, key, swept, outs, inst, (decl_name, inputs), context, call)
+                    if failed is not None:
+                        return failed
                     continue
                 if inst is None or inst.exhausted:
                     if inst is not None and context is not None:  # the closure's backoff for it grows
@@ -184,10 +182,9 @@ class Binder:
                 state.counts["bindings"] += 1
                 if len(inst.outputs) == before:
                     if inst.exhausted and swept is not None:  # no new one: one a sweep made
-                        self._bind_existing(sk, key, swept, outs, inst, (decl_name, inputs), context)
-                        verdict, roots, why = self.tests_hold(sk)
-                        if verdict is not BindStatus.BOUND:
-                            return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
+                        failed = self._take(sk, key, swept, outs, inst, (decl_name, inputs), context, call)
+                        if failed is not None:
+                            return failed
                         continue
                     if inst.exhausted:
                         if bound_inputs and self._stuck(sk, decl_name, inputs):  # as a sampler that returns nothing
@@ -236,7 +233,7 @@ class Binder:
         binding attempt, so more searches were needed)."""
         steps = sk.steps
         impls = self.runtime.problem.implementations
-        costly = {name for name, _ in steps if getattr(impls.get(name), "tamp_costly", False)}
+        costly = {name for name, _ in steps if is_costly(impls.get(name))}
         if not costly:
             return list(steps)
         stand_ins, stats = self.state.stand_ins, self.runtime.stats
@@ -288,11 +285,16 @@ class Binder:
             return None
         return next((i for i in self.state.swept.get((inst.decl.name, inst.inputs), ()) if i >= used), None)
 
-    def _bind_existing(self, sk: Skeleton, key: tuple, index: int, outs: list[str], inst: "Instance",
-                       step: tuple, context: object) -> None:
-        """Bind the step to the instance's output ``index``, one this skeleton has not tried."""
+    def _take(self, sk: Skeleton, key: tuple, index: int, outs: list[str], inst: "Instance",
+              step: tuple, context: object, call: str) -> BindResult | None:
+        """Bind the step to the instance's output ``index`` (made before, not yet tried by this
+        skeleton) and check the skeleton's tests: None if they hold, else the failed result."""
         sk.used[key] = index + 1
         self._bind_outputs(sk, outs, inst.outputs[index], step, inst, context)
+        verdict, roots, why = self.tests_hold(sk)
+        if verdict is not BindStatus.BOUND:
+            return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
+        return None
 
     @staticmethod
     def _bind_outputs(sk: Skeleton, outs: list[str], values: tuple[str, ...], step: tuple, inst: object,

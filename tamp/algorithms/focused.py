@@ -37,7 +37,7 @@ from tamp.planners import SearchStatus
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX
 from tamp.pddl.stream_parser import StreamDecl, effect_predicates
 from tamp.planners.task import Operator
-from tamp.problem import TampProblem
+from tamp.problem import TampProblem, is_costly
 from tamp.progress import Progress
 from tamp.settings import Settings
 from tamp.solution import PlanStep, Solution
@@ -451,12 +451,12 @@ class Optimistic:
         (those sharing the most inputs with ``culprit`` first)."""
         decl = culprit.decl
         impl = self.runtime.problem.implementations.get(decl.name)
-        if calls <= 0 or getattr(impl, "tamp_costly", False) or getattr(decl, "fluents", ()):
+        if calls <= 0 or is_costly(impl) or getattr(decl, "fluents", ()):
             return
         self.runtime.instantiate(lambda d: d.name == decl.name)
         mine = set(culprit.inputs)
         todo = [i for i in self.runtime.instances.values()
-                if i.decl.name == decl.name and i.calls == 0 and not i.exhausted and i.context is None]
+                if i.decl.name == decl.name and i.calls == 0 and not i.exhausted]
         todo.sort(key=lambda i: -len(mine & set(i.inputs)))
         called = 0
         for inst in todo[:calls]:
