@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Iterator, Sequence
+from typing import Iterable, Iterator, Sequence
 
 from tamp.pddl.formulas import Atom
 
@@ -20,7 +20,7 @@ class FactIndex:
 
     def __init__(self) -> None:
         self.by_pred: dict[str, list[GroundFact]] = {}
-        self.all: set[GroundFact] = set()
+        self.all: dict[GroundFact, int] = {}  # each fact -> its place in insertion order
         self.order: list[GroundFact] = []  # insertion order: iteration never depends on hashing
         #: (predicate, position) -> argument -> the predicate's facts with it there, in insertion
         #: order; with how many of the predicate's facts (by_pred) it covers so far
@@ -30,7 +30,7 @@ class FactIndex:
         """Add ``fact``; True if it is new."""
         if fact in self.all:
             return False
-        self.all.add(fact)
+        self.all[fact] = len(self.order)
         self.order.append(fact)
         self.by_pred.setdefault(fact[0], []).append(fact)
         return True
@@ -39,7 +39,7 @@ class FactIndex:
         """An independent index of the same facts, in the same order (faster than adding them again)."""
         other = FactIndex()
         other.by_pred = {k: list(v) for k, v in self.by_pred.items()}
-        other.all = set(self.all)
+        other.all = dict(self.all)
         other.order = list(self.order)
         other._by_arg = {k: ({a: list(fs) for a, fs in table.items()}, [done[0]])
                          for k, (table, done) in self._by_arg.items()}
@@ -73,6 +73,13 @@ class FactIndex:
                 if not best:
                     break
         return best, chosen
+
+    def since(self, start: int) -> "FactIndex":
+        """An index of the facts added after the first ``start``, in the same order."""
+        other = FactIndex()
+        for fact in self.order[start:]:
+            other.add(fact)
+        return other
 
     def __contains__(self, fact: GroundFact) -> bool:
         return fact in self.all
@@ -115,17 +122,29 @@ class _JoinStep:
 
 
 @lru_cache(maxsize=4096)
-def _join_plan(atoms: tuple[Atom, ...], bound: frozenset[str]) -> tuple[_JoinStep, ...]:
-    """The order :func:`bindings` matches ``atoms`` in, given the variables ``bound`` before."""
+def _join_order(atoms: tuple[Atom, ...], bound: frozenset[str]) -> tuple[Atom, ...]:
+    """The order :func:`bindings` matches ``atoms`` in, given the variables ``bound`` before:
+    the atom with the most known arguments first (the earliest of equals)."""
     known_vars = set(bound)
     rest = list(atoms)
-    steps = []
+    order = []
     while rest:
         def score(a: Atom) -> int:
             return sum(1 for x in a.args if not x.startswith("?") or x in known_vars)
 
         k = max(range(len(rest)), key=lambda i: (score(rest[i]), -i)) if len(rest) > 1 else 0
         atom = rest.pop(k)
+        order.append(atom)
+        known_vars |= {x for x in atom.args if x.startswith("?")}
+    return tuple(order)
+
+
+@lru_cache(maxsize=4096)
+def _join_plan(atoms: tuple[Atom, ...], bound: frozenset[str]) -> tuple[_JoinStep, ...]:
+    """The steps :func:`bindings` matches ``atoms`` in, given the variables ``bound`` before."""
+    known_vars = set(bound)
+    steps = []
+    for atom in _join_order(atoms, bound):
         known, binds, same, mine = [], [], [], set()
         for pos, term in enumerate(atom.args, 1):
             if not term.startswith("?"):
@@ -174,3 +193,36 @@ def _join(steps: tuple[_JoinStep, ...], i: int, binding: dict[str, str], index: 
             out.append(extended)
         else:
             _join(steps, i + 1, extended, index, out)
+
+
+def new_bindings(atoms: Sequence[Atom], index: FactIndex, delta: FactIndex | None) -> Iterator[dict[str, str]]:
+    """Bindings of ``atoms`` in ``index``; given ``delta`` (facts of ``index`` added since an
+    earlier pass), only those using one of its facts (semi-naive evaluation: the others were seen
+    in the earlier pass), each once: by the first of its atoms that matches a fact of ``delta``."""
+    if delta is None or not atoms:
+        yield from (bindings(atoms, index) if delta is None else ())
+        return
+    for i, atom in enumerate(atoms):
+        if atom.predicate not in delta.by_pred:
+            continue
+        earlier = [a for a in atoms[:i] if a.predicate in delta.by_pred]
+        rest = list(atoms[:i]) + list(atoms[i + 1:])
+        for b in bindings([atom], delta):
+            for full in bindings(rest, index, b):
+                if not any((a.predicate,) + tuple([full.get(x, x) for x in a.args]) in delta.all for a in earlier):
+                    yield full
+
+
+def in_join_order(atoms: Sequence[Atom], index: FactIndex, found: Iterable[dict[str, str]]) -> list[dict[str, str]]:
+    """``found`` (bindings of ``atoms`` in ``index``) in the order :func:`bindings` gives them.
+
+    That order is lexicographic in the insertion places of the facts matched, atom by atom in
+    :func:`_join_order`: at each atom the join goes over that predicate's facts (or those
+    agreeing on a bound argument) in insertion order."""
+    order = _join_order(tuple(atoms), frozenset())
+    place = index.all
+
+    def key(b: dict[str, str]) -> tuple[int, ...]:
+        return tuple([place[(a.predicate,) + tuple([b.get(x, x) for x in a.args])] for a in order])
+
+    return sorted(found, key=key)

@@ -13,7 +13,7 @@ import itertools
 from dataclasses import dataclass, field
 
 from tamp.algorithms.blame import worst
-from tamp.algorithms.matching import FactIndex, GroundFact, bindings
+from tamp.algorithms.matching import FactIndex, GroundFact, new_bindings
 from tamp.algorithms.calls import ground_atoms
 from tamp.algorithms.runtime import Decl, StreamRuntime
 from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl, StreamDecl
@@ -78,7 +78,7 @@ class FunctionValues:
         if _independent(decl.domain):
             found = _product_inputs(decl.domain, params, self.seen, None if first else delta)
         else:
-            found = (tuple([b[p] for p in params]) for b in _new_bindings(decl.domain, self.seen,
+            found = (tuple([b[p] for p in params]) for b in new_bindings(decl.domain, self.seen,
                                                                           None if first else delta))
         values, real = self.values, self.real
         for inputs in found:
@@ -100,7 +100,7 @@ def _independent(atoms) -> bool:
 
 
 def _product_inputs(atoms, params, index: FactIndex, delta: FactIndex | None, keep=None, dropped=None):
-    """The inputs (values of ``params``) of :func:`_new_bindings` over :func:`_independent`
+    """The inputs (values of ``params``) of :func:`new_bindings` over :func:`_independent`
     ``atoms``, in the same order, made as a product of each atom's facts: on a random layout the
     bindings of ``(Distance ?q1 ?q2)``, a million after a shallow closure, took 7 of a solve's 37 s.
 
@@ -138,7 +138,7 @@ def _product_inputs(atoms, params, index: FactIndex, delta: FactIndex | None, ke
     for i, atom in enumerate(atoms):
         if atom.predicate not in delta.by_pred:
             continue
-        # as _new_bindings: the new facts of atom i outermost, the other atoms in their order;
+        # as new_bindings: the new facts of atom i outermost, the other atoms in their order;
         # an earlier atom with a new fact took those bindings already
         order = [i] + [j for j in range(len(atoms)) if j != i]
         lists = []
@@ -253,7 +253,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                            _product_inputs(decl.domain, params, source, since, keep, dropped)]
                 pruned = pruned or dropped[0]
             else:
-                matched = [(tuple([full[p] for p in params]), full) for b in list(_new_bindings(decl.domain, source, since))
+                matched = [(tuple([full[p] for p in params]), full) for b in list(new_bindings(decl.domain, source, since))
                            for full in ((b,) if untyped else runtime.typed_completions(params, types, b))]
             for inputs, full in matched:
                 key = (name, inputs)
@@ -313,24 +313,6 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                 values[key] = 0.0
     # a shallow closure leaves out every sampler on a stand-in: it never proves anything
     return Closure(facts, values, pruned or (shallow and bool(stand_ins.origin)), test_origin, incomplete)
-
-
-def _new_bindings(atoms, index: FactIndex, delta: FactIndex | None):
-    """Bindings of ``atoms`` in ``index``; after the first pass only those using a fact of ``delta``
-    (semi-naive evaluation: the others were seen in an earlier pass), each once: by the first of
-    its atoms that matches a fact of ``delta``."""
-    if delta is None or not atoms:
-        yield from (bindings(atoms, index) if delta is None else ())
-        return
-    for i, atom in enumerate(atoms):
-        if atom.predicate not in delta.by_pred:
-            continue
-        earlier = [a for a in atoms[:i] if a.predicate in delta.by_pred]
-        rest = list(atoms[:i]) + list(atoms[i + 1:])
-        for b in bindings([atom], delta):
-            for full in bindings(rest, index, b):
-                if not any((a.predicate,) + tuple([full.get(x, x) for x in a.args]) in delta.all for a in earlier):
-                    yield full
 
 
 def assume(decl: Decl, inputs: tuple[str, ...], b: dict[str, str], stand_ins: StandIns,

@@ -15,7 +15,7 @@ from tamp.algorithms.blame import InputBlame
 from tamp.algorithms.calls import ground_atoms, invoke
 from tamp.algorithms.interrupt import PASS_THROUGH, StreamTimeout, time_limit
 from tamp.algorithms.isolation import Isolation, RemoteIterator, Unpicklable
-from tamp.algorithms.matching import FactIndex, GroundFact, bindings
+from tamp.algorithms.matching import FactIndex, GroundFact, bindings, in_join_order, new_bindings
 from tamp.algorithms.timing import Timers
 from tamp.grounding.incremental import IncrementalGrounder
 from tamp.errors import StreamError, exception_text
@@ -123,6 +123,7 @@ class StreamRuntime:
         self.complexity: dict[str, int] = {}
         self.made_by: dict[str, str] = {}  # an object a stream made -> the first stream that made it
         self._typed_cache: dict[tuple, list[str]] = {}
+        self._seen: dict[str, int] = {}  # declaration -> how many facts instantiate() last matched it on
         self._goal: Formula | None = None
         #: (fluent stream, inputs) -> the states in which it gave no output (an optimistic backoff)
         self.fluent_failures: dict[tuple[str, tuple[str, ...]], set] = {}
@@ -169,6 +170,7 @@ class StreamRuntime:
         """Create the instances (of the declarations ``which`` accepts, default all) whose domain
         facts hold now; returns the new ones."""
         new = []
+        deltas: dict[int, FactIndex] = {}
         for decl in self.decls:
             if which is not None and not which(decl):
                 continue
@@ -176,7 +178,7 @@ class StreamRuntime:
                 continue  # fluent streams are instantiated for a state of a plan (see get_instance)
             params = decl.params
             types = decl.param_types or tuple(("object",) for _ in params)
-            for b in list(bindings(decl.domain, self.facts)):
+            for b in self._domain_bindings(decl, types, deltas):
                 for full in self.typed_completions(params, types, b):
                     inputs = tuple(full[p] for p in params)
                     key = (decl.name, inputs)
@@ -185,6 +187,25 @@ class StreamRuntime:
                         self.instances[key] = inst
                         new.append(inst)
         return new
+
+    def _domain_bindings(self, decl: Decl, types: tuple[tuple[str, ...], ...],
+                         deltas: dict[int, FactIndex]) -> list[dict[str, str]]:
+        """The bindings of ``decl``'s domain in the known facts that the last call of
+        :meth:`instantiate` for it did not see, in the order matching all facts gives them (only
+        the facts added since are joined: semi-naive evaluation; a random layout's solve matched
+        its domains 349 times, 3.8 of its 30 s). A declaration with a typed input its domain does
+        not bind is matched in full each time."""
+        seen = self._seen.get(decl.name)
+        self._seen[decl.name] = len(self.facts)
+        domain_vars = {x for a in decl.domain for x in a.args}
+        if seen is None or any(t != ("object",) and p not in domain_vars for p, t in zip(decl.params, types)):
+            return bindings(decl.domain, self.facts)
+        if seen == len(self.facts):
+            return []
+        delta = deltas.get(seen)
+        if delta is None:
+            delta = deltas[seen] = self.facts.since(seen)
+        return in_join_order(decl.domain, self.facts, new_bindings(decl.domain, self.facts, delta))
 
     def objects_of(self, types: tuple[str, ...]) -> list[str]:
         """Symbols whose type (from problem.py's ``objects`` or the domain's constants) is one of ``types``."""

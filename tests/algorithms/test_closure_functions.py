@@ -97,7 +97,8 @@ def test_product_inputs_give_the_generic_bindings_in_the_same_order() -> None:
     import random as rnd
 
     from tamp.algorithms.matching import FactIndex
-    from tamp.algorithms.optimistic import _independent, _new_bindings, _product_inputs
+    from tamp.algorithms.matching import new_bindings
+    from tamp.algorithms.optimistic import _independent, _product_inputs
     from tamp.pddl.formulas import Atom
 
     shapes = [
@@ -123,7 +124,7 @@ def test_product_inputs_give_the_generic_bindings_in_the_same_order() -> None:
             for fact in delta:
                 seen.add(fact)
             first = step == 0
-            generic = [tuple(b[p] for p in params) for b in _new_bindings(atoms, seen, None if first else delta)]
+            generic = [tuple(b[p] for p in params) for b in new_bindings(atoms, seen, None if first else delta)]
             product_ = list(_product_inputs(atoms, params, seen, None if first else delta))
             assert product_ == generic
             sizes.append(len(generic))

@@ -1,10 +1,12 @@
 """tamp/algorithms/matching.py: the planned join gives exactly the bindings, in exactly the order,
-of matching one atom at a time (the most bound first) over the facts in insertion order."""
+of matching one atom at a time (the most bound first) over the facts in insertion order; the
+semi-naive join over facts added since gives exactly the bindings that are new, and sorted, in
+that order too."""
 from __future__ import annotations
 
 import random
 
-from tamp.algorithms.matching import FactIndex, bindings
+from tamp.algorithms.matching import FactIndex, bindings, in_join_order, new_bindings
 from tamp.pddl.formulas import Atom
 
 
@@ -53,3 +55,29 @@ def test_random_conjunctions_match_as_the_reference_does_in_the_same_order() -> 
         copy.add(("q", "e"))
         assert ("q", "e") not in index and bindings([Atom("q", ("?x",))], index) == \
             [{"?x": f[1]} for f in facts if f[0] == "q" and len(f) == 2]
+
+
+def test_new_bindings_in_join_order_are_the_new_ones_of_a_full_join_in_its_order() -> None:
+    rng = random.Random(11)
+    objects = ["a", "b", "c", "d"]
+    variables = ["?x", "?y", "?z"]
+    checked = 0
+    for _ in range(400):
+        index = FactIndex()
+        atoms = [Atom(rng.choice(["p", "q", "r"]),
+                      tuple(rng.choice(variables + objects[:1]) for _ in range(rng.randint(1, 3))))
+                 for _ in range(rng.randint(1, 3))]
+        seen: list[dict] = []
+        start = 0
+        for _ in range(rng.randint(1, 4)):  # passes, each after a few more facts
+            for _ in range(rng.randint(0, 15)):
+                pred = rng.choice(["p", "q", "r"])
+                index.add((pred,) + tuple(rng.choice(objects) for _ in range(rng.randint(1, 3))))
+            full = bindings(atoms, index)
+            expected = [b for b in full if b not in seen]
+            found = in_join_order(atoms, index, new_bindings(atoms, index, index.since(start)))
+            assert found == expected
+            checked += len(found)
+            seen, start = full, len(index)
+        assert index.since(0).order == index.order
+    assert checked > 100  # the passes did find new bindings (225)
