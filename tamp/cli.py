@@ -380,8 +380,8 @@ def solve_command(args: argparse.Namespace, out: Any) -> int:
     if result.status is not Status.SOLVED:
         log.warning("%s: %s", result.status.value, result.message)
     else:
-        log.info("solved: %d steps, cost %s, %.3fs", len(result.plan), format_number(result.cost),
-                 result.stats.get("total_time", 0))
+        log.info("solved: %d steps, cost %s, %.3fs%s", len(result.plan), format_number(result.cost),
+                 result.stats.get("total_time", 0), f" ({result.message})" if result.message else "")
     return result.status.exit_code
 
 

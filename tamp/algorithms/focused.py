@@ -105,6 +105,8 @@ class Optimistic:
         self.fruitless = 0
         #: (sampler, inputs) -> the indices of its outputs that a sweep made (see :meth:`sweep`)
         self.swept: dict[tuple[str, tuple[str, ...]], list[int]] = {}
+        #: the valid plan found, while a cheaper one is looked for (returned if the budget ends first)
+        self.best: Solution | None = None
         self.last_optimistic: TaskOutcome | None = None
         self.last_problem: Any = None
         self.last_real: Any = None
@@ -232,6 +234,7 @@ class Optimistic:
         search = improvement(self.settings, self.budget.expanded - before)
         if found is None or found.cost is None or search is None:
             return found
+        self.best = found
         better = self._valid_real_plan(*search, below=found.cost, again=True)
         if better is not None:
             log.info("  a cheaper plan over the same values: cost %.4g instead of %.4g", better.cost, found.cost)
@@ -260,10 +263,14 @@ class Optimistic:
         search = improvement(self.settings, self.last_optimistic.expanded if self.last_optimistic else 0)
         if search is None or found.cost is None or not self.has_loop(found):
             return found
+        self.best = found
         sk = self.shallow_plan(search, found)
         for _ in range(LOOP_ATTEMPTS):
-            if sk is None or self.out_of_budget():
+            if sk is None:
                 break
+            why = self.out_of_budget()
+            if why:
+                return self.no_plan(Status.TIMEOUT, f"out of budget ({why})")  # found, saying so
             result = binder.bind(sk)
             self.report_bind(sk, result.status, result.reason)
             if result.status in (BindStatus.DEAD, BindStatus.GIVEN_UP):
@@ -277,7 +284,7 @@ class Optimistic:
                 log.info("  a cheaper plan%s: cost %.4g instead of %.4g", " (a loop still)" if looped else " with no loop",
                          other.cost, found.cost)
                 self.counts["loops_refined"] += 1
-                found = replace(other, stats=self.stats())
+                found = self.best = replace(other, stats=self.stats())
                 if not looped:
                     return found
                 sk = self.shallow_plan(search, found)  # a cheaper one yet
@@ -416,6 +423,12 @@ class Optimistic:
                 for decl_name, positions in self.negated_tests.get(atom[0], ())]
 
     def no_plan(self, status: Status, why: str) -> Solution:
+        """No plan, saying ``why``; but once a valid plan was found (the budget ran out, or a
+        stop came, while a cheaper one was looked for), that plan, saying that the search for a
+        cheaper one was cut short and why: a plan found is never lost."""
+        if self.best is not None:  # why the search stopped; not what is known of why no plan was found
+            return replace(self.best, stats=self.stats(),
+                           message=f"the search for a cheaper plan than this one was cut short: {why.split('; ')[0]}")
         return Solution(status, None, None, self.stats(), why)
 
     def unsolvable_or_grow(self, closure: Any) -> Solution | None:

@@ -1,6 +1,8 @@
 """Once a plan over real values is found, a weighted A* looks for a cheaper one over the same values."""
 from __future__ import annotations
 
+import time
+
 import pytest
 
 from tamp import TampProblem, solve
@@ -44,3 +46,41 @@ def test_improve_must_be_a_count() -> None:
     with pytest.raises(TampError, match="improve must be a number >= 0"):
         Settings(improve=-1)
 
+
+
+def _sleeps(*_args, **_kwargs):
+    time.sleep(10)  # past the time limit: the solve's alarm stops it here
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused"])
+def test_a_plan_found_is_returned_when_the_budget_ends_while_a_cheaper_one_is_looked_for(algorithm, monkeypatch) -> None:
+    """Random layout r6 seed 2 found a plan at 28 s of 30 and reported a timeout with no plan:
+    the time ran out while the loop refinement looked for a cheaper one."""
+    from tamp.algorithms import focused
+
+    monkeypatch.setattr(focused.Optimistic, "has_loop", lambda self, found: True)
+    monkeypatch.setattr(focused.Optimistic, "shallow_plan", _sleeps)
+    start = time.perf_counter()
+    s = solve(detour(), algorithm=algorithm, max_time=1.0)
+    assert time.perf_counter() - start < 5
+    assert s.solved and [st.action for st in s.plan] == ["prepare", "finish"] and s.cost == 7
+    assert s.message.startswith("the search for a cheaper plan than this one was cut short: out of budget (time")
+
+
+def test_the_plan_found_is_returned_when_the_budget_ends_in_the_search_for_a_cheaper_one(monkeypatch) -> None:
+    from tamp.algorithms import focused
+
+    real = focused.Optimistic._valid_real_plan
+
+    def slow_again(self, *args, again: bool = False, **kwargs):
+        if again:
+            _sleeps()
+        return real(self, *args, again=again, **kwargs)
+
+    monkeypatch.setattr(focused.Optimistic, "_valid_real_plan", slow_again)
+    s = solve(detour(), max_time=1.0)
+    assert s.solved and [st.action for st in s.plan] == ["shortcut"] and s.cost == 10
+    assert "cut short" in s.message
+    monkeypatch.undo()
+    unhurried = solve(detour(), max_time=1.0)  # without the slow search: the cheaper plan, and no such message
+    assert unhurried.cost == 7 and "cut short" not in unhurried.message
