@@ -77,6 +77,7 @@ class Levels:
         self.progress = Progress(settings.progress)
         self.search_calls = 0
         self.improved = 0  # plans replaced by a cheaper one over the same values
+        self.found: tuple[Any, Any] | None = None  # (outcome, problem) of a plan found, while a cheaper one is looked for
 
     def budget_ok(self) -> bool:
         return self.budget.calls_left(self.runtime)
@@ -86,7 +87,19 @@ class Levels:
                 "improved_plans": self.improved}
 
     def no_plan(self, status: Status, why: str) -> Solution:
+        """No plan, saying ``why``; but the plan found if the solve stopped while a cheaper one
+        was looked for (as the optimistic algorithms do: a plan found is never lost)."""
+        if self.found is not None:
+            return self.solution(*self.found, f"the search for a cheaper plan than this one was cut short: "
+                                              f"{why.split('; ')[0]}")
         return Solution(status, None, None, self.stats(), why)
+
+    def solution(self, outcome: Any, problem_now: Any, message: str = "") -> Solution:
+        """The solved result of a search ``outcome`` over ``problem_now``."""
+        steps = plan_steps(outcome.operators, self.runtime)
+        with self.runtime.timers.phase("validate"):
+            certificate = plan_certificate(outcome.operators, self.runtime, problem_now)
+        return Solution(Status.SOLVED, steps, outcome.cost, self.stats(), message, certificate=certificate)
 
     def out_of_budget(self, what: str) -> Solution:
         return self.no_plan(Status.TIMEOUT, f"out of budget ({what}) after {self.budget.iterations} iteration(s)")
@@ -128,6 +141,7 @@ class Levels:
             assert outcome.operators is not None and outcome.task is not None
             search = improvement(self.settings, outcome.expanded)
             if search is not None:  # every test is evaluated here: a cheaper plan is valid as found
+                self.found = (outcome, problem_now)
                 settings, cap = search
                 better = search_task(problem_now, runtime, settings, self.budget.search_budget(cap), outcome.task)
                 self.budget.searched(better.expanded)
@@ -136,10 +150,8 @@ class Levels:
                     self.improved += 1
                     outcome = better
             assert outcome.operators is not None
-            steps = plan_steps(outcome.operators, runtime)
-            with runtime.timers.phase("validate"):
-                certificate = plan_certificate(outcome.operators, runtime, problem_now)
-            return Solution(Status.SOLVED, steps, outcome.cost, self.stats(), certificate=certificate)
+            self.found = (outcome, problem_now)
+            return self.solution(outcome, problem_now)
         if outcome.status is SearchStatus.TIMEOUT:
             return self.out_of_budget(self.budget.search_stopped())
         runtime.instantiate()

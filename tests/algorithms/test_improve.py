@@ -84,3 +84,20 @@ def test_the_plan_found_is_returned_when_the_budget_ends_in_the_search_for_a_che
     monkeypatch.undo()
     unhurried = solve(detour(), max_time=1.0)  # without the slow search: the cheaper plan, and no such message
     assert unhurried.cost == 7 and "cut short" not in unhurried.message
+
+
+def test_the_incremental_algorithm_returns_its_plan_when_the_budget_ends_in_the_search_for_a_cheaper_one(
+        monkeypatch) -> None:
+    from tamp.algorithms import incremental
+
+    real = incremental.search_task
+
+    def slow_improvement(*args):
+        if len(args) > 4:  # the search for a cheaper plan over the task just searched
+            _sleeps()
+        return real(*args)
+
+    monkeypatch.setattr(incremental, "search_task", slow_improvement)
+    s = solve(detour(), algorithm="incremental", max_time=1.0)
+    assert s.solved and [st.action for st in s.plan] == ["shortcut"] and s.cost == 10
+    assert s.message.startswith("the search for a cheaper plan than this one was cut short: out of budget (time")
