@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import ast
 import difflib
+import importlib.util
 import random
 import runpy
 import sys
@@ -24,6 +25,7 @@ import traceback
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from pathlib import Path
+from types import ModuleType
 from typing import Any, Iterator
 
 from tamp.errors import DataLocation, ProblemDefinitionError, SourceLocation, TampError, exception_text
@@ -77,6 +79,26 @@ def own_folder_importable(folder: Path) -> Iterator[None]:
             file = getattr(sys.modules[name], "__file__", None)
             if file and Path(file).resolve().is_relative_to(folder):
                 del sys.modules[name]
+
+
+def import_problem(path: str | Path, beside: str | Path | None = None) -> ModuleType:
+    """Another problem.py (or any Python file) as a module, to build on its functions: a
+    problem.py passes its own ``__file__`` as ``beside`` and a path relative to its folder, e.g.
+    ``kitchen = tamp.import_problem("../../domains/panda_kitchen/problem.py", __file__)``. The
+    file's own folder is importable while it runs (as for a problem.py that tamp loads)."""
+    target = Path(path)
+    if not target.is_absolute() and beside is not None:
+        target = Path(beside).resolve().parent / target
+    target = target.resolve()
+    if not target.is_file():
+        raise TampError(f"cannot import {path}: no such file ({target})", expected="the path of a .py file")
+    spec = importlib.util.spec_from_file_location(f"tamp_imported_{target.stem}_{abs(hash(str(target)))}", target)
+    if spec is None or spec.loader is None:
+        raise TampError(f"cannot import {target}: not a Python file", expected="the path of a .py file")
+    module = importlib.util.module_from_spec(spec)
+    with own_folder_importable(target.parent):
+        spec.loader.exec_module(module)
+    return module
 
 
 def run_problem_module(path: Path) -> dict[str, Any]:

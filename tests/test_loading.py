@@ -99,6 +99,21 @@ def test_a_problem_py_imports_a_helper_module_from_its_own_folder(tmp_path) -> N
     assert str(tmp_path / "a") not in sys.path
 
 
+def test_a_problem_py_builds_on_another_one_imported_by_a_path_relative_to_itself(tmp_path) -> None:
+    import tamp
+
+    base = tmp_path / "base"
+    base.mkdir()
+    (base / "shapes.py").write_text("SIDE = 0.05\n")
+    (base / "problem.py").write_text("import shapes\n\ndef build(n):\n    return {'side': shapes.SIDE, 'n': n}\n")
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    module = tamp.import_problem("../base/problem.py", mine / "problem.py")
+    assert module.build(3) == {"side": 0.05, "n": 3}  # its own helper module was importable while it ran
+    with pytest.raises(TampError, match="cannot import ../base/nothing.py: no such file"):
+        tamp.import_problem("../base/nothing.py", mine / "problem.py")
+
+
 def test_a_problem_py_may_name_the_domain_files_it_is_written_for(tmp_path) -> None:
     """``DOMAIN_PDDL`` / ``STREAM_PDDL`` in a problem.py with no domain.pddl beside it: tamp load,
     ``tamp solve FOLDER`` (its file roles) and ``tamp bench FOLDER`` use them, read without

@@ -25,20 +25,16 @@ Some layouts may have no plan at all (nothing checks that one exists).
 """
 from __future__ import annotations
 
-import importlib.util
 import math
 import random
-from pathlib import Path
 
+from tamp import import_problem
 from tamp.streams import Panda, Pose, World
 
 DOMAIN_PDDL = "../../domains/panda_kitchen/domain.pddl"  # read by tamp without running this file
 STREAM_PDDL = "../../domains/panda_kitchen/stream.pddl"
 
-_spec = importlib.util.spec_from_file_location(
-    "panda_kitchen_problem", Path(__file__).resolve().parents[2] / "domains" / "panda_kitchen" / "problem.py")
-kitchen = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(kitchen)
+kitchen = import_problem("../../domains/panda_kitchen/problem.py", __file__)  # its build() and layouts
 
 COLOURS = ((0.9, 0.2, 0.2, 1.0), (0.2, 0.8, 0.2, 1.0), (0.2, 0.3, 0.9, 1.0))
 

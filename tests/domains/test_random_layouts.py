@@ -7,6 +7,8 @@ import pytest
 
 import tamp
 
+from .goal_places import assert_goal_objects_end_in_their_regions
+
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "random_layouts"  # it names panda_kitchen's files
 
 
@@ -38,11 +40,4 @@ def test_a_random_layout_is_solved_and_its_plan_replays(name: str) -> None:
     s = tamp.solve(problem, seed=0, max_time=60)
     assert s.plan is not None, s.message
     assert tamp.check_plan(problem, s) == []
-    goal = problem.goal
-    wanted = [goal] if goal[0] == "On" else list(goal[1:])
-    regions = {r["name"]: r for r in problem.hooks["scene"]()["regions"]}
-    last = {step.args[0]: step.args[1] for step in s.plan if step.action == "place"}
-    for _, body, region in wanted:  # the last place of each goal object is inside its region
-        x, y = last[body].position[:2]
-        low, high = regions[region]["lower"], regions[region]["upper"]
-        assert low[0] <= x <= high[0] and low[1] <= y <= high[1], (body, region)
+    assert_goal_objects_end_in_their_regions(problem, s)

@@ -8,6 +8,8 @@ import pytest
 
 import tamp
 
+from .goal_places import assert_goal_objects_end_in_their_regions
+
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "variants"  # it names panda_kitchen's files
 
 
@@ -71,13 +73,6 @@ def test_a_variant_is_solved_and_its_plan_replays_within_the_limits(name: str) -
     s = tamp.solve(problem, seed=0, max_time=60)
     assert s.plan is not None, s.message
     assert tamp.check_plan(problem, s) == []  # the replay: collisions, clearance, joint limits, timing
-    goal = problem.goal
-    wanted = [goal] if goal[0] == "On" else list(goal[1:])
-    regions = {r["name"]: r for r in problem.hooks["scene"]()["regions"]}
-    last = {step.args[0]: step.args[1] for step in s.plan if step.action == "place"}
-    for _, body, region in wanted:  # the last place of each goal object is inside its region
-        x, y = last[body].position[:2]
-        low, high = regions[region]["lower"], regions[region]["upper"]
-        assert low[0] <= x <= high[0] and low[1] <= y <= high[1], (body, region)
+    assert_goal_objects_end_in_their_regions(problem, s)
     quality = s.stats["plan"]
     assert quality["duration_s"] > 0 and quality["path_length_rad"] > 0
