@@ -41,6 +41,11 @@ RESAMPLE_INPUTS_AFTER = 2
 #: 3-5: 111 of 120 against 112, 75,963 stream calls against 72,580; with test refusals counted
 #: only from 128 on, 111 and 74,912)
 GIVE_UP_AFTER = 8
+#: a sampler's new output that repeats a value of its own which fails a test already answered
+#: (a packed corner of a small region, given again) is drawn again, up to this many times in one
+#: attempt, rather than spending the attempt on a known refusal: on crowded layout c13 seed 2,
+#: 74 of 450 attempts bound one of four corner poses of a box against the same trajectory
+REDRAWS = 3
 
 
 def fresh_blame(roots: set[str], fresh: set[str]) -> set[str]:
@@ -201,6 +206,15 @@ class Binder:
                     return BindResult(BindStatus.FAILED, why)
                 sk.used[key] = len(inst.outputs)
                 self._bind_outputs(sk, outs, inst.outputs[-1], (decl_name, inputs), inst, context)
+                for _ in range(REDRAWS):
+                    if inst.exhausted or not self._refused_before(sk, outs) or not state.budget_ok():
+                        break
+                    before = len(inst.outputs)
+                    self.runtime.call(inst)
+                    if len(inst.outputs) == before:
+                        break
+                    sk.used[key] = len(inst.outputs)
+                    self._bind_outputs(sk, outs, inst.outputs[-1], (decl_name, inputs), inst, context)
                 verdict, roots, why = self.tests_hold(sk)
                 if verdict is not BindStatus.BOUND:
                     inst.penalty += 1
@@ -295,6 +309,21 @@ class Binder:
         if verdict is not BindStatus.BOUND:
             return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
         return None
+
+    def _refused_before(self, sk: Skeleton, outs: list[str]) -> bool:
+        """A test of the skeleton on the values just bound to ``outs`` was answered no already
+        (those values came before: a sampler that gives a value again)."""
+        state, instances = self.state, self.runtime.instances
+        for decl_name, inputs in sk.tests:
+            if not any(x in outs for x in inputs):
+                continue
+            real = tuple(sk.binding.get(x, x) for x in inputs)
+            if any(state.stand_ins.is_stand_in(x) for x in real):
+                continue
+            inst = instances.get((decl_name, real))
+            if inst is not None and inst.exhausted and not inst.truth:
+                return True
+        return False
 
     @staticmethod
     def _bind_outputs(sk: Skeleton, outs: list[str], values: tuple[str, ...], step: tuple, inst: object,

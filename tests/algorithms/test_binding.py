@@ -333,3 +333,42 @@ def test_a_step_whose_instance_a_sweep_exhausted_binds_the_sweeps_output() -> No
         sk.reset()  # the sweep's output tried once: now the step is out of outputs
         sk.used[("motion", ("q0",), None)] = 1
         assert Binder(state).bind(sk).status is BindStatus.DEAD
+
+
+PUT_DOMAIN = """
+(define (domain put)
+  (:requirements :strips)
+  (:predicates (Pose ?p) (Traj ?t) (CFree ?t ?p) (Done))
+  (:action put :parameters (?p ?t) :precondition (and (Pose ?p) (Traj ?t) (CFree ?t ?p)) :effect (Done)))
+"""
+PUT_STREAMS = """
+(define (stream put)
+  (:stream sample-pose :outputs (?p) :certified (Pose ?p))
+  (:stream test-cfree :inputs (?t ?p) :domain (and (Traj ?t) (Pose ?p)) :certified (CFree ?t ?p)))
+"""
+
+
+def test_a_value_given_again_that_a_test_refused_already_is_drawn_again_in_the_same_attempt(monkeypatch) -> None:
+    """A placement sampler that gives one corner three times (a packed corner of a small region)
+    before another pose: the corner is tested once; given again, it is drawn again at once."""
+    from tamp.algorithms import binding
+
+    def run(redraws: int) -> tuple:
+        monkeypatch.setattr(binding, "REDRAWS", redraws)
+        given: list[str] = []
+
+        def poses():
+            for p in ["corner", "corner", "corner", "middle"] + [f"p{k}" for k in range(100)]:
+                given.append(p)
+                yield (p,)
+
+        problem = TampProblem.from_python(PUT_DOMAIN, PUT_STREAMS, [("Traj", "t0")], ("Done",), {
+            "sample-pose": poses, "test-cfree": lambda t, p: p != "corner"})
+        s = solve(problem, seed=0, max_time=10)
+        assert s.solved and [step.args for step in s.plan] == [("middle", "t0")]
+        assert given == ["corner", "corner", "corner", "middle"]
+        assert s.stats["streams"]["test-cfree"]["calls"] == 2  # the corner's refusal is asked once
+        return s.stats["iterations"], s.stats["optimistic_searches"]
+
+    assert run(3) == (4, 2)
+    assert run(0) == (8, 4)  # an attempt, and a search, spent on each known refusal
