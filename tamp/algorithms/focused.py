@@ -29,7 +29,7 @@ from tamp.algorithms.incremental import evaluate_single_calls
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import predicate_polarity
 from tamp.algorithms.runtime import StreamRuntime, stream_errors
-from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, guarded
+from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, cut_short, guarded
 from tamp.algorithms.skeletons import Skeleton, SkeletonQueue, skeleton_of
 from tamp.algorithms.task import (TaskOutcome, build_problem, improvement, plan_certificate, plan_steps,
                                   relied_atoms, search_task)
@@ -427,8 +427,7 @@ class Optimistic:
         stop came, while a cheaper one was looked for), that plan, saying that the search for a
         cheaper one was cut short and why: a plan found is never lost."""
         if self.best is not None:  # why the search stopped; not what is known of why no plan was found
-            return replace(self.best, stats=self.stats(),
-                           message=f"the search for a cheaper plan than this one was cut short: {why.split('; ')[0]}")
+            return replace(self.best, stats=self.stats(), message=cut_short(why))
         return Solution(status, None, None, self.stats(), why)
 
     def unsolvable_or_grow(self, closure: Any) -> Solution | None:

@@ -13,7 +13,7 @@ import logging
 from typing import Any
 
 from tamp.algorithms.runtime import Instance, StreamRuntime, decl_kind, stream_errors
-from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, guarded
+from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, cut_short, guarded
 from tamp.algorithms.task import build_problem, improvement, plan_certificate, plan_steps, search_task
 from tamp.planners import SearchStatus
 from tamp.errors import TampError
@@ -90,8 +90,7 @@ class Levels:
         """No plan, saying ``why``; but the plan found if the solve stopped while a cheaper one
         was looked for (as the optimistic algorithms do: a plan found is never lost)."""
         if self.found is not None:
-            return self.solution(*self.found, f"the search for a cheaper plan than this one was cut short: "
-                                              f"{why.split('; ')[0]}")
+            return self.solution(*self.found, cut_short(why))
         return Solution(status, None, None, self.stats(), why)
 
     def solution(self, outcome: Any, problem_now: Any, message: str = "") -> Solution:

@@ -80,6 +80,13 @@ def common_stats(settings: Settings, budget: SolveBudget, runtime: StreamRuntime
             **runtime.timers.stats()}
 
 
+def cut_short(why: str) -> str:
+    """The message of a plan found and returned because the solve stopped (``why``: the reason the
+    solve gives, of which only the first clause, why it stopped, is kept) while a cheaper plan was
+    looked for: a plan found is never lost."""
+    return f"the search for a cheaper plan than this one was cut short: {why.split('; ')[0]}"
+
+
 def guarded(settings: Settings, body: Callable[[], Solution], no_plan: Callable[[Status, str], Solution],
             why_not: Callable[[], str], exceeded: Callable[[], str | None]) -> Solution:
     """Run ``body`` under the whole-solve time limit; a timeout, a budget run out mid-step, broken
