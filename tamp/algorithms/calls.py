@@ -41,22 +41,22 @@ def function_value(runtime: "StreamRuntime", inst: "Instance", fn: Callable[...,
     """A cost function's value: a finite number >= 0, kept in the runtime's function values."""
     decl = inst.decl
     inst.exhausted = True
-    where = inst.describe(runtime.table)
     try:
         value = fn(*args)
     except PASS_THROUGH:
         raise
     except BaseException as exc:  # a cost cannot fail like a sample: stop with the reason
-        raise StreamError(f"function '{decl.name}' raised {exception_text(exc)} on {where}") from exc
+        raise StreamError(f"function '{decl.name}' raised {exception_text(exc)} on "
+                          f"{inst.describe(runtime.table)}") from exc
     try:
         if isinstance(value, (bool, str)) or getattr(value, "ndim", 0):
             raise TypeError
         number = float(value)
     except (TypeError, ValueError):
-        raise StreamError(f"function '{decl.name}' returned {short_repr(value)} on {where}; "
-                          "expected a number") from None
-    if not math.isfinite(number) or number < 0:
-        raise StreamError(f"function '{decl.name}' returned {number} on {where}; "
+        raise StreamError(f"function '{decl.name}' returned {short_repr(value)} on "
+                          f"{inst.describe(runtime.table)}; expected a number") from None
+    if not math.isfinite(number) or number < 0:  # the inputs are described only here: it is slow on arrays
+        raise StreamError(f"function '{decl.name}' returned {number} on {inst.describe(runtime.table)}; "
                           "expected a finite number >= 0 (a plan's cost must not shrink)")
     runtime.function_values[(decl.name,) + inst.inputs] = number
     return [("=", decl.name) + inst.inputs]

@@ -25,7 +25,7 @@ from typing import Any
 from tamp.algorithms.binding import Binder, BindStatus
 from tamp.algorithms.calls import ground_atoms
 from tamp.algorithms.explain import explain_failure
-from tamp.algorithms.incremental import evaluate_single_calls
+from tamp.algorithms.incremental import SingleCalls
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import predicate_polarity
 from tamp.algorithms.runtime import StreamRuntime, stream_errors
@@ -103,6 +103,7 @@ class Optimistic:
                        "incremental_levels": 0, "improved_plans": 0, "loops_refined": 0,
                        "skeleton_plans": 0, "swept": 0}
         self.fruitless = 0
+        self.single_calls = SingleCalls(self.runtime, self.eager)
         #: (sampler, inputs) -> the indices of its outputs that a sweep made (see :meth:`sweep`)
         self.swept: dict[tuple[str, tuple[str, ...]], list[int]] = {}
         #: the valid plan found, while a cheaper one is looked for (returned if the budget ends first)
@@ -202,7 +203,7 @@ class Optimistic:
     def evaluate(self) -> None:
         """Functions, rules and tests used under a negation on every new value; raises
         :class:`OutOfBudget` if the budget runs out first (a search could then meet a cost with no value)."""
-        if not evaluate_single_calls(self.runtime, self.budget_ok, self.eager):
+        if not self.single_calls.run(self.budget_ok):
             raise OutOfBudget()
 
     def real_plan(self, sk: Skeleton | None = None) -> Solution | None:

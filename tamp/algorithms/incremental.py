@@ -10,9 +10,9 @@ search fails, or when a budget runs out.
 from __future__ import annotations
 
 import logging
-from typing import Any
+from typing import Any, Callable
 
-from tamp.algorithms.runtime import Instance, StreamRuntime, decl_kind, stream_errors
+from tamp.algorithms.runtime import Decl, Instance, StreamRuntime, decl_kind, stream_errors
 from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, cut_short, guarded
 from tamp.algorithms.task import build_problem, improvement, plan_certificate, plan_steps, search_task
 from tamp.planners import SearchStatus
@@ -28,26 +28,45 @@ log = logging.getLogger("tamp.incremental")
 SINGLE_CALL = ("test", "predicate", "function")
 
 
-def evaluate_single_calls(runtime: StreamRuntime, budget_ok, eager=None) -> bool:  # type: ignore[no-untyped-def]
-    """Tests, predicates and functions on every instance, until no new instance appears.
+class SingleCalls:
+    """Evaluates tests, predicates and functions on every instance, until no new one appears.
 
-    ``eager``, if given, keeps only the instances it accepts (the others stay lazy). Returns False
-    if the budget ran out first: then a search could meet a cost with no value, so do not search.
+    ``eager``, if given, keeps only the instances it accepts (the others stay lazy). Each
+    instance is looked at once, when it is new: one the filter passes over stays lazy (the
+    filters here never change their answer from no to yes), so an evaluation costs what is new,
+    not every instance made so far (a roadmap's configuration pairs: 100,000 and more).
     """
-    def wanted(decl) -> bool:  # type: ignore[no-untyped-def]
+
+    def __init__(self, runtime: StreamRuntime, eager: Callable[[Instance], bool] | None = None) -> None:
+        self.runtime = runtime
+        self.eager = eager
+        self.seen = 0  # how many of runtime.created have been looked at
+        self.waiting: list[Instance] = []  # accepted, not called yet (the budget ran out)
+
+    def wanted(self, decl: Decl) -> bool:
         if decl_kind(decl) not in SINGLE_CALL:
             return False
-        return eager is None or eager(Instance(decl, ()))
+        return self.eager is None or self.eager(Instance(decl, ()))
 
-    while True:
-        runtime.instantiate(wanted)
-        todo = [i for i in runtime.pending(SINGLE_CALL) if eager is None or eager(i)]
-        if not todo:
-            return True
-        for inst in todo:
-            if not budget_ok():
-                return False
-            runtime.call(inst)
+    def run(self, budget_ok: Callable[[], bool]) -> bool:
+        """Call every accepted instance; False if the budget ran out first: then a search could
+        meet a cost with no value, so do not search."""
+        runtime, eager = self.runtime, self.eager
+        while True:
+            runtime.instantiate(self.wanted)
+            created = runtime.created
+            new = created[self.seen:]
+            self.seen = len(created)
+            todo = [i for i in self.waiting if not i.exhausted]
+            todo += [i for i in new if i.kind in SINGLE_CALL and not i.exhausted and (eager is None or eager(i))]
+            self.waiting = []
+            if not todo:
+                return True
+            for k, inst in enumerate(todo):
+                if not budget_ok():
+                    self.waiting = todo[k:]
+                    return False
+                runtime.call(inst)
 
 
 def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamRuntime | None = None) -> Solution:
@@ -75,6 +94,7 @@ class Levels:
         self.runtime = runtime or StreamRuntime(problem, strict=settings.strict, deadline=self.budget.deadline,
                                                 stream_timeout=settings.stream_timeout, isolation=settings.isolation)
         self.progress = Progress(settings.progress)
+        self.single_calls = SingleCalls(self.runtime)
         self.search_calls = 0
         self.improved = 0  # plans replaced by a cheaper one over the same values
         self.found: tuple[Any, Any] | None = None  # (outcome, problem) of a plan found, while a cheaper one is looked for
@@ -104,7 +124,7 @@ class Levels:
         return self.no_plan(Status.TIMEOUT, f"out of budget ({what}) after {self.budget.iterations} iteration(s)")
 
     def evaluate(self) -> None:
-        if not evaluate_single_calls(self.runtime, self.budget_ok):
+        if not self.single_calls.run(self.budget_ok):
             raise OutOfBudget()
 
     def loop(self) -> Solution:

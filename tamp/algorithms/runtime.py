@@ -71,9 +71,11 @@ class Instance:
     local: list[GroundFact] = field(default_factory=list)
     """A fluent stream's certified facts: valid in its context only, so kept out of the fact base."""
 
-    @property
-    def kind(self) -> str:
-        return decl_kind(self.decl)
+    kind: str = field(init=False, default="")
+    """'function', 'predicate', 'test' or 'stream' (see :func:`decl_kind`)."""
+
+    def __post_init__(self) -> None:
+        self.kind = decl_kind(self.decl)
 
     def describe(self, table: ObjectTable) -> str:
         args = ", ".join(repr(table.value(n)) for n in self.inputs)
@@ -117,6 +119,7 @@ class StreamRuntime:
         self.facts = FactIndex()
         self.function_values: dict[tuple[str, ...], float] = {}
         self.instances: dict[tuple[str, tuple[str, ...]], Instance] = {}
+        self.created: list[Instance] = []  # every instance, in the order it was made
         self.stats: dict[str, StreamStats] = {name: StreamStats() for name in problem.streams.names()}
         self.decls: list[Decl] = [*problem.streams.streams, *problem.streams.functions, *problem.streams.predicates]
         self.total_calls = 0
@@ -185,6 +188,7 @@ class StreamRuntime:
                     if key not in self.instances:
                         inst = Instance(decl, inputs)
                         self.instances[key] = inst
+                        self.created.append(inst)
                         new.append(inst)
         return new
 
@@ -351,6 +355,7 @@ class StreamRuntime:
             return None
         inst = Instance(decl, inputs, context=context if fluent else None)
         self.instances[key] = inst
+        self.created.append(inst)
         return inst
 
     def evaluate_functions(self, extra: Any) -> None:
