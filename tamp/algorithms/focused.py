@@ -25,6 +25,7 @@ from typing import Any
 from tamp.algorithms.binding import Binder, BindStatus
 from tamp.algorithms.calls import ground_atoms
 from tamp.algorithms.explain import explain_failure
+from tamp.algorithms.contexts import block_failed_contexts
 from tamp.algorithms.incremental import SingleCalls
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import predicate_polarity
@@ -103,6 +104,7 @@ class Optimistic:
                        "incremental_levels": 0, "improved_plans": 0, "loops_refined": 0,
                        "skeleton_plans": 0, "swept": 0}
         self.fruitless = 0
+        self.blocked_states = False  # the last optimistic task kept an action from a failed state
         self.single_calls = SingleCalls(self.runtime, self.eager)
         #: (sampler, inputs) -> the indices of its outputs that a sweep made (see :meth:`sweep`)
         self.swept: dict[tuple[str, tuple[str, ...]], list[int]] = {}
@@ -175,6 +177,7 @@ class Optimistic:
         ``again`` searches the last real task once more, as it was grounded."""
         budget = self.budget.search_budget(max_expansions)
         closure = None
+        self.blocked_states = False
         timers = self.runtime.timers
         if optimistic:
             with timers.phase("closure"):
@@ -192,13 +195,30 @@ class Optimistic:
             self.counts["real_searches"] += 1
             self.last_real = problem
         outcome = search_task(problem, self.runtime, settings or self.settings, budget,
-                              self.last_real_task if again else None)
+                              self.last_real_task if again else None,
+                              self.block_failed_states if optimistic and self.runtime.fluent_dead else None)
+        if optimistic and self.blocked_states:
+            assert closure is not None
+            closure.incomplete = True  # an action kept from a state may have been needed in another one
         if not optimistic:
             self.last_real_task = outcome.task
         self.budget.searched(outcome.expanded)
         if optimistic:
             self.last_optimistic = outcome
         return outcome, closure
+
+    def block_failed_states(self, task: Any) -> Any:
+        """The optimistic ``task`` without the uses of a fluent stream's stand-ins in the states
+        that stream ended in without giving anything (see :mod:`tamp.algorithms.contexts`)."""
+        names, decls = self.stand_ins.names, self.decls
+
+        def outputs_of(name: str, inputs: tuple[str, ...]) -> set[str]:
+            return {names[key] for key in ((name, inputs, i) for i in range(len(decls[name].outputs))) if key in names}
+
+        task, self.blocked_states = block_failed_contexts(task, self.runtime.fluent_dead, outputs_of,
+                                                          lambda name: decls[name].fluents,
+                                                          self.runtime.grounder.fact_id)
+        return task
 
     def evaluate(self) -> None:
         """Functions, rules and tests used under a negation on every new value; raises

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Any, Iterable
+from typing import Any, Callable, Iterable
 
 from tamp.algorithms.runtime import StreamRuntime
 from tamp.errors import MissingValueError, PDDLError, ProblemDefinitionError
@@ -114,9 +114,11 @@ def _real_init(runtime: StreamRuntime) -> frozenset[Atom]:
 
 
 def search_task(problem: Problem, runtime: StreamRuntime, settings: Settings, budget: Budget,
-                task: GroundTask | None = None) -> TaskOutcome:
+                task: GroundTask | None = None,
+                constrain: Callable[[GroundTask], GroundTask] | None = None) -> TaskOutcome:
     """Ground and search ``problem`` (or search ``task``, its grounding, again); the plan is
-    replayed on the grounded task before it is returned."""
+    replayed on the grounded task before it is returned. ``constrain`` changes the grounded
+    task before the search (see :mod:`tamp.algorithms.contexts`)."""
     start = time.perf_counter()
     if task is not None:
         return _search_ground(task, runtime, settings, budget, start)
@@ -128,7 +130,7 @@ def search_task(problem: Problem, runtime: StreamRuntime, settings: Settings, bu
             f"{err.message} (an action uses a cost function outside the :domain of its declaration?)") from None
     except PDDLError as err:
         raise ProblemDefinitionError(err.message) from None
-    task = grounding.task
+    task = grounding.task if constrain is None else constrain(grounding.task)
     if grounding.unreachable_goals:
         return TaskOutcome(SearchStatus.UNSOLVABLE, None, None, task, grounding.unreachable_goals,
                            time.perf_counter() - start, 0)

@@ -310,6 +310,7 @@ def parse_stream(sec: SList, reader: FormulaReader, domain: Domain, effect_preds
     dom = ()
     if ":domain" in fields:
         dom = conjunction(reader.condition(fields[":domain"], set(inputs)), fields[":domain"], "the domain")
+        refuse_fluent_domain(name, dom, fields[":domain"], domain, effect_preds)
     if ":certified" not in fields and outputs:
         raise fail(f"stream '{name}' has no :certified facts", sec, expected=":certified (and ...)")
     if ":certified" not in fields:  # a test that certifies nothing: PDDLStream accepts it
@@ -328,6 +329,44 @@ def parse_stream(sec: SList, reader: FormulaReader, domain: Domain, effect_preds
                        expected=f"a certified fact that mentions {out}")
     check_bound(inputs, itypes, dom, name, sec)
     return StreamDecl(name, inputs, dom, outputs, cert, sec.loc, itypes, fluents)
+
+
+def refuse_fluent_domain(name: str, dom: tuple[Atom, ...], expr: SExpr, domain: Domain,
+                         effect_preds: set[str] | None) -> None:
+    """A stream's :domain is matched against the facts that always hold: a fact that actions
+    change (PDDLStream's exogenous streams, ``advanced/exogenous``) would be read as never true,
+    so that a solve would call the problem unsolvable. Refused, at the fact."""
+    changing = effect_preds if effect_preds is not None else effect_predicates(domain)
+    for atom in dom:
+        if atom.predicate not in changing and atom.predicate not in domain.derived:
+            continue
+        tok = _atom_token(expr, atom.predicate) or expr
+        if atom.predicate in domain.derived:
+            what = "a derived predicate"
+        else:
+            actions = [a.name for a in domain.actions
+                       if any(isinstance(n, Literal) and n.atom.predicate == atom.predicate for n in walk(a.effect))]
+            what = f"a fluent (action '{actions[0]}' changes it)" if actions else "a fluent"
+        raise fail(f"the :domain of stream '{name}' uses '{atom.predicate}', {what}; a stream's domain is "
+                   "matched against facts that always hold, so this one could never be called (PDDLStream's "
+                   "exogenous streams are not supported)", tok,
+                   expected=f"static facts in :domain; to give the stream the state's facts, "
+                            f"':fluents ({atom.predicate})'; or put the fact in the preconditions of the "
+                            "actions that use the stream's facts")
+
+
+def _atom_token(expr: SExpr, predicate: str) -> SExpr | None:
+    """The first list in ``expr`` headed by ``predicate`` (where an error points)."""
+    if not isinstance(expr, SList) or not len(expr):
+        return None
+    head = head_name(expr)
+    if head is not None and head.lower() == predicate:
+        return expr
+    for item in expr.items:
+        found = _atom_token(item, predicate)
+        if found is not None:
+            return found
+    return None
 
 
 def typed_list_slips(decls: list) -> list[Diagnostic]:

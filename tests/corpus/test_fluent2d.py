@@ -54,9 +54,10 @@ def test_fluent_motion_plans_replay(name: str, seed: int, algorithm: str) -> Non
     assert 6.5 <= poses["a"] <= 8.5
     assert solution.cost == pytest.approx(sum(abs(s.args[2] - s.args[0]) if s.action == "move" else 1.0
                                               for s in solution.plan))
-    if name == "over":  # b stood in a's way: it was moved first
-        picks = [s.args[0] for s in solution.plan if s.action == "pick"]
-        assert picks[0] == "b"
+    if name == "over":  # b stood in a's way: it was picked up before a was set down for good
+        steps = [(s.action, s.args[0]) for s in solution.plan]
+        last_a = max(i for i, step in enumerate(steps) if step == ("place", "a"))
+        assert ("pick", "b") in steps[:last_a]
 
 
 def test_the_stream_gets_the_state_of_its_move() -> None:

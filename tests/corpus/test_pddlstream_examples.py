@@ -1,0 +1,117 @@
+"""More of PDDLStream's own examples, their domain.pddl and stream.pddl read unchanged from
+``../shared/pddlstream`` (GPL-3.0: never copied here), solved with tamp's problem.py for each;
+every plan is replayed here by rules written from the examples' descriptions, not by tamp."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tamp.api import solve
+from tamp.loading import load
+from tamp.status import Status
+from tests.conftest import PDDLSTREAM
+
+HERE = Path(__file__).resolve().parent
+pytestmark = pytest.mark.skipif(not (PDDLSTREAM / "discrete_tamp").exists(), reason="shared/pddlstream not present")
+
+
+def load_example(example: str, folder: str, name: str | None = None, seed: int = 0):
+    return load(domain=PDDLSTREAM / example / "domain.pddl", stream=PDDLSTREAM / example / "stream.pddl",
+                problem=HERE / folder / "problem.py", name=name, seed=seed)
+
+
+# -- discrete_tamp: a row of cells, a gripper that holds a block where it stands --------------
+SHIFT = {  # problem -> (blocks, goal cells, the least cost: moves' L1 lengths + 1 per pick or place)
+    "shift_one": (2, {"b0": (1, 0)}, 10.0),
+    "shift_all": (2, {"b0": (1, 0), "b1": (2, 0)}, 10.0),
+    "shift_one_6": (6, {"b0": (1, 0)}, 18.0),
+    "shift_all_4": (4, {"b0": (1, 0), "b1": (2, 0), "b2": (3, 0), "b3": (4, 0)}, 22.0),
+}
+
+
+def replay_discrete(plan, blocks: int) -> tuple[dict, float]:
+    poses = {f"b{i}": (i, 0) for i in range(blocks)}
+    conf, held, cost, can_move = (0, -1), None, 0.0, True
+    for i, step in enumerate(plan):
+        where = f"step {i + 1} {step.action}{step.args}"
+        if step.action == "move":
+            q1, q2 = step.args
+            assert can_move and tuple(q1) == conf, f"{where}: not from the gripper, or a second move in a row"
+            point = (100, 100) if q2 == "q100" else tuple(q2)
+            cost += abs(point[0] - conf[0]) + abs(point[1] - conf[1])
+            conf, can_move = point, False
+        elif step.action == "pick":
+            block, pose, q = step.args
+            assert held is None and poses.get(block) == tuple(pose) == tuple(q) == conf, f"{where}: cannot pick"
+            held, can_move = block, True
+            del poses[block]
+            cost += 1
+        else:
+            block, pose, q = step.args
+            assert held == block and tuple(pose) == tuple(q) == conf, f"{where}: cannot place"
+            assert tuple(pose) not in poses.values(), f"{where}: the cell is taken"
+            poses[block], held, can_move = tuple(pose), None, True
+            cost += 1
+    assert held is None
+    return poses, cost
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+@pytest.mark.parametrize("name", sorted(SHIFT))
+def test_discrete_tamp_plans_are_valid_and_cheapest(name: str, algorithm: str) -> None:
+    blocks, goal, least = SHIFT[name]
+    solution = solve(load_example("discrete_tamp", "discrete_tamp", name), algorithm=algorithm, max_time=60)
+    assert solution.status is Status.SOLVED, solution.message
+    poses, cost = replay_discrete(solution.plan, blocks)
+    assert all(poses[b] == cell for b, cell in goal.items())
+    assert solution.cost == pytest.approx(cost) == pytest.approx(least)
+
+
+# -- motion: a roadmap in the unit square ---------------------------------------------------
+def on_obstacle(q) -> bool:
+    return 0.4 <= q[0] <= 0.6 and 0.4 <= q[1] <= 0.6
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_motion_roadmap_plans_reach_green_around_the_obstacle(seed: int) -> None:
+    """PDDLStream runs this example with its incremental algorithm; so does this test (the
+    optimistic ones do not solve it within a minute yet: every untested pair of samples looks
+    connected to them)."""
+    solution = solve(load_example("motion", "motion", seed=seed), algorithm="incremental", max_time=60, seed=seed)
+    assert solution.status is Status.SOLVED, solution.message
+    conf, length = np.zeros(2), 0.0
+    for i, step in enumerate(solution.plan):
+        q1, q2 = (np.asarray(q, float) for q in step.args)
+        assert step.action == "move" and np.array_equal(q1, conf), f"step {i + 1} does not start at the robot"
+        step_length = float(np.linalg.norm(q2 - q1))
+        assert step_length <= 0.25 + 1e-9, f"step {i + 1} is {step_length:.3f} long"
+        assert not any(on_obstacle(q1 + t * (q2 - q1)) for t in np.linspace(0, 1, 500)), f"step {i + 1} hits"
+        conf, length = q2, length + step_length
+    assert 0.6 <= conf[0] <= 1.0 and 0.6 <= conf[1] <= 1.0, "the robot does not end in green"
+    assert solution.cost == pytest.approx(length)
+
+
+# -- advanced/fluent: a fluent stream that gives nothing in the start state ------------------
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused"])
+def test_fluent_stream_that_fails_in_the_start_state_is_planned_around(algorithm: str) -> None:
+    """sample-pickable(b1) gives nothing while b2 stands on the table: the search must not keep
+    proposing to pick b1 first (before, 28,000 iterations in 20 s without a plan)."""
+    solution = solve(load_example("advanced_fluent", "advanced_fluent"), algorithm=algorithm, max_time=30)
+    assert solution.status is Status.SOLVED, solution.message
+    on_table, held, clean, cooked = {"b1", "b2"}, set(), False, False
+    for i, step in enumerate(solution.plan):
+        block = step.args[0]
+        if step.action == "pick":
+            assert block in on_table and not (block != "b2" and "b2" in on_table), f"step {i + 1}: not pickable"
+            on_table.discard(block)
+            held.add(block)
+        elif step.action == "clean":
+            assert block in held
+            clean = True
+        else:
+            assert block in held and clean, f"step {i + 1}: cooks a dirty or unheld block"
+            cooked, clean = True, False
+    assert clean and cooked
+    assert [s.action for s in solution.plan] == ["pick", "pick", "clean", "cook", "clean"]
