@@ -178,6 +178,7 @@ class Binder:
                     if inst is not None and context is not None:  # the closure's backoff for it grows
                         self.runtime.fluent_failed(inst)
                     why = f"{call} is out of outputs" if inst is not None else f"the domain of {call} does not hold"
+                    self._note_dead_state(inst, context, bound_inputs)
                     return self._unbind(sk, bound_inputs, BindStatus.FAILED if bound_inputs else BindStatus.DEAD,
                                         why, inst)
                 if not state.budget_ok():
@@ -195,6 +196,7 @@ class Binder:
                         if bound_inputs and self._stuck(sk, decl_name, inputs):  # as a sampler that returns nothing
                             return BindResult(BindStatus.GIVEN_UP, f"{call} is out of outputs, {GIVE_UP_AFTER} "
                                               "times on a value it did not sample")
+                        self._note_dead_state(inst, context, bound_inputs)
                         return self._unbind(sk, bound_inputs,
                                             BindStatus.FAILED if bound_inputs else BindStatus.DEAD,
                                             f"{call} is out of outputs", inst)
@@ -309,6 +311,16 @@ class Binder:
         if verdict is not BindStatus.BOUND:
             return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
         return None
+
+    def _note_dead_state(self, inst: "Instance | None", context: object, bound_inputs: set[str]) -> None:
+        """A fluent stream ended without any output in a state that no value sampled for this
+        skeleton decided: no resampling changes that state, so the optimistic task stops
+        planning to use it there (see :mod:`tamp.algorithms.contexts`). With sampled values
+        behind the state, they are sampled afresh instead (fluent2d: blocking those states
+        too made two of its runs search five times as often)."""
+        if inst is None or context is None or bound_inputs or inst.outputs:
+            return
+        self.runtime.fluent_dead.setdefault((inst.decl.name, inst.inputs), set()).add(context)
 
     def _refused_before(self, sk: Skeleton, outs: list[str]) -> bool:
         """A test of the skeleton on the values just bound to ``outs`` was answered no already

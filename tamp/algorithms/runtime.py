@@ -130,7 +130,8 @@ class StreamRuntime:
         self._goal: Formula | None = None
         #: (fluent stream, inputs) -> the states in which it gave no output (an optimistic backoff)
         self.fluent_failures: dict[tuple[str, tuple[str, ...]], set] = {}
-        #: the same, for the states in which it ended without giving any output: none can come there
+        #: the same, for the states in which it ended without any output and no value sampled for
+        #: the plan decided the state (a skeleton died there): planning to use it there is futile
         self.fluent_dead: dict[tuple[str, tuple[str, ...]], set] = {}
         self.blame = InputBlame()  # samplers' inputs that their instances keep failing on
         self.timers = Timers()
@@ -302,8 +303,6 @@ class StreamRuntime:
             inst.failures += 1
             if inst.context is not None:
                 self.fluent_failed(inst)
-                if inst.exhausted and not inst.outputs:
-                    self.fluent_dead.setdefault((inst.decl.name, inst.inputs), set()).add(inst.context)
             if inst.failures == 1 and inst.kind == "stream" and not inst.outputs and inst.context is None:
                 self.blame.record(inst.decl.name, inst.inputs, lambda n: self.complexity.get(n, 0) > 0)
         if inst.kind == "stream" and len(inst.outputs) > outputs_before:
