@@ -115,3 +115,52 @@ def test_fluent_stream_that_fails_in_the_start_state_is_planned_around(algorithm
             cooked, clean = True, False
     assert clean and cooked
     assert [s.action for s in solution.plan] == ["pick", "pick", "clean", "cook", "clean"]
+
+
+# -- continuous_tamp/rmmp: modes and whole configurations as values ------------------------
+RMMP_START = {"tight": {"A": (0.0, 0.0), "B": (-3.0, 0.0)}, "blocked": {"A": (0.0, 0.0), "B": (7.5, 0.0)}}
+RMMP_GOAL = {"tight": ("A", "B"), "blocked": ("A",)}  # blocks that must end standing in red [5, 10]
+ABOVE = 2.5  # the gripper's height above a block it holds or reaches (block 2 tall, suction 1)
+
+
+def replay_rmmp(plan, start: dict) -> dict:
+    """The blocks' standing poses after ``plan``; a mode is ((block, where, frame), ...)."""
+    mode = tuple((b, p, None) for b, p in sorted(start.items()))
+    conf = (("r0", (-5.0, 6.0)),) + tuple(sorted(start.items()))
+    for i, step in enumerate(plan):
+        where = f"step {i + 1} {step.action}"
+        if step.action == "move":
+            m, q1, q2, path = step.args
+            assert m == mode and q1 == conf and tuple(path) == (q1, q2), f"{where}: not from the state"
+            robot = dict(q2)["r0"]
+            for b, w, frame in mode:
+                expect = (robot[0], robot[1] - ABOVE) if frame == "r0" else w
+                assert dict(q2)[b] == pytest.approx(expect), f"{where}: block {b} is not where its mode says"
+            conf = q2
+        else:
+            m1, m2, q = step.args
+            assert m1 == mode and q == conf, f"{where}: not from the state"
+            changed = [(a, b) for a, b in zip(m1, m2) if a != b]
+            assert len(changed) == 1, f"{where}: {len(changed)} blocks change"
+            (block, w1, f1), (_, w2, f2) = changed[0]
+            robot = dict(q)["r0"]
+            pose = w1 if f1 is None else w2
+            assert {f1, f2} == {None, "r0"} and robot == pytest.approx((pose[0], pose[1] + ABOVE)), where
+            if f2 is None:  # a place: on the ground, inside the table [-10, 10], clear of the others
+                assert pose[1] == 0.0 and -9.0 <= pose[0] <= 9.0, f"{where}: {block} off the table"
+                others = [w for b, w, f in m2 if f is None and b != block]
+                assert all(abs(pose[0] - o[0]) > 2.0 for o in others), f"{where}: {block} overlaps"
+            mode = m2
+    assert not [b for b, _, f in mode if f == "r0"], "the plan ends holding a block"
+    return {b: w for b, w, _ in mode}
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+@pytest.mark.parametrize("name", sorted(RMMP_START))
+def test_rmmp_mode_graph_plans_put_the_blocks_in_red(name: str, algorithm: str) -> None:
+    solution = solve(load_example("continuous_tamp_rmmp", "continuous_tamp_rmmp", name), algorithm=algorithm,
+                     max_time=60)
+    assert solution.status is Status.SOLVED, solution.message
+    poses = replay_rmmp(solution.plan, RMMP_START[name])
+    assert all(5.0 <= poses[b][0] - 1.0 and poses[b][0] + 1.0 <= 10.0 for b in RMMP_GOAL[name])
+    assert len(solution.plan) == 8  # two picks and two places, each after a move: the shortest
