@@ -35,7 +35,7 @@ from tamp.algorithms.skeletons import Skeleton, SkeletonQueue, skeleton_of
 from tamp.algorithms.task import (TaskOutcome, build_problem, improvement, plan_certificate, plan_steps,
                                   relied_atoms, search_task)
 from tamp.planners import SearchStatus
-from tamp.pddl.formulas import NEGATED_TEST_PREFIX
+from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Atom, walk
 from tamp.pddl.stream_parser import StreamDecl, effect_predicates
 from tamp.planners.task import Operator
 from tamp.problem import TampProblem, is_costly
@@ -76,6 +76,13 @@ class Optimistic:
         self.problem = problem = self.runtime.problem  # with negated-only tests compiled (see negated.py)
         self.stand_ins = StandIns()
         self.polarity = predicate_polarity(problem.domain, self.runtime.goal())
+        # a stream's :domain needs its facts true: a test's or rule's fact that a domain uses is
+        # assumed true on stand-ins even if actions use it only negated (discrete_tamp/push:
+        # (Pose ?p) of a pushed-to cell, in not-Unsafe only, is what push-direction needs next;
+        # left out, the closure had no second push and the problem was called unsolvable)
+        for d in self.runtime.decls:
+            for atom in d.domain:
+                self.polarity.setdefault(atom.predicate, set()).add(True)
         self.decls = {d.name: d for d in self.runtime.decls}
         # "~P" -> the tests certifying P, with where each of their inputs sits in P's arguments
         self.negated_tests: dict[str, list[tuple[str, tuple[int, ...]]]] = {}
@@ -104,6 +111,7 @@ class Optimistic:
                        "incremental_levels": 0, "improved_plans": 0, "loops_refined": 0,
                        "skeleton_plans": 0, "swept": 0}
         self.fruitless = 0
+        self.goal_values: frozenset[str] | None = None  # values the goal names (see may_meet_goal)
         self.blocked_states = False  # the last optimistic task kept an action from a failed state
         self.single_calls = SingleCalls(self.runtime, self.eager)
         #: (sampler, inputs) -> the indices of its outputs that a sweep made (see :meth:`sweep`)
@@ -458,7 +466,7 @@ class Optimistic:
         called once): optimistic stand-ins can never equal a specific value that a goal names,
         so this keeps the optimistic algorithms as complete as the incremental one.
         """
-        if closure is not None and not closure.pruned and not closure.incomplete:
+        if closure is not None and not closure.pruned and not closure.incomplete and not self.may_meet_goal(closure):
             errors = stream_errors(self.runtime)
             if errors:  # the streams that raised might have produced what is missing: no proof
                 return self.no_plan(Status.FAILED, "no plan found, and none can be proven impossible because "
@@ -477,6 +485,20 @@ class Optimistic:
             self.evaluate()
             self.counts["incremental_levels"] += 1
         return None
+
+    def may_meet_goal(self, closure: Any) -> bool:
+        """The goal names a value (a pose, a conf) and the closure has stand-ins: a sampler's
+        real output may equal that value, which a stand-in never does, so no optimistic plan is
+        no proof (discrete_tamp/push: b0 must reach the cell (2, 0), which only pushes reach;
+        called unsolvable while the closure lacked the second push)."""
+        if self.goal_values is None:
+            table = self.runtime.table
+            self.goal_values = frozenset(a for n in walk(self.runtime.goal()) if isinstance(n, Atom)
+                                         for a in n.args if a in table and not table.is_symbol(a))
+        if not self.goal_values:
+            return False
+        is_stand_in = self.stand_ins.is_stand_in
+        return any(is_stand_in(x) for f in closure.facts for x in f[1:])
 
     def sweep(self, culprit: Any, calls: int) -> None:
         """After a skeleton died on ``culprit``, an instance of a sampler on values already known,
