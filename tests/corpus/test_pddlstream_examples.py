@@ -164,3 +164,29 @@ def test_rmmp_mode_graph_plans_put_the_blocks_in_red(name: str, algorithm: str) 
     poses = replay_rmmp(solution.plan, RMMP_START[name])
     assert all(5.0 <= poses[b][0] - 1.0 and poses[b][0] + 1.0 <= 10.0 for b in RMMP_GOAL[name])
     assert len(solution.plan) == 8  # two picks and two places, each after a move: the shortest
+
+
+# -- discrete_tamp/push: blocks pushed one cell at a time ----------------------------------
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+def test_push_plans_clear_the_way_and_come_back(algorithm: str) -> None:
+    """b1 stands on cell 1, between b0 (cell 0) and b0's goal (cell 2): it is pushed out of the
+    way first. The adaptive and focused algorithms called this problem unsolvable before."""
+    solution = solve(load_example("discrete_tamp_push", "discrete_tamp_push"), algorithm=algorithm, max_time=60)
+    assert solution.status is Status.SOLVED, solution.message
+    poses, conf, cost, can_move = {"b0": (0, 0), "b1": (1, 0)}, (0, -5), 0.0, True
+    for i, step in enumerate(solution.plan):
+        where = f"step {i + 1} {step.action}{step.args}"
+        if step.action == "move":
+            q1, q2 = step.args
+            assert can_move and tuple(q1) == conf, f"{where}: not from the gripper, or two moves in a row"
+            can_move = False
+        else:
+            block, p1, q1, p2, q2 = step.args
+            assert tuple(q1) == conf == tuple(p1) == poses[block], f"{where}: the gripper is not at the block"
+            assert abs(p2[0] - p1[0]) + abs(p2[1] - p1[1]) == 1 and tuple(q2) == tuple(p2), f"{where}: not one cell"
+            assert tuple(p2) not in poses.values(), f"{where}: the cell is taken"
+            poses[block], can_move = tuple(p2), True
+        cost += abs(q2[0] - q1[0]) + abs(q2[1] - q1[1])
+        conf = tuple(q2)
+    assert poses["b0"] == (2, 0) and conf == (0, -5)
+    assert solution.cost == pytest.approx(cost) == pytest.approx(20.0)
