@@ -103,9 +103,12 @@ def time_limit(seconds: float, error: type[BaseException] = StreamTimeout) -> It
         yield limit
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+        # only now, with our handler gone: a SIGALRM delivered just before the timer stopped runs
+        # its handler at a later bytecode, which may arm the tracer after an earlier check (a
+        # roadmap-like solve at its deadline once raised StreamTimeout in tamp's own code)
         if limit.escalated:
             disarm(tracing)
-        signal.signal(signal.SIGALRM, previous)
         if outer > 0:  # give the enclosing limit back what is left of it
             signal.setitimer(signal.ITIMER_REAL, max(outer - (time.perf_counter() - began), 1e-3), outer_repeat)
 

@@ -12,7 +12,7 @@ import math
 import time
 from typing import Any, Callable
 
-from tamp.algorithms.interrupt import SolveTimeout, ctrl_c_escalates, time_limit
+from tamp.algorithms.interrupt import SolveTimeout, StreamTimeout, ctrl_c_escalates, time_limit
 from tamp.algorithms.runtime import BrokenStreams, StreamRuntime, broken_streams
 from tamp.planners import Budget
 from tamp.settings import TIMEOUT_SLACK, Settings
@@ -105,5 +105,8 @@ def guarded(settings: Settings, body: Callable[[], Solution], no_plan: Callable[
         return no_plan(Status.TIMEOUT, f"out of budget ({exceeded() or 'time'})" + tail())
     except BrokenStreams as broken:
         return no_plan(Status.FAILED, f"stopped: {broken}" + tail())
+    except StreamTimeout:  # a stream call's limit that fired after the call returned: ours to fix
+        return no_plan(Status.FAILED, "stopped: a stream call's time limit fired after the call had "
+                       "returned, in tamp's own code (a tamp bug: please report it)" + tail())
     except KeyboardInterrupt:
         return no_plan(Status.INTERRUPTED, "interrupted (Ctrl-C); no plan was found before")

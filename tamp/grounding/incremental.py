@@ -60,6 +60,7 @@ class OperatorEntry:
     costs: tuple  # floats and ground function keys
     conds: list[tuple[tuple[int, ...], tuple[int, ...], int, bool, Needs]] = field(default_factory=list)
     cache: dict = field(default_factory=dict)  # (active conditional effects, cost) -> Operator
+    objects: frozenset[str] = frozenset()  # the objects of its binding
 
 
 @dataclass(frozen=True)
@@ -68,6 +69,7 @@ class AxiomEntry:
     level: int
     rule: AxiomRule
     needs: Needs
+    objects: frozenset[str] = frozenset()  # the objects of its binding
 
 
 class IncrementalGrounder:
@@ -175,7 +177,8 @@ class IncrementalGrounder:
                 head = self.intern(ground_lit(ax.head, b))
                 pre, neg, needs = self._split(ax.body, b)
                 self.axioms[(xi, values)] = AxiomEntry((xi, values), self.levels[ax.head.predicate],
-                                                       AxiomRule(head, tuple(pre), tuple(neg)), needs)
+                                                       AxiomRule(head, tuple(pre), tuple(neg)), needs,
+                                                       frozenset(values))
                 self._axiom_order = None
 
     def _operator(self, ai: int, a: NormAction, values: tuple[str, ...]) -> OperatorEntry:
@@ -189,7 +192,7 @@ class IncrementalGrounder:
         costs = tuple(c if isinstance(c, float) else (c.predicate,) + tuple(b.get(x, x) for x in c.args)
                       for c in a.costs)
         entry = OperatorEntry((ai, values), a.name, tuple(b[p] for p in a.params), tuple(pre), tuple(neg),
-                              frozenset(add), frozenset(delete), needs, costs)
+                              frozenset(add), frozenset(delete), needs, costs, objects=frozenset(values))
         return entry
 
     def _add_conditional(self, entry: OperatorEntry, a: NormAction, ei: int, evalues: tuple[str, ...]) -> None:
@@ -219,9 +222,13 @@ class IncrementalGrounder:
         unique = self._unique
         if self._order is None:
             self._order = sorted(self.operators)
+        # the union holds every earlier task's objects too (an earlier closure's stand-ins): an
+        # instance on an object this task lacks is not this task's, even if its static needs hold
+        # (spray's travel(@0, #0) needs only (Conf #0) statically; its cost had no value in a real task)
+        known = frozenset().union(*task.objects_by_type.values())
         for key in self._order:
             entry = self.operators[key]
-            if not entry.needs.hold(statics):
+            if not entry.needs.hold(statics) or not entry.objects <= known:
                 continue
             op = self._build(entry, statics, task)
             if key[0] in unique:
@@ -238,7 +245,7 @@ class IncrementalGrounder:
             self._axiom_order = sorted(self.axioms)
         for key in self._axiom_order:
             ax = self.axioms[key]
-            if ax.needs.hold(statics) and ax.rule not in seen_rules:
+            if ax.needs.hold(statics) and ax.objects <= known and ax.rule not in seen_rules:
                 seen_rules.add(ax.rule)
                 strata[ax.level].append(ax.rule)
         goal_pos, goal_neg, unreachable = goal_ids(
