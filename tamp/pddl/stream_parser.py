@@ -263,7 +263,8 @@ class _StreamDeclarations:
                        head[0], expected="a predicate no action changes")
 
     def spec(self, name: str, filename: str) -> StreamSpec:
-        warnings = self.lenient.warnings + typed_list_slips([*self.streams, *self.functions, *self.predicates])
+        warnings = (self.lenient.warnings + typed_list_slips([*self.streams, *self.functions, *self.predicates])
+                    + action_slips(self.domain, self.streams))
         return StreamSpec(name, tuple(self.streams), tuple(self.functions), tuple(self.predicates), filename,
                           tuple(warnings), tuple(self.extra_functions), tuple(dict.fromkeys(self.extra_predicates)),
                           tuple(self.unevaluable))
@@ -395,6 +396,45 @@ def typed_list_slips(decls: list) -> list[Diagnostic]:
                         f"'{d.name}' can never be instantiated on them (in a typed list every name before "
                         f"'- {t[0]}' gets that type; write '{p} - object' if that was not meant)", d.loc))
                     break
+    return out
+
+
+def sampled_positions(streams: list) -> dict[tuple[str, int], str]:
+    """(predicate, argument position) -> a stream whose outputs it certifies there."""
+    sampled: dict[tuple[str, int], str] = {}
+    for d in streams:
+        if isinstance(d, StreamDecl):
+            for atom in d.certified:
+                for i, a in enumerate(atom.args):
+                    if a in d.outputs:
+                        sampled.setdefault((atom.predicate, i), d.name)
+    return sampled
+
+
+def action_slips(domain: Domain, streams: list) -> list[Diagnostic]:
+    """The same slip in an action's parameters: ``:parameters (?q ?n - nozzle)`` types ?q as a
+    nozzle too, and a precondition that gets ?q from a sampler then never holds (the action can
+    never apply; the solve says unsolvable)."""
+    sampled = sampled_positions(streams)
+    out = []
+    for action in domain.actions:
+        typed = {v.name: v.types for v in action.params if v.types != ("object",)}
+        if not typed:
+            continue
+        for node in walk(action.precondition):
+            if not isinstance(node, Atom):
+                continue
+            hit = next(((i, a) for i, a in enumerate(node.args) if a in typed and (node.predicate, i) in sampled), None)
+            if hit is None:
+                continue
+            i, p = hit
+            t = typed.pop(p)
+            out.append(Diagnostic(
+                f"parameter '{p}' of action '{action.name}' has type '{'/'.join(t)}', but its precondition "
+                f"({node.predicate} ...) holds values that '{sampled[(node.predicate, i)]}' samples there, and "
+                f"sampled values have no type: '{action.name}' can never apply to them (in a typed list every "
+                f"name before '- {t[0]}' gets that type; write '{p} - object' if that was not meant)",
+                getattr(node, "loc", None)))
     return out
 
 

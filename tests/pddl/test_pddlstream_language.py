@@ -142,3 +142,22 @@ def test_a_solve_that_needs_an_unevaluable_predicate_is_refused() -> None:
     stream = "(define (stream s) (:predicate (Blocked ?q)))"
     with pytest.raises(ProblemDefinitionError, match="'blocked' is declared in <stream> with no domain"):
         TampProblem.from_python(domain, stream, [("At", 0)], ("At", 1), {"Blocked": lambda q: False})
+
+
+def test_a_typed_list_slip_in_an_action_is_named_at_its_precondition(tmp_path, capsys) -> None:
+    """``:parameters (?q ?n - nozzle)`` types ?q as a nozzle too; ?q comes from s-aim's output, a
+    sampled value with no type, so spray could never apply (a solve said unsolvable, silently)."""
+    from pathlib import Path
+
+    spray = Path(__file__).resolve().parents[1] / "corpus" / "spray"
+    text = (spray / "domain.pddl").read_text()
+    assert ":parameters (?q - object ?n - nozzle)" in text
+    (tmp_path / "domain.pddl").write_text(text.replace(":parameters (?q - object ?n - nozzle)",
+                                                       ":parameters (?q ?n - nozzle)"))
+    assert main(["check", str(tmp_path / "domain.pddl"), str(spray / "stream.pddl")]) == 0
+    _, err = capsys.readouterr()
+    assert f"{tmp_path / 'domain.pddl'}:32:49: warning: parameter '?q' of action 'spray' has type 'nozzle', " \
+           "but its precondition (aim ...) holds values that 's-aim' samples there" in err
+    assert main(["check", str(spray / "domain.pddl"), str(spray / "stream.pddl")]) == 0
+    _, err = capsys.readouterr()
+    assert "warning" not in err
