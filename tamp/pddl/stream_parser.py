@@ -374,13 +374,7 @@ def typed_list_slips(decls: list) -> list[Diagnostic]:
     """Inputs typed with a symbol type where the :domain puts them at a place that only holds
     sampled values (which have no type): ``(?q ?r - room)`` types ?q as a room too, and the
     declaration can then never be instantiated on the sampled ?q."""
-    sampled: dict[tuple[str, int], str] = {}  # (predicate, position) -> a stream whose outputs land there
-    for d in decls:
-        if isinstance(d, StreamDecl):
-            for atom in d.certified:
-                for i, a in enumerate(atom.args):
-                    if a in d.outputs:
-                        sampled.setdefault((atom.predicate, i), d.name)
+    sampled = sampled_positions(decls)
     out = []
     for d in decls:
         for p, t in zip(d.params, d.param_types):
