@@ -144,7 +144,9 @@ class Binder:
                 decl = state.decls[decl_name]
                 outs = [state.stand_ins.names[(decl_name, inputs, i)] for i in range(len(decl.outputs))]
                 if all(o in sk.binding for o in outs):
-                    continue
+                    if not self._stale(sk, (decl_name, inputs)):
+                        continue
+                    self._unbind(sk, set(outs), BindStatus.FAILED, "")  # made for another state
                 real_inputs = tuple(sk.binding.get(x, x) for x in inputs)
                 if any(state.stand_ins.is_stand_in(x) for x in real_inputs):
                     return BindResult(BindStatus.FAILED, f"inputs of {decl_name} are not bound")
@@ -157,7 +159,7 @@ class Binder:
                         return BindResult(BindStatus.FAILED, f"the state {call} is planned in is not bound yet")
                 inst = self.runtime.get_instance(decl, real_inputs, sk.local_facts(), context)
                 if context is not None:  # the values its state depends on are its inputs too
-                    bound_inputs |= state.context_roots(sk, (decl_name, inputs))
+                    bound_inputs |= state.context_roots(sk, (decl_name, inputs), context)
                 key = (decl_name, real_inputs, context)
                 used = sk.used.get(key, 0)
                 if context is not None and inst is not None and used < len(inst.outputs):
@@ -311,6 +313,14 @@ class Binder:
         if verdict is not BindStatus.BOUND:
             return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
         return None
+
+    def _stale(self, sk: Skeleton, step: tuple) -> bool:
+        """A bound fluent step whose outputs were made for another state than the one the plan
+        now reaches it in (a value of an earlier step was sampled afresh): they are made again."""
+        inst = sk.fluent_instances.get(step)
+        if inst is None:
+            return False
+        return self.state.fluent_context(sk, step) != inst.context
 
     def _note_dead_state(self, inst: "Instance | None", context: object, bound_inputs: set[str]) -> None:
         """A fluent stream ended without any output in a state that no value sampled for this

@@ -396,10 +396,16 @@ class Optimistic:
             return None
         return facts
 
-    def context_roots(self, sk: Skeleton, step: tuple[str, tuple[str, ...]]) -> set[str]:
-        """The bound stand-ins of the plan steps before a fluent step's state: the values its
-        state depends on (sampled afresh when the fluent stream runs out in that state)."""
-        return {a for o in sk.ops[:self.first_use(sk, step)] for a in o.args if a in sk.binding}
+    def context_roots(self, sk: Skeleton, step: tuple[str, tuple[str, ...]], context: tuple) -> set[str]:
+        """The bound stand-ins of the plan steps before a fluent step's state whose values are
+        in that state's facts ``context`` (a block's pose where it stands): sampled afresh when
+        the fluent stream runs out in that state. Not every value bound before: an earlier
+        move's trajectory stays unless its own state changes (the binder then makes it again),
+        which PDDLStream's idtmp needs: its one straight motion per pair of configurations,
+        resampled, gave no second path."""
+        values = {a for fact in context for a in fact[1:]}
+        return {a for o in sk.ops[:self.first_use(sk, step)] for a in o.args
+                if a in sk.binding and sk.binding[a] in values}
 
     def first_use(self, sk: Skeleton, step: tuple[str, tuple[str, ...]]) -> int:
         """The index of the first action of the skeleton's plan that takes one of ``step``'s
@@ -411,8 +417,10 @@ class Optimistic:
         """The skeleton's optimistic plan over its bound values, if it is valid there: the plan
         of a problem with fluent streams, whose facts hold only in the states they were made for."""
         local = sk.local_facts()
-        self.runtime.evaluate_functions(local)
         steps = [PlanRef(o.name, tuple(sk.binding.get(a, a) for a in o.args)) for o in sk.ops]
+        if not self.fluent_uses_hold(sk, steps, local):
+            return None
+        self.runtime.evaluate_functions(local)
         with self.runtime.timers.phase("validate"):
             problem = build_problem(self.runtime, frozenset(local))
             result = validate_plan(self.problem.domain, problem, [(s.name, s.args) for s in steps])
@@ -428,6 +436,49 @@ class Optimistic:
         table = self.runtime.table
         plan = tuple(PlanStep(s.name, tuple(table.value(a) for a in s.args), c) for s, c in zip(steps, costs))
         return Solution(Status.SOLVED, plan, result.cost, self.stats(), certificate=certificate)
+
+    def fluent_uses_hold(self, sk: Skeleton, steps: list, local: set) -> bool:
+        """Make every use of a fluent step's outputs valid in the state it is used in: the plan
+        may use one step twice (the same motion between the same configurations, before and
+        after a block was moved), and its outputs were made for the first of those states only.
+        A later use in another state takes the stream's output for that state (called if
+        needed), in ``steps`` and ``local``; False if the stream has none there, or if another
+        step is computed from those outputs (it cannot be given two values). PDDLStream's
+        idtmp, focused, seed 3, carried a block down onto another with a motion made before that
+        block stood there."""
+        if not sk.fluent_instances:
+            return True
+        names = self.stand_ins.names
+        outs = {step: [names[(step[0], step[1], i)] for i in range(len(self.decls[step[0]].outputs))]
+                for step in sk.fluent_instances}
+        states = None
+        for k, op in enumerate(sk.ops):
+            for step, inst in sk.fluent_instances.items():
+                if not set(outs[step]) & set(op.args):
+                    continue
+                if states is None:
+                    with self.runtime.timers.phase("validate"):
+                        states, _ = states_along(self.problem.domain, build_problem(self.runtime),
+                                                 [(s.name, s.args) for s in steps])
+                decl = self.decls[step[0]]
+                context = tuple(sorted(f for f in states[k] if f[0] in decl.fluents))
+                if context == inst.context:
+                    continue
+                if any(set(outs[step]) & set(other[1]) for other in sk.steps):
+                    log.info("  the bound plan uses %s in two states, and a value is computed from it", step[0])
+                    return False
+                again = self.runtime.get_instance(decl, inst.inputs, local, context)
+                if again is not None and not again.outputs and not again.exhausted and self.budget_ok():
+                    self.runtime.call(again)
+                if again is None or not again.outputs:
+                    log.info("  the bound plan uses %s again in a state where it has no output: %s",
+                             self.runtime.call_text(step[0], inst.inputs), "no call" if again is None else "none")
+                    return False
+                value = dict(zip(outs[step], again.outputs[0]))
+                steps[k] = PlanRef(op.name, tuple(value.get(a, b) for a, b in zip(op.args, steps[k].args)))
+                local |= set(again.local)
+                states = None  # its outputs may change the states after it
+        return True
 
     def negated_tests_hold(self, ops: tuple[Operator, ...], problem: Any) -> bool:
         """Evaluate the negated-only tests ``ops`` relies on; False if one came back false."""

@@ -60,27 +60,29 @@ def test_fluent_motion_plans_replay(name: str, seed: int, algorithm: str) -> Non
         assert ("pick", "b") in steps[:last_a]
 
 
-def test_the_stream_gets_the_state_of_its_move() -> None:
+@pytest.mark.parametrize("seed", [0, 7])
+def test_the_stream_gets_the_state_of_its_move(seed: int) -> None:
     """Every call of s-motion gets the AtPose and AtGrasp facts of a state; in the plan returned,
-    each move's trajectory was made for exactly the state the move runs in."""
+    each move's trajectory was made for exactly the state the move runs in. The trajectory here
+    carries the state it was made for, so a trajectory made for another state is another value.
+    Seed 7 fails when a move's trajectory is kept after a value of its state (where b was set
+    down) was sampled afresh and the move's own inputs were not."""
     module = run_problem_module(FOLDER / "problem.py")
-    seen: dict = {}
 
-    def recording(q1, q2, fluents=()):
-        for out in module["motion"](q1, q2, fluents=fluents):
-            seen[id(out[0])] = sorted(fluents, key=str)
-            yield out
+    def tagged(q1, q2, fluents=()):
+        for (path,) in module["motion"](q1, q2, fluents=fluents):
+            yield ((path, tuple(sorted(fluents, key=str))),)
 
-    problem = load(FOLDER, name="over", seed=0)
-    impls = dict(problem.implementations, **{"s-motion": recording})
+    problem = load(FOLDER, name="over", seed=seed)
+    impls = dict(problem.implementations, **{"s-motion": tagged})
     from dataclasses import replace
-    s = solve(replace(problem, implementations=impls), seed=0, max_time=60)
-    assert s.status is Status.SOLVED
+    s = solve(replace(problem, implementations=impls), seed=seed, max_time=60)
+    assert s.status is Status.SOLVED, s.message
     poses, held = dict(START["over"]), None
-    for step in s.plan:
+    for i, step in enumerate(s.plan):
         if step.action == "move":
             state = [("atpose", b, x) for b, x in poses.items()] + ([("atgrasp", held, 1.0)] if held else [])
-            assert seen[id(step.args[1])] == sorted(state, key=str)
+            assert step.args[1][1] == tuple(sorted(state, key=str)), f"step {i + 1}: made for another state"
         elif step.action == "pick":
             held = step.args[0]
             del poses[held]

@@ -190,3 +190,80 @@ def test_push_plans_clear_the_way_and_come_back(algorithm: str) -> None:
         conf = tuple(q2)
     assert poses["b0"] == (2, 0) and conf == (0, -5)
     assert solution.cost == pytest.approx(cost) == pytest.approx(20.0)
+
+
+# -- continuous_tamp/idtmp: collisions only inside a fluent motion stream -----------------
+IDTMP_START = RMMP_START
+CARRY = 5.0  # the height the gripper carries a block at (PDDLStream's CARRY_Y)
+
+
+def box(x: float, y: float) -> tuple[float, float, float, float]:
+    """A block 2 wide and 2 tall whose bottom middle is (x, y)."""
+    return x - 1.0, y, x + 1.0, y + 2.0
+
+
+def replay_idtmp(plan, start: dict) -> dict:
+    """The blocks' poses after ``plan``: moves go up to the carry height, across and down, and a
+    carried block touches no standing block at any of those corners; a block is set down on the
+    table clear of the others; the robot ends where it started."""
+    poses, held, conf, can_move = dict(start), None, (-5.0, 6.0), True
+    for i, step in enumerate(plan):
+        where = f"step {i + 1} {step.action}"
+        if step.action == "move":
+            robot, q1, path, q2 = step.args
+            q1, q2 = tuple(q1), tuple(q2)
+            assert robot == "r0" and can_move and q1 == conf, f"{where}: not from the robot's conf"
+            corners = [tuple(p) for p in path]
+            assert corners == [q1, (q1[0], CARRY), (q2[0], CARRY), q2], f"{where}: not up, across and down"
+            if held is not None:
+                for x, y in corners:
+                    h = box(x, y - ABOVE)
+                    for other, p in poses.items():
+                        o = box(*p)
+                        assert not (h[0] <= o[2] and o[0] <= h[2] and h[1] <= o[3] and o[1] <= h[3]), \
+                            f"{where}: carried {held} touches {other} at ({x}, {y})"
+            conf, can_move = q2, False
+        else:
+            robot, block, pose, grasp, q = step.args
+            pose = tuple(pose)
+            assert tuple(q) == conf == pytest.approx((pose[0] - grasp[0], pose[1] - grasp[1])), where
+            assert tuple(grasp) == (0.0, -ABOVE), f"{where}: not the top grasp"
+            if step.action == "pick":
+                assert held is None and poses.pop(block) == pose, f"{where}: {block} is not there"
+                held = block
+            else:
+                assert held == block and pose[1] == 0.0 and -9.0 <= pose[0] <= 9.0, f"{where}: off the table"
+                assert all(abs(pose[0] - p[0]) > 2.0 for p in poses.values()), f"{where}: {block} overlaps"
+                poses[block], held = pose, None
+            can_move = True
+    assert held is None and conf == (-5.0, 6.0), "the plan ends holding a block, or away from the start"
+    return poses
+
+
+@pytest.mark.parametrize("seed", [1, 2, 5])
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused"])
+@pytest.mark.parametrize("name", sorted(IDTMP_START))
+def test_idtmp_plans_carry_blocks_clear_of_the_others(name: str, algorithm: str, seed: int) -> None:
+    """No action or test checks a collision: only ``s-motion`` does, given the state's facts.
+    Before the binder kept earlier moves' trajectories when a later one failed (it sampled every
+    earlier value afresh, the straight motions too, which have no second path), these solved
+    ``tight`` 2 of 5 seeds and ``blocked`` 0 of 5 in 30 s."""
+    solution = solve(load_example("continuous_tamp_idtmp", "continuous_tamp_idtmp", name, seed=seed),
+                     algorithm=algorithm, seed=seed, max_time=60)
+    assert solution.status is Status.SOLVED, solution.message
+    poses = replay_idtmp(solution.plan, IDTMP_START[name])
+    assert all(6.0 <= poses[b][0] <= 9.0 for b in RMMP_GOAL[name])
+
+
+def test_a_motion_made_in_one_state_is_not_used_in_another() -> None:
+    """Focused, seed 3, used to return a 20-step plan in 1.5 s whose 19th step carried A down onto
+    B with the motion of step 3, made before B stood in red (one stream step of the skeleton,
+    used in two states). Now every use of a fluent stream's output is checked against the state
+    it is used in: this seed finds no plan in 10 s (seeds 0 and 3 of 10 time out at 30 s), and
+    whatever it returns must replay."""
+    solution = solve(load_example("continuous_tamp_idtmp", "continuous_tamp_idtmp", "tight", seed=3),
+                     algorithm="focused", seed=3, max_time=10)
+    if solution.status is Status.SOLVED:
+        replay_idtmp(solution.plan, IDTMP_START["tight"])
+    else:
+        assert solution.status is Status.TIMEOUT, solution.message
