@@ -44,10 +44,12 @@ def replay(plan, poses: dict[str, float], conf: float = -8.0) -> dict[str, float
     return poses
 
 
-@pytest.mark.parametrize("algorithm", ["adaptive"])  # focused: not yet reliable with fluent streams
-@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+@pytest.mark.parametrize("algorithm, seed", [("adaptive", 0), ("adaptive", 1), ("adaptive", 2), ("adaptive", 3),
+                                             ("focused", 3), ("focused", 4), ("focused", 5)])
 @pytest.mark.parametrize("name", sorted(START))
 def test_fluent_motion_plans_replay(name: str, seed: int, algorithm: str) -> None:
+    """Focused solves ``over`` 8 of seeds 0-9 in 30 s (0 and 6 do not), 1 of 10 before a failed
+    motion kept the trajectories bound before it."""
     solution = solve(load(FOLDER, name=name, seed=seed), algorithm=algorithm, seed=seed, max_time=60)
     assert solution.status is Status.SOLVED, solution.message
     poses = replay(solution.plan, START[name])
