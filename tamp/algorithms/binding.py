@@ -41,6 +41,11 @@ RESAMPLE_INPUTS_AFTER = 2
 #: 3-5: 111 of 120 against 112, 75,963 stream calls against 72,580; with test refusals counted
 #: only from 128 on, 111 and 74,912)
 GIVE_UP_AFTER = 8
+#: a fluent stream that ends with no output this many times in one state that no value sampled
+#: for the skeleton decides, whatever it was given as inputs, gives the skeleton up: the state,
+#: not the inputs, is likeliest what fails (fluent2d ``over``: carrying a with b still standing
+#: in its way, to one new pose in red after another)
+STATE_GIVE_UP_AFTER = 3
 #: a sampler's new output that repeats a value of its own which fails a test already answered
 #: (a packed corner of a small region, given again) is drawn again, up to this many times in one
 #: attempt, rather than spending the attempt on a known refusal: on crowded layout c13 seed 2,
@@ -98,6 +103,15 @@ class Binder:
         key = f"stuck {decl_name}{fixed}"
         sk.failures[key] = sk.failures.get(key, 0) + 1
         return sk.failures[key] >= GIVE_UP_AFTER
+
+    def _stuck_in_state(self, sk: Skeleton, decl_name: str, inputs: tuple[str, ...], context: object) -> bool:
+        """Count a fluent stream's failure in a state that no value sampled for the skeleton
+        decides (the problem's own values, or values found earlier, fill it); True once it has
+        failed :data:`STATE_GIVE_UP_AFTER` times in that state, whatever was sampled for its inputs."""
+        fixed = tuple("*" if x in sk.binding or self.state.stand_ins.is_stand_in(x) else x for x in inputs)
+        key = f"stuck {decl_name}{fixed} in {context}"
+        sk.failures[key] = sk.failures.get(key, 0) + 1
+        return sk.failures[key] >= STATE_GIVE_UP_AFTER
 
     def tests_hold(self, sk: Skeleton) -> tuple[BindStatus, set[str], str]:
         """Evaluate the skeleton's assumed tests whose inputs are all bound (every one of them, not
@@ -158,8 +172,10 @@ class Binder:
                     if context is None:
                         return BindResult(BindStatus.FAILED, f"the state {call} is planned in is not bound yet")
                 inst = self.runtime.get_instance(decl, real_inputs, sk.local_facts(), context)
+                fixed_state = False
                 if context is not None:  # the values its state depends on are its inputs too
-                    bound_inputs |= state.context_roots(sk, (decl_name, inputs), context)
+                    roots = state.context_roots(sk, (decl_name, inputs), context)
+                    fixed_state, bound_inputs = not roots, bound_inputs | roots
                 key = (decl_name, real_inputs, context)
                 used = sk.used.get(key, 0)
                 if context is not None and inst is not None and used < len(inst.outputs):
@@ -180,6 +196,9 @@ class Binder:
                     if inst is not None and context is not None:  # the closure's backoff for it grows
                         self.runtime.fluent_failed(inst)
                     why = f"{call} is out of outputs" if inst is not None else f"the domain of {call} does not hold"
+                    if fixed_state and bound_inputs and self._stuck_in_state(sk, decl_name, inputs, context):
+                        return BindResult(BindStatus.GIVEN_UP, f"{why}, {STATE_GIVE_UP_AFTER} times in a state "
+                                          "that no value sampled for this plan decides")
                     self._note_dead_state(inst, context, bound_inputs)
                     return self._unbind(sk, bound_inputs, BindStatus.FAILED if bound_inputs else BindStatus.DEAD,
                                         why, inst)
@@ -198,6 +217,9 @@ class Binder:
                         if bound_inputs and self._stuck(sk, decl_name, inputs):  # as a sampler that returns nothing
                             return BindResult(BindStatus.GIVEN_UP, f"{call} is out of outputs, {GIVE_UP_AFTER} "
                                               "times on a value it did not sample")
+                        if fixed_state and bound_inputs and self._stuck_in_state(sk, decl_name, inputs, context):
+                            return BindResult(BindStatus.GIVEN_UP, f"{call} is out of outputs, {STATE_GIVE_UP_AFTER} "
+                                              "times in a state that no value sampled for this plan decides")
                         self._note_dead_state(inst, context, bound_inputs)
                         return self._unbind(sk, bound_inputs,
                                             BindStatus.FAILED if bound_inputs else BindStatus.DEAD,

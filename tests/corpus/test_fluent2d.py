@@ -105,3 +105,19 @@ def test_pddlstream_kitchen_fluent_motion_pattern_is_read() -> None:
     spec = parse_streams((folder / "stream.pddl").read_text(), domain, str(folder / "stream.pddl"))
     motion = next(d for d in spec.streams if d.name == "sample-motion")
     assert motion.fluents == ("atpose", "grasped") and motion.outputs == ("?control",)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_a_motion_that_fails_in_a_fixed_state_gives_its_plan_up(seed: int, caplog) -> None:
+    """The first plans carry a straight to red while b still stands at 4, in its way: every new
+    pose in red fails the same way, in a state no sampled value decides. After three such
+    failures the plan is given up and the search moves b first: the shortest plan (8 steps).
+    Resampling on (the code before) ended in 11 steps on these seeds, a set down aside first."""
+    import logging
+    with caplog.at_level(logging.INFO, logger="tamp.focused"):
+        solution = solve(load(FOLDER, name="over", seed=seed), seed=seed, max_time=60)
+    assert solution.status is Status.SOLVED, solution.message
+    replay(solution.plan, START["over"])
+    assert "times in a state that no value sampled for this plan decides" in caplog.text
+    assert [(s.action, s.args[0]) for s in solution.plan if s.action != "move"] == \
+        [("pick", "b"), ("place", "b"), ("pick", "a"), ("place", "a")]
