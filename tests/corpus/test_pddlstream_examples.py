@@ -267,3 +267,87 @@ def test_a_motion_made_in_one_state_is_not_used_in_another() -> None:
         replay_idtmp(solution.plan, IDTMP_START["tight"])
     else:
         assert solution.status is Status.TIMEOUT, solution.message
+
+
+# -- kitchen: coffee with cream and sugar, stirred, on a coaster pushed into place ---------
+KITCHEN_START = {"gripper": (0.0, 15.0, 0.0), "cup": (7.5, 0.0, 0.0), "sugar_cup": (-10.0, 0.0, 0.0),
+                 "cream_cup": (15.0, 0.0, 0.0), "spoon": (0.5, 0.5, 0.0), "stirrer": (20.0, 0.5, 0.0),
+                 "block": (-20.0, 0.0, 0.0)}
+KITCHEN_GOAL = (-25.0, 0.0, 0.0)  # where the coaster must be pushed
+
+
+def replay_kitchen(plan) -> dict:
+    """The kitchen after ``plan``, by the rules of the example's domain (every gripper pose and
+    control is the value tamp's problem.py documents for that action)."""
+    at, held, contents = dict(KITCHEN_START), {}, {"sugar_cup": {"sugar"}, "cream_cup": {"cream"}}
+    table, clear, mixed, scooped = set(KITCHEN_START.values()), {"block"}, set(), set()
+    for i, step in enumerate(plan):
+        a, where = step.args, f"step {i + 1} {step.action}"
+        gripper, pose = a[0], a[1]
+        assert gripper == "gripper" and at["gripper"] == pose, f"{where}: the gripper is not at {pose}"
+        if step.action == "move":
+            assert a[3] == ("motion", a[1], a[2]), where
+            at["gripper"] = a[2]
+        elif step.action == "push":
+            _, _, p2, block, p3, p4, c = a
+            assert not held and block in clear and at[block] == p3, f"{where}: cannot push {block}"
+            assert (pose, p2, c) == (("push-from", block, p3), ("push-to", block, p4), ("push", block, p3, p4)), where
+            assert p4 in (KITCHEN_START[block], KITCHEN_GOAL), f"{where}: {p4} is not a pose of {block}"
+            at["gripper"], at[block] = p2, p4
+        elif step.action in ("pick", "place", "stack"):
+            obj, p2, grasp = a[2], a[3], a[4]
+            assert pose == ("grip", obj, p2, grasp) and grasp == ("grasp", obj), f"{where}: not a grasp of {obj}"
+            if step.action == "pick":
+                assert not held and at.get(obj) == p2 and p2 in table, f"{where}: cannot pick {obj}"
+                held[obj] = grasp
+                del at[obj]
+            else:
+                assert held.pop(obj, None) == grasp, f"{where}: {obj} is not held"
+                if step.action == "place":
+                    assert p2 in table and obj not in scooped, f"{where}: cannot place {obj} at {p2}"
+                else:
+                    block, p3 = a[5], a[6]
+                    assert block in clear and at[block] == p3 and p2 == (p3[0], p3[1] + 1.0, p3[2]), where
+                    clear.discard(block)
+                at[obj] = p2
+        elif step.action == "fill":
+            cup, grasp = a[2], a[3]
+            assert pose == ("faucet", cup, grasp) and held.get(cup) == grasp, where
+            contents.setdefault(cup, set()).add("coffee")
+        elif step.action == "pour":
+            _, _, cup, grasp, kettle, p2, _ = a
+            assert pose == ("pour", cup, kettle, p2) and held.get(cup) == grasp and at.get(kettle) == p2, where
+            assert "cream" in contents.get(cup, ()), f"{where}: no cream in {cup}"
+            contents[cup].discard("cream")
+            contents.setdefault(kettle, set()).add("cream")
+        elif step.action in ("scoop", "dump"):
+            _, _, p2, spoon, grasp, kettle, p3, _ = a
+            assert spoon == "spoon" and held.get(spoon) == grasp and at.get(kettle) == p3, where
+            assert (pose, p2) == ((f"{step.action}-in", kettle, p3), (f"{step.action}-out", kettle, p3)), where
+            source, target = (kettle, spoon) if step.action == "scoop" else (spoon, kettle)
+            assert "sugar" in contents.get(source, ()), f"{where}: no sugar in {source}"
+            contents[source].discard("sugar")
+            contents.setdefault(target, set()).add("sugar")
+            (scooped.add if step.action == "scoop" else scooped.discard)(spoon)
+            at["gripper"] = p2
+        elif step.action == "stir":
+            _, _, spoon, grasp, kettle, p2, _ = a
+            assert spoon in ("spoon", "stirrer") and held.get(spoon) == grasp and at.get(kettle) == p2, where
+            assert pose == ("stir", kettle, p2) and contents.get(kettle, set()) >= {"coffee", "cream", "sugar"}, where
+            mixed.add(kettle)
+        else:
+            raise AssertionError(f"{where}: not an action of the domain")
+    assert not held, "the plan ends holding something"
+    return {"at": at, "contents": contents, "mixed": mixed}
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused"])
+def test_kitchen_coffee_is_made_on_the_coaster(algorithm: str) -> None:
+    """Eleven streams, six with several outputs, a fluent motion stream and a derived goal (the
+    cup On the coaster); PDDLStream's adaptive algorithm with its placeholder streams: 32 steps."""
+    solution = solve(load_example("kitchen", "kitchen"), algorithm=algorithm, max_time=120)
+    assert solution.status is Status.SOLVED, solution.message
+    end = replay_kitchen(solution.plan)
+    assert end["at"]["block"] == KITCHEN_GOAL and end["at"]["cup"] == (-25.0, 1.0, 0.0)
+    assert end["contents"]["cup"] >= {"coffee", "cream", "sugar"} and "cup" in end["mixed"]
+    assert solution.cost == len(solution.plan) <= 32
