@@ -34,11 +34,17 @@ def block_failed_contexts(task: GroundTask, failures: dict[tuple[str, tuple[str,
     rules: list[AxiomRule] = []
     blocked: dict[int, list[int]] = {}
     scopes: dict[tuple[str, ...], list[int]] = {}
+    taking: dict[str, list[int]] | None = None  # argument -> the operators that take it, in order
     for (name, inputs), contexts in sorted(failures.items(), key=lambda kv: (kv[0][0], kv[0][1])):
         outs = outputs_of(name, inputs)
         if not outs:
             continue
-        ops = [i for i, o in enumerate(task.operators) if outs.intersection(o.args)]
+        if taking is None:
+            taking = {}
+            for i, o in enumerate(task.operators):
+                for a in set(o.args):
+                    taking.setdefault(a, []).append(i)
+        ops = sorted({i for out in outs for i in taking.get(out, ())})
         if not ops:
             continue
         preds = tuple(sorted(fluents_of(name)))
