@@ -61,6 +61,13 @@ FRUITLESS_LIMITS = 4
 ATTEMPTS_PER_ROUND = 1  # binding attempts each queued skeleton gets per optimistic search, at least
 WORK_PER_ATTEMPT = 1000  # ...plus one per this many units of search work (ground operators + expansions)
 MAX_ATTEMPTS_PER_ROUND = 16
+#: an optimistic search (not a shallow one) stops after this many expansions, which doubles
+#: each time one does: the task at this complexity limit is taken to have no plan (not proven:
+#: no "unsolvable" follows) and the limit grows. A greedy search finds a plan the closure has in
+#: a few thousand expansions on every bundled and corpus domain; one that has none is searched
+#: to the end, over every state: PDDLStream's rovers with two rovers (tests/corpus/rovers,
+#: survey, focused) spent 37 s in one such search, 111,578 expansions, and timed out
+OPTIMISTIC_EXPANSIONS = 10_000
 LOOP_ATTEMPTS = 8  # bindings of the cheaper plan looked for when a plan found has a loop
 
 
@@ -109,7 +116,8 @@ class Optimistic:
 
         self.counts = {"optimistic_searches": 0, "real_searches": 0, "skeletons": 0, "bindings": 0,
                        "incremental_levels": 0, "improved_plans": 0, "loops_refined": 0,
-                       "skeleton_plans": 0, "swept": 0}
+                       "skeleton_plans": 0, "swept": 0, "cut_searches": 0}
+        self.optimistic_cap = OPTIMISTIC_EXPANSIONS  # see search()
         self.fruitless = 0
         self.goal_values: frozenset[str] | None = None  # values the goal names (see may_meet_goal)
         self.blocked_states = False  # the last optimistic task kept an action from a failed state
@@ -183,7 +191,8 @@ class Optimistic:
         limit) or the real one; returns the outcome and the closure (None for a real search).
         ``settings`` and ``max_expansions`` override the solve's search and its expansions left;
         ``again`` searches the last real task once more, as it was grounded."""
-        budget = self.budget.search_budget(max_expansions)
+        cap = self.optimistic_cap if optimistic and not shallow else math.inf
+        budget = self.budget.search_budget(min(max_expansions, cap))
         closure = None
         self.blocked_states = False
         timers = self.runtime.timers
@@ -208,6 +217,15 @@ class Optimistic:
         if optimistic and self.blocked_states:
             assert closure is not None
             closure.incomplete = True  # an action kept from a state may have been needed in another one
+        if (optimistic and outcome.status is SearchStatus.TIMEOUT and outcome.expanded >= cap
+                and self.out_of_budget() is None):
+            assert closure is not None
+            log.info("  the optimistic search stopped after %d expansions: no plan at this limit, "
+                     "and none proven impossible", outcome.expanded)
+            closure.incomplete = True  # not a proof
+            self.optimistic_cap *= 2
+            self.counts["cut_searches"] += 1
+            outcome = replace(outcome, status=SearchStatus.UNSOLVABLE)
         if not optimistic:
             self.last_real_task = outcome.task
         self.budget.searched(outcome.expanded)

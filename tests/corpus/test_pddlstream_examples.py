@@ -351,3 +351,93 @@ def test_kitchen_coffee_is_made_on_the_coaster(algorithm: str) -> None:
     assert end["at"]["block"] == KITCHEN_GOAL and end["at"]["cup"] == (-25.0, 1.0, 0.0)
     assert end["contents"]["cup"] >= {"coffee", "cream", "sugar"} and "cup" in end["mixed"]
     assert solution.cost == len(solution.plan) <= 32
+
+
+# -- pybullet/pr2_rovers on a 2D field: images, rocks and a lander, no manipulation ----------
+ROVERS = {"images": (("v1",), ("o1", "o2"), ()), "survey": (("v1", "v2"), ("o1", "o2"), ("r1",))}
+ROVER_START = {"v1": (1.0, 1.0), "v2": (5.0, 9.0)}
+ROVER_WALLS = [(3.0, 2.0, 3.5, 10.0), (6.5, 0.0, 7.0, 7.5)]
+ROVER_TARGETS = {"o1": (1.5, 8.5), "o2": (9.0, 8.5), "lander": (5.0, 0.5), "r1": (8.5, 2.0)}
+
+
+def walls_hit(a, b) -> bool:
+    """Points every 0.01 along a-b inside a wall (not the problem's clipping test)."""
+    n = max(1, int(np.hypot(b[0] - a[0], b[1] - a[1]) / 0.01))
+    ts = np.linspace(0.0, 1.0, n + 1)
+    xs, ys = a[0] + ts * (b[0] - a[0]), a[1] + ts * (b[1] - a[1])
+    return any(((x0 <= xs) & (xs <= x1) & (y0 <= ys) & (ys <= y1)).any() for x0, y0, x1, y1 in ROVER_WALLS)
+
+
+def sees(where: str, bq, hq, ray, target: str, reach: tuple[float, float]) -> None:
+    t = ROVER_TARGETS[target]
+    d = float(np.hypot(t[0] - bq[0], t[1] - bq[1]))
+    assert reach[0] - 1e-3 <= d <= reach[1] + 1e-3, f"{where}: {target} is {d:.2f} away"
+    assert abs(np.arctan2(t[1] - bq[1], t[0] - bq[0]) - hq) < 1e-5, f"{where}: the camera does not face {target}"
+    assert tuple(ray) == (tuple(bq), t) and not walls_hit(bq, t), f"{where}: a wall hides {target}"
+
+
+def replay_rovers(plan, rovers) -> tuple[set, set]:
+    """The images and analyses received after ``plan``, by the domain's rules and the field's
+    geometry (ranges 0.5-3 for images, 0.5-4 to the lander, 0.3 above a rock)."""
+    base = {v: ROVER_START[v] for v in rovers}
+    head = {v: 0.0 for v in rovers}
+    calibrated, images, analyzed, full, received, analyses = set(), set(), set(), set(), set(), set()
+    for i, step in enumerate(plan):
+        a, where = step.args, f"step {i + 1} {step.action}"
+        v = a[0]
+        assert v in rovers, f"{where}: {v} is not a rover"
+        if step.action == "move_base":
+            _, q1, path, q2 = a
+            assert base[v] == tuple(q1) and tuple(path[0]) == tuple(q1) and tuple(path[-1]) == tuple(q2), where
+            assert not any(walls_hit(p, q) for p, q in zip(path, path[1:])), f"{where}: the path crosses a wall"
+            base[v] = tuple(q2)
+        elif step.action == "move_head":
+            _, h1, path, h2 = a
+            assert head[v] == h1 and tuple(path) == (h1, h2), where
+            head[v] = h2
+        elif step.action in ("calibrate", "take_image"):
+            bq, hq, ray, o, c = a[1:6]
+            assert base[v] == tuple(bq) and head[v] == hq and c == "rgbd", f"{where}: not where the rover stands"
+            sees(where, bq, hq, ray, o, (0.5, 3.0))
+            if step.action == "calibrate":
+                calibrated.add(v)
+            else:
+                assert v in calibrated and a[6] == "color", f"{where}: the camera is not calibrated"
+                calibrated.discard(v)
+                images.add((v, o))
+        elif step.action in ("send_image", "send_analysis"):
+            bq, hq, ray, lander, what = a[1:6]
+            assert base[v] == tuple(bq) and head[v] == hq and lander == "lander", where
+            sees(where, bq, hq, ray, "lander", (0.5, 4.0))
+            if step.action == "send_image":
+                assert (v, what) in images, f"{where}: {v} has no image of {what}"
+                received.add(what)
+            else:
+                assert (v, what) in analyzed, f"{where}: {v} has not analysed {what}"
+                analyses.add(what)
+        elif step.action == "sample_rock":
+            bq, rock, store = a[1:4]
+            t = ROVER_TARGETS[rock]
+            assert base[v] == tuple(bq) and np.hypot(t[0] - bq[0], t[1] - bq[1]) <= 0.3 + 1e-9, f"{where}: not at {rock}"
+            assert (v, store) not in full, f"{where}: the store is full"
+            full.add((v, store))
+            analyzed.add((v, rock))
+        elif step.action == "drop_rock":
+            assert (v, a[1]) in full, where
+            full.discard((v, a[1]))
+        else:
+            raise AssertionError(f"{where}: not an action of the domain")
+    return received, analyses
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+@pytest.mark.parametrize("name", sorted(ROVERS))
+def test_rovers_send_every_image_and_analysis_home(name: str, algorithm: str) -> None:
+    """Two walls between the rovers, the objectives and the lander: rays and paths must go
+    around them. ``survey`` (two rovers) took a focused search 37 s over 111,578 states of a task
+    with no plan, and timed out; optimistic searches now stop at a cap that doubles."""
+    rovers, objectives, rocks = ROVERS[name]
+    solution = solve(load_example("pybullet_pr2_rovers", "rovers", name), algorithm=algorithm, max_time=120)
+    assert solution.status is Status.SOLVED, solution.message
+    received, analyses = replay_rovers(solution.plan, rovers)
+    assert received == set(objectives) and analyses == set(rocks)
