@@ -68,7 +68,12 @@ MAX_ATTEMPTS_PER_ROUND = 16
 #: to the end, over every state: PDDLStream's rovers with two rovers (tests/corpus/rovers,
 #: survey, focused) spent 37 s in one such search, 111,578 expansions, and timed out
 OPTIMISTIC_EXPANSIONS = 10_000
-LOOP_ATTEMPTS = 8  # bindings of the cheaper plan looked for when a plan found has a loop
+LOOP_ATTEMPTS = 8
+#: the search work (expansions times operators) a loop's refinement may spend: at most the
+#: solve's own so far, and at least this much. Each of its searches covers every real value and
+#: one call of each sampler on them; PDDLStream's rovers with two rovers (tests/corpus/rovers,
+#: survey) found its plan in 1 s and spent 15 s more in 9 such searches of 1,930 operators
+LOOP_WORK_FLOOR = 200_000  # bindings of the cheaper plan looked for when a plan found has a loop
 
 
 class Optimistic:
@@ -118,6 +123,7 @@ class Optimistic:
                        "incremental_levels": 0, "improved_plans": 0, "loops_refined": 0,
                        "skeleton_plans": 0, "swept": 0, "cut_searches": 0}
         self.optimistic_cap = OPTIMISTIC_EXPANSIONS  # see search()
+        self.work = 0  # search work so far: expansions times the task's operators, summed
         self.fruitless = 0
         self.goal_values: frozenset[str] | None = None  # values the goal names (see may_meet_goal)
         self.blocked_states = False  # the last optimistic task kept an action from a failed state
@@ -229,6 +235,7 @@ class Optimistic:
         if not optimistic:
             self.last_real_task = outcome.task
         self.budget.searched(outcome.expanded)
+        self.work += outcome.expanded * max(1, len(outcome.task.operators) if outcome.task is not None else 1)
         if optimistic:
             self.last_optimistic = outcome
         return outcome, closure
@@ -311,6 +318,8 @@ class Optimistic:
         if search is None or found.cost is None or not self.has_loop(found):
             return found
         self.best = found
+        allowed = max(LOOP_WORK_FLOOR, self.work)  # the refinement costs at most the solve so far
+        start = self.work
         sk = self.shallow_plan(search, found)
         for _ in range(LOOP_ATTEMPTS):
             if sk is None:
@@ -321,7 +330,7 @@ class Optimistic:
             result = binder.bind(sk)
             self.report_bind(sk, result.status, result.reason)
             if result.status in (BindStatus.DEAD, BindStatus.GIVEN_UP):
-                sk = self.shallow_plan(search, found)
+                sk = self.shallow_plan(search, found) if self.work - start <= allowed else None
                 continue
             if result.status is not BindStatus.BOUND:
                 continue
@@ -334,7 +343,7 @@ class Optimistic:
                 found = self.best = replace(other, stats=self.stats())
                 if not looped:
                     return found
-                sk = self.shallow_plan(search, found)  # a cheaper one yet
+                sk = self.shallow_plan(search, found) if self.work - start <= allowed else None  # a cheaper one yet
                 continue
             sk.reset()
         return replace(found, stats=self.stats())
