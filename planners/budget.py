@@ -13,6 +13,7 @@ class Budget:
     max_time: float = math.inf
     max_expansions: int | float = math.inf
     start: float = field(default_factory=time.perf_counter)
+    max_evaluations: int | float = math.inf  # heuristic evaluations
 
     @property
     def deadline(self) -> float:
@@ -21,5 +22,6 @@ class Budget:
     def remaining(self) -> float:
         return self.deadline - time.perf_counter()
 
-    def exhausted(self, expansions: int = 0) -> bool:
-        return expansions >= self.max_expansions or time.perf_counter() >= self.deadline
+    def exhausted(self, expansions: int = 0, evaluations: int = 0) -> bool:
+        return (expansions >= self.max_expansions or evaluations >= self.max_evaluations
+                or time.perf_counter() >= self.deadline)

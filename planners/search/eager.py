@@ -47,7 +47,7 @@ def eager_search(task: GroundTask, heuristic: Heuristic, budget: Budget, weight:
     open_list = [(key(0.0, h0), init)]
     closed: set[int] = set()
     while open_list:
-        if budget.exhausted(stats.expanded):
+        if budget.exhausted(stats.expanded, stats.evaluated):
             stats.time = time.perf_counter() - start
             return SearchResult(SearchStatus.TIMEOUT, None, None, stats)
         (_, h, _), state = heapq.heappop(open_list)

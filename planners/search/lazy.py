@@ -45,7 +45,7 @@ def lazy_search(task: GroundTask, heuristic: Heuristic, budget: Budget, weight: 
     state: int | None = init
     while True:
         if state is not None:
-            if budget.exhausted(stats.expanded):
+            if budget.exhausted(stats.expanded, stats.evaluated):
                 stats.time = time.perf_counter() - start
                 return SearchResult(SearchStatus.TIMEOUT, None, None, stats)
             h, pref = heuristic.evaluate(state, preferred)

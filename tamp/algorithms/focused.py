@@ -123,7 +123,7 @@ class Optimistic:
                        "incremental_levels": 0, "improved_plans": 0, "loops_refined": 0,
                        "skeleton_plans": 0, "swept": 0, "cut_searches": 0}
         self.optimistic_cap = OPTIMISTIC_EXPANSIONS  # see search()
-        self.work = 0  # search work so far: expansions times the task's operators, summed
+        self.work = 0  # search work so far: heuristic evaluations times the task's operators, summed
         self.fruitless = 0
         self.goal_values: frozenset[str] | None = None  # values the goal names (see may_meet_goal)
         self.blocked_states = False  # the last optimistic task kept an action from a failed state
@@ -192,7 +192,7 @@ class Optimistic:
     # -- searches -----------------------------------------------------------
     def search(self, optimistic: bool, settings: Settings | None = None,
                max_expansions: float = math.inf, again: bool = False,
-               shallow: bool = False) -> tuple[TaskOutcome, Any]:
+               shallow: bool = False, work: float = math.inf) -> tuple[TaskOutcome, Any]:
         """Ground and search the optimistic task (real facts plus the closure at the current
         limit) or the real one; returns the outcome and the closure (None for a real search).
         ``settings`` and ``max_expansions`` override the solve's search and its expansions left;
@@ -219,7 +219,8 @@ class Optimistic:
             self.last_real = problem
         outcome = search_task(problem, self.runtime, settings or self.settings, budget,
                               self.last_real_task if again else None,
-                              self.block_failed_states if optimistic and self.runtime.fluent_dead else None)
+                              self.block_failed_states if optimistic and self.runtime.fluent_dead else None,
+                              work)
         if optimistic and self.blocked_states:
             assert closure is not None
             closure.incomplete = True  # an action kept from a state may have been needed in another one
@@ -235,7 +236,7 @@ class Optimistic:
         if not optimistic:
             self.last_real_task = outcome.task
         self.budget.searched(outcome.expanded)
-        self.work += outcome.expanded * max(1, len(outcome.task.operators) if outcome.task is not None else 1)
+        self.work += outcome.evaluated * max(1, len(outcome.task.operators) if outcome.task is not None else 1)
         if optimistic:
             self.last_optimistic = outcome
         return outcome, closure
@@ -320,7 +321,7 @@ class Optimistic:
         self.best = found
         allowed = max(LOOP_WORK_FLOOR, self.work)  # the refinement costs at most the solve so far
         start = self.work
-        sk = self.shallow_plan(search, found)
+        sk = self.shallow_plan(search, found, allowed)
         for _ in range(LOOP_ATTEMPTS):
             if sk is None:
                 break
@@ -330,7 +331,7 @@ class Optimistic:
             result = binder.bind(sk)
             self.report_bind(sk, result.status, result.reason)
             if result.status in (BindStatus.DEAD, BindStatus.GIVEN_UP):
-                sk = self.shallow_plan(search, found) if self.work - start <= allowed else None
+                sk = self.shallow_plan(search, found, allowed - (self.work - start)) if self.work - start < allowed else None
                 continue
             if result.status is not BindStatus.BOUND:
                 continue
@@ -343,19 +344,21 @@ class Optimistic:
                 found = self.best = replace(other, stats=self.stats())
                 if not looped:
                     return found
-                sk = self.shallow_plan(search, found) if self.work - start <= allowed else None  # a cheaper one yet
+                sk = self.shallow_plan(search, found, allowed - (self.work - start)) if self.work - start < allowed else None  # a cheaper one yet
                 continue
             sk.reset()
         return replace(found, stats=self.stats())
 
-    def shallow_plan(self, search: tuple[Settings, int], found: Solution) -> Skeleton | None:
+    def shallow_plan(self, search: tuple[Settings, int], found: Solution, work: float = math.inf) -> Skeleton | None:
         """The stream plan of an optimistic plan cheaper than ``found`` over the real values and
         one call of each sampler on real inputs, however often it failed (``search``: the
-        search's settings and expansion cap), or None."""
+        search's settings and expansion cap; ``work``: its cap on heuristic evaluations times
+        operators), or None."""
         assert found.cost is not None
         limit, self.limit = self.limit, math.inf
         try:
-            outcome, closure = self.search(optimistic=True, settings=search[0], max_expansions=search[1], shallow=True)
+            outcome, closure = self.search(optimistic=True, settings=search[0], max_expansions=search[1], shallow=True,
+                                           work=work)
         finally:
             self.limit = limit
         if outcome.status is not SearchStatus.SOLVED or outcome.cost is None or not outcome.cost < found.cost - 1e-9:

@@ -1,8 +1,9 @@
 """From known facts to a planning task, and from a found plan back to the user's values."""
 from __future__ import annotations
 
+import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Callable, Iterable
 
 from tamp.algorithms.runtime import StreamRuntime
@@ -31,6 +32,7 @@ class TaskOutcome:
     unreachable_goals: tuple[str, ...]
     time: float
     expanded: int
+    evaluated: int = 0  # heuristic evaluations
 
 
 def goal_formula(goal: Any, runtime: StreamRuntime, scope: frozenset[str] = frozenset()) -> Formula:
@@ -115,10 +117,12 @@ def _real_init(runtime: StreamRuntime) -> frozenset[Atom]:
 
 def search_task(problem: Problem, runtime: StreamRuntime, settings: Settings, budget: Budget,
                 task: GroundTask | None = None,
-                constrain: Callable[[GroundTask], GroundTask] | None = None) -> TaskOutcome:
+                constrain: Callable[[GroundTask], GroundTask] | None = None,
+                work: float = math.inf) -> TaskOutcome:
     """Ground and search ``problem`` (or search ``task``, its grounding, again); the plan is
     replayed on the grounded task before it is returned. ``constrain`` changes the grounded
-    task before the search (see :mod:`tamp.algorithms.contexts`)."""
+    task before the search (see :mod:`tamp.algorithms.contexts`); ``work`` caps the search's
+    heuristic evaluations times the grounded task's operators."""
     start = time.perf_counter()
     if task is not None:
         return _search_ground(task, runtime, settings, budget, start)
@@ -131,6 +135,8 @@ def search_task(problem: Problem, runtime: StreamRuntime, settings: Settings, bu
     except PDDLError as err:
         raise ProblemDefinitionError(err.message) from None
     task = grounding.task if constrain is None else constrain(grounding.task)
+    if work < math.inf:
+        budget = replace(budget, max_evaluations=max(1, int(work // max(1, len(task.operators)))))
     if grounding.unreachable_goals:
         return TaskOutcome(SearchStatus.UNSOLVABLE, None, None, task, grounding.unreachable_goals,
                            time.perf_counter() - start, 0)
@@ -148,7 +154,7 @@ def _search_ground(task: GroundTask, runtime: StreamRuntime, settings: Settings,
             raise AssertionError(f"internal error: plan fails on the grounded task: {problem_found}")
         ops = tuple(task.operators[i] for i in result.plan)
     return TaskOutcome(result.status, ops, result.cost, task, (), time.perf_counter() - start,
-                       result.stats.expanded)
+                       result.stats.expanded, result.stats.evaluated)
 
 
 IMPROVE_WEIGHT = 2.0  # the weighted A* that looks for a cheaper plan over the real values found

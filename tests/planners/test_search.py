@@ -93,6 +93,11 @@ def test_budget_is_honoured() -> None:
     assert r.status is SearchStatus.TIMEOUT and r.stats.expanded <= 2
     r = run_search(t, "lazy", "hff", budget=Budget(max_time=0.0))
     assert r.status is SearchStatus.TIMEOUT
+    for search in ("eager", "lazy"):  # heuristic evaluations: checked before each expansion
+        free = run_search(t, search, "hff")
+        assert free.status is SearchStatus.SOLVED and free.stats.evaluated > 2
+        r = run_search(t, search, "hff", budget=Budget(max_evaluations=2))
+        assert r.status is SearchStatus.TIMEOUT and r.stats.expanded < free.stats.expanded
 
 
 def test_weight_zero_and_inf_are_accepted(line_task) -> None:
