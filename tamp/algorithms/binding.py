@@ -113,6 +113,11 @@ class Binder:
         sk.failures[key] = sk.failures.get(key, 0) + 1
         return sk.failures[key] >= STATE_GIVE_UP_AFTER
 
+    @staticmethod
+    def _given_up_in_state(why: str) -> BindResult:
+        return BindResult(BindStatus.GIVEN_UP, f"{why}, {STATE_GIVE_UP_AFTER} times in a state that no value "
+                          "sampled for this plan decides")
+
     def tests_hold(self, sk: Skeleton) -> tuple[BindStatus, set[str], str]:
         """Evaluate the skeleton's assumed tests whose inputs are all bound (every one of them, not
         just up to the first false one: the next search then knows all the wrong assumptions).
@@ -197,8 +202,7 @@ class Binder:
                         self.runtime.fluent_failed(inst)
                     why = f"{call} is out of outputs" if inst is not None else f"the domain of {call} does not hold"
                     if fixed_state and bound_inputs and self._stuck_in_state(sk, decl_name, inputs, context):
-                        return BindResult(BindStatus.GIVEN_UP, f"{why}, {STATE_GIVE_UP_AFTER} times in a state "
-                                          "that no value sampled for this plan decides")
+                        return self._given_up_in_state(why)
                     self._note_dead_state(inst, context, bound_inputs)
                     return self._unbind(sk, bound_inputs, BindStatus.FAILED if bound_inputs else BindStatus.DEAD,
                                         why, inst)
@@ -218,8 +222,7 @@ class Binder:
                             return BindResult(BindStatus.GIVEN_UP, f"{call} is out of outputs, {GIVE_UP_AFTER} "
                                               "times on a value it did not sample")
                         if fixed_state and bound_inputs and self._stuck_in_state(sk, decl_name, inputs, context):
-                            return BindResult(BindStatus.GIVEN_UP, f"{call} is out of outputs, {STATE_GIVE_UP_AFTER} "
-                                              "times in a state that no value sampled for this plan decides")
+                            return self._given_up_in_state(f"{call} is out of outputs")
                         self._note_dead_state(inst, context, bound_inputs)
                         return self._unbind(sk, bound_inputs,
                                             BindStatus.FAILED if bound_inputs else BindStatus.DEAD,

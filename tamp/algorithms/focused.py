@@ -68,12 +68,13 @@ MAX_ATTEMPTS_PER_ROUND = 16
 #: to the end, over every state: PDDLStream's rovers with two rovers (tests/corpus/rovers,
 #: survey, focused) spent 37 s in one such search, 111,578 expansions, and timed out
 OPTIMISTIC_EXPANSIONS = 10_000
-LOOP_ATTEMPTS = 8
-#: the search work (expansions times operators) a loop's refinement may spend: at most the
-#: solve's own so far, and at least this much. Each of its searches covers every real value and
-#: one call of each sampler on them; PDDLStream's rovers with two rovers (tests/corpus/rovers,
-#: survey) found its plan in 1 s and spent 15 s more in 9 such searches of 1,930 operators
-LOOP_WORK_FLOOR = 200_000  # bindings of the cheaper plan looked for when a plan found has a loop
+LOOP_ATTEMPTS = 8  # bindings of the cheaper plan looked for when a plan found has a loop
+#: the search work (heuristic evaluations times operators) a loop's refinement may spend: at
+#: most the solve's own so far, and at least this much. Each of its searches covers every real
+#: value and one call of each sampler on them; PDDLStream's rovers with two rovers
+#: (tests/corpus/rovers, survey) found its plan in 1 s and spent 15 s more in 9 such searches of
+#: 1,930 operators (seed 1: 55 s in one search of 16,116)
+LOOP_WORK_FLOOR = 200_000
 
 
 class Optimistic:
@@ -196,7 +197,8 @@ class Optimistic:
         """Ground and search the optimistic task (real facts plus the closure at the current
         limit) or the real one; returns the outcome and the closure (None for a real search).
         ``settings`` and ``max_expansions`` override the solve's search and its expansions left;
-        ``again`` searches the last real task once more, as it was grounded."""
+        ``again`` searches the last real task once more, as it was grounded; ``work`` caps its
+        heuristic evaluations times the grounded task's operators (added to :attr:`work`)."""
         cap = self.optimistic_cap if optimistic and not shallow else math.inf
         budget = self.budget.search_budget(min(max_expansions, cap))
         closure = None
@@ -321,7 +323,12 @@ class Optimistic:
         self.best = found
         allowed = max(LOOP_WORK_FLOOR, self.work)  # the refinement costs at most the solve so far
         start = self.work
-        sk = self.shallow_plan(search, found, allowed)
+
+        def cheaper(than: Solution) -> Skeleton | None:  # within the work left, or None
+            left = allowed - (self.work - start)
+            return self.shallow_plan(search, than, left) if left > 0 else None
+
+        sk = cheaper(found)
         for _ in range(LOOP_ATTEMPTS):
             if sk is None:
                 break
@@ -331,7 +338,7 @@ class Optimistic:
             result = binder.bind(sk)
             self.report_bind(sk, result.status, result.reason)
             if result.status in (BindStatus.DEAD, BindStatus.GIVEN_UP):
-                sk = self.shallow_plan(search, found, allowed - (self.work - start)) if self.work - start < allowed else None
+                sk = cheaper(found)
                 continue
             if result.status is not BindStatus.BOUND:
                 continue
@@ -344,7 +351,7 @@ class Optimistic:
                 found = self.best = replace(other, stats=self.stats())
                 if not looped:
                     return found
-                sk = self.shallow_plan(search, found, allowed - (self.work - start)) if self.work - start < allowed else None  # a cheaper one yet
+                sk = cheaper(found)  # a cheaper one yet
                 continue
             sk.reset()
         return replace(found, stats=self.stats())

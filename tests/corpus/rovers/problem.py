@@ -72,11 +72,11 @@ def sample_in_view(target, limits):
 
 
 def obj_inv_visible(o):
-    yield from ((bq, hq, y) for bq, hq, y in sample_in_view(o, IMAGE_RANGE))
+    yield from sample_in_view(o, IMAGE_RANGE)
 
 
 def com_inv_visible(l):
-    yield from ((bq, hq, y) for bq, hq, y in sample_in_view(l, COM_RANGE))
+    yield from sample_in_view(l, COM_RANGE)
 
 
 def sample_above(r):
