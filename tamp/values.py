@@ -10,6 +10,7 @@ maps names back to the user's own objects, so plans carry them unchanged.
 from __future__ import annotations
 
 import math
+import re
 from typing import Any, Hashable
 
 try:  # numpy is a dependency, but keep the value table usable without it
@@ -55,8 +56,10 @@ def value_key(value: Any) -> Hashable:
     return ("obj", type(value).__qualname__, value)
 
 
-#: first characters of tamp's internal names; no symbol may start with them
-RESERVED = ("#", "@", "~")
+#: tamp's internal names, which no symbol may take: sampled values ``#N``, stand-ins ``@N``,
+#: false test answers ``~P``; other symbols starting with ``@`` or ``#`` are the user's (PDDLStream's
+#: domains name constants ``@sink``, ``@stove``)
+RESERVED = re.compile(r"[#@]\d+\Z|~")
 
 
 class ObjectTable:
@@ -79,9 +82,9 @@ class ObjectTable:
         if found is not None:
             return found
         if isinstance(value, str):
-            if value[:1] in RESERVED:
-                raise UnhashableValue(f"the symbol {value!r} starts with {value[0]!r}, which tamp keeps for its own "
-                                      "names (sampled values #N, stand-ins @N, false test answers ~P)")
+            if RESERVED.match(value):
+                raise UnhashableValue(f"the symbol {value!r} has the form of tamp's own names (sampled values #N, "
+                                      "stand-ins @N, false test answers ~P)")
             name = value.lower()
         else:
             name = f"#{self._count}"
@@ -105,7 +108,7 @@ class ObjectTable:
         return f"{name}={text if len(text) <= width else text[:width - 3] + '...'}"
 
     def is_symbol(self, name: str) -> bool:
-        return not name.startswith("#")
+        return not (name.startswith("#") and name[1:].isdigit())
 
     def __contains__(self, name: str) -> bool:
         return name in self._values

@@ -56,7 +56,7 @@ def test_static_costs_must_be_finite_and_non_negative(value) -> None:
 
 
 def test_reserved_symbols_and_unhashable_values_are_refused() -> None:
-    with pytest.raises(TampError, match="starts with '#', which tamp keeps for its own names"):
+    with pytest.raises(TampError, match="'#0' has the form of tamp's own names"):
         solve(make(init=[("Num", 0), ("At", 0), ("Num", "#0")]), algorithm="incremental")
 
     class Bad:

@@ -16,12 +16,16 @@ def test_equal_values_get_one_name_and_keep_the_first_object() -> None:
     assert t.name(np.float64(3.0)) == t.name(3.0) == "#3"
 
 
-def test_symbols_are_lower_cased_and_reserved_prefixes_refused() -> None:
+def test_symbols_are_lower_cased_and_reserved_names_refused() -> None:
     t = ObjectTable()
     assert t.name("Table") == "table" and t.value("table") == "Table" and t.is_symbol("table")
-    for bad in ("#0", "@1", "~cfree"):
-        with pytest.raises(UnhashableValue, match="keeps for its own names"):
+    for bad in ("#0", "@1", "@12", "~cfree"):
+        with pytest.raises(UnhashableValue, match="has the form of tamp's own names"):
             t.name(bad)
+    # PDDLStream's domains name constants @sink and @stove: only @N and #N are tamp's
+    for fine in ("@sink", "@stove", "#table", "@1a"):
+        assert t.name(fine) == fine and t.value(fine) == fine and t.is_symbol(fine)
+    assert not t.is_symbol(t.name(2.5))
 
 
 @pytest.mark.parametrize("value, message", [
