@@ -97,6 +97,7 @@ def import_problem(path: str | Path, beside: str | Path | None = None) -> Module
         raise TampError(f"cannot import {target}: not a Python file", expected="the path of a .py file")
     module = importlib.util.module_from_spec(spec)
     with own_folder_importable(target.parent):
+        sys.modules[spec.name] = module  # as an import does: its dataclasses look their module up
         spec.loader.exec_module(module)
     return module
 

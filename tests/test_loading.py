@@ -114,6 +114,18 @@ def test_a_problem_py_builds_on_another_one_imported_by_a_path_relative_to_itsel
         tamp.import_problem("../base/nothing.py", mine / "problem.py")
 
 
+def test_an_imported_file_may_define_dataclasses(tmp_path) -> None:
+    """A helper with frozen dataclasses and postponed annotations, imported by path (the
+    dataclass machinery looks the module up in sys.modules: it failed with an AttributeError)."""
+    import tamp
+
+    (tmp_path / "world.py").write_text(
+        "from __future__ import annotations\nfrom dataclasses import dataclass, field\n\n"
+        "@dataclass(frozen=True)\nclass Scene:\n    size: float\n    names: tuple[str, ...] = field(default=())\n")
+    world = tamp.import_problem("world.py", tmp_path / "problem.py")
+    assert world.Scene(2.0).size == 2.0 and world.Scene(1.0, ("a",)).names == ("a",)
+
+
 def test_a_problem_py_may_name_the_domain_files_it_is_written_for(tmp_path) -> None:
     """``DOMAIN_PDDL`` / ``STREAM_PDDL`` in a problem.py with no domain.pddl beside it: tamp load,
     ``tamp solve FOLDER`` (its file roles) and ``tamp bench FOLDER`` use them, read without
