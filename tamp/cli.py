@@ -164,6 +164,9 @@ def cmd_batch(args: argparse.Namespace) -> int:
     if args.folder is None or args.out is None:
         raise TampError("tamp batch needs a domain folder and --out FILE.jsonl (or --summary FILE)",
                         expected="tamp batch DIR --seeds 1..10 --out runs.jsonl")
+    if not (Path(args.folder) / "problem.py").is_file():
+        raise TampError(f"{args.folder} has no problem.py", found=args.folder,
+                        expected="a domain folder with problem.py (and domain.pddl, stream.pddl, or --domain/--stream)")
     settings = Settings(algorithm=args.algorithm, max_time=args.max_time)
     report = run_batch(args.folder, args.out, problems=args.problem, seeds=parse_seeds(args.seeds),
                        settings=settings, workers=args.workers, use_ray=args.ray is not None,

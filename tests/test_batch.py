@@ -116,4 +116,8 @@ def test_cli_batch_resume_and_summary(tmp_path) -> None:
     r = subprocess.run([sys.executable, "-m", "tamp", "batch", str(WALK), "--out", str(out), "--problem", "okk"],
                        capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "no problem named 'okk'" in r.stderr
+    r = subprocess.run([sys.executable, "-m", "tamp", "batch", str(WALK / "problem.py"), "--out", str(tmp_path / "x.jsonl")],
+                       capture_output=True, text=True, timeout=60)  # a file, not its folder: said so, nothing written
+    assert r.returncode == 2 and "problem.py has no problem.py" in r.stderr and "a domain folder" in r.stderr
+    assert "Traceback" not in r.stderr and not (tmp_path / "x.jsonl").exists()
     assert [json.loads(x)["seed"] for x in out.read_text().splitlines()] in ([1, 2], [2, 1])
