@@ -51,6 +51,26 @@ STATE_GIVE_UP_AFTER = 3
 #: attempt, rather than spending the attempt on a known refusal: on crowded layout c13 seed 2,
 #: 74 of 450 attempts bound one of four corner poses of a box against the same trajectory
 REDRAWS = 3
+#: a sampler's fresh output that a test refuses against another value (a pose against another
+#: block's pose) is drawn again at once, up to this many times in one attempt, from a skeleton's
+#: REDRAW_AFTER-th attempt on (the adaptive algorithm's; a focused skeleton has one), for a step
+#: whose inputs are fixed (a placement in a region, drawn from the same distribution whatever
+#: the skeleton sampled): one value per attempt, between optimistic searches that cost far more,
+#: left a packing skeleton short of samples (PDDLStream's pybullet/tamp ``packed``, five blocks
+#: onto a 27 cm plate: 2 of 5 seeds in 30 s; 5 of 5, 2.7 s in all, with the redraws). Not for a
+#: step on values the skeleton sampled (an IK on a sampled pose: its inputs are resampled
+#: instead; redrawing it too, random layouts r0-r39 made 41% more calls and r13 a 27-step plan
+#: instead of 12). Not on a test of the fresh values alone with
+#: the problem's symbols (a filter: a waypoint that is no door): every value drawn stays real and
+#: every later closure grounds it (the ``rooms`` corpus domain, ``across``: 637 waypoints instead
+#: of 22, two timeouts); nor against a value the skeleton did not sample (blocks2d ``clear`` seed
+#: 5, a hopeless skeleton placing a where b stands: 6,251 calls and 34 s instead of 616 and 4 s).
+#: Not in a skeleton's first attempts: the first feasible sample is not the
+#: cheapest, and the searches in between choose among the values found (panda_kitchen
+#: ``crossing`` seeds 0-9: 10% costlier plans with redraws from the first attempt, 1% cheaper
+#: from the third)
+TEST_REDRAWS = 4
+REDRAW_AFTER = 2
 
 
 def fresh_blame(roots: set[str], fresh: set[str]) -> set[str]:
@@ -92,6 +112,7 @@ class Binder:
     def __init__(self, state: "Optimistic") -> None:
         self.state = state
         self.runtime = state.runtime
+        self.refusals: list[tuple[str, ...]] = []  # the inputs of the tests the last tests_hold found false
 
     def _stuck(self, sk: Skeleton, decl_name: str, inputs: tuple[str, ...]) -> bool:
         """Count a failure of the sampler ``decl_name`` on ``inputs`` (stand-ins of the skeleton, or real
@@ -126,6 +147,7 @@ class Binder:
         (those values must be sampled afresh); (DEAD, {}, why) if one on the problem's own objects fails.
         """
         state, verdict, failed_roots, why = self.state, BindStatus.BOUND, set(), ""
+        self.refusals = []
         for decl_name, inputs in sk.tests:
             real_inputs = tuple(sk.binding.get(x, x) for x in inputs)
             if any(state.stand_ins.is_stand_in(x) for x in real_inputs):
@@ -139,6 +161,7 @@ class Binder:
                 roots = {x for x in inputs if x in sk.binding}
                 text = f"test {self.runtime.call_text(decl_name, real_inputs)} said no" if inst is not None else \
                     f"the domain of test {self.runtime.call_text(decl_name, real_inputs)} does not hold"
+                self.refusals.append(real_inputs)
                 if not roots:
                     verdict, why = BindStatus.DEAD, text
                 elif verdict is BindStatus.BOUND:
@@ -192,8 +215,9 @@ class Binder:
                         return failed
                     continue
                 swept = self._swept_output(inst, used)
-                if swept is not None and inst.exhausted:
-                    failed = self._take(sk, key, swept, outs, inst, (decl_name, inputs), context, call)
+                earlier = self._earlier_output(sk, key, inst, swept, bound_inputs, context, outs, (decl_name, inputs))
+                if earlier is not None:
+                    failed = self._take(sk, key, earlier, outs, inst, (decl_name, inputs), context, call)
                     if failed is not None:
                         return failed
                     continue
@@ -212,8 +236,9 @@ class Binder:
                 self.runtime.call(inst)
                 state.counts["bindings"] += 1
                 if len(inst.outputs) == before:
-                    if inst.exhausted and swept is not None:  # no new one: one a sweep made
-                        failed = self._take(sk, key, swept, outs, inst, (decl_name, inputs), context, call)
+                    earlier = self._earlier_output(sk, key, inst, swept, bound_inputs, context, outs, (decl_name, inputs))
+                    if earlier is not None:  # no new one: one made before
+                        failed = self._take(sk, key, earlier, outs, inst, (decl_name, inputs), context, call)
                         if failed is not None:
                             return failed
                         continue
@@ -236,15 +261,14 @@ class Binder:
                 sk.used[key] = len(inst.outputs)
                 self._bind_outputs(sk, outs, inst.outputs[-1], (decl_name, inputs), inst, context)
                 for _ in range(REDRAWS):
-                    if inst.exhausted or not self._refused_before(sk, outs) or not state.budget_ok():
+                    if not self._refused_before(sk, outs) or not self._draw(sk, key, inst, outs, (decl_name, inputs), context):
                         break
-                    before = len(inst.outputs)
-                    self.runtime.call(inst)
-                    if len(inst.outputs) == before:
-                        break
-                    sk.used[key] = len(inst.outputs)
-                    self._bind_outputs(sk, outs, inst.outputs[-1], (decl_name, inputs), inst, context)
                 verdict, roots, why = self.tests_hold(sk)
+                redraws = 0
+                while redraws < TEST_REDRAWS and self._worth_redrawing(sk, verdict, roots, outs, inst, context, bound_inputs) \
+                        and self._draw(sk, key, inst, outs, (decl_name, inputs), context):
+                    redraws += 1
+                    verdict, roots, why = self.tests_hold(sk)
                 if verdict is not BindStatus.BOUND:
                     inst.penalty += 1
                     if inst.penalty % RESAMPLE_INPUTS_AFTER == 0:
@@ -328,6 +352,67 @@ class Binder:
             return None
         return next((i for i in self.state.swept.get((inst.decl.name, inst.inputs), ()) if i >= used), None)
 
+    def _draw(self, sk: Skeleton, key: tuple, inst: "Instance", outs: list[str], step: tuple, context: object) -> bool:
+        """Call ``inst`` for one more output and bind the step to it; False if none came (or the
+        instance is out of outputs, or the budget of calls)."""
+        if inst.exhausted or not self.state.budget_ok():
+            return False
+        before = len(inst.outputs)
+        self.runtime.call(inst)
+        if len(inst.outputs) == before:
+            return False
+        sk.used[key] = len(inst.outputs)
+        self._bind_outputs(sk, outs, inst.outputs[-1], step, inst, context)
+        return True
+
+    def _worth_redrawing(self, sk: Skeleton, verdict: BindStatus, roots: set[str], outs: list[str],
+                         inst: "Instance", context: object, bound_inputs: set[str]) -> bool:
+        """Whether the step just bound should draw again at once (:data:`TEST_REDRAWS`): the
+        skeleton failed :data:`REDRAW_AFTER` attempts already, the step's inputs are fixed (no
+        value this skeleton sampled), a test refused its fresh values against another value, and
+        its stream is no fluent or costly one."""
+        return sk.attempts >= REDRAW_AFTER and not bound_inputs and verdict is BindStatus.FAILED \
+            and context is None and bool(roots & set(outs)) \
+            and self._against_others(inst.outputs[-1], set(sk.binding.values())) \
+            and not is_costly(self.runtime.problem.implementations.get(inst.decl.name))
+
+    def _earlier_output(self, sk: Skeleton, key: tuple, inst: "Instance | None", swept: int | None,
+                        bound_inputs: set[str], context: object, outs: list[str], step: tuple) -> int | None:
+        """For an instance out of outputs, the index of one it made before for the step to take:
+        one a sweep made (:meth:`_swept_output`), else one of a step on fixed inputs (see :meth:`_again`)."""
+        if inst is None or not inst.exhausted:
+            return None
+        return swept if swept is not None else self._again(sk, key, inst, bound_inputs, context, outs, step)
+
+    def _again(self, sk: Skeleton, key: tuple, inst: "Instance", bound_inputs: set[str], context: object,
+               outs: list[str], step: tuple) -> int | None:
+        """For a step on fixed inputs whose instance is out of outputs (a finite list of grasps,
+        every one given): the index of an output this skeleton took before, to take again, round
+        the list from where it last took one, that no test of the skeleton refused already with
+        the values bound now; None if there is none, or if no other step is to be drawn afresh
+        (the same values would fail again): the step is dead, as before. Outputs made for other
+        skeletons stay theirs (see :meth:`_swept_output`)."""
+        if not inst.outputs or bound_inputs or context is not None:
+            return None
+        names = self.state.stand_ins.names
+        if all(names[(d, i, k)] in sk.binding for d, i in sk.steps if (d, i) != step
+               for k in range(len(self.state.decls[d].outputs))):
+            return None  # nothing else is drawn afresh: the same values would fail the same way
+        start = sk.wrapped.get(key, 0)
+        for k in range(len(inst.outputs)):
+            index = (start + k) % len(inst.outputs)
+            if (step, inst.outputs[index]) not in sk.tried:
+                continue  # made for another skeleton
+            for o, real in zip(outs, inst.outputs[index]):
+                sk.binding[o] = real
+            refused = self._refused_before(sk, outs)
+            for o in outs:
+                sk.binding.pop(o, None)
+            if not refused:
+                sk.wrapped[key] = index + 1
+                return index
+        return None
+
     def _take(self, sk: Skeleton, key: tuple, index: int, outs: list[str], inst: "Instance",
               step: tuple, context: object, call: str) -> BindResult | None:
         """Bind the step to the instance's output ``index`` (made before, not yet tried by this
@@ -357,6 +442,14 @@ class Binder:
             return
         self.runtime.fluent_dead.setdefault((inst.decl.name, inst.inputs), set()).add(context)
 
+    def _against_others(self, fresh: tuple[str, ...], sampled: set[str]) -> bool:
+        """Whether a test just refused the values ``fresh`` against another value this skeleton
+        sampled (a pose against another block's new pose, which the next draw may fit beside),
+        not against a value it is built on (a block standing in the goal region, which every draw
+        meets again) nor on the fresh values alone with the problem's symbols (a filter, such as a
+        waypoint that is no door)."""
+        return any(x not in fresh and x in sampled for inputs in self.refusals for x in inputs)
+
     def _refused_before(self, sk: Skeleton, outs: list[str]) -> bool:
         """A test of the skeleton on the values just bound to ``outs`` was answered no already
         (those values came before: a sampler that gives a value again)."""
@@ -375,6 +468,7 @@ class Binder:
     @staticmethod
     def _bind_outputs(sk: Skeleton, outs: list[str], values: tuple[str, ...], step: tuple, inst: object,
                       context: object) -> None:
+        sk.tried.add((step, values))
         for o, real in zip(outs, values):
             sk.binding[o] = real
         if context is not None:  # its facts hold in this plan's state: the skeleton keeps them

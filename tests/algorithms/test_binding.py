@@ -372,3 +372,72 @@ def test_a_value_given_again_that_a_test_refused_already_is_drawn_again_in_the_s
 
     assert run(3) == (4, 2)
     assert run(0) == (8, 4)  # an attempt, and a search, spent on each known refusal
+
+
+GRASP_DOMAIN = """
+(define (domain hold)
+  (:requirements :strips)
+  (:predicates (Block ?b) (Grasp ?b ?g) (Pose ?b ?p) (Fits ?b ?g ?p) (Done))
+  (:action take :parameters (?b ?g ?p) :precondition (and (Grasp ?b ?g) (Pose ?b ?p) (Fits ?b ?g ?p)) :effect (Done)))
+"""
+GRASP_STREAMS = """
+(define (stream hold)
+  (:stream sample-grasp :inputs (?b) :domain (Block ?b) :outputs (?g) :certified (Grasp ?b ?g))
+  (:stream sample-pose :inputs (?b) :domain (Block ?b) :outputs (?p) :certified (Pose ?b ?p))
+  (:stream test-fits :inputs (?b ?g ?p) :domain (and (Grasp ?b ?g) (Pose ?b ?p)) :certified (Fits ?b ?g ?p)))
+"""
+
+
+def grasp_problem(fits, calls: dict) -> TampProblem:
+    """Two grasps of a block, then none; poses (k,) for k = 0, 1, ...; ``fits(b, g, p)`` the test."""
+    def grasps(b):
+        calls["grasp"] = calls.get("grasp", 0) + 1
+        yield ("top",)
+        yield ("side",)
+
+    def poses(b):
+        k = 0
+        while True:
+            calls["pose"] = calls.get("pose", 0) + 1
+            yield ((k,),)
+            k += 1
+    return TampProblem.from_python(GRASP_DOMAIN, GRASP_STREAMS, [("Block", "b")], ("Done",),
+                                   {"sample-grasp": grasps, "sample-pose": poses, "test-fits": fits})
+
+
+def test_a_finite_list_of_grasps_is_taken_round_again_with_new_poses(monkeypatch) -> None:
+    """Two grasps, and only the fifth pose fits (with either): once both grasps were taken, the
+    skeleton takes them again with new poses instead of dying; dying, each grasp became a real
+    value that the next search planned with, one search after another."""
+    from tamp.algorithms import binding
+
+    monkeypatch.setattr(binding, "TEST_REDRAWS", 0)  # one pose per attempt: the grasp runs out
+    results = {}
+    for wrap in (True, False):
+        if not wrap:
+            monkeypatch.setattr(binding.Binder, "_again", lambda self, *args: None)
+        calls: dict = {}
+        s = solve(grasp_problem(lambda b, g, p: p == (4,), calls), seed=0, max_time=10)
+        assert s.solved and s.plan[0].args[2] == (4,) and s.plan[0].args[1] in ("top", "side")
+        results[wrap] = s.stats["optimistic_searches"]
+    assert results[True] < results[False], results
+
+
+def test_a_pose_refused_against_another_value_is_drawn_again_in_the_same_attempt(monkeypatch) -> None:
+    """A pose that fails a test against the grasp (another value) is drawn again at once, up to
+    TEST_REDRAWS times, within the attempt (from a skeleton's REDRAW_AFTER-th attempt on)."""
+    from tamp.algorithms import binding
+
+    monkeypatch.setattr(binding, "REDRAW_AFTER", 0)  # from a skeleton's first attempt on
+
+    def run(fits, redraws: int) -> tuple:
+        monkeypatch.setattr(binding, "TEST_REDRAWS", redraws)
+        calls: dict = {}
+        s = solve(grasp_problem(fits, calls), seed=0, max_time=10)
+        assert s.solved and s.plan[0].args[2] == (3,)
+        return s.stats["iterations"], calls["pose"]
+
+    against_grasp = lambda b, g, p: p == (3,)  # noqa: E731 - refuses (g, p) with g a sampled value
+    with_redraws, without = run(against_grasp, 4), run(against_grasp, 0)
+    assert with_redraws[0] < without[0], (with_redraws, without)  # fewer attempts
+    assert with_redraws[1] == 4  # the poses (0,)-(3,), drawn in one attempt

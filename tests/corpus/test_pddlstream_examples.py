@@ -3,6 +3,9 @@
 every plan is replayed here by rules written from the examples' descriptions, not by tamp."""
 from __future__ import annotations
 
+import functools
+import importlib.util
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -441,3 +444,237 @@ def test_rovers_send_every_image_and_analysis_home(name: str, algorithm: str) ->
     assert solution.status is Status.SOLVED, solution.message
     received, analyses = replay_rovers(solution.plan, rovers)
     assert received == set(objectives) and analyses == set(rocks)
+
+
+# -- pybullet/tamp and pybullet/pr2 with the robot seen from above ----------------------------
+# The layouts come from the problems' world.py; the rules below are the examples' (a PR2 drives
+# its base around tables, reaches at most 0.8 m, picks and places blocks so that nothing it
+# moves meets another block or a wall) with this world's sizes, checked by sampling points.
+BASE_R, REACH, GAP, APPROACH, ARM_HALF, HAND_HALF, PAD = 0.3, (0.35, 0.8), 0.005, 0.12, 0.045, 0.03, (0.012, 0.025)
+TOL = 1e-6
+
+
+def rect_distance(pt, r) -> float:
+    dx = max(r[0] - pt[0], 0.0, pt[0] - r[2])
+    dy = max(r[1] - pt[1], 0.0, pt[1] - r[3])
+    return float(np.hypot(dx, dy))
+
+
+def in_rect(pt, r, shrink: float = 1e-3) -> bool:
+    return r[0] + shrink < pt[0] < r[2] - shrink and r[1] + shrink < pt[1] < r[3] - shrink
+
+
+def block_rect(p, h):
+    return (p[0] - h, p[1] - h, p[0] + h, p[1] + h)
+
+
+def polygon_points(poly, step: float = 0.004):
+    """The polygon's vertices and a grid of points inside it (convex, either orientation)."""
+    xs, ys = [v[0] for v in poly], [v[1] for v in poly]
+    pts = [tuple(v) for v in poly]
+    n = len(poly)
+    for x in np.arange(min(xs), max(xs) + step, step):
+        for y in np.arange(min(ys), max(ys) + step, step):
+            signs = [(poly[(i + 1) % n][0] - poly[i][0]) * (y - poly[i][1])
+                     - (poly[(i + 1) % n][1] - poly[i][1]) * (x - poly[i][0]) for i in range(n)]
+            if all(s >= -1e-12 for s in signs) or all(s <= 1e-12 for s in signs):
+                pts.append((float(x), float(y)))
+    return pts
+
+
+def segment_distance(pt, a, b) -> float:
+    a, b, pt = np.asarray(a, float), np.asarray(b, float), np.asarray(pt, float)
+    d = b - a
+    t = 0.0 if not d.any() else float(np.clip(np.dot(pt - a, d) / np.dot(d, d), 0.0, 1.0))
+    return float(np.linalg.norm(pt - (a + t * d)))
+
+
+class PR2Replay:
+    """The scene after each step of a plan, by the rules above."""
+
+    def __init__(self, scene) -> None:
+        self.scene = scene
+        self.poses = dict(scene.start)
+        self.base = tuple(scene.base)
+        self.held = None
+        self.cleaned, self.cooked = set(), set()
+        self.can_move = True
+        self.cost = 0.0
+
+    def clear_of_blocks(self, where, points, skip) -> None:
+        for o, p in self.poses.items():
+            if o == skip:
+                continue
+            r = block_rect(p, self.scene.blocks[o])
+            assert not any(in_rect(pt, r) for pt in points), f"{where}: it meets {o} at {tuple(p)}"
+        for w in self.scene.walls:
+            assert not any(in_rect(pt, w) for pt in points), f"{where}: it meets a wall"
+
+    def base_ok(self, where, q) -> None:
+        x0, y0, x1, y1 = self.scene.limits
+        assert x0 <= q[0] <= x1 and y0 <= q[1] <= y1, f"{where}: the base is outside its limits"
+        for name, t in self.scene.tables.items():
+            assert rect_distance(q, t) >= BASE_R - TOL, f"{where}: the base stands in {name}"
+
+    def reach(self, where, o, p, g, q, t) -> None:
+        """The grasp's motion from base conf q: where it reaches, what it sweeps (t's shapes lie
+        along it), and that neither t nor the block's approach meets another block or a wall."""
+        assert tuple(self.base) == tuple(q), f"{where}: the base is not at {q}"
+        h = self.scene.blocks[o]
+        shapes = [pt for poly in t[1] for pt in polygon_points(poly)]
+        if g[0] == "side":
+            d = np.array(g[1:], float)
+            pre, hand = np.asarray(p) + d * (h + GAP + APPROACH), np.asarray(p) + d * (h + GAP)
+            r = float(np.hypot(pre[0] - q[0], pre[1] - q[1]))
+            assert all(min(segment_distance(v, q[:2], pre), segment_distance(v, pre, hand)) <= ARM_HALF + 1e-3
+                       for poly in t[1] for v in poly), f"{where}: the trajectory is not the arm's way to the block"
+            assert any(np.hypot(v[0] - hand[0], v[1] - hand[1]) <= HAND_HALF + 1e-3 for poly in t[1] for v in poly), \
+                f"{where}: the hand does not reach the block"
+            swept = (min(p[0], pre[0]) - h, min(p[1], pre[1]) - h, max(p[0], pre[0]) + h, max(p[1], pre[1]) + h)
+            approach = polygon_points(((swept[0], swept[1]), (swept[2], swept[1]), (swept[2], swept[3]), (swept[0], swept[3])))
+        else:
+            r = float(np.hypot(p[0] - q[0], p[1] - q[1]))
+            axis = np.array((1.0, 0.0) if g[1] == "x" else (0.0, 1.0))
+            c = [np.asarray(p) + s * axis * (h + GAP + PAD[0] / 2) for s in (-1, 1)]
+            half = axis * PAD[0] / 2 + (1 - axis) * PAD[1]
+            assert all(any(abs(v[0] - ci[0]) <= half[0] + 1e-3 and abs(v[1] - ci[1]) <= half[1] + 1e-3 for ci in c)
+                       for poly in t[1] for v in poly), f"{where}: the trajectory is not the fingers beside the block"
+            approach = shapes
+        assert REACH[0] - 1e-3 <= r <= REACH[1] + 1e-3, f"{where}: {r:.3f} m from the base, out of reach"
+        self.clear_of_blocks(f"{where} (its motion)", shapes, o)
+        self.clear_of_blocks(f"{where} (the block's approach)", approach, o)
+
+    def step(self, i, step, distance) -> None:
+        where, a = f"step {i + 1} {step.action}", step.args
+        if step.action == "move_base":
+            q1, q2, t = a
+            assert self.can_move and tuple(q1) == self.base, f"{where}: not from the base's conf, or a second move"
+            path = [tuple(pt) for pt in t[1]]
+            assert path[0] == tuple(q1[:2]) and path[-1] == tuple(q2[:2]), f"{where}: the path is not from q1 to q2"
+            for u, v in zip(path, path[1:]):
+                n = max(2, int(np.hypot(v[0] - u[0], v[1] - u[1]) / 0.01) + 1)
+                for s in np.linspace(0.0, 1.0, n):
+                    self.base_ok(f"{where} (on its path)", (u[0] + s * (v[0] - u[0]), u[1] + s * (v[1] - u[1])))
+            self.base_ok(where, q2)
+            self.cost += distance(q1, q2, path)
+            self.base, self.can_move = tuple(q2), False
+        elif step.action == "pick":
+            arm, o, p, g, q, t = a
+            assert self.held is None and self.poses.get(o) == tuple(p), f"{where}: cannot pick {o}"
+            self.reach(where, o, p, g, q, t)
+            del self.poses[o]
+            self.held, self.can_move, self.cost = (o, tuple(g)), True, self.cost + 1
+        elif step.action == "place":
+            arm, o, p, g, q, t = a
+            assert self.held == (o, tuple(g)), f"{where}: {o} is not held with {g}"
+            h = self.scene.blocks[o]
+            assert any(all(r[0] - TOL <= p[0] - h and p[0] + h <= r[2] + TOL and r[1] - TOL <= p[1] - h
+                           and p[1] + h <= r[3] + TOL for _ in [0]) for r in self.scene.surfaces.values()), \
+                f"{where}: {o} is on no surface"
+            for o2, p2 in self.poses.items():
+                h2 = self.scene.blocks[o2]
+                assert max(abs(p[0] - p2[0]), abs(p[1] - p2[1])) >= h + h2 - TOL, f"{where}: {o} overlaps {o2}"
+            self.reach(where, o, p, g, q, t)
+            self.poses[o], self.held, self.can_move, self.cost = tuple(p), None, True, self.cost + 1
+        elif step.action in ("clean", "cook"):
+            o, r = a
+            assert o in self.poses and self.on(o, r), f"{where}: {o} is not on {r}"
+            if step.action == "clean":
+                assert r == "sink", f"{where}: {r} is not a sink"
+                self.cleaned.add(o)
+            else:
+                assert r == "stove" and o in self.cleaned, f"{where}: {r} is not a stove, or {o} is not clean"
+                self.cooked.add(o)
+                self.cleaned.discard(o)
+        else:
+            raise AssertionError(f"{where}: not an action of the domain")
+
+    def on(self, o, r) -> bool:
+        p, h, s = self.poses[o], self.scene.blocks[o], self.scene.surfaces[r]
+        return s[0] - TOL <= p[0] - h and p[0] + h <= s[2] + TOL and s[1] - TOL <= p[1] - h and p[1] + h <= s[3] + TOL
+
+
+def replay_pr2(plan, scene, distance) -> PR2Replay:
+    world_after = PR2Replay(scene)
+    for i, step in enumerate(plan):
+        world_after.step(i, step, distance)
+    return world_after
+
+
+def straight(q1, q2, path) -> float:
+    return float(np.hypot(q2[0] - q1[0], q2[1] - q1[1]))
+
+
+def along(q1, q2, path) -> float:
+    return float(sum(np.hypot(v[0] - u[0], v[1] - u[1]) for u, v in zip(path, path[1:])))
+
+
+@functools.cache
+def pr2_world():
+    """The problems' world.py (layouts), imported from its file."""
+    spec = importlib.util.spec_from_file_location("pr2_world_for_tests", HERE / "pr2" / "world.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # its dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
+
+
+PR2_TAMP = {  # problem -> (layout, goal check)
+    "packed": ("packed", lambda w: all(w.on(b, "plate") for b in w.scene.blocks)),
+    "blocked": ("blocked", lambda w: any(w.on(b, "plate") for b in ("green1", "green2"))),
+    "unblock": ("blocked", lambda w: any(w.on(b, "plate") for b in ("green1", "green2"))),
+    "wash": ("kitchen", lambda w: "cabbage" in w.cooked),
+}
+PR2 = {
+    "cook": ("kitchen", lambda w: "cabbage" in w.cooked and w.base == tuple(w.scene.base)),
+    "clean": ("kitchen", lambda w: "cabbage" in w.cleaned),
+    "hold": ("kitchen", lambda w: w.held is not None and w.held[0] == "cabbage"),
+    "stack": ("packed2", lambda w: w.on("b0", "plate") and w.on("b1", "plate")),
+}
+
+
+def solve_pr2(example: str, folder: str, name: str, algorithm: str, seed: int):
+    problem = load(domain=PDDLSTREAM / example / "domain.pddl", stream=PDDLSTREAM / example / "stream.pddl",
+                   problem=HERE / folder / "problem.py", name=name, seed=seed)
+    return solve(problem, algorithm=algorithm, max_time=120, seed=seed)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+@pytest.mark.parametrize("name", sorted(PR2_TAMP))
+def test_pr2_tamp_plans_keep_every_block_clear(name: str, seed: int) -> None:
+    """PDDLStream's pybullet/tamp domain (constants @sink and @stove, which once stopped every
+    solve with an internal error). ``packed``, five blocks onto a 27 cm plate, timed out at 60 s
+    before a binding drew a sampler again when its fresh value failed a test."""
+    layout, goal = PR2_TAMP[name]
+    solution = solve_pr2("pybullet_tamp", "pr2_tamp", name, "adaptive", seed)
+    assert solution.status is Status.SOLVED, solution.message
+    scene = getattr(pr2_world(), layout)()
+    end = replay_pr2(solution.plan, scene, straight)
+    assert goal(end) and end.held is None
+    assert solution.cost == pytest.approx(end.cost, abs=1e-3)
+
+
+def test_pr2_unblock_moves_the_blocker_rather_than_driving_to_the_far_table() -> None:
+    """With the blocker allowed on either table, moving it (two more actions) costs far less
+    than the 9 m drive for the other green block (PDDLStream's adaptive drives, cost 17-18)."""
+    solution = solve_pr2("pybullet_tamp", "pr2_tamp", "unblock", "adaptive", 0)
+    assert solution.status is Status.SOLVED, solution.message
+    end = replay_pr2(solution.plan, pr2_world().blocked(), straight)
+    assert end.on("green1", "plate") and end.poses["green2"] == (-4.5, 0.1)
+    assert [s.args[1] for s in solution.plan if s.action == "pick"] == ["red", "green1"]
+    assert solution.cost < 10
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+@pytest.mark.parametrize("name", sorted(PR2))
+def test_pr2_plans_cook_clean_and_stack(name: str, algorithm: str) -> None:
+    """PDDLStream's pybullet/pr2 domain (``Sink``/``Stove`` predicates, a motion's cost its path
+    length, a precondition on ``UnsafeBTraj``, which nothing derives)."""
+    layout, goal = PR2[name]
+    solution = solve_pr2("pybullet_pr2", "pr2", name, algorithm, 0)
+    assert solution.status is Status.SOLVED, solution.message
+    w = pr2_world()
+    scene = w.packed(2) if layout == "packed2" else getattr(w, layout)()
+    end = replay_pr2(solution.plan, scene, along)
+    assert goal(end)
+    assert solution.cost == pytest.approx(end.cost, abs=1e-3)
