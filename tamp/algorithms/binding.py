@@ -71,6 +71,8 @@ REDRAWS = 3
 #: from the third)
 TEST_REDRAWS = 4
 REDRAW_AFTER = 2
+#: see :meth:`Binder._again`
+IDLE_ROUNDS = 4
 
 
 def fresh_blame(roots: set[str], fresh: set[str]) -> set[str]:
@@ -389,15 +391,24 @@ class Binder:
         """For a step on fixed inputs whose instance is out of outputs (a finite list of grasps,
         every one given): the index of an output this skeleton took before, to take again, round
         the list from where it last took one, that no test of the skeleton refused already with
-        the values bound now; None if there is none, or if no other step is to be drawn afresh
-        (the same values would fail again): the step is dead, as before. Outputs made for other
-        skeletons stay theirs (see :meth:`_swept_output`)."""
+        the values bound now; None if there is none, if no other step is to be drawn afresh (the
+        same values would fail again), or if it went round :data:`IDLE_ROUNDS` times with no
+        stream called in between (an IK that raised on every call looped so, 29,155 iterations
+        in 20 s, where the skeleton should die and the solve say the stream failed; stopping at
+        the first idle round lost PDDLStream pybullet/tamp ``blocked`` seed 2): the step is dead,
+        as before.
+        Outputs made for other skeletons stay theirs (see :meth:`_swept_output`)."""
         if not inst.outputs or bound_inputs or context is not None:
             return None
         names = self.state.stand_ins.names
         if all(names[(d, i, k)] in sk.binding for d, i in sk.steps if (d, i) != step
                for k in range(len(self.state.decls[d].outputs))):
             return None  # nothing else is drawn afresh: the same values would fail the same way
+        calls = self.runtime.total_calls
+        last, idle = sk.wrapped_at.get(key, (-1, 0))
+        idle = idle + 1 if last == calls else 0
+        if idle >= IDLE_ROUNDS:
+            return None  # no stream was called while it went round and round: a loop
         start = sk.wrapped.get(key, 0)
         for k in range(len(inst.outputs)):
             index = (start + k) % len(inst.outputs)
@@ -409,7 +420,7 @@ class Binder:
             for o in outs:
                 sk.binding.pop(o, None)
             if not refused:
-                sk.wrapped[key] = index + 1
+                sk.wrapped[key], sk.wrapped_at[key] = index + 1, (calls, idle)
                 return index
         return None
 
