@@ -60,15 +60,14 @@ REDRAWS = 3
 #: onto a 27 cm plate: 2 of 5 seeds in 30 s; 5 of 5, 2.7 s in all, with the redraws). Not for a
 #: step on values the skeleton sampled (an IK on a sampled pose: its inputs are resampled
 #: instead; redrawing it too, random layouts r0-r39 made 41% more calls and r13 a 27-step plan
-#: instead of 12). Not on a test of the fresh values alone with
-#: the problem's symbols (a filter: a waypoint that is no door): every value drawn stays real and
-#: every later closure grounds it (the ``rooms`` corpus domain, ``across``: 637 waypoints instead
-#: of 22, two timeouts); nor against a value the skeleton did not sample (blocks2d ``clear`` seed
-#: 5, a hopeless skeleton placing a where b stands: 6,251 calls and 34 s instead of 616 and 4 s).
-#: Not in a skeleton's first attempts: the first feasible sample is not the
-#: cheapest, and the searches in between choose among the values found (panda_kitchen
-#: ``crossing`` seeds 0-9: 10% costlier plans with redraws from the first attempt, 1% cheaper
-#: from the third)
+#: instead of 12). Not on a test of the fresh values alone with the problem's symbols (a filter:
+#: a waypoint that is no door): every value drawn stays real and every later closure grounds it
+#: (the ``rooms`` corpus domain, ``across``: 637 waypoints instead of 22, two timeouts); nor
+#: against a value the skeleton did not sample (blocks2d ``clear`` seed 5, a hopeless skeleton
+#: placing a where b stands: 6,251 calls and 34 s instead of 616 and 4 s). Not in a skeleton's
+#: first attempts: the first feasible sample is not the cheapest, and the searches in between
+#: choose among the values found (panda_kitchen ``crossing`` seeds 0-9: 10% costlier plans with
+#: redraws from the first attempt, 1% cheaper from the third)
 TEST_REDRAWS = 4
 REDRAW_AFTER = 2
 #: see :meth:`Binder._again`
@@ -396,8 +395,7 @@ class Binder:
         stream called in between (an IK that raised on every call looped so, 29,155 iterations
         in 20 s, where the skeleton should die and the solve say the stream failed; stopping at
         the first idle round lost PDDLStream pybullet/tamp ``blocked`` seed 2): the step is dead,
-        as before.
-        Outputs made for other skeletons stay theirs (see :meth:`_swept_output`)."""
+        as before. Outputs made for other skeletons stay theirs (see :meth:`_swept_output`)."""
         if not inst.outputs or bound_inputs or context is not None:
             return None
         names = self.state.stand_ins.names
@@ -405,11 +403,10 @@ class Binder:
                for k in range(len(self.state.decls[d].outputs))):
             return None  # nothing else is drawn afresh: the same values would fail the same way
         calls = self.runtime.total_calls
-        last, idle = sk.wrapped_at.get(key, (-1, 0))
+        start, last, idle = sk.wrapped.get(key, (0, -1, 0))
         idle = idle + 1 if last == calls else 0
         if idle >= IDLE_ROUNDS:
             return None  # no stream was called while it went round and round: a loop
-        start = sk.wrapped.get(key, 0)
         for k in range(len(inst.outputs)):
             index = (start + k) % len(inst.outputs)
             if (step, inst.outputs[index]) not in sk.tried:
@@ -420,7 +417,7 @@ class Binder:
             for o in outs:
                 sk.binding.pop(o, None)
             if not refused:
-                sk.wrapped[key], sk.wrapped_at[key] = index + 1, (calls, idle)
+                sk.wrapped[key] = (index + 1, calls, idle)
                 return index
         return None
 

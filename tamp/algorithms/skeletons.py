@@ -36,10 +36,10 @@ class Skeleton:
     fluent_steps: frozenset[Step] = frozenset()  # steps of streams with :fluents
     fluent_instances: dict[Step, Any] = field(default_factory=dict)  # bound fluent step -> its instance
     used: dict[tuple, int] = field(default_factory=dict)  # (stream, real inputs, state) -> its outputs tried here
-    # kept across resets: (stream, real inputs, state) -> where taking outputs again goes on (and
-    # the solve's stream calls then), and the (step, output) pairs this skeleton bound
-    wrapped: dict[tuple, int] = field(default_factory=dict)
-    wrapped_at: dict[tuple, tuple[int, int]] = field(default_factory=dict)
+    # kept across resets: (stream, real inputs, state) -> (the index where taking its outputs again
+    # goes on, the solve's stream calls then, the rounds since with none), and the (step, output)
+    # pairs this skeleton bound
+    wrapped: dict[tuple, tuple[int, int, int]] = field(default_factory=dict)
     tried: set[tuple] = field(default_factory=set)
 
     def reset(self) -> None:

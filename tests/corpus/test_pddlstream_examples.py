@@ -568,9 +568,7 @@ class PR2Replay:
             arm, o, p, g, q, t = a
             assert self.held == (o, tuple(g)), f"{where}: {o} is not held with {g}"
             h = self.scene.blocks[o]
-            assert any(all(r[0] - TOL <= p[0] - h and p[0] + h <= r[2] + TOL and r[1] - TOL <= p[1] - h
-                           and p[1] + h <= r[3] + TOL for _ in [0]) for r in self.scene.surfaces.values()), \
-                f"{where}: {o} is on no surface"
+            assert any(on_region(p, h, r) for r in self.scene.surfaces.values()), f"{where}: {o} is on no surface"
             for o2, p2 in self.poses.items():
                 h2 = self.scene.blocks[o2]
                 assert max(abs(p[0] - p2[0]), abs(p[1] - p2[1])) >= h + h2 - TOL, f"{where}: {o} overlaps {o2}"
@@ -590,8 +588,12 @@ class PR2Replay:
             raise AssertionError(f"{where}: not an action of the domain")
 
     def on(self, o, r) -> bool:
-        p, h, s = self.poses[o], self.scene.blocks[o], self.scene.surfaces[r]
-        return s[0] - TOL <= p[0] - h and p[0] + h <= s[2] + TOL and s[1] - TOL <= p[1] - h and p[1] + h <= s[3] + TOL
+        return on_region(self.poses[o], self.scene.blocks[o], self.scene.surfaces[r])
+
+
+def on_region(p, h, r) -> bool:
+    """Whether a block of half width h at p stands wholly on the rectangle r."""
+    return r[0] - TOL <= p[0] - h and p[0] + h <= r[2] + TOL and r[1] - TOL <= p[1] - h and p[1] + h <= r[3] + TOL
 
 
 def replay_pr2(plan, scene, distance) -> PR2Replay:

@@ -62,11 +62,6 @@ def disc(c: Point, r: float, sides: int = 12) -> Polygon:
                  for k in range(sides))
 
 
-def hull_of_discs(a: Point, b: Point, r: float) -> tuple[Polygon, ...]:
-    """A disc of radius r moved from a to b: the two end discs and the band between them."""
-    return (disc(a, r), disc(b, r), band(a, b, r))
-
-
 def overlap(a: Polygon, b: Polygon, margin: float = MARGIN) -> bool:
     """Whether two convex polygons come closer than ``margin`` (no separating axis among their
     edges' normals; conservative at corners)."""
