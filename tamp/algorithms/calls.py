@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any, Callable
 from tamp.algorithms.interrupt import PASS_THROUGH
 from tamp.algorithms.matching import GroundFact
 from tamp.errors import StreamError, exception_text
+from tamp.outputs import WildOutput
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Atom
 from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl
 from tamp.values import UnhashableValue
@@ -68,16 +69,21 @@ def test_answer(runtime: "StreamRuntime", inst: "Instance", fn: Callable[..., An
     only negated, certifies the ``~P`` facts of its false answer (see negated.py)."""
     decl = inst.decl
     inst.exhausted = True
-    inst.truth = truth(fn(*args), decl.name)
+    answer = fn(*args)
+    wild: list[GroundFact] = []
+    if isinstance(answer, WildOutput):
+        wild = wild_facts(runtime, inst, answer.facts)
+        answer = answer.values
+    inst.truth = truth(answer, decl.name)
     facts = runtime.facts
     if isinstance(decl, PredicateDecl):
         fact = (decl.name,) + inst.inputs
-        return [fact] if inst.truth and facts.add(fact) else []
+        return wild + ([fact] if inst.truth and facts.add(fact) else [])
     certified = ground_atoms(decl.certified, dict(zip(decl.inputs, inst.inputs)))
     if inst.truth:
-        return [f for f in certified if facts.add(f)]
+        return wild + [f for f in certified if facts.add(f)]
     false = [(NEGATED_TEST_PREFIX + f[0],) + f[1:] for f in certified if f[0] in runtime.negated]
-    return [f for f in false if facts.add(f)]
+    return wild + [f for f in false if facts.add(f)]
 
 
 def next_output(runtime: "StreamRuntime", inst: "Instance", fn: Callable[..., Any],
@@ -107,8 +113,12 @@ def next_output(runtime: "StreamRuntime", inst: "Instance", fn: Callable[..., An
     except StopIteration:
         inst.exhausted = True
         return []
+    wild: list[GroundFact] = []
+    if isinstance(output, WildOutput):
+        wild = wild_facts(runtime, inst, output.facts)
+        output = output.values
     if output is None:
-        return []
+        return wild
     if not isinstance(output, (tuple, list)) or len(output) != len(decl.outputs):
         raise StreamError(
             f"stream '{decl.name}' yielded {output!r} on {inst.describe(table)}; expected a tuple of "
@@ -126,7 +136,52 @@ def next_output(runtime: "StreamRuntime", inst: "Instance", fn: Callable[..., An
     if inst.context is not None:  # valid in its state only: the skeleton keeps them
         inst.local.extend(certified)
         return certified
-    return [f for f in certified if runtime.facts.add(f)]
+    return wild + [f for f in certified if runtime.facts.add(f)]
+
+
+def wild_facts(runtime: "StreamRuntime", inst: "Instance", facts: Any) -> list[GroundFact]:
+    """The facts of a :class:`~tamp.outputs.WildOutput`, checked and named, added to the known
+    facts (the new ones are returned). Each must be a tuple over a static predicate of the
+    domain with its arity; the values new to the solve count as made by the stream (their
+    complexity is the instance's, as an output's)."""
+    decl, table = inst.decl, runtime.table
+    where = f"stream '{decl.name}' on {inst.describe(table)}"
+    if inst.context is not None:
+        raise StreamError(f"{where} gave a WildOutput with facts, but it is a fluent stream: its facts would hold "
+                          "in one state only (wild facts hold everywhere, as initial facts do)")
+    if isinstance(facts, (str, bytes)) or not hasattr(facts, "__iter__"):
+        raise StreamError(f"{where} gave WildOutput facts={short_repr(facts)}; expected a list of fact tuples")
+    predicates = runtime.problem.domain.predicates
+    before = len(table)
+    out = []
+    for fact in facts:
+        if not isinstance(fact, (tuple, list)) or not fact or not isinstance(fact[0], str):
+            raise StreamError(f"{where} gave the wild fact {short_repr(fact)}; expected a tuple (Predicate, value, ...)")
+        head = fact[0].lower()
+        pred = predicates.get(head)
+        if pred is None:
+            raise StreamError(f"{where} gave the wild fact {short_repr(fact)}: predicate '{fact[0]}' is not declared "
+                              "in the domain (nor used in the stream file)")
+        if pred.arity != len(fact) - 1:
+            raise StreamError(f"{where} gave the wild fact {short_repr(fact)}: '{fact[0]}' takes {pred.arity} "
+                              f"argument(s), got {len(fact) - 1}")
+        if head in runtime.changing:
+            raise StreamError(f"{where} gave the wild fact {short_repr(fact)}: '{fact[0]}' is "
+                              f"{runtime.changing[head]}, not a static predicate (a wild fact holds in every state)")
+        try:
+            ground = (head,) + tuple(table.name(v) for v in fact[1:])
+        except UnhashableValue as exc:
+            raise StreamError(f"{where} gave an unusable value in the wild fact {short_repr(fact)}: {exc}") from None
+        if runtime.facts.add(ground):
+            out.append(ground)
+    runtime.stats[decl.name].wild_facts += len(out)
+    if len(table) > before:
+        level = runtime.instance_complexity(inst)
+        for name in table.names()[before:]:
+            if not table.is_symbol(name):
+                runtime.complexity.setdefault(name, level)
+                runtime.made_by.setdefault(name, decl.name)
+    return out
 
 
 def truth(value: Any, name: str) -> bool:

@@ -19,7 +19,7 @@ from tamp.algorithms.matching import FactIndex, GroundFact, bindings, in_join_or
 from tamp.algorithms.timing import Timers
 from tamp.grounding.incremental import IncrementalGrounder
 from tamp.errors import StreamError, exception_text
-from tamp.pddl.formulas import Atom, Formula
+from tamp.pddl.formulas import Atom, Formula, Literal, walk
 from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl, StreamDecl
 from tamp.problem import TampProblem
 from tamp.settings import TIMEOUT_SLACK
@@ -43,13 +43,14 @@ class StreamStats:
     outputs: int = 0
     errors: int = 0  # calls that raised or timed out
     timeouts: int = 0  # of those, the calls stopped at their time limit
+    wild_facts: int = 0  # new facts its WildOutputs gave beyond its :certified ones
     time: float = 0.0
     last_error: str = ""  # the message of the last call that raised or timed out
 
     def as_dict(self) -> dict[str, float]:
         return {"calls": self.calls, "successes": self.successes, "failures": self.failures,
                 "outputs": self.outputs, "errors": self.errors, "timeouts": self.timeouts,
-                "time": round(self.time, 6)}
+                "wild_facts": self.wild_facts, "time": round(self.time, 6)}
 
 
 @dataclass
@@ -112,6 +113,12 @@ class StreamRuntime:
 
         # `(not (P ...))` of tests used only negated becomes `(~P ...)`: facts of false answers
         self.problem, self.negated = compile_negated_tests(problem)
+        #: predicate -> what makes it no static one (a wild fact cannot be of these)
+        self.changing: dict[str, str] = {p: "derived" for p in problem.domain.derived}
+        for action in problem.domain.actions:
+            for node in walk(action.effect):
+                if isinstance(node, Literal):
+                    self.changing.setdefault(node.atom.predicate, f"changed by action '{action.name}'")
         self.deadline = deadline  # perf_counter time at which the solve's budget ends
         self.stream_timeout = stream_timeout
         self.strict = strict

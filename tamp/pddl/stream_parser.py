@@ -111,7 +111,8 @@ RULE_KEYS = (":inputs", ":domain", ":certified")
 #: PDDLStream declarations tamp does not support, refused by name
 UNSUPPORTED_DECLARATIONS = {
     ":optimizer": "PDDLStream optimizers (:optimizer with :variable, :constraint, :objective) are not supported",
-    ":wild-stream": "wild streams (streams that certify facts beyond their :certified) are not supported",
+    ":wild-stream": "':wild-stream' is no declaration: declare a :stream, whose callable may yield "
+                    "tamp.WildOutput(values, facts=[...]) to give facts beyond its :certified",
 }
 
 

@@ -173,9 +173,12 @@ def test_rmmp_mode_graph_plans_put_the_blocks_in_red(name: str, algorithm: str) 
 @pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
 def test_push_plans_clear_the_way_and_come_back(algorithm: str) -> None:
     """b1 stands on cell 1, between b0 (cell 0) and b0's goal (cell 2): it is pushed out of the
-    way first. The adaptive and focused algorithms called this problem unsolvable before."""
+    way first. The adaptive and focused algorithms called this problem unsolvable before.
+    ``push-target`` from cell 0 to the goal, two cells on, gives its one-cell pushes as wild facts
+    (a ``WildOutput``, as PDDLStream's ``run.py``)."""
     solution = solve(load_example("discrete_tamp_push", "discrete_tamp_push"), algorithm=algorithm, max_time=60)
     assert solution.status is Status.SOLVED, solution.message
+    assert solution.stats["streams"]["push-target"]["wild_facts"] == 2  # (0, 0) -> (1, 0) -> (2, 0)
     poses, conf, cost, can_move = {"b0": (0, 0), "b1": (1, 0)}, (0, -5), 0.0, True
     for i, step in enumerate(solution.plan):
         where = f"step {i + 1} {step.action}{step.args}"
@@ -193,6 +196,46 @@ def test_push_plans_clear_the_way_and_come_back(algorithm: str) -> None:
         conf = tuple(q2)
     assert poses["b0"] == (2, 0) and conf == (0, -5)
     assert solution.cost == pytest.approx(cost) == pytest.approx(20.0)
+
+
+# -- continuous_tamp/ffrob: a roadmap of wild facts, no collisions, unit costs -------------
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+@pytest.mark.parametrize("name", ["tight", "blocked"])
+def test_ffrob_plans_follow_its_rules(name: str, algorithm: str) -> None:
+    """Every action costs 1, a move needs no motion, pick and place need the gripper at the pose
+    minus the grasp. Under the incremental algorithm (PDDLStream's run.py uses it) ``connect``
+    is called on every conf and its wild ``Motion``/``Traj`` facts feed ``t-cfree``."""
+    solution = solve(load_example("continuous_tamp_ffrob", "continuous_tamp_ffrob", name), algorithm=algorithm,
+                     max_time=60)
+    assert solution.status is Status.SOLVED, solution.message
+    start = {"tight": {"A": (0.0, 0.0), "B": (-3.0, 0.0)}, "blocked": {"A": (0.0, 0.0), "B": (7.5, 0.0)}}[name]
+    poses, conf, held, can_move = dict(start), (-5.0, 6.0), None, True
+    for i, step in enumerate(solution.plan):
+        where = f"step {i + 1} {step.action}"
+        if step.action == "move":
+            r, q1, q2 = step.args
+            assert can_move and tuple(q1) == conf, f"{where}: not from the robot's conf, or two moves in a row"
+            conf, can_move = tuple(q2), False
+            continue
+        r, block, pose, grasp, q = step.args
+        assert tuple(q) == conf == (pose[0] - grasp[0], pose[1] - grasp[1]), f"{where}: not at the pose"
+        if step.action == "pick":
+            assert held is None and poses.pop(block) == tuple(pose), f"{where}: {block} is not there"
+            held = block
+        else:
+            assert held == block, f"{where}: {block} is not held"
+            poses[block], held = tuple(pose), None
+        can_move = True
+    assert held is None and conf == (-5.0, 6.0)
+    goal = ["A", "B"] if name == "tight" else ["A"]
+    assert all(5.0 <= poses[b][0] - 1.0 and poses[b][0] + 1.0 <= 10.0 for b in goal)
+    assert solution.cost == len(solution.plan) == 4 * len(goal) + 1  # move, pick, move, place per block; home
+    connect = solution.stats["streams"]["connect"]
+    if algorithm == "incremental":  # a Motion and a Traj fact from each conf before to each new one
+        assert connect["calls"] >= 3 and 0 < connect["wild_facts"] <= connect["calls"] * (connect["calls"] + 1)
+        assert solution.stats["streams"]["t-cfree"]["calls"] > 0
+    else:
+        assert connect["calls"] == 0  # it certifies nothing that a plan needs
 
 
 # -- continuous_tamp/idtmp: collisions only inside a fluent motion stream -----------------

@@ -68,7 +68,7 @@ def test_stats_are_data() -> None:
     st = s.stats
     assert st["iterations"] >= 1 and st["search_calls"] == st["iterations"]
     assert st["streams"]["s-pose"]["calls"] >= 1 and st["streams"]["t-cfree"]["calls"] >= 1
-    assert set(st["streams"]["s-ik"]) == {"calls", "successes", "failures", "outputs", "errors", "timeouts", "time"}
+    assert set(st["streams"]["s-ik"]) == {"calls", "successes", "failures", "outputs", "errors", "timeouts", "wild_facts", "time"}
     assert st["stream_calls"] == sum(v["calls"] for v in st["streams"].values())
 
 
