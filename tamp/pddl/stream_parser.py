@@ -12,10 +12,11 @@ from __future__ import annotations
 
 import difflib
 from dataclasses import dataclass, replace
+from typing import Iterator
 
 from tamp.errors import Diagnostic, SourceLocation
 from tamp.pddl.domain_parser import split_define
-from tamp.pddl.formulas import And, Atom, Formula, Literal, Truth, TypedVar, walk
+from tamp.pddl.formulas import And, Atom, Formula, Imply, Literal, Not, Truth, TypedVar, walk
 from tamp.pddl.model import Domain, Function, Predicate
 from tamp.pddl.sexpr import Symbol, SExpr, SList, parse_sexprs, short
 from tamp.pddl.syntax import FormulaReader, Leniency, expect_list, fail, head_name, keyword_fields, parse_typed_list
@@ -264,7 +265,7 @@ class _StreamDeclarations:
                        head[0], expected="a predicate no action changes")
 
     def spec(self, name: str, filename: str) -> StreamSpec:
-        warnings = (self.lenient.warnings + typed_list_slips([*self.streams, *self.functions, *self.predicates])
+        warnings = (self.lenient.warnings + typed_list_slips([*self.streams, *self.functions, *self.predicates], self.domain)
                     + action_slips(self.domain, self.streams))
         return StreamSpec(name, tuple(self.streams), tuple(self.functions), tuple(self.predicates), filename,
                           tuple(warnings), tuple(self.extra_functions), tuple(dict.fromkeys(self.extra_predicates)),
@@ -371,11 +372,11 @@ def _atom_token(expr: SExpr, predicate: str) -> SExpr | None:
     return None
 
 
-def typed_list_slips(decls: list) -> list[Diagnostic]:
+def typed_list_slips(decls: list, domain: Domain | None = None) -> list[Diagnostic]:
     """Inputs typed with a symbol type where the :domain puts them at a place that only holds
     sampled values (which have no type): ``(?q ?r - room)`` types ?q as a room too, and the
     declaration can then never be instantiated on the sampled ?q."""
-    sampled = sampled_positions(decls)
+    sampled = sampled_positions(decls, domain)
     out = []
     for d in decls:
         for p, t in zip(d.params, d.param_types):
@@ -394,23 +395,61 @@ def typed_list_slips(decls: list) -> list[Diagnostic]:
     return out
 
 
-def sampled_positions(streams: list) -> dict[tuple[str, int], str]:
-    """(predicate, argument position) -> a stream whose outputs it certifies there."""
+def sampled_positions(streams: list, domain: Domain | None = None) -> dict[tuple[str, int], str]:
+    """(predicate, argument position) -> a stream whose outputs can stand there: where it
+    certifies them, and, given the ``domain``, wherever they are carried on: by a stream's input
+    (``(Near ?q table)`` certified on an input ``?q`` that ``(Conf ?q)`` gives it), by an
+    action's parameter into its add effects (``move`` puts a sampled conf in ``AtConf``) and by
+    a derived predicate's variable into its head."""
     sampled: dict[tuple[str, int], str] = {}
-    for d in streams:
-        if isinstance(d, StreamDecl):
-            for atom in d.certified:
+    decls = [d for d in streams if isinstance(d, StreamDecl)]
+    for d in decls:
+        for atom in d.certified:
+            for i, a in enumerate(atom.args):
+                if a in d.outputs:
+                    sampled.setdefault((atom.predicate, i), d.name)
+    if domain is None:
+        return sampled
+    flows = [(d.domain, d.certified) for d in decls]  # (atoms that give values, atoms that take them)
+    flows += [(tuple(positive_atoms(a.precondition)),
+               tuple(n.atom for n in walk(a.effect) if isinstance(n, Literal) and not n.negated)) for a in domain.actions]
+    flows += [(tuple(positive_atoms(x.body)), (Atom(x.head, tuple(v.name for v in x.params)),)) for x in domain.axioms]
+    changed = True
+    while changed:
+        changed = False
+        for given, taken in flows:
+            carried = {}
+            for atom in given:
                 for i, a in enumerate(atom.args):
-                    if a in d.outputs:
-                        sampled.setdefault((atom.predicate, i), d.name)
+                    if (atom.predicate, i) in sampled:
+                        carried.setdefault(a, sampled[(atom.predicate, i)])
+            for atom in taken:
+                for j, b in enumerate(atom.args):
+                    if b in carried and (atom.predicate, j) not in sampled:
+                        sampled[(atom.predicate, j)] = carried[b]
+                        changed = True
     return sampled
+
+
+def positive_atoms(formula: Formula) -> Iterator[Atom]:
+    """The atoms of ``formula`` that must hold for it to (not those under a ``not`` or in an
+    ``imply``'s antecedent)."""
+    stack = [formula]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, Atom):
+            yield node
+        elif isinstance(node, Imply):
+            stack.append(node.consequent)
+        elif not isinstance(node, Not):
+            stack.extend(node.children())
 
 
 def action_slips(domain: Domain, streams: list) -> list[Diagnostic]:
     """The same slip in an action's parameters: ``:parameters (?q ?n - nozzle)`` types ?q as a
     nozzle too, and a precondition that gets ?q from a sampler then never holds (the action can
     never apply; the solve says unsolvable)."""
-    sampled = sampled_positions(streams)
+    sampled = sampled_positions(streams, domain)
     out = []
     for action in domain.actions:
         typed = {v.name: v.types for v in action.params if v.types != ("object",)}

@@ -156,8 +156,52 @@ def test_a_typed_list_slip_in_an_action_is_named_at_its_precondition(tmp_path, c
                                                        ":parameters (?q ?n - nozzle)"))
     assert main(["check", str(tmp_path / "domain.pddl"), str(spray / "stream.pddl")]) == 0
     _, err = capsys.readouterr()
-    assert f"{tmp_path / 'domain.pddl'}:32:49: warning: parameter '?q' of action 'spray' has type 'nozzle', " \
-           "but its precondition (aim ...) holds values that 's-aim' samples there" in err
+    assert f"{tmp_path / 'domain.pddl'}:32:24: warning: parameter '?q' of action 'spray' has type 'nozzle', " \
+           "but its precondition (atconf ...) holds values that 's-aim' samples there" in err  # travel puts them there
     assert main(["check", str(spray / "domain.pddl"), str(spray / "stream.pddl")]) == 0
     _, err = capsys.readouterr()
     assert "warning" not in err
+
+
+CARRIED_DOMAIN = """(define (domain probe)
+  (:requirements :strips :typing)
+  (:types surface)
+  (:constants table - surface)
+  (:predicates (Conf ?q) (AtConf ?q) (Near ?q ?s) (Visited ?s - surface))
+  (:action move :parameters (?a ?b) :precondition (and (AtConf ?a) (Conf ?b))
+     :effect (and (AtConf ?b) (not (AtConf ?a))))
+  (:action visit :parameters (?q ?s - surface) :precondition (and (AtConf ?q) (Near ?q ?s))
+     :effect (Visited ?s)))"""
+CARRIED_STREAMS = """(define (stream probe)
+  (:stream s-conf :inputs (?x) :domain (Conf ?x) :outputs (?q) :certified (Conf ?q))
+  (:stream t-near :inputs (?q) :domain (Conf ?q) :certified (Near ?q table)))"""
+
+
+def test_a_typed_list_slip_is_found_where_sampled_values_are_carried_to(tmp_path, capsys) -> None:
+    """No stream certifies an output in ``visit``'s preconditions: ``AtConf`` gets a sampled conf
+    from ``move``'s effect, ``Near`` from t-near's input. The solve said "unsolvable" and
+    ``tamp check`` said nothing; the slip is now named, and the same domain typed as meant is not."""
+    from tamp.api import solve
+    from tamp.problem import TampProblem
+    from tamp.status import Status
+
+    (tmp_path / "domain.pddl").write_text(CARRIED_DOMAIN)
+    (tmp_path / "stream.pddl").write_text(CARRIED_STREAMS)
+    assert main(["check", str(tmp_path / "domain.pddl"), str(tmp_path / "stream.pddl")]) == 0
+    _, err = capsys.readouterr()
+    assert f"{tmp_path / 'domain.pddl'}:8:67: warning: parameter '?q' of action 'visit' has type 'surface', " \
+           "but its precondition (atconf ...) holds values that 's-conf' samples there" in err
+
+    def s_conf(x):
+        yield (x + 3,)
+
+    streams = {"s-conf": s_conf, "t-near": lambda q: q > 7}
+    meant = CARRIED_DOMAIN.replace(":parameters (?q ?s - surface)", ":parameters (?q - object ?s - surface)")
+    (tmp_path / "domain.pddl").write_text(meant)
+    assert main(["check", str(tmp_path / "domain.pddl"), str(tmp_path / "stream.pddl")]) == 0
+    _, err = capsys.readouterr()
+    assert "warning" not in err
+    s = solve(TampProblem.from_python(meant, CARRIED_STREAMS, [("Conf", 0), ("AtConf", 0)], ("Visited", "table"),
+                                      streams), algorithm="adaptive", max_time=20, seed=0)
+    assert s.status is Status.SOLVED, s.message
+    assert [st.action for st in s.plan] == ["move", "visit"] and s.plan[-1].args == (9, "table")
