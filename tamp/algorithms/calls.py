@@ -22,6 +22,9 @@ if TYPE_CHECKING:
     from tamp.algorithms.runtime import Instance, StreamRuntime
 
 
+TUPLE_ITERATOR = type(iter(()))
+
+
 def ground_atoms(atoms: tuple[Atom, ...], binding: dict[str, str]) -> list[GroundFact]:
     """``atoms`` with their variables replaced by the names ``binding`` gives them."""
     return [(a.predicate,) + tuple(binding.get(x, x) for x in a.args) for a in atoms]
@@ -120,9 +123,13 @@ def next_output(runtime: "StreamRuntime", inst: "Instance", fn: Callable[..., An
     if output is None:
         return wild
     if not isinstance(output, (tuple, list)) or len(output) != len(decl.outputs):
+        hint = ""
+        if isinstance(inst.iterator, TUPLE_ITERATOR):  # PDDLStream's from_fn style: one tuple returned
+            hint = (" (its callable returned a tuple, which tamp reads as a sequence of output tuples; for one "
+                    "output, `yield (...)` it or return it in a list, `return [(...)]`)")
         raise StreamError(
             f"stream '{decl.name}' yielded {output!r} on {inst.describe(table)}; expected a tuple of "
-            f"{len(decl.outputs)} value(s) for {' '.join(decl.outputs)}")
+            f"{len(decl.outputs)} value(s) for {' '.join(decl.outputs)}{hint}")
     names = []
     for out, value in zip(decl.outputs, output):
         try:

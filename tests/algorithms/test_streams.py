@@ -93,6 +93,18 @@ def test_bad_outputs_name_the_stream(output, fragment) -> None:
     assert fragment in info.value.message
 
 
+def test_a_returned_output_tuple_is_explained() -> None:
+    """PDDLStream's ``from_fn`` style, ``return (x + 1,)``: tamp iterates the tuple and finds a
+    bare number; the message says why."""
+    with pytest.raises(StreamError) as info:
+        solve(make({"next": lambda x: (x + 1,)}), algorithm="incremental")
+    assert "yielded 1 on next(0); expected a tuple of 1 value(s) for ?y (its callable returned a tuple" \
+        in info.value.message
+    assert "`return [(...)]`" in info.value.message
+    s = solve(make({"next": lambda x: [(x + 1,), (x + 2,)]}), algorithm="incremental")  # a list of them is fine
+    assert s.status is Status.SOLVED
+
+
 def test_function_must_return_a_number() -> None:
     with pytest.raises(StreamError, match="function 'len' returned 'far'"):
         solve(make({"len": lambda x, y: "far"}), algorithm="incremental")
