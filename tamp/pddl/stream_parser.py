@@ -16,7 +16,7 @@ from typing import Iterator
 
 from tamp.errors import Diagnostic, SourceLocation
 from tamp.pddl.domain_parser import split_define
-from tamp.pddl.formulas import And, Atom, Formula, Imply, Literal, Not, Truth, TypedVar, walk
+from tamp.pddl.formulas import And, Atom, Formula, Imply, Literal, Not, Truth, TypedVar, When, signed_atoms, walk
 from tamp.pddl.model import Domain, Function, Predicate
 from tamp.pddl.sexpr import Symbol, SExpr, SList, parse_sexprs, short
 from tamp.pddl.syntax import FormulaReader, Leniency, expect_list, fail, head_name, keyword_fields, parse_typed_list
@@ -266,7 +266,7 @@ class _StreamDeclarations:
 
     def spec(self, name: str, filename: str) -> StreamSpec:
         warnings = (self.lenient.warnings + typed_list_slips([*self.streams, *self.functions, *self.predicates], self.domain)
-                    + action_slips(self.domain, self.streams))
+                    + action_slips(self.domain, self.streams) + negated_stream_facts(self.domain, self.streams))
         return StreamSpec(name, tuple(self.streams), tuple(self.functions), tuple(self.predicates), filename,
                           tuple(warnings), tuple(self.extra_functions), tuple(dict.fromkeys(self.extra_predicates)),
                           tuple(self.unevaluable))
@@ -469,6 +469,67 @@ def action_slips(domain: Domain, streams: list) -> list[Diagnostic]:
                 f"sampled values have no type: '{action.name}' can never apply to them (in a typed list every "
                 f"name before '- {t[0]}' gets that type; write '{p} - object' if that was not meant)",
                 getattr(node, "loc", None)))
+    return out
+
+
+def negated_stream_facts(domain: Domain, streams: list) -> list[Diagnostic]:
+    """Warnings for a derived predicate used under a negation (``(not (Unsafe ?o ?p))``) whose
+    body holds another derived predicate (``AtWorldPose``) that needs facts a stream with
+    outputs certifies (``TForm`` of ``compose-poses``). The optimistic algorithms call a stream
+    only when a plan needs its facts, and only a negated condition reads these: where no call
+    was made the inner predicate is false, so the outer one may be false where it holds, and a
+    plan may rely on it (PDDLStream's retired pr2_rel domain: an untouched mug's world pose was
+    never composed, and 7 of 20 plans set a tray over it). A sampler's facts directly in the
+    negated predicate (``(Pose ?b2 ?p2)`` beside ``(AtPose ?b2 ?p2)``) are not flagged: the
+    fluent beside them is only reached through them."""
+    signs: dict[str, set[bool]] = {}
+    for action in domain.actions:
+        conditions = [action.precondition] + [n.condition for n in walk(action.effect) if isinstance(n, When)]
+        for f in conditions:
+            for atom, sign in signed_atoms(f):
+                signs.setdefault(atom.predicate, set()).add(sign)
+    changed = True
+    while changed:
+        changed = False
+        for ax in domain.axioms:
+            for sign in list(signs.get(ax.head, ())):
+                for atom, s in signed_atoms(ax.body, sign):
+                    if s not in signs.setdefault(atom.predicate, set()):
+                        signs[atom.predicate].add(s)
+                        changed = True
+    fluents = effect_predicates(domain)
+    makers: dict[str, str] = {}
+    for d in streams:
+        if isinstance(d, StreamDecl) and d.outputs and not d.rule:
+            for atom in d.certified:
+                makers.setdefault(atom.predicate, d.name)
+    bodies: dict[str, list[Formula]] = {}
+    for ax in domain.axioms:
+        bodies.setdefault(ax.head, []).append(ax.body)
+    out, seen = [], set()
+    for outer in sorted(h for h in bodies if False in signs.get(h, ())):
+        for body in bodies[outer]:
+            for inner_atom, s in signed_atoms(body):
+                inner = inner_atom.predicate
+                if not s or inner not in bodies or inner == outer:
+                    continue
+                for inner_body in bodies[inner]:
+                    atoms = list(signed_atoms(inner_body))
+                    for atom, s2 in atoms:
+                        key = (outer, inner, atom.predicate)
+                        if not s2 or atom.predicate not in makers or key in seen:
+                            continue
+                        if any(s3 and a.predicate in fluents and set(atom.args) <= set(a.args) for a, s3 in atoms):
+                            continue  # a type guard of a fluent beside it ((RelPose ?o ?p ?f) by (AtRelPose ?o ?p ?f))
+                        seen.add(key)
+                        out.append(Diagnostic(
+                            f"derived predicate '{outer}' is used under a negation, and '{inner}' in its body needs "
+                            f"'{atom.predicate}', which stream '{makers[atom.predicate]}' certifies on new values: "
+                            f"the adaptive and focused algorithms call a stream only for facts a plan needs, so where "
+                            f"no call was made '{inner}' is false and a plan may rely on 'not {outer}' where it does "
+                            f"not hold; state the '{atom.predicate}' facts of the initial state in init, or solve with "
+                            "the incremental algorithm (it calls every stream)",
+                            atom.loc))
     return out
 
 

@@ -723,3 +723,161 @@ def test_pr2_plans_cook_clean_and_stack(name: str, algorithm: str) -> None:
     end = replay_pr2(solution.plan, scene, along)
     assert goal(end)
     assert solution.cost == pytest.approx(end.cost, abs=1e-3)
+
+
+# -- pybullet/retired/pr2_rel: poses relative to what an object stands on -------------------
+REL_START = {  # problem -> object -> (half width, world pose, what it stands on)
+    "cook": {"cabbage": (0.04, (0.0, 0.3), "table")},
+    "fry": {"cabbage": (0.04, (0.0, 0.3), "table"), "pan": (0.07, (0.0, -0.3), "table")},
+    "serve": {"cabbage": (0.04, (0.0, 0.3), "table"), "tray": (0.1, (0.0, -0.3), "table"),
+              "mug": (0.04, (-0.12, 1.9), "sink")},
+}
+REL_SURFACES = {"table": (-0.3, -0.6, 0.3, 0.6), "sink": (-0.3, 1.6, 0.3, 2.2), "stove": (1.6, -0.3, 2.2, 0.3)}
+
+
+class RelReplay:
+    """The kitchen after each step, each object's pose kept relative to what it stands on (a
+    surface, another object, or the arm): its world pose is its support's plus its offset."""
+
+    def __init__(self, start: dict, stoves=("stove",), pans=()) -> None:
+        self.half = {o: h for o, (h, _, _) in start.items()}
+        self.rel = {}
+        for o, (_, p, s) in start.items():
+            f = self.frame(s) if s in REL_SURFACES else start[s][1]
+            self.rel[o] = ((p[0] - f[0], p[1] - f[1]), s)
+        self.base, self.held, self.can_move, self.cost = (-1.0, 0.0, 0.0), None, True, 0.0
+        self.stoves, self.pans, self.cooked, self.cleaned = set(stoves), set(pans), set(), set()
+
+    @staticmethod
+    def frame(r):
+        x0, y0, x1, y1 = REL_SURFACES[r]
+        return ((x0 + x1) / 2, (y0 + y1) / 2)
+
+    def world(self, o):
+        """``o``'s world pose, or None while it (or what it stands on) is held."""
+        if o in REL_SURFACES:
+            return self.frame(o)
+        (dx, dy), s = self.rel[o]
+        if s == "arm":
+            return None
+        f = self.world(s)
+        return None if f is None else (f[0] + dx, f[1] + dy)
+
+    def holds(self, outer, inner) -> bool:
+        return self.rel[inner][1] == outer or (self.rel[inner][1] in self.rel and self.holds(outer, self.rel[inner][1]))
+
+    def no_overlaps(self, where) -> None:
+        placed = [o for o in self.rel if self.world(o) is not None]
+        for i, a in enumerate(placed):
+            for b in placed[i + 1:]:
+                if self.holds(a, b) or self.holds(b, a):
+                    continue
+                pa, pb = self.world(a), self.world(b)
+                gap = self.half[a] + self.half[b]
+                assert abs(pa[0] - pb[0]) >= gap - 1e-4 or abs(pa[1] - pb[1]) >= gap - 1e-4, f"{where}: {a} meets {b}"
+
+    def arm(self, where, o, p, bq, aq, t) -> None:
+        assert tuple(bq) == self.base, f"{where}: the base is not at {bq}"
+        r = float(np.hypot(p[0] - bq[0], p[1] - bq[1]))
+        assert REACH[0] - 1e-3 <= r <= REACH[1] + 1e-3, f"{where}: {o} is {r:.3f} m from the base"
+        assert t == aq, f"{where}: the arm's trajectory is not its IK's"
+
+    def step(self, i, step) -> None:
+        where, a = f"step {i + 1} {step.action}", step.args
+        if step.action == "move_base":
+            q1, q2, t = a
+            assert self.can_move and tuple(q1) == self.base, f"{where}: not from the base's conf, or a second move"
+            path = [tuple(pt) for pt in t[1]]
+            assert path[0] == tuple(q1[:2]) and path[-1] == tuple(q2[:2]), f"{where}: the path is not from q1 to q2"
+            for u, v in zip(path, path[1:]):
+                for s in np.linspace(0.0, 1.0, max(2, int(np.hypot(v[0] - u[0], v[1] - u[1]) / 0.01) + 1)):
+                    pt = (u[0] + s * (v[0] - u[0]), u[1] + s * (v[1] - u[1]))
+                    assert all(rect_distance(pt, r) >= BASE_R - TOL for r in REL_SURFACES.values()), \
+                        f"{where}: the base drives into a counter"
+            self.cost += float(np.hypot(q2[0] - q1[0], q2[1] - q1[1]))
+            self.base, self.can_move = tuple(q2), False
+            return
+        if step.action in ("pick", "place"):
+            o, g, arm, p, rp, o2, p2, bq, aq, t = a
+            assert self.world(o2) is not None and np.allclose(self.world(o2), p2, atol=1e-4), \
+                f"{where}: {o2} is not at {p2}"
+            assert np.allclose((p2[0] + rp[0], p2[1] + rp[1]), p, atol=1e-3), f"{where}: {p} is not {o2}'s pose + {rp}"
+            if step.action == "pick":
+                assert self.held is None and self.rel[o] == (tuple(rp), o2) or \
+                    (self.held is None and self.rel[o][1] == o2 and np.allclose(self.rel[o][0], rp, atol=1e-4)), \
+                    f"{where}: {o} does not stand on {o2} at {rp}"
+                self.arm(where, o, p, bq, aq, t)
+                self.rel[o], self.held = (tuple(g), "arm"), o
+            else:
+                assert self.held == o and self.rel[o][0] == tuple(g), f"{where}: {o} is not held with {g}"
+                h = self.half[o]
+                if o2 in REL_SURFACES:
+                    assert on_region(p, h, REL_SURFACES[o2]), f"{where}: {o} is not on {o2}"
+                else:
+                    room = self.half[o2] - h
+                    assert abs(rp[0]) <= room + 1e-4 and abs(rp[1]) <= room + 1e-4, f"{where}: {o} hangs off {o2}"
+                self.arm(where, o, p, bq, aq, t)
+                self.rel[o], self.held = (tuple(rp), o2), None
+                self.no_overlaps(where)  # what stands on it too, where it now is
+            self.can_move, self.cost = True, self.cost + 1
+            return
+        o, r = a
+        assert self.rel[o][1] == r, f"{where}: {o} is not on {r}"
+        if step.action == "cook":
+            assert r in self.stoves, f"{where}: {r} is no stove"
+        elif step.action == "fry":
+            assert r in self.pans and self.held == r, f"{where}: {r} is no pan in the hand"
+        else:
+            assert step.action == "clean" and r == "sink", f"{where}: not an action of the domain"
+            self.cleaned.add(o)
+        if step.action in ("cook", "fry"):
+            self.cooked.add(o)
+            self.cleaned.discard(o)
+        self.cost += 1
+
+
+def replay_rel(name: str, solution) -> RelReplay:
+    end = RelReplay(REL_START[name.split("_")[0]], stoves=() if name == "fry" else ("stove",),
+                    pans=("pan",) if name == "fry" else ())
+    for i, step in enumerate(solution.plan):
+        end.step(i, step)
+    return end
+
+
+@pytest.mark.parametrize("algorithm,seed", [("adaptive", 0), ("adaptive", 7), ("adaptive", 10), ("focused", 0),
+                                            ("focused", 10), ("incremental", 0)])
+@pytest.mark.parametrize("name", sorted(REL_START))
+def test_pr2_rel_plans_carry_what_stands_on_what_is_moved(name: str, algorithm: str, seed: int) -> None:
+    """PDDLStream's retired pr2_rel domain: world poses derived recursively from relative ones
+    (``compose-poses``); in ``serve`` the cabbage set on the tray goes with it to the sink
+    counter, and neither meets the mug there (seeds 7 and 10 set the tray over the mug when
+    the mug's start world pose was not stated: see the next test)."""
+    solution = solve(load_example("pybullet_retired_pr2_rel", "pr2_rel", name, seed=seed), algorithm=algorithm,
+                     max_time=60, seed=seed)
+    assert solution.status is Status.SOLVED, solution.message
+    end = replay_rel(name, solution)
+    if name == "serve":
+        assert end.rel["tray"][1] == "sink" and end.rel["cabbage"][1] == "tray"
+        assert on_region(end.world("cabbage"), 0.04, REL_SURFACES["sink"])  # carried there
+    else:
+        assert "cabbage" in end.cooked
+    assert solution.cost == pytest.approx(end.cost, abs=1e-3)
+
+
+def test_pr2_rel_without_the_start_world_poses_a_plan_sets_the_tray_over_the_mug(capsys) -> None:
+    """What ``tamp check``'s warning on this domain says (see ``negated_stream_facts``): nothing
+    a plan needs calls ``compose-poses`` on the untouched mug, so it has no world pose, ``Unsafe``
+    cannot see it, and the adaptive algorithm's seed-7 plan sets the tray over it. If this
+    starts to pass, tamp evaluates such streams now: drop the warning."""
+    from tamp.cli import main
+
+    assert main(["check", str(PDDLSTREAM / "pybullet_retired_pr2_rel" / "domain.pddl"),
+                 str(PDDLSTREAM / "pybullet_retired_pr2_rel" / "stream.pddl")]) == 0
+    err = capsys.readouterr().err
+    assert "domain.pddl:109:34: warning: derived predicate 'unsafe' is used under a negation, and 'atworldpose' " \
+           "in its body needs 'tform', which stream 'compose-poses' certifies on new values" in err
+    solution = solve(load_example("pybullet_retired_pr2_rel", "pr2_rel", "serve_unstated", seed=7),
+                     algorithm="adaptive", max_time=60, seed=7)
+    assert solution.status is Status.SOLVED, solution.message
+    with pytest.raises(AssertionError, match="step 8 place: tray meets mug"):
+        replay_rel("serve_unstated", solution)

@@ -29,6 +29,8 @@ def test_tamp_check_accepts_every_pddlstream_example(name: str, capsys) -> None:
     for line in err.splitlines():  # every warning names its place
         if "warning:" in line:
             assert line.startswith(str(folder)) and ":" in line.split("warning:")[0]
+    # a negated derived predicate over another that needs a sampler's facts: pr2_rel's Unsafe only
+    assert ("under a negation" in err) == (name == "pybullet_retired_pr2_rel")
 
 
 @pytest.mark.skipif(not PAIRS, reason="shared/pddlstream not present")
