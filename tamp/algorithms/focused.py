@@ -36,7 +36,7 @@ from tamp.algorithms.task import (TaskOutcome, build_problem, improvement, plan_
                                   relied_atoms, search_task)
 from tamp.planners import SearchStatus
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Atom, walk
-from tamp.pddl.stream_parser import StreamDecl, effect_predicates
+from tamp.pddl.stream_parser import StreamDecl, effect_predicates, negated_derived_needs
 from tamp.planners.task import Operator
 from tamp.problem import TampProblem, is_costly
 from tamp.progress import Progress
@@ -128,7 +128,11 @@ class Optimistic:
         self.fruitless = 0
         self.goal_values: frozenset[str] | None = None  # values the goal names (see may_meet_goal)
         self.blocked_states = False  # the last optimistic task kept an action from a failed state
-        self.single_calls = SingleCalls(self.runtime, self.eager)
+        needs = negated_derived_needs(self.problem.domain, self.problem.streams.streams)
+        for need in needs:
+            log.info("streams %s are called on every real input: 'not %s' rests on their '%s' facts (through '%s')",
+                     ", ".join(need.streams), need.outer, need.predicate, need.inner)
+        self.single_calls = SingleCalls(self.runtime, self.eager, frozenset(s for n in needs for s in n.streams))
         #: (sampler, inputs) -> the indices of its outputs that a sweep made (see :meth:`sweep`)
         self.swept: dict[tuple[str, tuple[str, ...]], list[int]] = {}
         #: the valid plan found, while a cheaper one is looked for (returned if the budget ends first)

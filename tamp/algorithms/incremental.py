@@ -35,30 +35,44 @@ class SingleCalls:
     instance is looked at once, when it is new: one the filter passes over stays lazy (the
     filters here never change their answer from no to yes), so an evaluation costs what is new,
     not every instance made so far (a roadmap's configuration pairs: 100,000 and more).
+    ``complete`` names streams with outputs that are called once on every instance too, for
+    their first output: those whose facts a negated condition's truth rests on
+    (:func:`tamp.pddl.stream_parser.negated_derived_needs`).
     """
 
-    def __init__(self, runtime: StreamRuntime, eager: Callable[[Instance], bool] | None = None) -> None:
+    def __init__(self, runtime: StreamRuntime, eager: Callable[[Instance], bool] | None = None,
+                 complete: frozenset[str] = frozenset()) -> None:
         self.runtime = runtime
         self.eager = eager
+        self.complete = complete
         self.seen = 0  # how many of runtime.created have been looked at
         self.waiting: list[Instance] = []  # accepted, not called yet (the budget ran out)
 
     def wanted(self, decl: Decl) -> bool:
+        if decl.name in self.complete:
+            return True
         if decl_kind(decl) not in SINGLE_CALL:
             return False
         return self.eager is None or self.eager(Instance(decl, ()))
 
+    def _takes(self, inst: Instance) -> bool:
+        if inst.exhausted:
+            return False
+        if inst.decl.name in self.complete:
+            return not inst.started and inst.context is None
+        return inst.kind in SINGLE_CALL and (self.eager is None or self.eager(inst))
+
     def run(self, budget_ok: Callable[[], bool]) -> bool:
         """Call every accepted instance; False if the budget ran out first: then a search could
         meet a cost with no value, so do not search."""
-        runtime, eager = self.runtime, self.eager
+        runtime = self.runtime
         while True:
             runtime.instantiate(self.wanted)
             created = runtime.created
             new = created[self.seen:]
             self.seen = len(created)
             todo = [i for i in self.waiting if not i.exhausted]
-            todo += [i for i in new if i.kind in SINGLE_CALL and not i.exhausted and (eager is None or eager(i))]
+            todo += [i for i in new if self._takes(i)]
             self.waiting = []
             if not todo:
                 return True

@@ -266,7 +266,7 @@ class _StreamDeclarations:
 
     def spec(self, name: str, filename: str) -> StreamSpec:
         warnings = (self.lenient.warnings + typed_list_slips([*self.streams, *self.functions, *self.predicates], self.domain)
-                    + action_slips(self.domain, self.streams) + negated_stream_facts(self.domain, self.streams))
+                    + action_slips(self.domain, self.streams))
         return StreamSpec(name, tuple(self.streams), tuple(self.functions), tuple(self.predicates), filename,
                           tuple(warnings), tuple(self.extra_functions), tuple(dict.fromkeys(self.extra_predicates)),
                           tuple(self.unevaluable))
@@ -472,16 +472,30 @@ def action_slips(domain: Domain, streams: list) -> list[Diagnostic]:
     return out
 
 
-def negated_stream_facts(domain: Domain, streams: list) -> list[Diagnostic]:
-    """Warnings for a derived predicate used under a negation (``(not (Unsafe ?o ?p))``) whose
-    body holds another derived predicate (``AtWorldPose``) that needs facts a stream with
-    outputs certifies (``TForm`` of ``compose-poses``). The optimistic algorithms call a stream
-    only when a plan needs its facts, and only a negated condition reads these: where no call
-    was made the inner predicate is false, so the outer one may be false where it holds, and a
-    plan may rely on it (PDDLStream's retired pr2_rel domain: an untouched mug's world pose was
-    never composed, and 7 of 20 plans set a tray over it). A sampler's facts directly in the
-    negated predicate (``(Pose ?b2 ?p2)`` beside ``(AtPose ?b2 ?p2)``) are not flagged: the
-    fluent beside them is only reached through them."""
+@dataclass(frozen=True)
+class NegatedNeed:
+    """A derived predicate used under a negation (``outer``: ``Unsafe``) whose body holds another
+    derived predicate (``inner``: ``AtWorldPose``) that needs ``predicate`` (``TForm``), which
+    the ``streams`` certify with new values (``compose-poses``); ``atom`` is where."""
+
+    outer: str
+    inner: str
+    predicate: str
+    streams: tuple[str, ...]
+    atom: Atom
+
+
+def negated_derived_needs(domain: Domain, streams: list) -> list[NegatedNeed]:
+    """Where a negated condition's truth rests on facts that streams with outputs make
+    (:class:`NegatedNeed`). The optimistic algorithms call a stream only when a plan needs its
+    facts, and only a negated condition reads these: without a call the inner predicate would
+    be false, the outer one too where it holds, and a plan could rely on it (PDDLStream's retired
+    pr2_rel domain: an untouched mug's world pose was never composed, and 7 of 20 plans set a
+    tray over it), so the algorithms call such streams on every real input
+    (:class:`tamp.algorithms.incremental.SingleCalls`). A sampler's facts directly in the
+    negated predicate (``(Pose ?b2 ?p2)`` beside ``(AtPose ?b2 ?p2)``), or beside a fluent over
+    the same values in the inner one (``(RelPose ?o ?p ?f)`` by ``(AtRelPose ?o ?p ?f)``), are
+    no such need: the fluent is only reached through them."""
     signs: dict[str, set[bool]] = {}
     for action in domain.actions:
         conditions = [action.precondition] + [n.condition for n in walk(action.effect) if isinstance(n, When)]
@@ -498,11 +512,12 @@ def negated_stream_facts(domain: Domain, streams: list) -> list[Diagnostic]:
                         signs[atom.predicate].add(s)
                         changed = True
     fluents = effect_predicates(domain)
-    makers: dict[str, str] = {}
+    makers: dict[str, list[str]] = {}
     for d in streams:
         if isinstance(d, StreamDecl) and d.outputs and not d.rule:
             for atom in d.certified:
-                makers.setdefault(atom.predicate, d.name)
+                if d.name not in makers.setdefault(atom.predicate, []):
+                    makers[atom.predicate].append(d.name)
     bodies: dict[str, list[Formula]] = {}
     for ax in domain.axioms:
         bodies.setdefault(ax.head, []).append(ax.body)
@@ -520,16 +535,9 @@ def negated_stream_facts(domain: Domain, streams: list) -> list[Diagnostic]:
                         if not s2 or atom.predicate not in makers or key in seen:
                             continue
                         if any(s3 and a.predicate in fluents and set(atom.args) <= set(a.args) for a, s3 in atoms):
-                            continue  # a type guard of a fluent beside it ((RelPose ?o ?p ?f) by (AtRelPose ?o ?p ?f))
+                            continue
                         seen.add(key)
-                        out.append(Diagnostic(
-                            f"derived predicate '{outer}' is used under a negation, and '{inner}' in its body needs "
-                            f"'{atom.predicate}', which stream '{makers[atom.predicate]}' certifies on new values: "
-                            f"the adaptive and focused algorithms call a stream only for facts a plan needs, so where "
-                            f"no call was made '{inner}' is false and a plan may rely on 'not {outer}' where it does "
-                            f"not hold; state the '{atom.predicate}' facts of the initial state in init, or solve with "
-                            "the incremental algorithm (it calls every stream)",
-                            atom.loc))
+                        out.append(NegatedNeed(outer, inner, atom.predicate, tuple(makers[atom.predicate]), atom))
     return out
 
 

@@ -850,8 +850,7 @@ def replay_rel(name: str, solution) -> RelReplay:
 def test_pr2_rel_plans_carry_what_stands_on_what_is_moved(name: str, algorithm: str, seed: int) -> None:
     """PDDLStream's retired pr2_rel domain: world poses derived recursively from relative ones
     (``compose-poses``); in ``serve`` the cabbage set on the tray goes with it to the sink
-    counter, and neither meets the mug there (seeds 7 and 10 set the tray over the mug when
-    the mug's start world pose was not stated: see the next test)."""
+    counter, and neither meets the mug there."""
     solution = solve(load_example("pybullet_retired_pr2_rel", "pr2_rel", name, seed=seed), algorithm=algorithm,
                      max_time=60, seed=seed)
     assert solution.status is Status.SOLVED, solution.message
@@ -864,20 +863,16 @@ def test_pr2_rel_plans_carry_what_stands_on_what_is_moved(name: str, algorithm: 
     assert solution.cost == pytest.approx(end.cost, abs=1e-3)
 
 
-def test_pr2_rel_without_the_start_world_poses_a_plan_sets_the_tray_over_the_mug(capsys) -> None:
-    """What ``tamp check``'s warning on this domain says (see ``negated_stream_facts``): nothing
-    a plan needs calls ``compose-poses`` on the untouched mug, so it has no world pose, ``Unsafe``
-    cannot see it, and the adaptive algorithm's seed-7 plan sets the tray over it. If this
-    starts to pass, tamp evaluates such streams now: drop the warning."""
-    from tamp.cli import main
-
-    assert main(["check", str(PDDLSTREAM / "pybullet_retired_pr2_rel" / "domain.pddl"),
-                 str(PDDLSTREAM / "pybullet_retired_pr2_rel" / "stream.pddl")]) == 0
-    err = capsys.readouterr().err
-    assert "domain.pddl:109:34: warning: derived predicate 'unsafe' is used under a negation, and 'atworldpose' " \
-           "in its body needs 'tform', which stream 'compose-poses' certifies on new values" in err
-    solution = solve(load_example("pybullet_retired_pr2_rel", "pr2_rel", "serve_unstated", seed=7),
-                     algorithm="adaptive", max_time=60, seed=7)
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused"])
+@pytest.mark.parametrize("seed", [7, 10])
+def test_pr2_rel_sees_an_untouched_object_whose_world_pose_no_plan_needs(algorithm: str, seed: int) -> None:
+    """``serve_unstated`` states only the start's relative poses. Only ``(not (Unsafe ...))``
+    reads the untouched mug's world pose, so no plan needed ``compose-poses`` on it: the mug had
+    none, and these seeds set the tray over it. The optimistic algorithms now call such a stream
+    on every real input (``negated_derived_needs``), and the mug is seen."""
+    solution = solve(load_example("pybullet_retired_pr2_rel", "pr2_rel", "serve_unstated", seed=seed),
+                     algorithm=algorithm, max_time=60, seed=seed)
     assert solution.status is Status.SOLVED, solution.message
-    with pytest.raises(AssertionError, match="step 8 place: tray meets mug"):
-        replay_rel("serve_unstated", solution)
+    end = replay_rel("serve_unstated", solution)
+    assert end.rel["tray"][1] == "sink" and end.rel["cabbage"][1] == "tray"
+    assert solution.stats["streams"]["compose-poses"]["calls"] >= 3  # the mug's, the cabbage's, the tray's, ...

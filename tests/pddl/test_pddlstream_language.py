@@ -29,8 +29,6 @@ def test_tamp_check_accepts_every_pddlstream_example(name: str, capsys) -> None:
     for line in err.splitlines():  # every warning names its place
         if "warning:" in line:
             assert line.startswith(str(folder)) and ":" in line.split("warning:")[0]
-    # a negated derived predicate over another that needs a sampler's facts: pr2_rel's Unsafe only
-    assert ("under a negation" in err) == (name == "pybullet_retired_pr2_rel")
 
 
 @pytest.mark.skipif(not PAIRS, reason="shared/pddlstream not present")
@@ -207,3 +205,26 @@ def test_a_typed_list_slip_is_found_where_sampled_values_are_carried_to(tmp_path
                                       streams), algorithm="adaptive", max_time=20, seed=0)
     assert s.status is Status.SOLVED, s.message
     assert [st.action for st in s.plan] == ["move", "visit"] and s.plan[-1].args == (9, "table")
+
+
+def test_negated_derived_needs_are_found_in_pr2_rel_only() -> None:
+    """``not Unsafe`` rests on ``AtWorldPose``, which needs ``compose-poses``' ``TForm`` facts:
+    the optimistic algorithms call that stream on every real input. No other pair of PDDLStream's
+    (nor tamp's own domains with a stream file) has such a need: a sampler's ``Pose``
+    beside ``AtPose`` in an ``Unsafe`` body is none."""
+    from tamp.pddl.stream_parser import negated_derived_needs
+
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    folders = {name: PDDLSTREAM / name for name in PAIRS}
+    folders.update({p.parent.name: p.parent for p in [*root.glob("domains/*/stream.pddl"),
+                                                      *root.glob("tests/corpus/*/stream.pddl")]})
+    assert {"blocks2d", "panda_kitchen", "rooms", "spray"} <= set(folders)
+    found = {}
+    for name, folder in folders.items():
+        domain = parse_domain((folder / "domain.pddl").read_text(), "domain.pddl")
+        spec = parse_streams((folder / "stream.pddl").read_text(), domain, "stream.pddl")
+        found[name] = [(n.outer, n.inner, n.predicate, n.streams) for n in negated_derived_needs(domain, spec.streams)]
+    assert {k: v for k, v in found.items() if v} == {
+        "pybullet_retired_pr2_rel": [("unsafe", "atworldpose", "tform", ("compose-poses",))]}

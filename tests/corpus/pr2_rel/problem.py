@@ -22,11 +22,11 @@ cabbage into the pan, the pan held, fried), ``serve`` (the cabbage onto the tray
 with the cabbage on it, onto the sink counter, clear of the mug that stands there).
 
 ``init`` states each object's world pose at the start (``WorldPose`` and ``TForm``, the facts
-``compose-poses`` gives on its start pose), which ``tamp check`` asks for (its warning on
-``AtWorldPose``): the adaptive and focused algorithms call a stream only for facts a plan
-needs, and only ``(not (Unsafe ...))`` reads the untouched mug's world pose, so without them the
-mug had none and 7 of 20 adaptive ``serve`` plans set the tray over it. ``serve_unstated`` is
-``serve`` without them.
+``compose-poses`` gives on its start pose), as a problem for PDDLStream would have to: only
+``(not (Unsafe ...))`` reads the untouched mug's world pose, and an algorithm that calls a
+stream only for facts a plan needs never composes it (PDDLStream's adaptive, and tamp's before
+it called such streams on every real input, set the tray over the mug in about a third of the
+runs). ``serve_unstated`` is ``serve`` without them.
 """
 import random
 
