@@ -10,7 +10,7 @@ class Status(str, enum.Enum):
     SOLVED = "solved"
     UNSOLVABLE = "unsolvable"      # proven: no plan exists (the reachable space was exhausted)
     TIMEOUT = "timeout"            # a budget ran out (time, iterations, expansions, stream calls)
-    FAILED = "failed"              # no plan, but not proven impossible: a stream raised or timed out
+    FAILED = "failed"              # no plan, but not proven impossible: a stream raised, timed out or gave wild facts
     INTERRUPTED = "interrupted"    # stopped by the user (Ctrl-C)
     ERROR = "error"                # bad input or a failure in user code
 

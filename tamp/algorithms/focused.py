@@ -564,6 +564,12 @@ class Optimistic:
                 return self.no_plan(Status.FAILED, "no plan found, and none can be proven impossible because "
                                     "streams failed with errors: " + "; ".join(errors) + "; "
                                     + explain_failure(self, proven=True))
+            wild = sorted(name for name, st in self.runtime.stats.items() if st.wild_facts)
+            if wild:  # the closure foresees only declared facts; these streams give others
+                return self.no_plan(Status.FAILED, "no plan found, and none can be proven impossible because "
+                                    f"streams gave wild facts ({', '.join(wild)}), which the optimistic closure "
+                                    "cannot foresee from calls not made (the incremental algorithm makes them all); "
+                                    + explain_failure(self, proven=True))
             return self.no_plan(Status.UNSOLVABLE, explain_failure(self, proven=True))
         self.limit += 1
         self.fruitless += 1

@@ -112,3 +112,20 @@ def test_a_fluent_stream_cannot_give_wild_facts() -> None:
                                           "fluent stream"):
         solve(TampProblem.from_python(domain, streams, INIT, ("At", 6), {"motion": motion}),
               algorithm="adaptive", max_time=30)
+
+
+@pytest.mark.parametrize("algorithm,status", [("adaptive", Status.FAILED), ("focused", Status.FAILED),
+                                              ("incremental", Status.UNSOLVABLE)])
+def test_no_unsolvable_proof_from_the_optimistic_closure_once_streams_give_wild_facts(algorithm, status) -> None:
+    """The chain stops one short of the target. The optimistic closure foresees only declared
+    facts, so once a stream gave undeclared ones its exhaustion proves nothing: failed, not
+    unsolvable. The incremental algorithm has called every instance to its end: a proof."""
+    def short(a, b):
+        if b - a <= 2:
+            return
+        yield WildOutput(facts=[f for x in range(a, b - 2) for f in (("Conf", x + 1), ("Edge", x, x + 1))])
+
+    s = solve(make(short), algorithm=algorithm, max_time=30, seed=0)
+    assert s.status is status, s.message
+    if status is Status.FAILED:
+        assert "streams gave wild facts (hop), which the optimistic closure cannot foresee" in s.message
