@@ -532,6 +532,17 @@ def segment_distance(pt, a, b) -> float:
     return float(np.linalg.norm(pt - (a + t * d)))
 
 
+def base_path(where, q1, q2, t, check) -> list:
+    """The points of a base trajectory ``("btraj", points)`` from ``q1`` to ``q2``, ``check``ed
+    every 1 cm along it."""
+    path = [tuple(pt) for pt in t[1]]
+    assert path[0] == tuple(q1[:2]) and path[-1] == tuple(q2[:2]), f"{where}: the path is not from q1 to q2"
+    for u, v in zip(path, path[1:]):
+        for s in np.linspace(0.0, 1.0, max(2, int(np.hypot(v[0] - u[0], v[1] - u[1]) / 0.01) + 1)):
+            check((u[0] + s * (v[0] - u[0]), u[1] + s * (v[1] - u[1])))
+    return path
+
+
 class PR2Replay:
     """The scene after each step of a plan, by the rules above."""
 
@@ -592,12 +603,7 @@ class PR2Replay:
         if step.action == "move_base":
             q1, q2, t = a
             assert self.can_move and tuple(q1) == self.base, f"{where}: not from the base's conf, or a second move"
-            path = [tuple(pt) for pt in t[1]]
-            assert path[0] == tuple(q1[:2]) and path[-1] == tuple(q2[:2]), f"{where}: the path is not from q1 to q2"
-            for u, v in zip(path, path[1:]):
-                n = max(2, int(np.hypot(v[0] - u[0], v[1] - u[1]) / 0.01) + 1)
-                for s in np.linspace(0.0, 1.0, n):
-                    self.base_ok(f"{where} (on its path)", (u[0] + s * (v[0] - u[0]), u[1] + s * (v[1] - u[1])))
+            path = base_path(where, q1, q2, t, lambda pt: self.base_ok(f"{where} (on its path)", pt))
             self.base_ok(where, q2)
             self.cost += distance(q1, q2, path)
             self.base, self.can_move = tuple(q2), False
@@ -787,13 +793,12 @@ class RelReplay:
         if step.action == "move_base":
             q1, q2, t = a
             assert self.can_move and tuple(q1) == self.base, f"{where}: not from the base's conf, or a second move"
-            path = [tuple(pt) for pt in t[1]]
-            assert path[0] == tuple(q1[:2]) and path[-1] == tuple(q2[:2]), f"{where}: the path is not from q1 to q2"
-            for u, v in zip(path, path[1:]):
-                for s in np.linspace(0.0, 1.0, max(2, int(np.hypot(v[0] - u[0], v[1] - u[1]) / 0.01) + 1)):
-                    pt = (u[0] + s * (v[0] - u[0]), u[1] + s * (v[1] - u[1]))
-                    assert all(rect_distance(pt, r) >= BASE_R - TOL for r in REL_SURFACES.values()), \
-                        f"{where}: the base drives into a counter"
+
+            def clear(pt):
+                assert all(rect_distance(pt, r) >= BASE_R - TOL for r in REL_SURFACES.values()), \
+                    f"{where}: the base drives into a counter"
+
+            base_path(where, q1, q2, t, clear)
             self.cost += float(np.hypot(q2[0] - q1[0], q2[1] - q1[1]))
             self.base, self.can_move = tuple(q2), False
             return
