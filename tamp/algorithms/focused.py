@@ -130,8 +130,9 @@ class Optimistic:
         self.blocked_states = False  # the last optimistic task kept an action from a failed state
         needs = negated_derived_needs(self.problem.domain, self.problem.streams.streams)
         for need in needs:
-            log.info("streams %s are called on every real input: 'not %s' rests on their '%s' facts (through '%s')",
-                     ", ".join(need.streams), need.outer, need.predicate, need.inner)
+            log.info("%s called on every real input: 'not %s' rests on the '%s' facts it makes (through '%s')",
+                     " and ".join(need.streams) + (" are" if len(need.streams) > 1 else " is"), need.outer,
+                     need.predicate, need.inner)
         self.single_calls = SingleCalls(self.runtime, self.eager, frozenset(s for n in needs for s in n.streams))
         #: (sampler, inputs) -> the indices of its outputs that a sweep made (see :meth:`sweep`)
         self.swept: dict[tuple[str, tuple[str, ...]], list[int]] = {}
