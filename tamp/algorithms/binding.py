@@ -53,7 +53,7 @@ STATE_GIVE_UP_AFTER = 3
 REDRAWS = 3
 #: a sampler's fresh output that a test refuses against another value (a pose against another
 #: block's pose) is drawn again at once, up to this many times in one attempt, from a skeleton's
-#: REDRAW_AFTER-th attempt on (the adaptive algorithm's; a focused skeleton has one), for a step
+#: REDRAW_AFTER-th attempt on (the adaptive algorithm's; a focused skeleton, which has one, from its first), for a step
 #: whose inputs are fixed (a placement in a region, drawn from the same distribution whatever
 #: the skeleton sampled): one value per attempt, between optimistic searches that cost far more,
 #: left a packing skeleton short of samples (PDDLStream's pybullet/tamp ``packed``, five blocks
@@ -369,10 +369,15 @@ class Binder:
     def _worth_redrawing(self, sk: Skeleton, verdict: BindStatus, roots: set[str], outs: list[str],
                          inst: "Instance", context: object, bound_inputs: set[str]) -> bool:
         """Whether the step just bound should draw again at once (:data:`TEST_REDRAWS`): the
-        skeleton failed :data:`REDRAW_AFTER` attempts already, the step's inputs are fixed (no
+        skeleton failed :data:`REDRAW_AFTER` attempts already (the adaptive algorithm's; the
+        focused algorithm's skeletons get one attempt each, so they redraw from the first:
+        PDDLStream's pybullet/tamp ``packed4`` 5 of 5 seeds instead of 3, ``packed`` 1 of 5
+        instead of 0, 30 s; over 50 continuous_tamp, 40 blocks2d and 50 panda_kitchen runs 1-4%
+        fewer calls and costs within 1%; kuka_panda 15 runs 35% more calls, the same costs), the step's inputs are fixed (no
         value this skeleton sampled), a test refused its fresh values against another value, and
         its stream is no fluent or costly one."""
-        return sk.attempts >= REDRAW_AFTER and not bound_inputs and verdict is BindStatus.FAILED \
+        after = 0 if self.state.settings.algorithm == "focused" else REDRAW_AFTER  # a focused skeleton has one attempt
+        return sk.attempts >= after and not bound_inputs and verdict is BindStatus.FAILED \
             and context is None and bool(roots & set(outs)) \
             and self._against_others(inst.outputs[-1], set(sk.binding.values())) \
             and not is_costly(self.runtime.problem.implementations.get(inst.decl.name))

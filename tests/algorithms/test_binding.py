@@ -441,3 +441,19 @@ def test_a_pose_refused_against_another_value_is_drawn_again_in_the_same_attempt
     with_redraws, without = run(against_grasp, 4), run(against_grasp, 0)
     assert with_redraws[0] < without[0], (with_redraws, without)  # fewer attempts
     assert with_redraws[1] == 4  # the poses (0,)-(3,), drawn in one attempt
+
+
+def test_the_focused_algorithm_redraws_from_a_skeletons_first_attempt(monkeypatch) -> None:
+    """A focused skeleton gets one binding attempt, so its redraws come at once, whatever
+    REDRAW_AFTER says for the adaptive algorithm's (which redraws from its third)."""
+    from tamp.algorithms import binding
+
+    def run(redraws: int) -> int:
+        monkeypatch.setattr(binding, "TEST_REDRAWS", redraws)
+        calls: dict = {}
+        s = solve(grasp_problem(lambda b, g, p: p == (3,), calls), algorithm="focused", seed=0, max_time=10)
+        assert s.solved and s.plan[0].args[2] == (3,)
+        return s.stats["iterations"]
+
+    assert binding.REDRAW_AFTER == 2
+    assert run(4) < run(0)
