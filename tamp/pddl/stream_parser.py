@@ -149,8 +149,15 @@ def parse_streams(text: str, domain: Domain, filename: str = "<stream>", strict:
     with ``strict`` each of them is an error instead."""
     name, top = split_define(parse_sexprs(text, filename), "stream", filename)
     reader = _StreamDeclarations(domain, strict)
+    stray: list[Symbol] = []  # a run of stray words is one warning (": TODO: domain conditions")
     for section in top.items[2:]:
+        if isinstance(section, Symbol):
+            stray.append(section)
+            continue
+        reader.stray(stray)
+        stray = []
         reader.read(section)
+    reader.stray(stray)
     return reader.spec(name, filename)
 
 
@@ -193,10 +200,15 @@ class _StreamDeclarations:
             raise fail(f"'{name}' is declared twice", tok, expected="a unique stream, function or predicate name")
         self.seen[name] = tok
 
-    def read(self, section: SExpr) -> None:
-        if isinstance(section, Symbol):  # stray text (a ':' typed for ';', say): PDDLStream skips it
-            self.lenient(f"stray text '{section}' between declarations is ignored", section,
+    def stray(self, words: list[Symbol]) -> None:
+        """Stray text between declarations (a ':' typed for ';', say): PDDLStream skips it."""
+        if words:
+            self.lenient(f"stray text '{' '.join(str(w) for w in words)}' between declarations is ignored", words[0],
                          expected="a declaration such as (:stream ...), or a comment after ';'")
+
+    def read(self, section: SExpr) -> None:
+        if isinstance(section, Symbol):
+            self.stray([section])
             return
         sec = expect_list(section, "a declaration such as (:stream ...)")
         key = head_name(sec)

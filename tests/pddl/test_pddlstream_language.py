@@ -98,12 +98,13 @@ def test_free_variable_of_a_derived_predicate_is_existential() -> None:
     ("(define (stream s) (:stream t :inputs (?q) :domain (Conf ?q)))", "stream 't' has no :certified facts"),
     ("(define (stream s) (:predicate (Safe ?a)) : a comment typed with a colon)", ":predicate 'Safe' has no domain"),
     ("(define (stream s) (:predicate (Safe ?a) (Pose ?a)) : a comment typed with a colon)",
-     "stray text ':' between declarations is ignored"),
+     "stray text ': a comment typed with a colon' between declarations is ignored"),  # one warning, not six
 ])
 def test_stream_leniencies_warn_or_fail_when_strict(text, fragment) -> None:
     domain = parse_domain(DOMAIN)
     spec = parse_streams(text, domain, "s.pddl")
     assert any(fragment in w.message and w.location is not None for w in spec.warnings), spec.warnings
+    assert sum("stray text" in w.message for w in spec.warnings) <= 1
     with pytest.raises(PDDLError, match=fragment.split(";")[0].replace("(", r"\(").replace(")", r"\)")):
         parse_streams(text, domain, "s.pddl", strict=True)
 
