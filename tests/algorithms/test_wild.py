@@ -129,3 +129,14 @@ def test_no_unsolvable_proof_from_the_optimistic_closure_once_streams_give_wild_
     assert s.status is status, s.message
     if status is Status.FAILED:
         assert "streams gave wild facts (hop), which the optimistic closure cannot foresee" in s.message
+
+
+def test_wild_facts_cross_from_a_worker_process() -> None:
+    """With every stream in a worker process (``isolation="process"``) the WildOutput is
+    pickled back, and the plan is the in-process one."""
+    here = solve(make(), algorithm="adaptive", max_time=30, seed=0)
+    away = solve(make(), algorithm="adaptive", max_time=30, seed=0, isolation="process")
+    assert away.status is Status.SOLVED, away.message
+    assert [tuple(s.args) for s in away.plan] == [tuple(s.args) for s in here.plan] == [(x, x + 1) for x in range(6)]
+    assert away.stats["streams"]["hop"]["wild_facts"] == here.stats["streams"]["hop"]["wild_facts"] > 0
+    assert away.stats["isolation"]["isolated"] == ["hop"] and away.stats["isolation"]["forks"] == 1
