@@ -28,7 +28,7 @@ from tamp.algorithms.explain import explain_failure
 from tamp.algorithms.contexts import block_failed_contexts
 from tamp.algorithms.incremental import SingleCalls
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
-from tamp.algorithms.polarity import predicate_polarity
+from tamp.algorithms.polarity import negated_derived_needs, predicate_polarity
 from tamp.algorithms.runtime import StreamRuntime, stream_errors
 from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, cut_short, guarded
 from tamp.algorithms.skeletons import Skeleton, SkeletonQueue, skeleton_of
@@ -36,7 +36,7 @@ from tamp.algorithms.task import (TaskOutcome, build_problem, improvement, plan_
                                   relied_atoms, search_task)
 from tamp.planners import SearchStatus
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Atom, walk
-from tamp.pddl.stream_parser import StreamDecl, effect_predicates, negated_derived_needs
+from tamp.pddl.stream_parser import StreamDecl, effect_predicates
 from tamp.planners.task import Operator
 from tamp.problem import TampProblem, is_costly
 from tamp.progress import Progress
@@ -128,7 +128,7 @@ class Optimistic:
         self.fruitless = 0
         self.goal_values: frozenset[str] | None = None  # values the goal names (see may_meet_goal)
         self.blocked_states = False  # the last optimistic task kept an action from a failed state
-        needs = negated_derived_needs(self.problem.domain, self.problem.streams.streams)
+        needs = negated_derived_needs(problem.domain, problem.streams.streams, self.polarity)
         for need in needs:
             log.info("%s called on every real input: 'not %s' rests on the '%s' facts it makes (through '%s')",
                      " and ".join(need.streams) + (" are" if len(need.streams) > 1 else " is"), need.outer,

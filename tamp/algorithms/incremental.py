@@ -37,7 +37,7 @@ class SingleCalls:
     not every instance made so far (a roadmap's configuration pairs: 100,000 and more).
     ``complete`` names streams with outputs that are called once on every instance too, for
     their first output: those whose facts a negated condition's truth rests on
-    (:func:`tamp.pddl.stream_parser.negated_derived_needs`).
+    (:func:`tamp.algorithms.polarity.negated_derived_needs`).
     """
 
     def __init__(self, runtime: StreamRuntime, eager: Callable[[Instance], bool] | None = None,

@@ -12,11 +12,10 @@ from __future__ import annotations
 
 import difflib
 from dataclasses import dataclass, replace
-from typing import Iterator
 
 from tamp.errors import Diagnostic, SourceLocation
 from tamp.pddl.domain_parser import split_define
-from tamp.pddl.formulas import And, Atom, Formula, Imply, Literal, Not, Truth, TypedVar, When, signed_atoms, walk
+from tamp.pddl.formulas import And, Atom, Formula, Literal, Truth, TypedVar, signed_atoms, walk
 from tamp.pddl.model import Domain, Function, Predicate
 from tamp.pddl.sexpr import Symbol, SExpr, SList, parse_sexprs, short
 from tamp.pddl.syntax import FormulaReader, Leniency, expect_list, fail, head_name, keyword_fields, parse_typed_list
@@ -423,9 +422,10 @@ def sampled_positions(streams: list, domain: Domain | None = None) -> dict[tuple
     if domain is None:
         return sampled
     flows = [(d.domain, d.certified) for d in decls]  # (atoms that give values, atoms that take them)
-    flows += [(tuple(positive_atoms(a.precondition)),
+    flows += [(tuple(a for a, positive in signed_atoms(a.precondition) if positive),
                tuple(n.atom for n in walk(a.effect) if isinstance(n, Literal) and not n.negated)) for a in domain.actions]
-    flows += [(tuple(positive_atoms(x.body)), (Atom(x.head, tuple(v.name for v in x.params)),)) for x in domain.axioms]
+    flows += [(tuple(a for a, positive in signed_atoms(x.body) if positive), (Atom(x.head, tuple(v.name for v in x.params)),))
+              for x in domain.axioms]
     changed = True
     while changed:
         changed = False
@@ -441,20 +441,6 @@ def sampled_positions(streams: list, domain: Domain | None = None) -> dict[tuple
                         sampled[(atom.predicate, j)] = carried[b]
                         changed = True
     return sampled
-
-
-def positive_atoms(formula: Formula) -> Iterator[Atom]:
-    """The atoms of ``formula`` that must hold for it to (not those under a ``not`` or in an
-    ``imply``'s antecedent)."""
-    stack = [formula]
-    while stack:
-        node = stack.pop()
-        if isinstance(node, Atom):
-            yield node
-        elif isinstance(node, Imply):
-            stack.append(node.consequent)
-        elif not isinstance(node, Not):
-            stack.extend(node.children())
 
 
 def action_slips(domain: Domain, streams: list) -> list[Diagnostic]:
@@ -481,75 +467,6 @@ def action_slips(domain: Domain, streams: list) -> list[Diagnostic]:
                 f"sampled values have no type: '{action.name}' can never apply to them (in a typed list every "
                 f"name before '- {t[0]}' gets that type; write '{p} - object' if that was not meant)",
                 getattr(node, "loc", None)))
-    return out
-
-
-@dataclass(frozen=True)
-class NegatedNeed:
-    """A derived predicate used under a negation (``outer``: ``Unsafe``) whose body holds another
-    derived predicate (``inner``: ``AtWorldPose``) that needs ``predicate`` (``TForm``), which
-    the ``streams`` certify with new values (``compose-poses``); ``atom`` is where."""
-
-    outer: str
-    inner: str
-    predicate: str
-    streams: tuple[str, ...]
-    atom: Atom
-
-
-def negated_derived_needs(domain: Domain, streams: list) -> list[NegatedNeed]:
-    """Where a negated condition's truth rests on facts that streams with outputs make
-    (:class:`NegatedNeed`). The optimistic algorithms call a stream only when a plan needs its
-    facts, and only a negated condition reads these: without a call the inner predicate would
-    be false, the outer one too where it holds, and a plan could rely on it (PDDLStream's retired
-    pr2_rel domain: an untouched mug's world pose was never composed, and 7 of 20 plans set a
-    tray over it), so the algorithms call such streams on every real input
-    (:class:`tamp.algorithms.incremental.SingleCalls`). A sampler's facts directly in the
-    negated predicate (``(Pose ?b2 ?p2)`` beside ``(AtPose ?b2 ?p2)``), or beside a fluent over
-    the same values in the inner one (``(RelPose ?o ?p ?f)`` by ``(AtRelPose ?o ?p ?f)``), are
-    no such need: the fluent is only reached through them."""
-    signs: dict[str, set[bool]] = {}
-    for action in domain.actions:
-        conditions = [action.precondition] + [n.condition for n in walk(action.effect) if isinstance(n, When)]
-        for f in conditions:
-            for atom, sign in signed_atoms(f):
-                signs.setdefault(atom.predicate, set()).add(sign)
-    changed = True
-    while changed:
-        changed = False
-        for ax in domain.axioms:
-            for sign in list(signs.get(ax.head, ())):
-                for atom, s in signed_atoms(ax.body, sign):
-                    if s not in signs.setdefault(atom.predicate, set()):
-                        signs[atom.predicate].add(s)
-                        changed = True
-    fluents = effect_predicates(domain)
-    makers: dict[str, list[str]] = {}
-    for d in streams:
-        if isinstance(d, StreamDecl) and d.outputs and not d.rule:
-            for atom in d.certified:
-                if d.name not in makers.setdefault(atom.predicate, []):
-                    makers[atom.predicate].append(d.name)
-    bodies: dict[str, list[Formula]] = {}
-    for ax in domain.axioms:
-        bodies.setdefault(ax.head, []).append(ax.body)
-    out, seen = [], set()
-    for outer in sorted(h for h in bodies if False in signs.get(h, ())):
-        for body in bodies[outer]:
-            for inner_atom, s in signed_atoms(body):
-                inner = inner_atom.predicate
-                if not s or inner not in bodies or inner == outer:
-                    continue
-                for inner_body in bodies[inner]:
-                    atoms = list(signed_atoms(inner_body))
-                    for atom, s2 in atoms:
-                        key = (outer, inner, atom.predicate)
-                        if not s2 or atom.predicate not in makers or key in seen:
-                            continue
-                        if any(s3 and a.predicate in fluents and set(atom.args) <= set(a.args) for a, s3 in atoms):
-                            continue
-                        seen.add(key)
-                        out.append(NegatedNeed(outer, inner, atom.predicate, tuple(makers[atom.predicate]), atom))
     return out
 
 

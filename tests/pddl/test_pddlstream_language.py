@@ -213,7 +213,7 @@ def test_negated_derived_needs_are_found_in_pr2_rel_only() -> None:
     the optimistic algorithms call that stream on every real input. No other pair of PDDLStream's
     (nor tamp's own domains with a stream file) has such a need: a sampler's ``Pose``
     beside ``AtPose`` in an ``Unsafe`` body is none."""
-    from tamp.pddl.stream_parser import negated_derived_needs
+    from tamp.algorithms.polarity import negated_derived_needs, predicate_polarity
 
     from pathlib import Path
 
@@ -226,6 +226,6 @@ def test_negated_derived_needs_are_found_in_pr2_rel_only() -> None:
     for name, folder in folders.items():
         domain = parse_domain((folder / "domain.pddl").read_text(), "domain.pddl")
         spec = parse_streams((folder / "stream.pddl").read_text(), domain, "stream.pddl")
-        found[name] = [(n.outer, n.inner, n.predicate, n.streams) for n in negated_derived_needs(domain, spec.streams)]
+        found[name] = [(n.outer, n.inner, n.predicate, n.streams) for n in negated_derived_needs(domain, spec.streams, predicate_polarity(domain))]
     assert {k: v for k, v in found.items() if v} == {
         "pybullet_retired_pr2_rel": [("unsafe", "atworldpose", "tform", ("compose-poses",))]}
