@@ -99,6 +99,9 @@ def make_problem(domain: Domain, spec: StreamSpec, init: Any, goal: Any, streams
     facts = []
     for i, fact in enumerate(init):
         facts.append(check_fact(domain, fact, where.at(f"init[{i}]"), allow_function=True))
+    if spec.conditional is not None:  # conditional streams' predicates: see tamp.pddl.conditional
+        goal = spec.conditional.rename_goal(goal)
+        facts += [copy for f in facts if f[0] != "=" and (copy := spec.conditional.fixed_copy(f)) is not None]
     check_goal(domain, goal, where.at("goal"), set())
     if not isinstance(streams, Mapping):
         raise ProblemDefinitionError.at(where, "'streams' must be a dict from stream names to functions")

@@ -159,8 +159,10 @@ def wild_facts(runtime: "StreamRuntime", inst: "Instance", facts: Any) -> list[G
     if isinstance(facts, (str, bytes)) or not hasattr(facts, "__iter__"):
         raise StreamError(f"{where} gave WildOutput facts={short_repr(facts)}; expected a list of fact tuples")
     predicates = runtime.problem.domain.predicates
+    conditional = runtime.problem.streams.conditional
     before = len(table)
     out = []
+    added = 0
     for fact in facts:
         if not isinstance(fact, (tuple, list)) or not fact or not isinstance(fact[0], str):
             raise StreamError(f"{where} gave the wild fact {short_repr(fact)}; expected a tuple (Predicate, value, ...)")
@@ -179,9 +181,17 @@ def wild_facts(runtime: "StreamRuntime", inst: "Instance", facts: Any) -> list[G
             ground = (head,) + tuple(table.name(v) for v in fact[1:])
         except UnhashableValue as exc:
             raise StreamError(f"{where} gave an unusable value in the wild fact {short_repr(fact)}: {exc}") from None
+        copy = conditional.fixed_copy(ground) if conditional is not None else None
+        if copy is not None and decl.name in conditional.streams:  # type: ignore[union-attr]
+            raise StreamError(f"{where} gave the wild fact {short_repr(fact)}, but '{fact[0]}' is a conditional "
+                              f"predicate and '{decl.name}' a conditional stream (a fact that actions change is in "
+                              "its :domain): a wild fact holds in every state")
         if runtime.facts.add(ground):
             out.append(ground)
-    runtime.stats[decl.name].wild_facts += len(out)
+            added += 1
+        if copy is not None and runtime.facts.add(copy):
+            out.append(copy)
+    runtime.stats[decl.name].wild_facts += added
     if len(table) > before:
         level = runtime.instance_complexity(inst)
         for name in table.names()[before:]:

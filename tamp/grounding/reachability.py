@@ -161,11 +161,23 @@ class Reachability:
             bound = sum(1 for a in lit.args if not a.startswith("?") or a in known)
             return (-(bound == len(lit.args)), -bound, len(self.atoms.get(lit.predicate, ())))
 
+        equalities = [c for c in rule.constraints if c.predicate == "=" and not c.negated]
+
+        def assign() -> None:  # (= ?v t) with t known binds ?v: no literal has to enumerate it
+            for eq in list(equalities):
+                unknown = [a for a in eq.args if a.startswith("?") and a not in known]
+                if len(unknown) == 1 and eq.args[0] != eq.args[1]:
+                    steps.append(_step(eq, slot, known))
+                    known.add(unknown[0])
+                    equalities.remove(eq)
+
+        assign()
         while rest:
             best = min(range(len(rest)), key=lambda j: order(rest[j]))  # the first of equals, as before
             lit = rest.pop(best)
             steps.append(_step(lit, slot, known))
             known.update(a for a in lit.args if a.startswith("?"))
+            assign()
         plan = _Plan(rule.key, trigger, tuple(steps), len(slot), tuple(slot[v] for v in rule.variables),
                      tuple((c.predicate, _terms(c.args, slot, known), c.negated) for c in rule.constraints),
                      tuple((h.predicate, _terms(h.args, slot, known)) for h in rule.heads))
@@ -178,6 +190,11 @@ class Reachability:
             return
         st = plan.steps[k]
         key = tuple(vals[x] if is_slot else x for is_slot, x in st.key)
+        if st.pred == "=":  # an equality that binds its other side (see _plan)
+            for _, s in st.binds:
+                vals[s] = key[0]
+            self._walk(plan, k + 1, vals)
+            return
         if st.full:
             if key in self.atoms.get(st.pred, ()):
                 self._walk(plan, k + 1, vals)

@@ -14,6 +14,7 @@ import difflib
 from dataclasses import dataclass, replace
 
 from tamp.errors import Diagnostic, SourceLocation
+from tamp.pddl.conditional import Conditional, compile_conditional, state_predicates
 from tamp.pddl.domain_parser import split_define
 from tamp.pddl.formulas import And, Atom, Formula, Literal, Truth, TypedVar, signed_atoms, walk
 from tamp.pddl.model import Domain, Function, Predicate
@@ -86,9 +87,14 @@ class StreamSpec:
     """Predicates this file uses that the domain does not declare: static ones (see :meth:`extend`)."""
     unevaluable: tuple[str, ...] = ()
     """Functions and predicates declared with no domain: never evaluated (a solve needing them is refused)."""
+    conditional: Conditional | None = None
+    """The streams with facts that actions change in their :domain, compiled (see :mod:`tamp.pddl.conditional`)."""
 
     def extend(self, domain: Domain) -> Domain:
-        """``domain`` with the functions and (static) predicates this file declares and the domain does not."""
+        """``domain`` with the functions and (static) predicates this file declares and the domain
+        does not, and with the rules of its conditional streams."""
+        if self.conditional is not None:
+            domain = self.conditional.extend(domain)
         if not self.extra_functions and not self.extra_predicates:
             return domain
         functions = dict(domain.functions)
@@ -179,6 +185,7 @@ class _StreamDeclarations:
         self.extra_predicates: list[tuple[str, int]] = []
         self.extra_functions: list[str] = []
         self.unevaluable: list[str] = []
+        self.secs: dict[str, SList] = {}
 
     def undeclared(self, kind: str, name: str, arity: int, tok: SExpr) -> bool:
         """The formula reader's question: accept this undeclared name (with a warning)?"""
@@ -215,8 +222,10 @@ class _StreamDeclarations:
             decl = parse_stream(sec, self.reader, self.domain, self.effect_preds)
             self.claim(decl.name, sec[1])
             self.streams.append(decl)
+            self.state_domain(decl, sec)
         elif key == ":rule":
             self.streams.append(parse_rule(sec, self.reader, self.domain, len(self.streams)))
+            self.state_domain(self.streams[-1], sec)
         elif key in UNSUPPORTED_DECLARATIONS:
             raise fail(UNSUPPORTED_DECLARATIONS[key], sec[0],
                        expected="(:stream ...), (:rule ...), (:function ...) or (:predicate ...)")
@@ -275,12 +284,51 @@ class _StreamDeclarations:
             raise fail(f"'{head[0]}' is changed by actions or derived, so it cannot be an external predicate",
                        head[0], expected="a predicate no action changes")
 
+    def state_domain(self, decl: StreamDecl, sec: SList) -> None:
+        """A fact that actions change (or a rule derives) in a :domain makes the stream conditional
+        (PDDLStream's exogenous streams): a warning at the fact says what that means."""
+        changing = state_predicates(self.domain)
+        state = [a for a in decl.domain if a.predicate in changing]
+        self.secs[decl.name] = sec
+        if not state:
+            return
+        dom = domain_token(sec)
+        tok = (_atom_token(dom, state[0].predicate) if dom is not None else None) or dom or sec
+        what = decl.name if not decl.rule else "a rule"
+        facts = " ".join(str(a) for a in state)
+        self.lenient(f"the :domain of {'stream ' + repr(what) if not decl.rule else what} has {facts}, "
+                     f"{changing[state[0].predicate]}: it is called where its static domain facts hold, and "
+                     f"what it certifies holds only in states where {facts} holds (PDDLStream's exogenous streams)",
+                     tok, expected="static facts in :domain (or this fact, for facts that hold only while it does)")
+
+    def dependent_streams(self, conditional: Conditional) -> None:
+        """A warning for each stream made conditional by another's facts in its :domain."""
+        changing = state_predicates(self.domain)
+        certifies = {}
+        for s in self.streams:
+            if s.name in conditional.streams:
+                for a in s.certified:
+                    certifies.setdefault(a.predicate, s.name if not s.rule else "a rule")
+        for s in self.streams:
+            if s.name not in conditional.streams or any(a.predicate in changing for a in s.domain):
+                continue
+            read = [a for a in s.domain if a.predicate in conditional.predicates]
+            dom = domain_token(self.secs[s.name])
+            tok = (_atom_token(dom, read[0].predicate) if dom is not None else None) or dom or self.secs[s.name]
+            self.lenient(f"the :domain of {'stream ' + repr(s.name) if not s.rule else 'a rule'} has {read[0]}, which "
+                         f"{certifies[read[0].predicate]!r} certifies only for the states where its :domain holds: "
+                         "what this one certifies holds only in those states too (PDDLStream's exogenous streams)",
+                         tok, expected="static facts in :domain")
+
     def spec(self, name: str, filename: str) -> StreamSpec:
+        streams, conditional = compile_conditional(tuple(self.streams), self.domain)
+        if conditional is not None:
+            self.dependent_streams(conditional)
         warnings = (self.lenient.warnings + typed_list_slips([*self.streams, *self.functions, *self.predicates], self.domain)
                     + action_slips(self.domain, self.streams))
-        return StreamSpec(name, tuple(self.streams), tuple(self.functions), tuple(self.predicates), filename,
+        return StreamSpec(name, streams, tuple(self.functions), tuple(self.predicates), filename,
                           tuple(warnings), tuple(self.extra_functions), tuple(dict.fromkeys(self.extra_predicates)),
-                          tuple(self.unevaluable))
+                          tuple(self.unevaluable), conditional)
 
 
 def parse_rule(sec: SList, reader: FormulaReader, domain: Domain, index: int) -> StreamDecl:
@@ -294,7 +342,8 @@ def parse_rule(sec: SList, reader: FormulaReader, domain: Domain, index: int) ->
     if ":certified" not in fields:
         raise fail("a rule has no :certified facts", sec, expected=":certified (and ...)")
     cert = conjunction(reader.condition(fields[":certified"], set(inputs)), fields[":certified"], "the certified facts")
-    check_bound(inputs, itypes, dom, "a rule", sec)
+    static = static_part(dom, domain)
+    check_bound(inputs, itypes, static, "a rule", sec, tuple(a for a in dom if a not in static))
     return StreamDecl(name, inputs, dom, (), cert, sec.loc, itypes, rule=True)
 
 
@@ -324,7 +373,6 @@ def parse_stream(sec: SList, reader: FormulaReader, domain: Domain, effect_preds
     dom = ()
     if ":domain" in fields:
         dom = conjunction(reader.condition(fields[":domain"], set(inputs)), fields[":domain"], "the domain")
-        refuse_fluent_domain(name, dom, fields[":domain"], domain, effect_preds)
     if ":certified" not in fields and outputs:
         raise fail(f"stream '{name}' has no :certified facts", sec, expected=":certified (and ...)")
     if ":certified" not in fields:  # a test that certifies nothing: PDDLStream accepts it
@@ -341,32 +389,25 @@ def parse_stream(sec: SList, reader: FormulaReader, domain: Domain, effect_preds
         if not any(out in a.args for a in cert):
             raise fail(f"output '{out}' of stream '{name}' appears in no certified fact", fields[":certified"],
                        expected=f"a certified fact that mentions {out}")
-    check_bound(inputs, itypes, dom, name, sec)
+    static = static_part(dom, domain, effect_preds)
+    check_bound(inputs, itypes, static, name, sec, tuple(a for a in dom if a not in static))
     return StreamDecl(name, inputs, dom, outputs, cert, sec.loc, itypes, fluents)
 
 
-def refuse_fluent_domain(name: str, dom: tuple[Atom, ...], expr: SExpr, domain: Domain,
-                         effect_preds: set[str] | None) -> None:
-    """A stream's :domain is matched against the facts that always hold: a fact that actions
-    change (PDDLStream's exogenous streams, ``advanced/exogenous``) would be read as never true,
-    so that a solve would call the problem unsolvable. Refused, at the fact."""
-    changing = effect_preds if effect_preds is not None else effect_predicates(domain)
-    for atom in dom:
-        if atom.predicate not in changing and atom.predicate not in domain.derived:
-            continue
-        tok = _atom_token(expr, atom.predicate) or expr
-        if atom.predicate in domain.derived:
-            what = "a derived predicate"
-        else:
-            actions = [a.name for a in domain.actions
-                       if any(isinstance(n, Literal) and n.atom.predicate == atom.predicate for n in walk(a.effect))]
-            what = f"a fluent (action '{actions[0]}' changes it)" if actions else "a fluent"
-        raise fail(f"the :domain of stream '{name}' uses '{atom.predicate}', {what}; a stream's domain is "
-                   "matched against facts that always hold, so this one could never be called (PDDLStream's "
-                   "exogenous streams are not supported)", tok,
-                   expected=f"static facts in :domain; to give the stream the state's facts, "
-                            f"':fluents ({atom.predicate})'; or put the fact in the preconditions of the "
-                            "actions that use the stream's facts")
+def static_part(dom: tuple[Atom, ...], domain: Domain, effect_preds: set[str] | None = None) -> tuple[Atom, ...]:
+    """The facts of a stream's domain that no action changes and no rule derives (what the
+    stream is called on; the others make it conditional, see :mod:`tamp.pddl.conditional`)."""
+    changing = (effect_preds if effect_preds is not None else effect_predicates(domain)) | domain.derived
+    return tuple(a for a in dom if a.predicate not in changing)
+
+
+def domain_token(sec: SList) -> SExpr | None:
+    """The ``:domain`` value of a declaration (where a warning about it points)."""
+    items = sec.items
+    for i, item in enumerate(items[:-1]):
+        if isinstance(item, Symbol) and item.name.lower() == ":domain":
+            return items[i + 1]
+    return None
 
 
 def _atom_token(expr: SExpr, predicate: str) -> SExpr | None:
@@ -471,14 +512,16 @@ def action_slips(domain: Domain, streams: list) -> list[Diagnostic]:
 
 
 def check_bound(params: tuple[str, ...], types: tuple[tuple[str, ...], ...], dom: tuple[Atom, ...],
-                name: str, sec: SList) -> None:
+                name: str, sec: SList, state: tuple[Atom, ...] = ()) -> None:
     """Every input is mentioned by a domain fact or has a declared type, so it can be instantiated."""
     mentioned = {a for atom in dom for a in atom.args}
     for p, t in zip(params, types):
         if p not in mentioned and t == ("object",):
-            raise fail(f"input '{p}' of '{name}' is neither typed nor constrained by its :domain, "
-                       "so it can never be instantiated", sec,
-                       expected=f"a domain fact that mentions {p}, or a type: {p} - TYPE")
+            in_state = any(p in atom.args for atom in state)
+            why = ("is constrained only by facts that actions change (a stream is called on the static "
+                   "facts of its :domain)" if in_state else "is neither typed nor constrained by its :domain")
+            raise fail(f"input '{p}' of '{name}' {why}, so it can never be instantiated", sec,
+                       expected=f"a static domain fact that mentions {p}, or a type: {p} - TYPE")
 
 
 def effect_predicates(domain: Domain) -> set[str]:

@@ -111,3 +111,29 @@ def test_action_costs_from_static_functions() -> None:
     assert op.cost == 8.0
     with pytest.raises(PDDLError, match=r"no value for \(len a b\)"):
         grounded(domain, problem.replace("(= (len a b) 7)", ""))
+
+
+def test_an_equality_binds_a_variable_no_literal_binds() -> None:
+    """``(= ?x ?a)`` and ``(= ?y home)`` bind the derived predicate's head variables: the
+    reachability joins through them instead of trying every object for ?x and ?y (the same
+    atoms either way)."""
+    from tamp.grounding.normalize import NormLiteral
+    from tamp.grounding.reachability import Reachability, Rule
+
+    objects = [f"n{i}" for i in range(30)] + ["home"]
+    init = [("type@object", o) for o in objects] + [("link", f"n{i}", f"n{(i + 1) % 30}") for i in range(30)]
+    body = (NormLiteral("link", ("?a", "?b")), NormLiteral("type@object", ("?x",)), NormLiteral("type@object", ("?y",)))
+    eqs = (NormLiteral("=", ("?x", "?a")), NormLiteral("=", ("?y", "home")), NormLiteral("=", ("?b", "?b")))
+    rule = Rule("good", ("?x", "?y"), body, eqs, (NormLiteral("good", ("?x", "?y")),))
+    visits = []
+    reach = Reachability([rule], init, lambda atom: False)
+    original = reach._walk
+
+    def counted(plan, k, vals):
+        visits.append(k)
+        original(plan, k, vals)
+
+    reach._walk = counted  # type: ignore[method-assign]
+    reach.run()
+    assert reach.atoms["good"] == {(f"n{i}", "home") for i in range(30)}
+    assert len(visits) < 5000  # trying every object for ?x (each ?y, each link) alone would be 31 * 30 * 31 joins

@@ -13,9 +13,7 @@ from tamp.problem import TampProblem
 from tamp.status import Status
 from tests.conftest import PDDLSTREAM
 
-REFUSED = {"advanced_exogenous"}  # a fluent in a stream's :domain (PDDLStream's exogenous streams)
-PAIRS = sorted(p.parent.name for p in PDDLSTREAM.glob("*/stream.pddl")
-               if p.parent.name not in REFUSED) if PDDLSTREAM.exists() else []
+PAIRS = sorted(p.parent.name for p in PDDLSTREAM.glob("*/stream.pddl")) if PDDLSTREAM.exists() else []
 
 
 @pytest.mark.skipif(not PAIRS, reason="shared/pddlstream not present")
@@ -29,18 +27,6 @@ def test_tamp_check_accepts_every_pddlstream_example(name: str, capsys) -> None:
     for line in err.splitlines():  # every warning names its place
         if "warning:" in line:
             assert line.startswith(str(folder)) and ":" in line.split("warning:")[0]
-
-
-@pytest.mark.skipif(not PAIRS, reason="shared/pddlstream not present")
-def test_a_fluent_in_a_stream_domain_is_refused_at_the_fact(capsys) -> None:
-    """advanced/exogenous: inv-kin's :domain has (Observable ?p), which action phone makes true.
-    Read as a static fact it would never hold and a solve would call the problem unsolvable."""
-    folder = PDDLSTREAM / "advanced_exogenous"
-    assert main(["check", str(folder / "domain.pddl"), str(folder / "stream.pddl")]) == 2
-    _, err = capsys.readouterr()
-    assert f"{folder / 'stream.pddl'}:4:28: error: the :domain of stream 'inv-kin' uses 'observable', " \
-           "a fluent (action 'phone' changes it)" in err
-    assert "found: (Observable ?p)" in err and "expected: static facts in :domain" in err
 
 
 @pytest.mark.skipif(not PAIRS, reason="shared/pddlstream not present")
