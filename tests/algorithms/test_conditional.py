@@ -154,6 +154,30 @@ def test_a_constant_in_a_conditional_fact(algorithm: str) -> None:
     assert end["at"] == "home" and not end["lamp"]
 
 
+@pytest.mark.parametrize("algorithm", ALGORITHMS)
+@pytest.mark.parametrize("lamp,spot", [(False, "desk"), (True, "desk"), (True, "bed")])
+def test_a_conditional_test_under_not_is_read_in_the_state(algorithm: str, lamp: bool, spot: str) -> None:
+    """sneak needs (not (Visible ?r ?q)): a spot is visible only while lit (t-visible says the bed
+    never is). With the lamp on at the desk, a plan walks to the bed or puts the lamp out first."""
+    text = DOMAIN.replace("(:action nap", "(:action sneak :parameters (?r ?q) :precondition (and (Conf ?r ?q) (At ?q) "
+                                           "(not (Visible ?r ?q))) :effect (Napped))\n  (:action nap")
+    init = [("Room", "room"), ("At", spot), ("Bed", "door")] + [("Conf", "room", q) for q in SPOTS]
+    s = solve(TampProblem.from_python(text, STREAMS, init + [("LampOn", "room")] * lamp, ("Napped",), streams()),
+              algorithm=algorithm, max_time=30, seed=0)
+    assert s.status is Status.SOLVED, s.message
+    at, on = spot, lamp
+    for step in s.plan:
+        if step.action == "walk":
+            assert step.args[1] == at and (step.args[2][0] != "lit" or on)
+            at = step.args[3]
+        elif step.action == "switch-off":
+            on = False
+        else:
+            assert step.action == "sneak" and step.args[1] == at
+            assert not (on and at != "bed"), f"sneaked at the {at}, visible in the light"
+    assert s.plan[-1].action == "sneak" and len(s.plan) == (2 if lamp and spot == "desk" else 1)
+
+
 def test_the_compiled_domain_reads_conditional_predicates_in_the_state() -> None:
     domain = parse_domain(DOMAIN)
     spec = parse_streams(STREAMS, domain)
