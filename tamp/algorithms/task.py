@@ -138,8 +138,10 @@ def search_task(problem: Problem, runtime: StreamRuntime, settings: Settings, bu
     if work < math.inf:
         budget = replace(budget, max_evaluations=max(1, int(work // max(1, len(task.operators)))))
     if grounding.unreachable_goals:
-        return TaskOutcome(SearchStatus.UNSOLVABLE, None, None, task, grounding.unreachable_goals,
-                           time.perf_counter() - start, 0)
+        conditional = runtime.problem.streams.conditional
+        goals = grounding.unreachable_goals if conditional is None else \
+            tuple(conditional.plain(g) for g in grounding.unreachable_goals)
+        return TaskOutcome(SearchStatus.UNSOLVABLE, None, None, task, goals, time.perf_counter() - start, 0)
     return _search_ground(task, runtime, settings, budget, start)
 
 
@@ -196,5 +198,9 @@ def plan_certificate(ops: tuple[Operator, ...], runtime: StreamRuntime,
     domain = runtime.problem.domain
     fluents = effect_predicates(domain) | set(domain.derived)
     relied = relied_atoms(domain, problem or build_problem(runtime), ops)
-    return tuple((atom[0],) + tuple(runtime.table.value(a) for a in atom[1:]) for atom, value in relied.items()
-                 if value and atom[0] not in fluents and not atom[0].startswith(NEGATED_TEST_PREFIX))
+    atoms = [atom for atom, value in relied.items()
+             if value and atom[0] not in fluents and not atom[0].startswith(NEGATED_TEST_PREFIX)]
+    conditional = runtime.problem.streams.conditional
+    if conditional is not None:  # the stream file's facts, not their compiled names
+        atoms = list(dict.fromkeys(f for atom in atoms for f in conditional.original(atom)))
+    return tuple((atom[0],) + tuple(runtime.table.value(a) for a in atom[1:]) for atom in atoms)

@@ -44,6 +44,26 @@ class Conditional:
     """The predicates they certify: actions, derived predicates and goals read ``P@now``."""
     axioms: tuple[Axiom, ...] = ()
     new_predicates: Mapping[str, Predicate] = field(default_factory=dict)
+    results: Mapping[str, tuple[tuple[str, ...], tuple[Atom, ...]]] = field(default_factory=dict)
+    """Each ``S@result`` predicate: the stream's inputs and outputs, and what it certifies."""
+
+    def plain(self, text: str) -> str:
+        """``text`` (a ground atom such as ``(kin@now q p)``) with the stream file's names."""
+        for p in self.predicates:
+            text = text.replace(f"({p}{NOW} ", f"({p} ").replace(f"({p}{NOW})", f"({p})")
+        return text
+
+    def original(self, fact: tuple[Any, ...]) -> list[tuple[Any, ...]]:
+        """The facts of the stream file that a compiled fact stands for (a plan's certificate
+        names those): ``P@fixed`` is ``P``; ``S@result`` is what ``S`` certified."""
+        head = fact[0]
+        if head.endswith(FIXED) and head[:-len(FIXED)] in self.predicates:
+            return [(head[:-len(FIXED)],) + tuple(fact[1:])]
+        if head in self.results:
+            params, certified = self.results[head]
+            value = dict(zip(params, fact[1:]))
+            return [(a.predicate,) + tuple(value.get(x, x) for x in a.args) for a in certified]
+        return [fact]
 
     def now(self, predicate: str) -> str:
         """The name the actions read ``predicate`` by (itself if it is not conditional)."""
@@ -140,6 +160,7 @@ def compile_conditional(streams: tuple["StreamDecl", ...], domain: Domain
     axioms: list[Axiom] = [Axiom(p + NOW, new[p + NOW].params, Atom(p + FIXED, tuple(v.name for v in new[p + NOW].params)))
                            for p in sorted(preds)]
     out = []
+    results: dict[str, tuple[tuple[str, ...], tuple[Atom, ...]]] = {}
     for s in streams:
         if s.name not in names:
             extra = tuple(Atom(a.predicate + FIXED, a.args, a.loc) for a in s.certified if a.predicate in preds)
@@ -148,6 +169,7 @@ def compile_conditional(streams: tuple["StreamDecl", ...], domain: Domain
         result = fresh(s.name + RESULT)
         params = s.inputs + s.outputs
         new[result] = Predicate(result, tuple(TypedVar(v) for v in params))
+        results[result] = (params, s.certified)
         result_atom = Atom(result, params, s.loc)
         state = [Atom(a.predicate + NOW, a.args, a.loc) if a.predicate in preds else a
                  for a in s.domain if a.predicate in changing or a.predicate in preds]
@@ -155,7 +177,7 @@ def compile_conditional(streams: tuple["StreamDecl", ...], domain: Domain
         for c in s.certified:
             axioms.append(derive(c, result_atom, state))
         out.append(replace(s, domain=static, certified=s.certified + (result_atom,)))
-    return tuple(out), Conditional(tuple(names), tuple(sorted(preds)), tuple(axioms), new)
+    return tuple(out), Conditional(tuple(names), tuple(sorted(preds)), tuple(axioms), new, results)
 
 
 def derive(certified: Atom, result: Atom, state: list[Atom]) -> Axiom:

@@ -141,7 +141,9 @@ def test_a_goal_on_a_conditional_test_needs_its_condition_at_the_end(algorithm: 
     assert [step.action for step in s.plan] == ["switch-on"]
     assert "desk" in calls
     s = solve(problem(goal=("Visible", "room", "bed")), algorithm=algorithm, max_time=30, seed=0)
-    assert s.status is Status.UNSOLVABLE if algorithm == "incremental" else s.status in (Status.UNSOLVABLE, Status.FAILED)
+    assert s.status is Status.UNSOLVABLE  # t-visible refuses the bed
+    assert "t-visible failed 1 of 1" in s.message if algorithm != "incremental" else \
+        "unreachable goal facts: (visible room bed)" in s.message
 
 
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
@@ -265,6 +267,9 @@ def test_pddlstream_exogenous_phones_before_it_moves_and_picks(algorithm: str, c
         assert [step.action for step in s.plan] == plan
         q = s.plan[-1].args[2]  # the pick's conf: inv-kin's answer on the block's pose
         assert s.plan[-2].args[2] == q and s.plan[-2].args[0] == (0.0, 1.0)
+        heads = {f[0] for f in s.certificate}  # the stream file's facts, not their compiled names
+        assert ("kin", q, s.plan[-1].args[1]) in s.certificate and {"motion", "conf"} <= heads
+        assert not any("@" in h for h in heads), heads
         if name == "latent":
             assert repr(q) == "inv_kin(L(None))" and s.plan[0].args == ("block1", s.plan[-1].args[1])
         else:
