@@ -347,7 +347,9 @@ def test_a_stream_that_gives_nothing_for_an_object_is_named_when_no_plan_is_foun
     # a grasp sampler with no grasp of one block (as for an object wider than the hand opens)
     folder = copy_blocks2d(tmp_path, ("def sample_grasp(block):\n", "def sample_grasp(block):\n"
                                       "    if block == 'a':\n        return\n"))
-    r = tamp("solve", str(folder), "--problem", "one", "--json", "--max-time", "4")
+    r = tamp("solve", str(folder), "--problem", "one", "--json", "--max-time", "20")
     out = json.loads(r.stdout)
-    assert out["status"] == "timeout" and r.returncode != 0  # poses are infinite: not proven unsolvable
+    # poses are infinite, but no plan can pick 'a' whatever they give: proven (tamp/algorithms/proof.py)
+    assert out["status"] == "unsolvable" and r.returncode == 1, out
     assert "streams that gave nothing at all: s-grasp('a')" in out["message"]
+    assert out["stats"]["total_time"] < 10

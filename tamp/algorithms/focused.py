@@ -29,6 +29,7 @@ from tamp.algorithms.contexts import block_failed_contexts
 from tamp.algorithms.incremental import SingleCalls
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import negated_derived_needs, predicate_polarity
+from tamp.algorithms.proof import relaxed_proof
 from tamp.algorithms.runtime import StreamRuntime, stream_errors
 from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, cut_short, guarded
 from tamp.algorithms.skeletons import Skeleton, SkeletonQueue, skeleton_of
@@ -122,11 +123,12 @@ class Optimistic:
 
         self.counts = {"optimistic_searches": 0, "real_searches": 0, "skeletons": 0, "bindings": 0,
                        "incremental_levels": 0, "improved_plans": 0, "loops_refined": 0,
-                       "skeleton_plans": 0, "swept": 0, "cut_searches": 0}
+                       "skeleton_plans": 0, "swept": 0, "cut_searches": 0, "relaxed_proofs": 0}
         self.optimistic_cap = OPTIMISTIC_EXPANSIONS  # see search()
         self.work = 0  # search work so far: heuristic evaluations times the task's operators, summed
         self.fruitless = 0
         self.goal_values: frozenset[str] | None = None  # values the goal names (see may_meet_goal)
+        self.proof_exhausted = -1  # instances out of outputs at the last relaxed proof (see relaxed_proof)
         self.blocked_states = False  # the last optimistic task kept an action from a failed state
         needs = negated_derived_needs(problem.domain, problem.streams.streams, self.polarity)
         for need in needs:
@@ -572,6 +574,9 @@ class Optimistic:
                                     "cannot foresee from calls not made (the incremental algorithm makes them all); "
                                     + explain_failure(self, proven=True))
             return self.no_plan(Status.UNSOLVABLE, explain_failure(self, proven=True))
+        proven = self.relaxed_proof(closure)
+        if proven is not None:
+            return proven
         self.limit += 1
         self.fruitless += 1
         if self.fruitless >= FRUITLESS_LIMITS:
@@ -584,6 +589,27 @@ class Optimistic:
             self.evaluate()
             self.counts["incremental_levels"] += 1
         return None
+
+    def relaxed_proof(self, closure: Any) -> Solution | None:
+        """Unsolvable, if the goal is out of reach whatever the samplers still give (see
+        :mod:`tamp.algorithms.proof`); checked again only once more instances ran out."""
+        if closure is None:
+            return None
+        exhausted = sum(1 for inst in self.runtime.instances.values() if inst.exhausted)
+        if exhausted == self.proof_exhausted:
+            return None
+        self.proof_exhausted = exhausted
+        if stream_errors(self.runtime) or any(st.wild_facts for st in self.runtime.stats.values()):
+            return None  # what failed calls or wild facts would give is unknown
+        self.counts["relaxed_proofs"] += 1
+        unreachable, merged = relaxed_proof(self.runtime, self.polarity)
+        if not unreachable or merged and self.may_meet_goal(closure):
+            return None
+        log.info("  proven: %s out of reach whatever the samplers still give", ", ".join(unreachable[:5]))
+        return self.no_plan(Status.UNSOLVABLE, "no plan exists: even with every output the streams not yet "
+                            "exhausted could still give, and with deletes and negated conditions ignored, the "
+                            "goal facts " + ", ".join(unreachable[:5]) + " cannot be reached; "
+                            + explain_failure(self))
 
     def may_meet_goal(self, closure: Any) -> bool:
         """The goal names a value (a pose, a conf) and the closure has stand-ins: a sampler's

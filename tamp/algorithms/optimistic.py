@@ -177,10 +177,20 @@ class Closure:
     predicate): then an empty closure proves nothing."""
 
 
-def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
-                       polarity: dict[str, set[bool]], shallow: bool = False) -> Closure:
+class MergedStandIns(StandIns):
+    """One stand-in per output of each declaration, whatever its inputs: a closure over them is
+    finite and covers every value any number of calls could make (see :func:`relaxed_proof`)."""
+
+    def name(self, key: StandIn) -> str:
+        return super().name((key[0], (), key[2]))
+
+
+def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: float,
+                       polarity: dict[str, set[bool]], shallow: bool = False, proof: bool = False) -> Closure:
     """All optimistic facts reachable within complexity ``limit``; ``shallow``: only of samplers
-    whose inputs are all real (one call away from the values known), tests on any."""
+    whose inputs are all real (one call away from the values known), tests on any. ``proof``
+    (with :class:`MergedStandIns` and no limit): every test assumed true wherever its domain
+    holds, no cost function evaluated (see :func:`relaxed_proof`)."""
     index = runtime.facts.copy()
     facts: set[GroundFact] = set()
     values: dict[tuple[str, ...], float] = {}
@@ -194,6 +204,8 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
     decls: list[Decl] = [d for d in runtime.decls if not (
         isinstance(d, StreamDecl) and d.is_test and runtime.negated
         and all(a.predicate in runtime.negated for a in d.certified))]
+    if proof:  # costs do not matter to what can be reached
+        decls = [d for d in decls if not isinstance(d, FunctionDecl)]
     once = [d for d in decls if _enumerated_once(d)]
     decls = [d for d in decls if d not in once]
     # what each sampler certifies about its outputs: a test of the same predicate on such a
@@ -274,7 +286,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: int,
                     if c > limit or shallow and any(map(is_stand_in, inputs)):
                         pruned = True
                         continue
-                elif test_preds is not None and any(
+                elif test_preds is not None and not proof and any(
                         is_stand_in(x) and certifies.get(origin[x][0], set()) & test_preds for x in inputs):
                     done.add(key)
                     incomplete = True  # not assumed: a plan needing this answer is not in the closure

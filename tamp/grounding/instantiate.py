@@ -52,14 +52,17 @@ def stratify(task: NormalTask) -> dict[str, int]:
     return level
 
 
-def make_rules(task: NormalTask) -> tuple[list[Rule], dict[int, list[int]]]:
+def make_rules(task: NormalTask, negations: bool = True) -> tuple[list[Rule], dict[int, list[int]]]:
     """The reachability rules of ``task``'s actions, complex effects and axioms (keys ``("a", i)``,
-    ``("e", i, j)``, ``("x", i)``), and each action's complex effects."""
+    ``("e", i, j)``, ``("x", i)``), and each action's complex effects. Without ``negations``,
+    negated static literals and inequalities are taken as true too (as negated fluent ones
+    always are)."""
     variable_preds = task.fluent_predicates | task.derived_predicates
 
     def split(lits: tuple[NormLiteral, ...]) -> tuple[tuple[NormLiteral, ...], tuple[NormLiteral, ...]]:
         body = tuple(l for l in lits if not l.negated and l.predicate != "=")
-        constraints = tuple(l for l in lits if l.predicate == "=" or (l.negated and l.predicate not in variable_preds))
+        constraints = tuple(l for l in lits if (l.predicate == "=" and (negations or not l.negated))
+                            or (negations and l.negated and l.predicate not in variable_preds))
         return body, constraints
 
     rules = []
@@ -109,6 +112,31 @@ def ground(task: NormalTask) -> Grounding:
     )
     total = sum(len(v) for v in reach.atoms.values())
     return Grounding(ground_task, tuple(unreachable), total, time.perf_counter() - start)
+
+
+def relaxed_unreachable(task: NormalTask) -> list[str]:
+    """The positive goal literals of ``task`` that hold in no state reachable when deletes are
+    ignored and every negated condition is taken as true: what no plan can reach, whatever
+    the negated conditions say (an over-approximation of what is reachable)."""
+    init = set(task.init)
+    for tpred, objs in task.objects_by_type.items():
+        init.update((tpred, o) for o in objs)
+    rules, _ = make_rules(task, negations=False)
+    reach = Reachability(rules, sorted(init), lambda atom: atom in init)
+    reach.run()
+    variable = task.fluent_predicates | task.derived_predicates
+    out = []
+    for lit in task.goal:
+        if lit.negated:
+            continue
+        if lit.predicate == "=":
+            if lit.args[0] != lit.args[1]:
+                out.append(atom_name("=", lit.args))
+            continue
+        atom = (lit.predicate,) + lit.args
+        if lit.args not in reach.atoms.get(lit.predicate, ()) and not (lit.predicate not in variable and atom in init):
+            out.append(atom_name(lit.predicate, lit.args))
+    return out
 
 
 class _Instances:

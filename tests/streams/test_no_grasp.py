@@ -1,4 +1,5 @@
-"""An object no grasp fits is said so, once, with its size: the solve can only time out on it."""
+"""An object no grasp fits is said so, once, with its size (a solve that must move it is then
+proven unsolvable: tests/algorithms/test_proof.py)."""
 from __future__ import annotations
 
 import logging
