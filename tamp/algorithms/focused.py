@@ -29,14 +29,14 @@ from tamp.algorithms.contexts import block_failed_contexts
 from tamp.algorithms.incremental import SingleCalls
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import negated_derived_needs, predicate_polarity
-from tamp.algorithms.proof import relaxed_proof
+from tamp.algorithms.proof import RelaxedProof, goal_values
 from tamp.algorithms.runtime import StreamRuntime, stream_errors
 from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, cut_short, guarded
 from tamp.algorithms.skeletons import Skeleton, SkeletonQueue, skeleton_of
 from tamp.algorithms.task import (TaskOutcome, build_problem, improvement, plan_certificate, plan_steps,
                                   relied_atoms, search_task)
 from tamp.planners import SearchStatus
-from tamp.pddl.formulas import NEGATED_TEST_PREFIX, Atom, walk
+from tamp.pddl.formulas import NEGATED_TEST_PREFIX
 from tamp.pddl.stream_parser import StreamDecl, effect_predicates
 from tamp.planners.task import Operator
 from tamp.problem import TampProblem, is_costly
@@ -128,7 +128,7 @@ class Optimistic:
         self.work = 0  # search work so far: heuristic evaluations times the task's operators, summed
         self.fruitless = 0
         self.goal_values: frozenset[str] | None = None  # values the goal names (see may_meet_goal)
-        self.proof_exhausted = -1  # instances out of outputs at the last relaxed proof (see relaxed_proof)
+        self.proof = RelaxedProof(self.runtime, self.polarity)
         self.blocked_states = False  # the last optimistic task kept an action from a failed state
         needs = negated_derived_needs(problem.domain, problem.streams.streams, self.polarity)
         for need in needs:
@@ -592,24 +592,14 @@ class Optimistic:
 
     def relaxed_proof(self, closure: Any) -> Solution | None:
         """Unsolvable, if the goal is out of reach whatever the samplers still give (see
-        :mod:`tamp.algorithms.proof`); checked again only once more instances ran out."""
+        :mod:`tamp.algorithms.proof`)."""
         if closure is None:
             return None
-        exhausted = sum(1 for inst in self.runtime.instances.values() if inst.exhausted)
-        if exhausted == self.proof_exhausted:
+        unreachable = self.proof.unreachable()
+        self.counts["relaxed_proofs"] = self.proof.tries
+        if not unreachable:
             return None
-        self.proof_exhausted = exhausted
-        if stream_errors(self.runtime) or any(st.wild_facts for st in self.runtime.stats.values()):
-            return None  # what failed calls or wild facts would give is unknown
-        self.counts["relaxed_proofs"] += 1
-        unreachable, merged = relaxed_proof(self.runtime, self.polarity)
-        if not unreachable or merged and self.may_meet_goal(closure):
-            return None
-        log.info("  proven: %s out of reach whatever the samplers still give", ", ".join(unreachable[:5]))
-        return self.no_plan(Status.UNSOLVABLE, "no plan exists: even with every output the streams not yet "
-                            "exhausted could still give, and with deletes and negated conditions ignored, the "
-                            "goal facts " + ", ".join(unreachable[:5]) + " cannot be reached; "
-                            + explain_failure(self))
+        return self.no_plan(Status.UNSOLVABLE, self.proof.message(unreachable) + "; " + explain_failure(self))
 
     def may_meet_goal(self, closure: Any) -> bool:
         """The goal names a value (a pose, a conf) and the closure has stand-ins: a sampler's
@@ -617,9 +607,7 @@ class Optimistic:
         no proof (discrete_tamp/push: b0 must reach the cell (2, 0), which only pushes reach;
         called unsolvable while the closure lacked the second push)."""
         if self.goal_values is None:
-            table = self.runtime.table
-            self.goal_values = frozenset(a for n in walk(self.runtime.goal()) if isinstance(n, Atom)
-                                         for a in n.args if a in table and not table.is_symbol(a))
+            self.goal_values = goal_values(self.runtime)
         if not self.goal_values:
             return False
         is_stand_in = self.stand_ins.is_stand_in

@@ -12,6 +12,8 @@ from __future__ import annotations
 import logging
 from typing import Any, Callable
 
+from tamp.algorithms.polarity import predicate_polarity
+from tamp.algorithms.proof import RelaxedProof
 from tamp.algorithms.runtime import Decl, Instance, StreamRuntime, decl_kind, stream_errors
 from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, cut_short, guarded
 from tamp.algorithms.task import build_problem, improvement, plan_certificate, plan_steps, search_task
@@ -112,13 +114,14 @@ class Levels:
         self.search_calls = 0
         self.improved = 0  # plans replaced by a cheaper one over the same values
         self.found: tuple[Any, Any] | None = None  # (outcome, problem) of a plan found, while a cheaper one is looked for
+        self.proof = RelaxedProof(self.runtime, predicate_polarity(problem.domain, self.runtime.goal()))
 
     def budget_ok(self) -> bool:
         return self.budget.calls_left(self.runtime)
 
     def stats(self) -> dict[str, Any]:
         return {**common_stats(self.settings, self.budget, self.runtime, self.search_calls),
-                "improved_plans": self.improved}
+                "improved_plans": self.improved, "relaxed_proofs": self.proof.tries}
 
     def no_plan(self, status: Status, why: str) -> Solution:
         """No plan, saying ``why``; but the plan found if the solve stopped while a cheaper one
@@ -189,6 +192,9 @@ class Levels:
             return self.out_of_budget(self.budget.search_stopped())
         runtime.instantiate()
         if runtime.pending(("stream",)) or runtime.pending(SINGLE_CALL):
+            unreachable = self.proof.unreachable()
+            if unreachable:
+                return self.no_plan(Status.UNSOLVABLE, self.proof.message(unreachable))
             return None
         why = "every stream is exhausted and no plan exists over the facts they produced"
         if outcome.unreachable_goals:

@@ -14,11 +14,16 @@ value (:meth:`~tamp.algorithms.focused.FocusedSolver.may_meet_goal`).
 """
 from __future__ import annotations
 
+import logging
+
 from tamp.algorithms.optimistic import MergedStandIns, optimistic_closure
-from tamp.algorithms.runtime import StreamRuntime
+from tamp.algorithms.runtime import StreamRuntime, stream_errors
 from tamp.algorithms.task import build_problem
 from tamp.grounding import normalize
 from tamp.grounding.instantiate import relaxed_unreachable
+from tamp.pddl.formulas import Atom, walk
+
+log = logging.getLogger("tamp")
 
 
 def relaxed_proof(runtime: StreamRuntime, polarity: dict[str, set[bool]]) -> tuple[list[str], bool]:
@@ -30,7 +35,52 @@ def relaxed_proof(runtime: StreamRuntime, polarity: dict[str, set[bool]]) -> tup
     with runtime.timers.phase("ground"):
         problem = build_problem(runtime, frozenset(closure.facts), closure.values, stand_ins.origin)
         unreachable = relaxed_unreachable(normalize(runtime.problem.domain, problem))
+    conditional = runtime.problem.streams.conditional
+    if conditional is not None:  # the stream file's names (see tamp.pddl.conditional)
+        unreachable = [conditional.plain(u) for u in unreachable]
     return unreachable, bool(stand_ins.origin)
 
 
-__all__ = ["relaxed_proof"]
+class RelaxedProof:
+    """When to try :func:`relaxed_proof` in a solve, and what it proves: tried again only once more
+    instances ran out than at the last try, never after a stream raised or gave wild facts (what
+    those calls would give is unknown), and no proof while the goal names a value that a sampler
+    may yet make (no stand-in equals it)."""
+
+    def __init__(self, runtime: StreamRuntime, polarity: dict[str, set[bool]]) -> None:
+        self.runtime, self.polarity = runtime, polarity
+        self.exhausted = -1
+        self.tries = 0
+
+    def unreachable(self) -> list[str]:
+        """The goal facts proven out of reach (empty: nothing proven)."""
+        runtime = self.runtime
+        exhausted = sum(1 for inst in runtime.instances.values() if inst.exhausted)
+        if exhausted == self.exhausted:
+            return []
+        self.exhausted = exhausted
+        if stream_errors(runtime) or any(st.wild_facts for st in runtime.stats.values()):
+            return []
+        self.tries += 1
+        unreachable, merged = relaxed_proof(runtime, self.polarity)
+        if unreachable and merged and goal_values(runtime):
+            return []
+        if unreachable:
+            log.info("  proven: %s out of reach whatever the samplers still give", ", ".join(unreachable[:5]))
+        return unreachable
+
+    @staticmethod
+    def message(unreachable: list[str]) -> str:
+        return ("no plan exists: even with every output the streams not yet exhausted could still give, and "
+                "with deletes and negated conditions ignored, the goal facts " + ", ".join(unreachable[:5])
+                + " cannot be reached")
+
+
+def goal_values(runtime: StreamRuntime) -> frozenset[str]:
+    """The values (not symbols) the goal names: a pose, a conf."""
+    table = runtime.table
+    return frozenset(a for n in walk(runtime.goal()) if isinstance(n, Atom)
+                     for a in n.args if a in table and not table.is_symbol(a))
+
+
+__all__ = ["RelaxedProof", "goal_values", "relaxed_proof"]

@@ -143,7 +143,7 @@ def test_a_goal_on_a_conditional_test_needs_its_condition_at_the_end(algorithm: 
     s = solve(problem(goal=("Visible", "room", "bed")), algorithm=algorithm, max_time=30, seed=0)
     assert s.status is Status.UNSOLVABLE  # t-visible refuses the bed
     assert "t-visible failed 1 of 1" in s.message if algorithm != "incremental" else \
-        "unreachable goal facts: (visible room bed)" in s.message
+        "the goal facts (visible room bed) cannot be reached" in s.message
 
 
 @pytest.mark.parametrize("algorithm", ALGORITHMS)
