@@ -133,7 +133,10 @@ def next_output(runtime: "StreamRuntime", inst: "Instance", fn: Callable[..., An
     names = []
     for out, value in zip(decl.outputs, output):
         try:
+            known = len(table)
             names.append(table.name(value))
+            if len(table) == known:  # a value known already (see tamp.algorithms.proof)
+                runtime.repeated_outputs += 1
         except UnhashableValue as exc:
             raise StreamError(f"stream '{decl.name}' yielded an unusable value for {out}: {exc} "
                               f"(on {inst.describe(table)})") from None

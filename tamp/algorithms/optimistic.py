@@ -185,12 +185,38 @@ class MergedStandIns(StandIns):
         return super().name((key[0], (), key[2]))
 
 
+@dataclass
+class ProofValues:
+    """What a proof closure (see :func:`tamp.algorithms.proof.relaxed_proof`) lets a sampler's
+    output be besides its stand-in: any value of the problem's own (in its initial facts or
+    goal; not made by a stream), unless that gives a fact a test has answered false."""
+
+    values: tuple[str, ...]
+    false: frozenset[GroundFact]
+    max_facts: int
+    overflow: bool = False
+
+    def variants(self, facts: list[GroundFact], outs: list[str]) -> list[GroundFact]:
+        """``facts`` with each combination of the stand-ins ``outs`` replaced by problem values."""
+        out: list[GroundFact] = []
+        for combo in itertools.product(*[[o, *self.values] for o in outs]):
+            if all(c == o for c, o in zip(combo, outs)):
+                continue
+            swap = {o: c for o, c in zip(outs, combo) if c != o}
+            new = [tuple(swap.get(x, x) for x in f) for f in facts]
+            if not any(f in self.false for f in new):
+                out.extend(new)
+        return out
+
+
 def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: float,
-                       polarity: dict[str, set[bool]], shallow: bool = False, proof: bool = False) -> Closure:
+                       polarity: dict[str, set[bool]], shallow: bool = False,
+                       proof: ProofValues | None = None) -> Closure:
     """All optimistic facts reachable within complexity ``limit``; ``shallow``: only of samplers
     whose inputs are all real (one call away from the values known), tests on any. ``proof``
     (with :class:`MergedStandIns` and no limit): every test assumed true wherever its domain
-    holds, no cost function evaluated (see :func:`relaxed_proof`)."""
+    holds, no cost function evaluated, each sampler's outputs also taken as each of the
+    :class:`ProofValues` (see :func:`tamp.algorithms.proof.relaxed_proof`)."""
     index = runtime.facts.copy()
     facts: set[GroundFact] = set()
     values: dict[tuple[str, ...], float] = {}
@@ -204,7 +230,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: float
     decls: list[Decl] = [d for d in runtime.decls if not (
         isinstance(d, StreamDecl) and d.is_test and runtime.negated
         and all(a.predicate in runtime.negated for a in d.certified))]
-    if proof:  # costs do not matter to what can be reached
+    if proof is not None:  # costs do not matter to what can be reached
         decls = [d for d in decls if not isinstance(d, FunctionDecl)]
     once = [d for d in decls if _enumerated_once(d)]
     decls = [d for d in decls if d not in once]
@@ -286,7 +312,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: float
                     if c > limit or shallow and any(map(is_stand_in, inputs)):
                         pruned = True
                         continue
-                elif test_preds is not None and not proof and any(
+                elif test_preds is not None and proof is None and any(
                         is_stand_in(x) and certifies.get(origin[x][0], set()) & test_preds for x in inputs):
                     done.add(key)
                     incomplete = True  # not assumed: a plan needing this answer is not in the closure
@@ -302,7 +328,13 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: float
                     new = assume(decl, inputs, full or dict(zip(params, inputs)), stand_ins, polarity, values)
                 for out in new[1]:
                     levels[out] = c
-                for f in new[0]:
+                made = new[0]
+                if proof is not None and new[1]:
+                    made = made + proof.variants(new[0], new[1])
+                    if len(facts) + len(made) > proof.max_facts:
+                        proof.overflow = True
+                        return Closure(facts, values, True, test_origin, True)
+                for f in made:
                     if index.add(f):
                         fresh.add(f)
                         facts.add(f)

@@ -6,17 +6,20 @@ every closure incomplete, so a problem that fails for a finite reason (no grasp 
 object: the grasp sampler ends with nothing) ran to its time budget. This proof merges the
 stand-ins: one per output of each declaration, whatever its inputs (:class:`MergedStandIns`),
 so the closure is finite and each value any number of calls could make maps onto one of them
-with its facts; every test is assumed true on them. If the goal is unreachable over those facts
-even with deletes ignored and every negated condition taken as true, no plan exists. It
-assumes what the optimistic algorithms' other proof assumes: a sampler's new output is a new
-value (it does not equal a value already known), so it is not used while the goal names a
-value (:meth:`~tamp.algorithms.focused.FocusedSolver.may_meet_goal`).
+with its facts; every test is assumed true on them. A sampler's output may also be any value of
+the problem's own (in its initial facts or goal: a grid cell, the start pose), unless that would
+certify a fact a test answered false (the start pose, tested out of the bin, is no pose a bin
+sampler gives). If the goal is unreachable over those facts even with deletes ignored and every
+negated condition taken as true, no plan exists. It assumes that a sampler never gives a value
+another stream made (it is not used once a stream gave a value known already, nor while the goal
+names a value), and the closure is given up past :data:`MAX_FACTS` facts.
 """
 from __future__ import annotations
 
 import logging
 
-from tamp.algorithms.optimistic import MergedStandIns, optimistic_closure
+from tamp.algorithms.calls import ground_atoms
+from tamp.algorithms.optimistic import MergedStandIns, ProofValues, optimistic_closure
 from tamp.algorithms.runtime import StreamRuntime, stream_errors
 from tamp.algorithms.task import build_problem
 from tamp.grounding import normalize
@@ -30,8 +33,14 @@ def relaxed_proof(runtime: StreamRuntime, polarity: dict[str, set[bool]]) -> tup
     """The goal facts no plan can reach, whatever the samplers still give (empty: no proof), and
     whether the merged closure had stand-ins at all."""
     stand_ins = MergedStandIns()
+    table = runtime.table
+    own = tuple(n for n in table.names() if not table.is_symbol(n) and n not in runtime.made_by)
+    values = ProofValues(own, known_false(runtime), MAX_FACTS)
     with runtime.timers.phase("closure"):
-        closure = optimistic_closure(runtime, stand_ins, float("inf"), polarity, proof=True)
+        closure = optimistic_closure(runtime, stand_ins, float("inf"), polarity, proof=values)
+    if values.overflow:
+        log.info("  no relaxed proof: its closure passed %d facts", MAX_FACTS)
+        return [], True
     with runtime.timers.phase("ground"):
         problem = build_problem(runtime, frozenset(closure.facts), closure.values, stand_ins.origin)
         unreachable = relaxed_unreachable(normalize(runtime.problem.domain, problem))
@@ -41,11 +50,26 @@ def relaxed_proof(runtime: StreamRuntime, polarity: dict[str, set[bool]]) -> tup
     return unreachable, bool(stand_ins.origin)
 
 
+#: a proof closure that grows past this many facts is given up (no proof)
+MAX_FACTS = 20000
+
+
+def known_false(runtime: StreamRuntime) -> frozenset:
+    """The facts a test that certifies one fact has answered false (a false answer of a test
+    that certifies several says only that not all of them hold)."""
+    out = set()
+    for inst in runtime.instances.values():
+        if inst.kind == "test" and inst.exhausted and not inst.truth and len(inst.decl.certified) == 1:
+            out.update(ground_atoms(inst.decl.certified, dict(zip(inst.decl.inputs, inst.inputs))))
+    return frozenset(out)
+
+
 class RelaxedProof:
     """When to try :func:`relaxed_proof` in a solve, and what it proves: tried again only once more
     instances ran out than at the last try, never after a stream raised or gave wild facts (what
-    those calls would give is unknown), and no proof while the goal names a value that a sampler
-    may yet make (no stand-in equals it)."""
+    those calls would give is unknown), nor once a stream gave a value known already (a discrete
+    sampler: the proof assumes that new outputs are new values), and no proof while the goal
+    names a value that a sampler may yet make (no stand-in equals it)."""
 
     def __init__(self, runtime: StreamRuntime, polarity: dict[str, set[bool]]) -> None:
         self.runtime, self.polarity = runtime, polarity
@@ -59,7 +83,7 @@ class RelaxedProof:
         if exhausted == self.exhausted:
             return []
         self.exhausted = exhausted
-        if stream_errors(runtime) or any(st.wild_facts for st in runtime.stats.values()):
+        if stream_errors(runtime) or any(st.wild_facts for st in runtime.stats.values()) or runtime.repeated_outputs:
             return []
         self.tries += 1
         unreachable, merged = relaxed_proof(runtime, self.polarity)

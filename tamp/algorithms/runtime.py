@@ -132,6 +132,7 @@ class StreamRuntime:
         self.total_calls = 0
         self.complexity: dict[str, int] = {}
         self.made_by: dict[str, str] = {}  # an object a stream made -> the first stream that made it
+        self.repeated_outputs = 0  # outputs that equalled a value known already (see tamp.algorithms.proof)
         self._typed_cache: dict[tuple, list[str]] = {}
         self._seen: dict[str, int] = {}  # declaration -> how many facts instantiate() last matched it on
         self._goal: Formula | None = None

@@ -5,7 +5,9 @@ declaration) and with deletes and negated conditions ignored.
 A one-dimensional shelf written for these tests: objects are picked with a grasp (a finite
 sampler: none for an object wider than the hand) and placed at poses a region sampler draws
 without end; ``nudge`` makes a pose from any pose, so no optimistic closure is ever complete
-(each limit leaves its deeper nudges out) and the closure alone proves nothing."""
+(each limit leaves its deeper nudges out) and the closure alone proves nothing. ``test-in``
+says which region a pose lies in: its false answer on the tray's start pose is what tells the
+proof that no bin pose a sampler gives is that start pose."""
 from __future__ import annotations
 
 import itertools
@@ -33,7 +35,8 @@ STREAMS = """(define (stream shelf)
   (:stream sample-grasp :inputs (?o) :domain (Obj ?o) :outputs (?g) :certified (Grasp ?o ?g))
   (:stream sample-pose :inputs (?o ?r) :domain (and (Obj ?o) (Region ?r)) :outputs (?p)
     :certified (and (Pose ?o ?p) (In ?o ?p ?r)))
-  (:stream nudge :inputs (?o ?p) :domain (Pose ?o ?p) :outputs (?p2) :certified (and (Pose ?o ?p2) (Near ?p ?p2))))"""
+  (:stream nudge :inputs (?o ?p) :domain (Pose ?o ?p) :outputs (?p2) :certified (and (Pose ?o ?p2) (Near ?p ?p2)))
+  (:stream test-in :inputs (?o ?p ?r) :domain (and (Pose ?o ?p) (Region ?r)) :certified (In ?o ?p ?r)))"""
 WIDTH = {"cup": 0.05, "mug": 0.07, "tray": 0.30}  # the hand opens to 8 cm
 REGIONS = {"bin": (0.0, 1.0), "table": (1.0, 3.0)}
 
@@ -56,7 +59,11 @@ def streams(calls: list | None = None, raise_on=None):
         for k in itertools.count(1):
             yield (round(p + 0.01 * k, 4),)
 
-    return {"sample-grasp": sample_grasp, "sample-pose": sample_pose, "nudge": nudge}
+    def test_in(o, p, r):
+        lo, hi = REGIONS[r]
+        return lo <= p <= hi
+
+    return {"sample-grasp": sample_grasp, "sample-pose": sample_pose, "nudge": nudge, "test-in": test_in}
 
 
 def problem(objects=("cup",), goal=None, **kw):
@@ -127,8 +134,33 @@ def test_the_merged_closure_reads_no_inequality_and_sees_an_exhausted_sampler() 
     runtime = StreamRuntime(problem(("cup", "tray")))
     polarity = predicate_polarity(runtime.problem.domain, runtime.goal())
     assert relaxed_proof(runtime, polarity)[0] == []
-    grasp = {d.name: d for d in runtime.decls}["sample-grasp"]
-    inst = runtime.get_instance(grasp, ("tray",))
+    decls = {d.name: d for d in runtime.decls}
+    inst = runtime.get_instance(decls["sample-grasp"], ("tray",))
     runtime.call(inst)
     assert inst.exhausted and not inst.outputs
+    # a bin sampler might yet give the tray's start pose: (on tray bin) with no move at all
+    assert relaxed_proof(runtime, polarity)[0] == []
+    test = runtime.get_instance(decls["test-in"], ("tray", runtime.table.name(1.75), "bin"))
+    runtime.call(test)
+    assert test.exhausted and not test.truth
     assert relaxed_proof(runtime, polarity)[0] == ["(on tray bin)"]
+
+
+CHAIN = """(define (domain chain) (:requirements :strips)
+ (:predicates (Cell ?c) (Next ?a ?b) (At ?c) (Target ?c) (Done))
+ (:action step :parameters (?a ?b) :precondition (and (At ?a) (Next ?a ?b)) :effect (and (At ?b) (not (At ?a))))
+ (:action finish :parameters (?c) :precondition (and (At ?c) (Target ?c)) :effect (Done)))"""
+CHAIN_STREAMS = """(define (stream chain)
+  (:stream s-next :inputs (?a) :domain (Cell ?a) :outputs (?b) :certified (and (Cell ?b) (Next ?a ?b))))"""
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+def test_a_sampler_may_give_a_value_of_the_problem(algorithm: str) -> None:
+    """Cells on a line: the target (5,) is named only by an initial fact, and the cell sampler
+    reaches it on its fifth step. A stand-in never equals (5,), so the proof must let a sampler's
+    output be the problem's own values: without that it called this problem unsolvable."""
+    init = [("Cell", (0,)), ("At", (0,)), ("Target", (5,))]
+    p = TampProblem.from_python(CHAIN, CHAIN_STREAMS, init, ("Done",), {"s-next": lambda a: iter([((a[0] + 1,),)])})
+    s = solve(p, algorithm=algorithm, max_time=30, seed=0)
+    assert s.status is Status.SOLVED, s.message
+    assert [step.args for step in s.plan] == [((i,), (i + 1,)) for i in range(5)] + [((5,),)]
