@@ -58,6 +58,7 @@ class PlanRef:
 
 
 #: optimistic searches in a row without a plan before one incremental level is sampled
+PROOF_LIMIT = 3  # the relaxed proof is tried from this complexity limit on: the first empty closures are often too shallow
 FRUITLESS_LIMITS = 4
 ATTEMPTS_PER_ROUND = 1  # binding attempts each queued skeleton gets per optimistic search, at least
 WORK_PER_ATTEMPT = 1000  # ...plus one per this many units of search work (ground operators + expansions)
@@ -593,7 +594,7 @@ class Optimistic:
     def relaxed_proof(self, closure: Any) -> Solution | None:
         """Unsolvable, if the goal is out of reach whatever the samplers still give (see
         :mod:`tamp.algorithms.proof`)."""
-        if closure is None:
+        if closure is None or self.limit < PROOF_LIMIT:
             return None
         unreachable = self.proof.unreachable()
         self.counts["relaxed_proofs"] = self.proof.tries
