@@ -1,5 +1,5 @@
 """An object no grasp fits is said so, once, with its size (a solve that must move it is then
-proven unsolvable: tests/algorithms/test_proof.py)."""
+proven unsolvable: tests/algorithms/test_relaxed_proof.py)."""
 from __future__ import annotations
 
 import logging
