@@ -56,10 +56,12 @@ MAX_FACTS = 20000
 
 def known_false(runtime: StreamRuntime) -> frozenset:
     """The facts a test that certifies one fact has answered false (a false answer of a test
-    that certifies several says only that not all of them hold)."""
+    that certifies several says only that not all of them hold; a fluent test's, only that it is
+    false in that state)."""
     out = set()
     for inst in runtime.instances.values():
-        if inst.kind == "test" and inst.exhausted and not inst.truth and len(inst.decl.certified) == 1:
+        if (inst.kind == "test" and inst.exhausted and not inst.truth and len(inst.decl.certified) == 1
+                and inst.context is None):  # a fluent test's answer holds in its state only
             out.update(ground_atoms(inst.decl.certified, dict(zip(inst.decl.inputs, inst.inputs))))
     return frozenset(out)
 
