@@ -122,8 +122,10 @@ def check_files(roles: dict[str, Path], strict_pddl: bool = False, only: str | N
             report.warnings += spec.warnings
             domain = spec.extend(domain)
         if spec is not None and not serrors:
-            report.summary.append(f"{spath}: {len(spec.streams)} stream(s), {len(spec.functions)} function(s), "
-                                  f"{len(spec.predicates)} predicate(s)")
+            conditional = (f" ({len(spec.conditional.streams)} conditional: {', '.join(spec.conditional.streams)})"
+                           if spec.conditional is not None else "")
+            report.summary.append(f"{spath}: {len(spec.streams)} stream(s){conditional}, {len(spec.functions)} "
+                                  f"function(s), {len(spec.predicates)} predicate(s)")
     if "problem" in roles:
         ppath = roles["problem"]
         perrors, problem = all_errors(lambda t: parse_problem(t, domain, str(ppath)),

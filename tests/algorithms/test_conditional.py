@@ -281,7 +281,8 @@ def test_tamp_check_reports_pddlstream_exogenous_streams(capsys) -> None:
         pytest.skip("shared/pddlstream not present")
     folder = PDDLSTREAM / "advanced_exogenous"
     assert main(["check", str(folder / "domain.pddl"), str(folder / "stream.pddl")]) == 0
-    _, err = capsys.readouterr()
+    out, err = capsys.readouterr()
     assert f"{folder / 'stream.pddl'}:4:28: warning: the :domain of stream 'inv-kin' has (observable ?p), " \
            "a fluent (action 'phone' changes it)" in err
     assert f"{folder / 'stream.pddl'}:10:18: warning: the :domain of stream 'motion' has (conf ?q1)" in err
+    assert "2 stream(s) (2 conditional: inv-kin, motion), 0 function(s)" in out
