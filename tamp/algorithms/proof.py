@@ -67,24 +67,27 @@ def known_false(runtime: StreamRuntime) -> frozenset:
 
 
 class RelaxedProof:
-    """When to try :func:`relaxed_proof` in a solve, and what it proves: tried again only once more
-    instances ran out than at the last try, never after a stream raised or gave wild facts (what
+    """When to try :func:`relaxed_proof` in a solve, and what it proves: tried again only once twice
+    as many instances ran out as at the last try, never after a stream raised or gave wild facts (what
     those calls would give is unknown), nor once a stream gave a value known already (a discrete
     sampler: the proof assumes that new outputs are new values), and no proof while the goal
     names a value that a sampler may yet make (no stand-in equals it)."""
 
     def __init__(self, runtime: StreamRuntime, polarity: dict[str, set[bool]]) -> None:
         self.runtime, self.polarity = runtime, polarity
-        self.exhausted = -1
+        self.next_try = 0  # instances out of outputs needed before the next try
         self.tries = 0
 
     def unreachable(self) -> list[str]:
-        """The goal facts proven out of reach (empty: nothing proven)."""
+        """The goal facts proven out of reach (empty: nothing proven). After a try that proves
+        nothing, the next waits until twice as many instances ran out (a roadmap's levels each
+        exhaust a few more: one try per level cost the incremental algorithm 60% on PDDLStream's
+        ``motion``)."""
         runtime = self.runtime
         exhausted = sum(1 for inst in runtime.instances.values() if inst.exhausted)
-        if exhausted == self.exhausted:
+        if exhausted < self.next_try:
             return []
-        self.exhausted = exhausted
+        self.next_try = max(exhausted + 1, 2 * exhausted)
         if stream_errors(runtime) or any(st.wild_facts for st in runtime.stats.values()) or runtime.repeated_outputs:
             return []
         self.tries += 1
