@@ -286,3 +286,27 @@ def test_tamp_check_reports_pddlstream_exogenous_streams(capsys) -> None:
            "a fluent (action 'phone' changes it)" in err
     assert f"{folder / 'stream.pddl'}:10:18: warning: the :domain of stream 'motion' has (conf ?q1)" in err
     assert "2 stream(s) (2 conditional: inv-kin, motion), 0 function(s)" in out
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused"])
+def test_a_conditional_stream_may_also_be_a_fluent_one(algorithm: str) -> None:
+    """s-path with :fluents (At) as well: it is given the robot's spot in the plan's state, and
+    its paths still hold only while the room is lit."""
+    text = STREAMS.replace(":domain (and (Conf ?r ?q1) (Conf ?r ?q2) (Lit ?r))\n    :outputs (?t)",
+                           ":domain (and (Conf ?r ?q1) (Conf ?r ?q2) (Lit ?r)) :fluents (At)\n    :outputs (?t)")
+    assert ":fluents (At)" in text
+    seen = []
+
+    def s_path(r, q1, q2, fluents=()):
+        seen.append(tuple(fluents))
+        if q1 != q2:
+            yield (("lit", q1, q2),)
+
+    init = [("Room", "room"), ("At", "door"), ("Bed", "door")] + [("Conf", "room", q) for q in SPOTS]
+    p = TampProblem.from_python(DOMAIN, text, init, ("and", ("At", "desk"), ("not", ("LampOn", "room"))),
+                                {**streams(), "s-path": s_path})
+    s = solve(p, algorithm=algorithm, max_time=30, seed=0)
+    assert s.status is Status.SOLVED, s.message
+    assert [step.action for step in s.plan] == ["switch-on", "walk", "switch-off"]
+    assert (("at", "door"),) in seen
+    replay(s.plan)
