@@ -18,7 +18,7 @@ import time
 from dataclasses import dataclass, field
 
 from tamp.grounding.instantiate import (
-    Grounding, action_cost, atom_name, goal_ids, ground_lit, make_rules, merge_conditional, stratify,
+    Grounding, action_cost, atom_name, goal_ids, ground_lit, initial_atoms, make_rules, merge_conditional, stratify,
 )
 from tamp.grounding.normalize import NormLiteral, NormAction, NormalTask
 from tamp.grounding.reachability import Reachability
@@ -212,9 +212,7 @@ class IncrementalGrounder:
             self.__init__()  # type: ignore[misc]  # another domain or goal: start afresh
             self._start(task)
         self.rounds += 1
-        init = set(task.init)
-        for tpred, objs in task.objects_by_type.items():
-            init.update((tpred, o) for o in objs)
+        init = initial_atoms(task)
         self._extend(init)
         statics = {a for a in init if a[0] not in self.variable_preds}
         operators = []

@@ -84,14 +84,20 @@ def make_rules(task: NormalTask, negations: bool = True) -> tuple[list[Rule], di
     return rules, complex_effects
 
 
+def initial_atoms(task: NormalTask) -> set[tuple[str, ...]]:
+    """``task``'s initial atoms with the type atoms of its objects."""
+    init = set(task.init)
+    for tpred, objs in task.objects_by_type.items():
+        init.update((tpred, o) for o in objs)
+    return init
+
+
 def ground(task: NormalTask) -> Grounding:
     """Instantiate the reachable part of ``task``: (1) relaxed reachability over the rules of
     its actions, effects and axioms, (2) the reachable fluent atoms become fact ids, (3) the
     fired rules become operators and axiom rules, (4) the goal and init become fact ids."""
     start = time.perf_counter()
-    init = set(task.init)
-    for tpred, objs in task.objects_by_type.items():
-        init.update((tpred, o) for o in objs)
+    init = initial_atoms(task)
     rules, complex_effects = make_rules(task)
     reach = Reachability(rules, sorted(init), lambda atom: atom in init)  # sorted: same order in every process
     reach.run()
@@ -118,9 +124,7 @@ def relaxed_unreachable(task: NormalTask) -> list[str]:
     """The positive goal literals of ``task`` that hold in no state reachable when deletes are
     ignored and every negated condition is taken as true: what no plan can reach, whatever
     the negated conditions say (an over-approximation of what is reachable)."""
-    init = set(task.init)
-    for tpred, objs in task.objects_by_type.items():
-        init.update((tpred, o) for o in objs)
+    init = initial_atoms(task)
     rules, _ = make_rules(task, negations=False)
     reach = Reachability(rules, sorted(init), lambda atom: atom in init)
     reach.run()

@@ -134,12 +134,14 @@ def conditional_closure(streams: tuple["StreamDecl", ...], changing: Mapping[str
     return sorted(names, key=order.__getitem__), preds
 
 
-def compile_conditional(streams: tuple["StreamDecl", ...], domain: Domain
+def compile_conditional(streams: tuple["StreamDecl", ...], domain: Domain, changing: Mapping[str, str] | None = None
                         ) -> tuple[tuple["StreamDecl", ...], Conditional | None]:
     """The streams as they are called (conditional ones on the static part of their domain,
     certifying their ``@result``; unconditional ones also certifying ``@fixed`` copies) and the
-    :class:`Conditional` for the domain and problem; ``None`` when no stream is conditional."""
-    changing = state_predicates(domain)
+    :class:`Conditional` for the domain and problem; ``None`` when no stream is conditional.
+    ``changing``: :func:`state_predicates` of ``domain``, if known."""
+    if changing is None:
+        changing = state_predicates(domain)
     names, preds = conditional_closure(streams, changing)
     if not names:
         return streams, None

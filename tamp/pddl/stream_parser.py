@@ -11,6 +11,7 @@
 from __future__ import annotations
 
 import difflib
+from typing import Container
 from dataclasses import dataclass, replace
 
 from tamp.errors import Diagnostic, SourceLocation
@@ -178,6 +179,7 @@ class _StreamDeclarations:
         self.reader.lenient = self.undeclared
         self.lenient = Leniency(strict)
         self.effect_preds = effect_predicates(domain)
+        self.changing = state_predicates(domain)  # predicate -> what makes it depend on the state
         self.streams: list[StreamDecl] = []
         self.functions: list[FunctionDecl] = []
         self.predicates: list[PredicateDecl] = []
@@ -219,12 +221,12 @@ class _StreamDeclarations:
         sec = expect_list(section, "a declaration such as (:stream ...)")
         key = head_name(sec)
         if key == ":stream":
-            decl = parse_stream(sec, self.reader, self.domain, self.effect_preds)
+            decl = parse_stream(sec, self.reader, self.domain, self.changing)
             self.claim(decl.name, sec[1])
             self.streams.append(decl)
             self.state_domain(decl, sec)
         elif key == ":rule":
-            self.streams.append(parse_rule(sec, self.reader, self.domain, len(self.streams)))
+            self.streams.append(parse_rule(sec, self.reader, self.domain, len(self.streams), self.changing))
             self.state_domain(self.streams[-1], sec)
         elif key in UNSUPPORTED_DECLARATIONS:
             raise fail(UNSUPPORTED_DECLARATIONS[key], sec[0],
@@ -287,41 +289,42 @@ class _StreamDeclarations:
     def state_domain(self, decl: StreamDecl, sec: SList) -> None:
         """A fact that actions change (or a rule derives) in a :domain makes the stream conditional
         (PDDLStream's exogenous streams): a warning at the fact says what that means."""
-        changing = state_predicates(self.domain)
+        changing = self.changing
         state = [a for a in decl.domain if a.predicate in changing]
         self.secs[decl.name] = sec
         if not state:
             return
-        dom = domain_token(sec)
-        tok = (_atom_token(dom, state[0].predicate) if dom is not None else None) or dom or sec
-        what = decl.name if not decl.rule else "a rule"
         facts = " ".join(str(a) for a in state)
-        self.lenient(f"the :domain of {'stream ' + repr(what) if not decl.rule else what} has {facts}, "
+        self.lenient(f"the :domain of {_who(decl)} has {facts}, "
                      f"{changing[state[0].predicate]}: it is called where its static domain facts hold, and "
                      f"what it certifies holds only in states where {facts} holds (PDDLStream's exogenous streams)",
-                     tok, expected="static facts in :domain (or this fact, for facts that hold only while it does)")
+                     self.domain_fact(decl.name, state[0]),
+                     expected="static facts in :domain (or this fact, for facts that hold only while it does)")
 
     def dependent_streams(self, conditional: Conditional) -> None:
         """A warning for each stream made conditional by another's facts in its :domain."""
-        changing = state_predicates(self.domain)
         certifies = {}
         for s in self.streams:
             if s.name in conditional.streams:
                 for a in s.certified:
                     certifies.setdefault(a.predicate, s.name if not s.rule else "a rule")
         for s in self.streams:
-            if s.name not in conditional.streams or any(a.predicate in changing for a in s.domain):
+            if s.name not in conditional.streams or any(a.predicate in self.changing for a in s.domain):
                 continue
             read = [a for a in s.domain if a.predicate in conditional.predicates]
-            dom = domain_token(self.secs[s.name])
-            tok = (_atom_token(dom, read[0].predicate) if dom is not None else None) or dom or self.secs[s.name]
-            self.lenient(f"the :domain of {'stream ' + repr(s.name) if not s.rule else 'a rule'} has {read[0]}, which "
+            self.lenient(f"the :domain of {_who(s)} has {read[0]}, which "
                          f"{certifies[read[0].predicate]!r} certifies only for the states where its :domain holds: "
                          "what this one certifies holds only in those states too (PDDLStream's exogenous streams)",
-                         tok, expected="static facts in :domain")
+                         self.domain_fact(s.name, read[0]), expected="static facts in :domain")
+
+    def domain_fact(self, name: str, atom: Atom) -> SExpr:
+        """Where ``atom`` of declaration ``name``'s :domain stands (or the :domain, or the declaration)."""
+        sec = self.secs[name]
+        dom = domain_token(sec)
+        return (_atom_token(dom, atom.predicate) if dom is not None else None) or dom or sec
 
     def spec(self, name: str, filename: str) -> StreamSpec:
-        streams, conditional = compile_conditional(tuple(self.streams), self.domain)
+        streams, conditional = compile_conditional(tuple(self.streams), self.domain, self.changing)
         if conditional is not None:
             self.dependent_streams(conditional)
         warnings = (self.lenient.warnings + typed_list_slips([*self.streams, *self.functions, *self.predicates], self.domain)
@@ -331,7 +334,8 @@ class _StreamDeclarations:
                           tuple(self.unevaluable), conditional)
 
 
-def parse_rule(sec: SList, reader: FormulaReader, domain: Domain, index: int) -> StreamDecl:
+def parse_rule(sec: SList, reader: FormulaReader, domain: Domain, index: int,
+               changing: Container[str] | None = None) -> StreamDecl:
     """``(:rule :inputs (...) :domain (...) :certified (...))``: the certified facts hold wherever
     the domain does; no callable."""
     fields = keyword_fields(sec.items[1:], RULE_KEYS, "a rule")
@@ -342,12 +346,12 @@ def parse_rule(sec: SList, reader: FormulaReader, domain: Domain, index: int) ->
     if ":certified" not in fields:
         raise fail("a rule has no :certified facts", sec, expected=":certified (and ...)")
     cert = conjunction(reader.condition(fields[":certified"], set(inputs)), fields[":certified"], "the certified facts")
-    static = static_part(dom, domain)
+    static = static_part(dom, domain, changing)
     check_bound(inputs, itypes, static, "a rule", sec, tuple(a for a in dom if a not in static))
     return StreamDecl(name, inputs, dom, (), cert, sec.loc, itypes, rule=True)
 
 
-def parse_stream(sec: SList, reader: FormulaReader, domain: Domain, effect_preds: set[str] | None = None) -> StreamDecl:
+def parse_stream(sec: SList, reader: FormulaReader, domain: Domain, changing: Container[str] | None = None) -> StreamDecl:
     if len(sec) < 2 or not isinstance(sec[1], Symbol) or sec[1].name.startswith((":", "?")):
         raise fail("a stream needs a name", sec[1] if len(sec) > 1 else sec, expected="(:stream NAME :inputs ...)")
     name = sec[1].name
@@ -389,16 +393,23 @@ def parse_stream(sec: SList, reader: FormulaReader, domain: Domain, effect_preds
         if not any(out in a.args for a in cert):
             raise fail(f"output '{out}' of stream '{name}' appears in no certified fact", fields[":certified"],
                        expected=f"a certified fact that mentions {out}")
-    static = static_part(dom, domain, effect_preds)
+    static = static_part(dom, domain, changing)
     check_bound(inputs, itypes, static, name, sec, tuple(a for a in dom if a not in static))
     return StreamDecl(name, inputs, dom, outputs, cert, sec.loc, itypes, fluents)
 
 
-def static_part(dom: tuple[Atom, ...], domain: Domain, effect_preds: set[str] | None = None) -> tuple[Atom, ...]:
+def static_part(dom: tuple[Atom, ...], domain: Domain, changing: Container[str] | None = None) -> tuple[Atom, ...]:
     """The facts of a stream's domain that no action changes and no rule derives (what the
-    stream is called on; the others make it conditional, see :mod:`tamp.pddl.conditional`)."""
-    changing = (effect_preds if effect_preds is not None else effect_predicates(domain)) | domain.derived
+    stream is called on; the others make it conditional, see :mod:`tamp.pddl.conditional`).
+    ``changing``: :func:`~tamp.pddl.conditional.state_predicates` of ``domain``, if known."""
+    if changing is None:
+        changing = state_predicates(domain)
     return tuple(a for a in dom if a.predicate not in changing)
+
+
+def _who(decl: StreamDecl) -> str:
+    """How a warning names a declaration."""
+    return "a rule" if decl.rule else f"stream {decl.name!r}"
 
 
 def domain_token(sec: SList) -> SExpr | None:
