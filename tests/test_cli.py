@@ -109,6 +109,19 @@ def test_bench_prints_a_table() -> None:
     assert any(l.startswith("blocks2d/one") and "adaptive" in l and "2/2" in l for l in lines)
 
 
+def test_bench_reports_an_algorithm_that_cannot_run_a_problem_and_goes_on() -> None:
+    """fluent2d has a fluent stream, which the incremental algorithm refuses: its row says so, with
+    the reason, and the adaptive algorithm's row (run after it) is still measured."""
+    fluent2d = ROOT / "tests" / "corpus" / "fluent2d"
+    r = tamp("bench", str(fluent2d), "--problem", "over", "--seeds", "1", "--algorithms", "incremental,adaptive")
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert any(l.startswith("fluent2d/over") and "incremental" in l and "refused" in l for l in lines), r.stdout
+    assert any(l.startswith("fluent2d/over") and "adaptive" in l and "1/1" in l for l in lines), r.stdout
+    why = lines[lines.index("refused (the algorithm cannot run the problem):") + 1]
+    assert why.startswith("fluent2d/over incremental:") and "fluent stream" in why
+
+
 def test_a_stream_that_raises_is_failed_with_exit_4_not_unsolvable(tmp_path) -> None:
     """s-ik raises TypeError on every call: the solve cannot prove anything, so it says 'failed',
     names the stream and exits 4. (A callable with the wrong parameters is refused at load: exit 2.)"""

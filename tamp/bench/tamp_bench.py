@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Sequence
 
 from tamp.api import solve
+from tamp.errors import TampError
 from tamp.loading import Source, load, problem_names
 from tamp.settings import Settings
 
@@ -34,6 +35,7 @@ class Run:
     per_stream: tuple[tuple[str, int], ...] = ()
     domain: tuple[tuple[str, object], ...] = ()  # problem.py's statistics() (robot domains: IK, motion)
     plan: tuple[tuple[str, object], ...] = ()  # problem.py's plan_statistics(plan) (robot domains: duration)
+    reason: str = ""  # for status 'refused': why the algorithm cannot run the problem
 
 
 def run_one(source: "Source | Path", name: str | None, algorithm: str, seed: int, max_time: float) -> Run:
@@ -74,7 +76,12 @@ def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | Non
     if process:
         head += f" {'process s':>9}"
     lines = [head, "-" * len(head)]
+    refusals = []
     for (prob, alg), rs in groups.items():
+        if rs[0].status == "refused":
+            lines.append(f"{prob:{w}} {alg:11} refused (see below)")
+            refusals.append(f"{prob} {alg}: {rs[0].reason}")
+            continue
         ok = [r for r in rs if r.status == "solved"]
         med = statistics.median(r.time for r in rs)
         costs = [r.cost for r in ok if r.cost is not None]
@@ -87,11 +94,15 @@ def table(runs: Sequence[Run], process: dict[tuple[str, str], list[float]] | Non
             times = process.get((prob, alg))
             line += f" {statistics.median(times):9.3f}" if times else f" {'-':>9}"
         lines.append(line)
+    if refusals:
+        lines += ["", "refused (the algorithm cannot run the problem):"] + refusals
     names = list(dict.fromkeys(k for r in runs for k, _ in r.per_stream))
     if names:
         lines += ["", "median calls per stream:",
                   f"{'problem':{w}} {'algorithm':11} " + " ".join(f"{n[:10]:>10}" for n in names)]
         for (prob, alg), rs in groups.items():
+            if rs[0].status == "refused":
+                continue
             cells = []
             for n in names:
                 calls = [dict(r.per_stream).get(n, 0) for r in rs]
@@ -165,8 +176,17 @@ def bench(folders: Sequence["Source | Path"], algorithms: Sequence[str], seeds: 
             if only and (name or folder.name) != only:
                 continue
             for alg in algorithms:
+                refused = None
                 for seed in seeds:
-                    runs.append(run_one(source, name, alg, seed, max_time))
+                    try:
+                        runs.append(run_one(source, name, alg, seed, max_time))
+                    except TampError as exc:  # the algorithm cannot run this problem: say so, go on
+                        label = f"{source.label}/{name}" if name else source.label
+                        refused = Run(label, alg, seed, "refused", 0.0, 0, 0, 0, None, reason=str(exc).splitlines()[0])
+                        runs.append(refused)
+                        break
+                if refused is not None:
+                    continue
                 for seed in list(seeds)[:process_seeds]:
                     label = f"{source.label}/{name}" if name else source.label
                     process.setdefault((label, alg), []).append(process_time(source, name, alg, seed))
