@@ -206,6 +206,12 @@ class Binder:
                     roots = state.context_roots(sk, (decl_name, inputs), context)
                     fixed_state, bound_inputs = not roots, bound_inputs | roots
                 key = (decl_name, real_inputs, context)
+                same = self._same_instance(sk, (decl_name, inputs), real_inputs, context, inst, outs)
+                if same is not None:
+                    failed = self._take(sk, key, same, outs, inst, (decl_name, inputs), context, call)
+                    if failed is not None:
+                        return failed
+                    continue
                 used = sk.used.get(key, 0)
                 if context is not None and inst is not None and used < len(inst.outputs):
                     # a fluent stream's outputs are facts of its state only, never real facts that
@@ -424,6 +430,34 @@ class Binder:
             if not refused:
                 sk.wrapped[key] = (index + 1, calls, idle)
                 return index
+        return None
+
+    def _same_instance(self, sk: Skeleton, step: tuple, real_inputs: tuple[str, ...], context: object,
+                       inst: "Instance | None", outs: list[str]) -> int | None:
+        """The index of the output that another step of the skeleton, bound already, took from
+        the same instance (the same stream on the same real inputs, in the same state): two
+        stand-ins the search kept apart (a grasp of the spoon for scooping and one for stirring)
+        were bound to one value, so the steps made from them are one instance, and the second
+        takes the first's output, as the instance's certified facts hold for it. Calling the
+        instance again instead found it out of outputs (a one-output controller sampler) and
+        failed the skeleton on every attempt: PDDLStream's ``kitchen`` bound its first
+        skeleton's grasps so six times, then searched at two more complexity limits."""
+        if inst is None or not inst.outputs:
+            return None
+        names, decl = self.state.stand_ins.names, self.state.decls[step[0]]
+        for other in sk.steps:
+            if other == step or other[0] != step[0]:
+                continue
+            their = [names[(other[0], other[1], i)] for i in range(len(decl.outputs))]
+            if not all(o in sk.binding for o in their):
+                continue
+            if tuple(sk.binding.get(x, x) for x in other[1]) != real_inputs:
+                continue
+            if context is not None and sk.fluent_instances.get(other) is not inst:
+                continue
+            values = tuple(sk.binding[o] for o in their)
+            if values in inst.outputs:
+                return inst.outputs.index(values)
         return None
 
     def _take(self, sk: Skeleton, key: tuple, index: int, outs: list[str], inst: "Instance",

@@ -457,3 +457,56 @@ def test_the_focused_algorithm_redraws_from_a_skeletons_first_attempt(monkeypatc
 
     assert binding.REDRAW_AFTER == 2
     assert run(4) < run(0)
+
+
+TOOL_DOMAIN = """
+(define (domain tool)
+  (:requirements :strips)
+  (:predicates (Tool ?o) (Grasp ?o ?g) (ScoopGrasp ?o ?g) (StirGrasp ?o ?g) (Ctrl ?o ?g ?c) (Scooped) (Stirred))
+  (:action scoop :parameters (?o ?g ?c) :precondition (and (ScoopGrasp ?o ?g) (Ctrl ?o ?g ?c)) :effect (Scooped))
+  (:action stir :parameters (?o ?g ?c) :precondition (and (StirGrasp ?o ?g) (Ctrl ?o ?g ?c)) :effect (Stirred)))
+"""
+TOOL_STREAMS = """
+(define (stream tool)
+  (:stream grasp-scoop :inputs (?o) :domain (Tool ?o) :outputs (?g) :certified (and (Grasp ?o ?g) (ScoopGrasp ?o ?g)))
+  (:stream grasp-stir :inputs (?o) :domain (Tool ?o) :outputs (?g) :certified (and (Grasp ?o ?g) (StirGrasp ?o ?g)))
+  (:stream ctrl :inputs (?o ?g) :domain (Grasp ?o ?g) :outputs (?c) :certified (Ctrl ?o ?g ?c)))
+"""
+
+
+def test_two_steps_bound_to_one_instance_share_its_output() -> None:
+    """PDDLStream's kitchen in small: the search plans a scoop and a stir, each with a control
+    made from its own grasp stand-in; both grasp samplers give the same grasp, so the two
+    control steps are one instance, which has one output. The second step takes the first's
+    output: the first skeleton binds. (It called the instance again, found it out of outputs,
+    and failed the skeleton on every attempt until it died.)"""
+    from tamp.algorithms.binding import Binder, BindStatus
+    from tamp.algorithms.focused import Optimistic
+    from tamp.algorithms.skeletons import skeleton_of
+    from tamp.settings import Settings
+
+    calls: list[tuple] = []
+
+    def ctrl(o, g):
+        calls.append((o, g))
+        yield (f"ctrl({o},{g})",)
+
+    impls = {"grasp-scoop": lambda o: iter([("handle",)]), "grasp-stir": lambda o: iter([("handle",)]),
+             "ctrl": ctrl}
+    problem = TampProblem.from_python(TOOL_DOMAIN, TOOL_STREAMS, [("Tool", "spoon")], ("and", ("Scooped",), ("Stirred",)),
+                                      impls)
+    state = Optimistic(problem, Settings(seed=0))
+    state.evaluate()
+    state.limit = 2  # a control on a grasp stand-in
+    outcome, closure = state.search(optimistic=True)
+    sk = skeleton_of(state, outcome.operators, closure, state.last_problem)
+    assert sk is not None and sorted(d for d, _ in sk.steps) == ["ctrl", "ctrl", "grasp-scoop", "grasp-stir"]
+    result = Binder(state).bind(sk)
+    assert result.status is BindStatus.BOUND, result.reason
+    ctrl_outs = {state.runtime.table.value(sk.binding[state.stand_ins.names[(d, i, 0)]])
+                 for d, i in sk.steps if d == "ctrl"}
+    assert ctrl_outs == {"ctrl(spoon,handle)"} and calls == [("spoon", "handle")]
+    s = solve(TampProblem.from_python(TOOL_DOMAIN, TOOL_STREAMS, [("Tool", "spoon")],
+                                      ("and", ("Scooped",), ("Stirred",)), impls), seed=0)
+    assert s.status.value == "solved" and [st.action for st in s.plan] in (["scoop", "stir"], ["stir", "scoop"])
+    assert s.stats["stream_calls"] == 3, s.stats  # each instance once (4 before: ctrl again, for nothing)
