@@ -129,7 +129,17 @@ class GroundTask:
                 for f in r.pre:
                     if f in heads:
                         by_fact.setdefault(f, []).append(entry)
-            triggers.append((tuple(rules), by_fact))
+            update = None
+            if not by_fact:  # no head reads another of its stratum: each head can be updated alone
+                by_head: dict[int, list[tuple[int, int]]] = {}
+                readers: dict[int, set[int]] = {}
+                for r in stratum:
+                    by_head.setdefault(r.head, []).append((mask_of(r.pre), mask_of(r.neg)))
+                    for f in r.pre + r.neg:
+                        readers.setdefault(f, set()).add(r.head)
+                update = ({f: tuple(sorted(h)) for f, h in readers.items()},
+                          {h: tuple(bodies) for h, bodies in by_head.items()})
+            triggers.append((tuple(rules), by_fact, mask_of(heads), update))
         object.__setattr__(self, "_triggers", tuple(triggers))
 
     @property
@@ -148,28 +158,71 @@ class GroundTask:
         if not self.strata:
             return state
         state &= ~self.derived_mask
-        for rules, by_fact in self._triggers:
-            new = []
-            for pre, neg, head in rules:
-                if state & pre == pre and not state & neg and not state & head:
-                    state |= head
-                    new.append(head)
-            while new and by_fact:
-                head = new.pop()
-                for pre, neg, h2 in by_fact.get(head.bit_length() - 1, ()):
-                    if not state & h2 and state & pre == pre and not state & neg:
-                        state |= h2
-                        new.append(h2)
+        for rules, by_fact, _, _ in self._triggers:
+            state = _derive_stratum(state, rules, by_fact)
         return state
 
     def successor(self, state: int, op: Operator) -> int:
-        return self.derive(op.apply_basic(state))
+        """The state ``op`` leads to from ``state`` (whose derived facts are up to date).
+
+        Derived facts are updated from what changed: in a stratum where no head reads another
+        head of its own, only the heads whose rules read a changed fact are evaluated again (a
+        pick changes a few facts; PDDLStream's continuous_tamp with six blocks has hundreds of
+        collision rules); a stratum with such chains is derived again whole."""
+        new = op.apply_basic(state)
+        if not self.strata:
+            return new
+        changed = new ^ state
+        for rules, by_fact, heads, update in self._triggers:
+            if not changed:
+                return new
+            if update is None:
+                old = new & heads
+                new = _derive_stratum(new & ~heads, rules, by_fact)
+                changed |= old ^ (new & heads)
+                continue
+            readers, by_head = update
+            affected: set[int] = set()
+            c = changed
+            while c:
+                low = c & -c
+                c ^= low
+                hs = readers.get(low.bit_length() - 1)
+                if hs:
+                    affected.update(hs)
+            for h in affected:
+                bit = 1 << h
+                holds = False
+                for pre, neg in by_head[h]:
+                    if new & pre == pre and not new & neg:
+                        holds = True
+                        break
+                if holds != bool(new & bit):
+                    new ^= bit
+                    changed |= bit
+        return new
 
     def initial_state(self) -> int:
         return self.derive(self.init)
 
     def fact_names(self, state: int) -> list[str]:
         return [self.facts[i] for i in mask_facts(state)]
+
+
+def _derive_stratum(state: int, rules: tuple[tuple[int, int, int], ...], by_fact: dict) -> int:
+    """``state`` (with this stratum's heads all false) with the heads its rules derive."""
+    new = []
+    for pre, neg, head in rules:
+        if state & pre == pre and not state & neg and not state & head:
+            state |= head
+            new.append(head)
+    while new and by_fact:
+        head = new.pop()
+        for pre, neg, h2 in by_fact.get(head.bit_length() - 1, ()):
+            if not state & h2 and state & pre == pre and not state & neg:
+                state |= h2
+                new.append(h2)
+    return state
 
 
 def replay_plan(task: GroundTask, plan: tuple[int, ...]) -> str | None:
