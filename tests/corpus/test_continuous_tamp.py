@@ -65,6 +65,22 @@ def test_pddlstream_continuous_tamp_solves(name: str, seed: int) -> None:
     check(problem, solution, name)
 
 
+@pytest.mark.parametrize("name", ["tight-8", "blocked-5"])
+def test_more_blocks_as_pddlstreams_generators_make_them(name: str) -> None:
+    """PDDLStream's ``run.py -n N``: six blocks that stand in nobody's way (tight-8), three beside
+    the blocker (blocked-5). The plan moves only the blocks it must: A and B (B first in
+    blocked-5, out of A's way), and the simulator checks every step."""
+    problem = load_problem(name, 0)
+    solution = solve(problem, seed=0, max_time=60)
+    assert solution.status is Status.SOLVED, solution.message
+    kind = name.split("-")[0]
+    check(problem, solution, kind)
+    picks = [s.args[1] for s in solution.plan if s.action == "pick"]
+    assert set(picks) == {"A", "B"}, picks
+    if kind == "blocked":
+        assert picks[0] == "B" and picks[-1] == "A"
+
+
 def test_blocked_moves_the_blocker_first() -> None:
     problem = load_problem("blocked", 1)
     solution = solve(problem, seed=1, max_time=60)

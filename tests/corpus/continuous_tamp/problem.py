@@ -11,7 +11,9 @@ and 2 tall, a suction gripper 1 tall, carry height 5, move cost 10 plus the L1 d
 pick and place cost 1); the samplers, tests and problems here are written for tamp.
 Problems: ``tight`` (both blocks into red), ``blocked`` (a block stands where the other must go),
 ``dual`` (each block into red or green; red is too narrow for a block), ``mirror`` (two robots,
-each block to its mirrored pose), ``blocked_cost`` (both blocks into a wide red region).
+each block to its mirrored pose), ``blocked_cost`` (both blocks into a wide red region); with more
+blocks, as PDDLStream's ``run.py -n N`` makes them: ``tight-4``, ``tight-6``, ``tight-8``,
+``blocked-4``, ``blocked-5``.
 """
 import random
 
@@ -126,5 +128,25 @@ def mirror():
     return build(poses, REGIONS, {}, robots=2, goal_poses={b: -p for b, p in poses.items()})
 
 
+def tight_n(n: int):
+    """PDDLStream's ``tight(n)`` (its ``run.py -p tight -n N``): N blocks 3 apart from 0 leftwards,
+    the first two into red; the others are in nobody's way."""
+    poses = {chr(ord("A") + x): np.array([-(BLOCK_WIDTH + 1) * x, 0.0]) for x in range(n)}
+    return build(poses, REGIONS, {b: ["red"] for b in list(poses)[:2]})
+
+
+def blocked_n(n: int):
+    """PDDLStream's ``blocked(n)``: A at 0 into red, where B stands at 7.5; the others 3 apart
+    from -9 rightwards. Up to 5: from 6 blocks on, that generator puts the sixth where A stands."""
+    assert n <= 5, "PDDLStream's blocked(n) overlaps its blocks from n = 6 on"
+    lower = REGIONS[GROUND][0]
+    ps = [np.zeros(2), np.array([7.5, 0.0])] + [np.array([lower + BLOCK_WIDTH / 2 + (BLOCK_WIDTH + 1) * x, 0.0])
+                                               for x in range(n - 2)]
+    return build({chr(ord("A") + i): p for i, p in enumerate(ps)}, REGIONS, {"A": ["red"]})
+
+
 problems = {"tight": tight, "blocked": blocked, "blocked_cost": blocked_cost, "dual": dual, "mirror": mirror}
+#: more blocks, as PDDLStream's generators make them (``-n N``): how tamp scales
+problems.update({f"tight-{n}": (lambda n=n: tight_n(n)) for n in (4, 6, 8)})
+problems.update({f"blocked-{n}": (lambda n=n: blocked_n(n)) for n in (4, 5)})
 default = "blocked"
