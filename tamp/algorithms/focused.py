@@ -68,8 +68,14 @@ MAX_ATTEMPTS_PER_ROUND = 16
 #: no "unsolvable" follows) and the limit grows. A greedy search finds a plan the closure has in
 #: a few thousand expansions on every bundled and corpus domain; one that has none is searched
 #: to the end, over every state: PDDLStream's rovers with two rovers (tests/corpus/rovers,
-#: survey, focused) spent 37 s in one such search, 111,578 expansions, and timed out
-OPTIMISTIC_EXPANSIONS = 10_000
+#: survey, focused) spent 37 s in one such search, 111,578 expansions, and timed out. 2,000, not
+#: 10,000: on PDDLStream's continuous_tamp with eight blocks (tight-8), six of them in nobody's
+#: way, the task at limit 4 has no plan and its states are every placement of every block: 10,000
+#: expansions, 2.3 s of a 2.4 s solve. No optimistic search of the reference runs (panda_kitchen
+#: 100, blocked2d 40, continuous_tamp 50, random layouts 40, kuka 30, ... adaptive and focused)
+#: reached 2,000: the same plans and calls; rovers survey seeds 0-4 took 9.2 s instead of 11.8
+#: (adaptive) and 22.4 s instead of 58.6 (focused), with plans 6-8% cheaper
+OPTIMISTIC_EXPANSIONS = 2_000
 LOOP_ATTEMPTS = 8  # bindings of the cheaper plan looked for when a plan found has a loop
 #: the search work (heuristic evaluations times operators) a loop's refinement may spend: at
 #: most the solve's own so far, and at least this much. Each of its searches covers every real
