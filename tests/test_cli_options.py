@@ -182,7 +182,9 @@ def test_problems_lists_names_and_docstrings() -> None:
     assert r.returncode == 0, r.stderr
     lines = r.stdout.splitlines()
     assert lines[0].split()[0] == "tight" and "Blocks A at 0 and B at -3" in lines[0]
-    assert [l.split()[0] for l in lines] == ["tight", "blocked", "blocked_cost", "dual", "mirror"]
+    assert [l.split()[0] for l in lines] == ["tight", "blocked", "blocked_cost", "dual", "mirror", "tight-4",
+                                             "tight-6", "tight-8", "blocked-4", "blocked-5"]
+    assert "8 blocks 3 apart from 0 leftwards" in lines[7]
 
 
 def test_check_loads_every_problem_and_finds_the_broken_one(tmp_path) -> None:

@@ -145,8 +145,18 @@ def blocked_n(n: int):
     return build({chr(ord("A") + i): p for i, p in enumerate(ps)}, REGIONS, {"A": ["red"]})
 
 
+def with_blocks(make, n: int, doc: str):
+    """``make(n)`` as a problem of its own, with the docstring ``doc`` (``tamp problems`` lists it)."""
+    def problem():
+        return make(n)
+    problem.__doc__ = doc
+    return problem
+
+
 problems = {"tight": tight, "blocked": blocked, "blocked_cost": blocked_cost, "dual": dual, "mirror": mirror}
 #: more blocks, as PDDLStream's generators make them (``-n N``): how tamp scales
-problems.update({f"tight-{n}": (lambda n=n: tight_n(n)) for n in (4, 6, 8)})
-problems.update({f"blocked-{n}": (lambda n=n: blocked_n(n)) for n in (4, 5)})
+problems.update({f"tight-{n}": with_blocks(tight_n, n, f"{n} blocks 3 apart from 0 leftwards; A and B into red.")
+                 for n in (4, 6, 8)})
+problems.update({f"blocked-{n}": with_blocks(blocked_n, n, f"{n} blocks: A at 0 into red, where B stands at 7.5; "
+                                             "the others 3 apart from -9.") for n in (4, 5)})
 default = "blocked"
