@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Iterable, Iterator, Sequence
+from typing import Callable, Iterable, Iterator, Sequence
 
 from tamp.pddl.formulas import Atom
 
@@ -91,7 +91,32 @@ class FactIndex:
         return iter(self.order)
 
 
-def bindings(atoms: Sequence[Atom], index: FactIndex, binding: dict[str, str] | None = None) -> list[dict[str, str]]:
+@dataclass
+class Skip:
+    """Values a join passes over (:func:`bindings`, :func:`new_bindings`): a binding that would
+    give a variable one of ``values`` is not made. ``hit`` becomes true once one such binding
+    would have been a whole one that ``accept`` takes (a cheaper way to learn that something
+    was left out than making every binding and dropping it; the caller says which it would have
+    kept); until then each value passed over is followed to see."""
+
+    values: set[str]
+    accept: Callable[[dict[str, str]], bool]
+    hit: bool = False
+
+    def note(self, steps: tuple["_JoinStep", ...], i: int, binding: dict[str, str], index: "FactIndex") -> None:
+        """``binding`` was passed over at step ``i`` of a join: is some whole binding behind it?"""
+        if self.hit:
+            return
+        out: list[dict[str, str]] = []
+        if i < len(steps):
+            _join(steps, i, binding, index, out)
+        else:
+            out.append(binding)
+        self.hit = any(self.accept(b) for b in out)
+
+
+def bindings(atoms: Sequence[Atom], index: FactIndex, binding: dict[str, str] | None = None,
+             skip: Skip | None = None) -> list[dict[str, str]]:
     """Every assignment of the atoms' variables under which all atoms are in ``index``, extending
     ``binding``: the atom with the most bound arguments is matched first (the earliest of equals),
     each over the facts agreeing on its most selective bound argument, in insertion order.
@@ -104,7 +129,7 @@ def bindings(atoms: Sequence[Atom], index: FactIndex, binding: dict[str, str] | 
     atoms = tuple(atoms)
     bound = frozenset(x for a in atoms for x in a.args if x in binding)
     out: list[dict[str, str]] = []
-    _join(_join_plan(atoms, bound), 0, binding, index, out)
+    _join(_join_plan(atoms, bound), 0, binding, index, out, skip)
     return out
 
 
@@ -162,7 +187,7 @@ def _join_plan(atoms: tuple[Atom, ...], bound: frozenset[str]) -> tuple[_JoinSte
 
 
 def _join(steps: tuple[_JoinStep, ...], i: int, binding: dict[str, str], index: FactIndex,
-          out: list[dict[str, str]]) -> None:
+          out: list[dict[str, str]], skip: Skip | None = None) -> None:
     step = steps[i]
     pred = step.predicate
     known = [(pos, binding[x] if is_var else x) for pos, is_var, x in step.known]
@@ -189,27 +214,46 @@ def _join(steps: tuple[_JoinStep, ...], i: int, binding: dict[str, str], index: 
                 break
         if not ok:
             continue
+        if skip is not None:
+            values = skip.values
+            for pos, _ in binds:
+                if fact[pos] in values:
+                    ok = False
+                    break
+            if not ok:
+                skip.note(steps, i + 1, extended, index)
+                continue
         if last:
             out.append(extended)
         else:
-            _join(steps, i + 1, extended, index, out)
+            _join(steps, i + 1, extended, index, out, skip)
 
 
-def new_bindings(atoms: Sequence[Atom], index: FactIndex, delta: FactIndex | None) -> Iterator[dict[str, str]]:
+def new_bindings(atoms: Sequence[Atom], index: FactIndex, delta: FactIndex | None,
+                 skip: Skip | None = None) -> Iterator[dict[str, str]]:
     """Bindings of ``atoms`` in ``index``; given ``delta`` (facts of ``index`` added since an
     earlier pass), only those using one of its facts (semi-naive evaluation: the others were seen
-    in the earlier pass), each once: by the first of its atoms that matches a fact of ``delta``."""
+    in the earlier pass), each once: by the first of its atoms that matches a fact of ``delta``.
+    With ``skip``, none that binds a variable to one of its values (see :class:`Skip`)."""
     if delta is None or not atoms:
-        yield from (bindings(atoms, index) if delta is None else ())
+        yield from (bindings(atoms, index, None, skip) if delta is None else ())
         return
     for i, atom in enumerate(atoms):
         if atom.predicate not in delta.by_pred:
             continue
         earlier = [a for a in atoms[:i] if a.predicate in delta.by_pred]
         rest = list(atoms[:i]) + list(atoms[i + 1:])
+
+        def first(full: dict[str, str]) -> bool:  # found by this atom, not by an earlier one
+            return not any((a.predicate,) + tuple([full.get(x, x) for x in a.args]) in delta.all for a in earlier)
+
         for b in bindings([atom], delta):
-            for full in bindings(rest, index, b):
-                if not any((a.predicate,) + tuple([full.get(x, x) for x in a.args]) in delta.all for a in earlier):
+            if skip is not None and any(v in skip.values for v in b.values()):
+                if not skip.hit:
+                    skip.hit = any(first(full) and skip.accept(full) for full in bindings(rest, index, b))
+                continue
+            for full in bindings(rest, index, b, skip):
+                if first(full):
                     yield full
 
 

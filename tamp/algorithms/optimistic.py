@@ -13,7 +13,7 @@ import itertools
 from dataclasses import dataclass, field
 
 from tamp.algorithms.blame import worst
-from tamp.algorithms.matching import FactIndex, GroundFact, new_bindings
+from tamp.algorithms.matching import FactIndex, GroundFact, Skip, new_bindings
 from tamp.algorithms.calls import ground_atoms
 from tamp.algorithms.runtime import Decl, StreamRuntime
 from tamp.pddl.stream_parser import FunctionDecl, PredicateDecl, StreamDecl
@@ -221,6 +221,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: float
     facts: set[GroundFact] = set()
     values: dict[tuple[str, ...], float] = {}
     levels: dict[str, int] = dict(runtime.complexity)  # each object's complexity, stand-ins' in this closure
+    high = {x for x, level in levels.items() if level >= limit}  # a sampler on one of these is over the limit
     done: set[tuple[str, tuple[str, ...]]] = set()
     test_origin: dict[GroundFact, tuple[str, tuple[str, ...]]] = {}
     pruned = False
@@ -291,8 +292,23 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: float
                            _product_inputs(decl.domain, params, source, since, keep, dropped)]
                 pruned = pruned or dropped[0]
             else:
-                matched = [(tuple([full[p] for p in params]), full) for b in list(new_bindings(decl.domain, source, since))
+                skip = None
+                if creates_objects and high:
+                    # a sampler on an object at the limit is over it: such bindings are not made
+                    # (PDDLStream's-style typed domains met them by the million: rooms `across`,
+                    # 936,313 of 966,812 candidates in one solve), only noted as left out
+                    def accept(b, _name=name, _params=params, _types=types, _untyped=untyped):
+                        for full in ((b,) if _untyped else runtime.typed_completions(_params, _types, b)):
+                            key = (_name, tuple([full[p] for p in _params]))
+                            real = instances.get(key)
+                            if key not in done and (real is None or not real.exhausted):
+                                return True
+                        return False
+                    skip = Skip(high, accept)
+                matched = [(tuple([full[p] for p in params]), full) for b in list(new_bindings(decl.domain, source, since, skip))
                            for full in ((b,) if untyped else runtime.typed_completions(params, types, b))]
+                if skip is not None and skip.hit:
+                    pruned = True
             for inputs, full in matched:
                 key = (name, inputs)
                 if key in done:
@@ -328,6 +344,8 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: float
                     new = assume(decl, inputs, full or dict(zip(params, inputs)), stand_ins, polarity, values)
                 for out in new[1]:
                     levels[out] = c
+                    if c >= limit:
+                        high.add(out)
                 made = new[0]
                 if proof is not None and new[1]:
                     made = made + proof.variants(new[0], new[1])

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import random
 
-from tamp.algorithms.matching import FactIndex, bindings, in_join_order, new_bindings
+from tamp.algorithms.matching import FactIndex, Skip, bindings, in_join_order, new_bindings
 from tamp.pddl.formulas import Atom
 
 
@@ -81,3 +81,38 @@ def test_new_bindings_in_join_order_are_the_new_ones_of_a_full_join_in_its_order
             seen, start = full, len(index)
         assert index.since(0).order == index.order
     assert checked > 100  # the passes did find new bindings (225)
+
+
+def test_a_skip_leaves_out_exactly_the_bindings_on_its_values_and_says_whether_any_was_whole() -> None:
+    """What the optimistic closure asks of a sampler at the limit (an input at the limit puts it
+    over): the join with a Skip gives the bindings of the full join that bind no variable to a
+    skipped value, in the same order, and ``hit`` says whether any full binding it left out is one
+    ``accept`` takes; semi-naive (new_bindings) too."""
+    rng = random.Random(5)
+    objects = ["a", "b", "c", "d"]
+    variables = ["?x", "?y", "?z"]
+    hits = misses = 0
+    for _ in range(500):
+        index = FactIndex()
+        atoms = [Atom(rng.choice(["p", "q"]), tuple(rng.choice(variables) for _ in range(rng.randint(1, 2))))
+                 for _ in range(rng.randint(1, 3))]
+        skipped = set(rng.sample(objects, rng.randint(0, 2)))
+        def accept(b):
+            return b.get("?x") != "a"  # the caller would have dropped these anyway
+        start = 0
+        for _ in range(rng.randint(1, 3)):
+            for _ in range(rng.randint(0, 12)):
+                index.add((rng.choice(["p", "q"]),) + tuple(rng.choice(objects) for _ in range(rng.randint(1, 2))))
+            full = bindings(atoms, index)
+            skip = Skip(skipped, accept)
+            assert bindings(atoms, index, None, skip) == [b for b in full if not set(b.values()) & skipped]
+            assert skip.hit == any(set(b.values()) & skipped and accept(b) for b in full)
+            delta = index.since(start)
+            new = list(new_bindings(atoms, index, delta))
+            skip = Skip(skipped, accept)
+            assert list(new_bindings(atoms, index, delta, skip)) == [b for b in new if not set(b.values()) & skipped]
+            assert skip.hit == any(set(b.values()) & skipped and accept(b) for b in new)
+            hits += skip.hit
+            misses += not skip.hit
+            start = len(index)
+    assert hits > 50 and misses > 50
