@@ -13,7 +13,7 @@ from typing import AbstractSet as Set, Callable, Iterable, Sequence
 
 from tamp.pddl.formulas import (
     And, AndEffect, Atom, Effect, Exists, ForAll, ForAllEffect, Formula, Imply, Increase, Literal,
-    NEGATED_TEST_PREFIX, Not, Or, Truth, TypedVar, Visitor, When,
+    NEGATED_TEST_PREFIX, Not, Or, Truth, TypedVar, Visitor, When, free_variables,
 )
 from tamp.pddl.model import Domain, Problem
 
@@ -177,9 +177,38 @@ class _Evaluator(Visitor):
                         break
                 else:
                     rest = [p for p in params if p.name not in nb]
+                    rest_names = [p.name for p in rest]
+                    gate = self.gate(parts, anchor, set(rest_names))
+                    first = True
                     for combo in self.bindings(rest):
-                        yield {**nb, **dict(zip((p.name for p in rest), combo))}
+                        full = {**nb, **dict(zip(rest_names, combo))}
+                        if gate is not None and not first and \
+                                (gate.predicate,) + tuple([full.get(a, a) for a in gate.args]) not in self.state:
+                            continue
+                        first = False
+                        yield full
         return generate()
+
+    def gate(self, parts: Sequence[Formula], anchor: Atom, rest: set[str]) -> Atom | None:
+        """The first part of an anchored conjunction that mentions one of the variables ``rest``
+        (those the anchor leaves to every object of their types), if a basic positive atom: a
+        candidate for which it is false fails there, after looking up only what every candidate
+        looks up (the parts before it do not mention ``rest``), so such candidates are passed
+        over unvisited once the first has been visited. The lookups passed over are false ones
+        of a basic predicate, which no caller of ``observe`` needs (the negated tests' atoms are
+        never a gate); the true ones, and their order, are the same. On the ``rooms`` corpus
+        domain a goal's ``(exists (?p ?r) (and (Target ?o ?r) (Contain ?o ?p ?r) ...))`` went
+        over every object for ``?p``: 207,328 visits, 5.5 s of a 12 s solve (profiled)."""
+        if not rest:
+            return None
+        for part in parts:
+            if part is anchor:
+                continue
+            if isinstance(part, Atom) and any(a in rest for a in part.args):
+                return part if self.can_anchor(part, rest) else None
+            if not isinstance(part, Atom) and free_variables(part) & rest:
+                return None
+        return None
 
     def atoms_with(self, predicate: str) -> list[GroundAtom]:
         """The state's atoms of ``predicate``, sorted (the same order in every process)."""

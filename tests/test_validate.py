@@ -194,3 +194,29 @@ def test_the_state_index_follows_each_step_as_the_state_itself_does() -> None:
         assert index.atoms(pred) == rebuilt.atoms(pred) == sorted(a for a in after if a[0] == pred)
     assert index.atoms("on") == [("on", "x", "y")] and index.atoms("at") == [("at", "b"), ("at", "c")]
     assert index.atoms("near") == [("near", "0"), ("near", "a")]
+
+
+DELIVER_DOMAIN = """(define (domain deliver) (:requirements :typing :derived-predicates :existential-preconditions)
+  (:types parcel region thing)
+  (:predicates (target ?o - parcel ?r - region) (contain ?o - parcel ?p - thing ?r - region)
+               (at ?o - parcel ?p - thing) (delivered ?o - parcel) (done))
+  (:derived (delivered ?o - parcel) (exists (?p - thing ?r - region) (and (target ?o ?r) (contain ?o ?p ?r) (at ?o ?p))))
+  (:action finish :parameters (?o - parcel) :precondition (delivered ?o) :effect (done)))"""
+
+
+def test_an_anchored_existential_passes_over_candidates_its_next_atom_refuses() -> None:
+    """``(exists (?p ?r) (and (target ?o ?r) (contain ?o ?p ?r) (at ?o ?p)))``: ``?r`` comes from the
+    ``target`` facts, ``?p`` from every thing; a thing ``contain`` refuses is passed over without
+    visiting the body (the rooms corpus went over every object so, 207,328 visits in one solve).
+    The true facts looked up, and their order, are those of visiting every candidate; of the false
+    ones only the first candidate's ``contain`` is looked up."""
+    things = [f"p{i}" for i in range(30)]
+    problem = f"""(define (problem q) (:domain deliver) (:objects box - parcel red - region {' '.join(things)} - thing)
+      (:init (target box red) (contain box p7 red) (contain box p20 red) (at box p20))
+      (:goal (done)))"""
+    d, p = load_pddl(DELIVER_DOMAIN, problem)
+    looked: dict[tuple, bool] = {}  # as relied_atoms keeps them: the first time each is looked up
+    assert validate_plan(d, p, [("finish", ("box",))], observe=lambda atom, value: looked.setdefault(atom, value)).valid
+    assert [a for a, v in looked.items() if v] == [("target", "box", "red"), ("contain", "box", "p7", "red"),
+                                                  ("contain", "box", "p20", "red"), ("at", "box", "p20"), ("done",)]
+    assert [a for a, v in looked.items() if not v] == [("contain", "box", "p0", "red"), ("at", "box", "p7")]
