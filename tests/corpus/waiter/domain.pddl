@@ -1,0 +1,30 @@
+; A waiter carries dishes on a tray with two slots along a corridor. A walk costs its length; a
+; dash costs 1 but spills any soup on the tray (a universal effect on a subtype, conditioned on
+; an existential). Written in a style unlike tamp's own domains: typed with a subtype and a
+; constant, a derived collision predicate over a negated test, a forall/not goal.
+(define (domain waiter)
+  (:requirements :strips :typing :negative-preconditions :conditional-effects :universal-preconditions
+                 :existential-preconditions :derived-predicates :action-costs :equality)
+  (:types dish table slot - object soup - dish)
+  (:constants counter - table)
+  (:predicates (AtBase ?x) (Base ?x) (Reach ?x ?p) (Pose ?d - dish ?p) (AtPose ?d - dish ?p)
+               (Spot ?d - dish ?p ?t - table) (OnTray ?d - dish ?s - slot) (SlotFree ?s - slot)
+               (Spilled ?d - dish) (Served ?d - dish ?t - table) (CFree ?d - dish ?p ?e - dish ?q)
+               (Blocked ?d - dish ?p) (Wants ?t - table ?d - dish))
+  (:functions (total-cost) (Dist ?x ?y))
+  (:derived (Blocked ?d - dish ?p)
+    (exists (?e - dish ?q) (and (AtPose ?e ?q) (not (= ?d ?e)) (not (CFree ?d ?p ?e ?q)))))
+  (:derived (Served ?d - dish ?t - table) (exists (?p) (and (Spot ?d ?p ?t) (AtPose ?d ?p))))
+  (:action walk :parameters (?x ?y)
+    :precondition (and (AtBase ?x) (Base ?y) (not (= ?x ?y)))
+    :effect (and (AtBase ?y) (not (AtBase ?x)) (increase (total-cost) (Dist ?x ?y))))
+  (:action dash :parameters (?x ?y)
+    :precondition (and (AtBase ?x) (Base ?y) (not (= ?x ?y)))
+    :effect (and (AtBase ?y) (not (AtBase ?x)) (increase (total-cost) 1)
+                 (forall (?d - soup) (when (exists (?s - slot) (OnTray ?d ?s)) (Spilled ?d)))))
+  (:action load :parameters (?d - dish ?p ?x - object ?s - slot)
+    :precondition (and (AtBase ?x) (AtPose ?d ?p) (Reach ?x ?p) (SlotFree ?s))
+    :effect (and (OnTray ?d ?s) (not (SlotFree ?s)) (not (AtPose ?d ?p)) (increase (total-cost) 1)))
+  (:action unload :parameters (?d - dish ?s - slot ?p ?x - object ?t - table)
+    :precondition (and (AtBase ?x) (OnTray ?d ?s) (Reach ?x ?p) (Spot ?d ?p ?t) (not (Blocked ?d ?p)))
+    :effect (and (AtPose ?d ?p) (SlotFree ?s) (not (OnTray ?d ?s)) (increase (total-cost) 1))))

@@ -1,0 +1,5 @@
+(define (stream waiter)
+  (:stream s-spot :inputs (?d - dish ?t - table) :outputs (?p) :certified (and (Pose ?d ?p) (Spot ?d ?p ?t)))
+  (:stream s-reach :inputs (?d ?p) :domain (Pose ?d ?p) :outputs (?x) :certified (and (Base ?x) (Reach ?x ?p)))
+  (:stream t-cfree :inputs (?d ?p ?e ?q) :domain (and (Pose ?d ?p) (Pose ?e ?q)) :certified (CFree ?d ?p ?e ?q))
+  (:function (Dist ?x ?y) (and (Base ?x) (Base ?y))))
