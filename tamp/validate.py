@@ -165,6 +165,9 @@ class _Evaluator(Visitor):
             return None
         outer = {k: v for k, v in b.items() if k not in names}
         types = {p.name: p.types for p in params}
+        rest = [p for p in params if p.name not in anchor.args]  # the same for every anchor fact
+        rest_names = [p.name for p in rest]
+        gate = self.gate(parts, anchor, set(rest_names))
 
         def generate() -> Iterable[dict[str, str]]:
             for fact in self.atoms_with(anchor.predicate):
@@ -176,9 +179,6 @@ class _Evaluator(Visitor):
                     elif outer.get(a, a) != v:
                         break
                 else:
-                    rest = [p for p in params if p.name not in nb]
-                    rest_names = [p.name for p in rest]
-                    gate = self.gate(parts, anchor, set(rest_names))
                     first = True
                     for combo in self.bindings(rest):
                         full = {**nb, **dict(zip(rest_names, combo))}

@@ -206,7 +206,7 @@ class Binder:
                     roots = state.context_roots(sk, (decl_name, inputs), context)
                     fixed_state, bound_inputs = not roots, bound_inputs | roots
                 key = (decl_name, real_inputs, context)
-                same = self._same_instance(sk, (decl_name, inputs), real_inputs, context, inst, outs)
+                same = self._same_instance(sk, (decl_name, inputs), real_inputs, context, inst)
                 if same is not None:
                     failed = self._take(sk, key, same, outs, inst, (decl_name, inputs), context, call)
                     if failed is not None:
@@ -433,7 +433,7 @@ class Binder:
         return None
 
     def _same_instance(self, sk: Skeleton, step: tuple, real_inputs: tuple[str, ...], context: object,
-                       inst: "Instance | None", outs: list[str]) -> int | None:
+                       inst: "Instance | None") -> int | None:
         """The index of the output that another step of the skeleton, bound already, took from
         the same instance (the same stream on the same real inputs, in the same state): two
         stand-ins the search kept apart (a grasp of the spoon for scooping and one for stirring)

@@ -38,6 +38,11 @@ class Run:
     reason: str = ""  # for status 'refused': why the algorithm cannot run the problem
 
 
+def run_label(source: Source, name: str | None) -> str:
+    """A row's problem name: the source's label, and the problem's name if it has several."""
+    return f"{source.label}/{name}" if name else source.label
+
+
 def run_one(source: "Source | Path", name: str | None, algorithm: str, seed: int, max_time: float) -> Run:
     source = source if isinstance(source, Source) else Source.of(source)
     problem = load(domain=source.domain, stream=source.stream, problem=source.problem, name=name, seed=seed)
@@ -48,7 +53,7 @@ def run_one(source: "Source | Path", name: str | None, algorithm: str, seed: int
     streams = s.stats.get("streams", {})
     fcalls = sum(v["calls"] for k, v in streams.items() if k in function_names)
     scalls = sum(v["calls"] for k, v in streams.items() if k not in function_names)
-    label = f"{source.label}/{name}" if name else source.label
+    label = run_label(source, name)
     per_stream = tuple((k, v["calls"]) for k, v in streams.items())
     return Run(label, algorithm, seed, s.status.value, elapsed, scalls, fcalls, s.stats.get("search_calls", 0),
                s.cost, per_stream, tuple(s.stats.get("domain", {}).items()), tuple(s.stats.get("plan", {}).items()))
@@ -175,20 +180,15 @@ def bench(folders: Sequence["Source | Path"], algorithms: Sequence[str], seeds: 
         for name in problem_names(source):
             if only and (name or folder.name) != only:
                 continue
+            label = run_label(source, name)
             for alg in algorithms:
-                refused = None
-                for seed in seeds:
-                    try:
+                try:
+                    for seed in seeds:
                         runs.append(run_one(source, name, alg, seed, max_time))
-                    except TampError as exc:  # the algorithm cannot run this problem: say so, go on
-                        label = f"{source.label}/{name}" if name else source.label
-                        refused = Run(label, alg, seed, "refused", 0.0, 0, 0, 0, None, reason=str(exc).splitlines()[0])
-                        runs.append(refused)
-                        break
-                if refused is not None:
+                except TampError as exc:  # the algorithm cannot run this problem: say so, go on
+                    runs.append(Run(label, alg, seed, "refused", 0.0, 0, 0, 0, None, reason=str(exc).splitlines()[0]))
                     continue
                 for seed in list(seeds)[:process_seeds]:
-                    label = f"{source.label}/{name}" if name else source.label
                     process.setdefault((label, alg), []).append(process_time(source, name, alg, seed))
     if csv_path is not None:
         with csv_path.open("w", newline="") as f:
