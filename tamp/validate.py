@@ -123,7 +123,24 @@ class _Evaluator(Visitor):
         return not self.visit(f.part, b)
 
     def visit_and(self, f: And, b: dict[str, str]) -> bool:
-        return all(self.visit(p, b) for p in f.parts)
+        return all(self.visit(p, b) for p in self.ordered(f))
+
+    def ordered(self, f: And) -> tuple[Formula, ...]:
+        """``f``'s parts with the compiled negated tests (``~P``) last: their absence is the
+        optimistic default (a test not yet evaluated), while the other parts are known in the
+        state. A conjunction that is false for a known reason then relies on that reason, not on
+        a test that would have to be evaluated to confirm it: PDDLStream's kuka domain writes
+        ``(and (Pose ?o2 ?p2) (not (CFreeTrajPose ?t ?o2 ?p2)) (AtPose ?o2 ?p2))``, and its
+        plans relied on a collision test of every trajectory with every pose known, not only
+        with the poses objects stand at. The value is the same in any order."""
+        key = ("and", id(f))
+        found = self._objects.get(key)
+        if found is None or found[0] is not f:  # (the formula itself kept: its id stays its own)
+            tests = tuple(p for p in f.parts
+                          if isinstance(p, Atom) and p.predicate.startswith(NEGATED_TEST_PREFIX))
+            parts = tuple(p for p in f.parts if all(p is not t for t in tests)) + tests if tests else f.parts
+            found = self._objects[key] = (f, parts)
+        return found[1]
 
     def visit_or(self, f: Or, b: dict[str, str]) -> bool:
         return any(self.visit(p, b) for p in f.parts)

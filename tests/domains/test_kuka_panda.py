@@ -60,3 +60,22 @@ def test_the_replay_catches_a_cook_before_the_cabbage_reaches_the_stove() -> Non
     from dataclasses import replace
 
     assert "cook with the cabbage not in the stove" in tamp.check_plan(problem, replace(s, plan=tuple(tampered)))
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_serve_cooks_the_cabbage_and_puts_the_box_on_the_stove_in_the_shortest_plan(seed: int) -> None:
+    """14 steps: the cabbage to the sink, clean, to the stove, cook, the box beside it on the
+    stove, home. The domain writes its unsafe-trajectory condition with the collision test
+    before the pose it is about; plans relied on a test of each trajectory with every pose
+    known, a test that said no where no object stood killed the skeleton, and seeds 0 and 1
+    took 17 steps (seed 0 took the cabbage off the stove again; seed 1 put it there and picked
+    it up at once, to be allowed a second move)."""
+    problem, s = _solve("serve", seed)
+    assert s.solved, s.message
+    assert tamp.check_plan(problem, s) == []
+    assert len(s.plan) == 14 and s.cost == 14
+    acts = _actions(s.plan)
+    cabbage = [a for a in acts if a[1] == "cabbage"]
+    assert cabbage == [("pick", "cabbage"), ("place", "cabbage"), ("clean", "cabbage"),
+                       ("pick", "cabbage"), ("place", "cabbage"), ("cook", "cabbage")]
+    assert [a for a in acts if a[1] == "box"] == [("pick", "box"), ("place", "box")]
