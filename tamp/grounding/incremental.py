@@ -16,9 +16,11 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from operator import itemgetter
+from typing import Callable
 
 from tamp.grounding.instantiate import (
-    Grounding, action_cost, atom_name, goal_ids, ground_lit, initial_atoms, make_rules, merge_conditional, stratify,
+    Grounding, action_cost, atom_name, goal_ids, initial_atoms, make_rules, merge_conditional, stratify,
 )
 from tamp.grounding.normalize import NormLiteral, NormAction, NormalTask
 from tamp.grounding.reachability import Reachability
@@ -43,6 +45,39 @@ class Needs:
             if a in statics:
                 return False
         return True
+
+
+Maker = Callable[[tuple[str, ...]], GroundAtom]
+
+
+def atom_maker(predicate: str, args: tuple[str, ...], variables: tuple[str, ...]) -> Maker:
+    """A function from a binding's values (in the order of ``variables``) to the atom of
+    ``predicate`` over ``args`` (a name that is not a variable is a constant): the atom built by
+    position, with no dictionary per binding (the grounder makes tens of thousands)."""
+    where = {v: i for i, v in enumerate(variables)}
+    idx = [where.get(x) for x in args]
+    if any(i is None for i in idx):
+        spec = tuple((i, x) for i, x in zip(idx, args))
+        return lambda v: (predicate,) + tuple(x if i is None else v[i] for i, x in spec)
+    if not idx:
+        return lambda v: (predicate,)
+    if len(idx) == 1:
+        i = idx[0]
+        return lambda v: (predicate, v[i])
+    get = itemgetter(*idx)
+    return lambda v: (predicate,) + get(v)
+
+
+@dataclass(frozen=True)
+class Template:
+    """A conjunction of literals compiled against a binding's variables: its fluent literals
+    (positive, negated) and its static ones (needed present, absent); (in)equalities are left to
+    the reachability, which checks them exactly."""
+
+    pos: tuple[Maker, ...]
+    neg: tuple[Maker, ...]
+    present: tuple[Maker, ...]
+    absent: tuple[Maker, ...]
 
 
 @dataclass
@@ -92,6 +127,8 @@ class IncrementalGrounder:
         self._order: list[tuple] | None = []  # the operator keys sorted (None: to be sorted again)
         self._axiom_order: list[tuple] | None = []  # the same for axiom rules
         self._unique: set[int] = set()  # actions whose operators can never repeat one another
+        self._templates: dict[tuple, Template] = {}  # conjunctions compiled against their variables
+        self._shapes: dict[int, tuple] = {}  # each action compiled (see _action_shape)
 
     # -- ids ----------------------------------------------------------------
     def intern(self, atom: GroundAtom) -> int:
@@ -145,17 +182,25 @@ class IncrementalGrounder:
         done.update(new)
         return new
 
-    def _split(self, lits: tuple[NormLiteral, ...], b: dict[str, str]) -> tuple[list[int], list[int], Needs]:
-        pos, neg, present, absent = [], [], [], []
-        for lit in lits:
-            if lit.predicate == "=":
-                continue  # checked exactly by the reachability (it depends on the binding only)
-            atom = ground_lit(lit, b)
-            if self.is_fluent(lit):
-                (neg if lit.negated else pos).append(self.intern(atom))
-            else:
-                (absent if lit.negated else present).append(atom)
-        return sorted(set(pos)), sorted(set(neg)), Needs(tuple(present), tuple(absent))
+    def _template(self, key: tuple, lits: tuple[NormLiteral, ...], variables: tuple[str, ...]) -> Template:
+        """``lits`` compiled against ``variables`` (made once per ``key``: an action's
+        precondition, an effect's condition, an axiom's body)."""
+        found = self._templates.get(key)
+        if found is None:
+            groups: tuple[list, list, list, list] = ([], [], [], [])
+            for lit in lits:
+                if lit.predicate == "=":
+                    continue
+                kind = (1 if lit.negated else 0) if self.is_fluent(lit) else (3 if lit.negated else 2)
+                groups[kind].append(atom_maker(lit.predicate, lit.args, variables))
+            found = self._templates[key] = Template(*(tuple(g) for g in groups))
+        return found
+
+    def _split(self, t: Template, values: tuple[str, ...]) -> tuple[list[int], list[int], Needs]:
+        intern = self.intern
+        pos = sorted({intern(make(values)) for make in t.pos})
+        neg = sorted({intern(make(values)) for make in t.neg})
+        return pos, neg, Needs(tuple(make(values) for make in t.present), tuple(make(values) for make in t.absent))
 
     def _new_entries(self) -> None:
         base = self.base
@@ -170,36 +215,50 @@ class IncrementalGrounder:
                     if entry is None:  # the effect fired before its action: join it when the action does
                         self.processed[("e", ai, ei)].discard(evalues)
                         continue
-                    self._add_conditional(entry, a, ei, evalues)
+                    self._add_conditional(entry, ai, a, ei, evalues)
         for xi, ax in enumerate(base.axioms):
-            for values in self._fresh(("x", xi)):
-                b = dict(zip(ax.variables, values))
-                head = self.intern(ground_lit(ax.head, b))
-                pre, neg, needs = self._split(ax.body, b)
+            fresh = self._fresh(("x", xi))
+            if not fresh:
+                continue
+            body = self._template(("x", xi), ax.body, ax.variables)
+            make_head = atom_maker(ax.head.predicate, ax.head.args, ax.variables)
+            for values in fresh:
+                head = self.intern(make_head(values))
+                pre, neg, needs = self._split(body, values)
                 self.axioms[(xi, values)] = AxiomEntry((xi, values), self.levels[ax.head.predicate],
                                                        AxiomRule(head, tuple(pre), tuple(neg)), needs,
                                                        frozenset(values))
                 self._axiom_order = None
 
-    def _operator(self, ai: int, a: NormAction, values: tuple[str, ...]) -> OperatorEntry:
-        b = dict(zip(a.variables, values))
-        pre, neg, needs = self._split(a.precondition, b)
-        add, delete = set(), set()
-        for e in a.effects:
-            if not e.params and not e.condition:
-                fid = self.intern(ground_lit(e.atom, b))
-                (delete if e.delete else add).add(fid)
-        costs = tuple(c if isinstance(c, float) else (c.predicate,) + tuple(b.get(x, x) for x in c.args)
-                      for c in a.costs)
-        entry = OperatorEntry((ai, values), a.name, tuple(b[p] for p in a.params), tuple(pre), tuple(neg),
-                              frozenset(add), frozenset(delete), needs, costs, objects=frozenset(values))
-        return entry
+    def _action_shape(self, ai: int, a: NormAction) -> tuple[Template, tuple, tuple, Maker]:
+        """Action ``ai`` compiled against its variables: its precondition, its unconditional
+        effects (each a maker and whether it deletes), its cost terms (numbers and makers of
+        function keys) and its parameters' values."""
+        found = self._shapes.get(ai)
+        if found is None:
+            v = a.variables
+            effects = tuple((atom_maker(e.atom.predicate, e.atom.args, v), e.delete)
+                            for e in a.effects if not e.params and not e.condition)
+            costs = tuple(c if isinstance(c, float) else atom_maker(c.predicate, c.args, v) for c in a.costs)
+            found = self._shapes[ai] = (self._template(("a", ai), a.precondition, v), effects, costs,
+                                        atom_maker("", a.params, v))
+        return found
 
-    def _add_conditional(self, entry: OperatorEntry, a: NormAction, ei: int, evalues: tuple[str, ...]) -> None:
+    def _operator(self, ai: int, a: NormAction, values: tuple[str, ...]) -> OperatorEntry:
+        pre_t, effects, cost_t, params = self._action_shape(ai, a)
+        pre, neg, needs = self._split(pre_t, values)
+        add, delete = set(), set()
+        for make, is_delete in effects:
+            (delete if is_delete else add).add(self.intern(make(values)))
+        costs = tuple(c if isinstance(c, float) else c(values) for c in cost_t)
+        return OperatorEntry((ai, values), a.name, params(values)[1:], tuple(pre), tuple(neg),
+                             frozenset(add), frozenset(delete), needs, costs, objects=frozenset(values))
+
+    def _add_conditional(self, entry: OperatorEntry, ai: int, a: NormAction, ei: int, evalues: tuple[str, ...]) -> None:
         e = a.effects[ei]
-        eb = dict(zip(a.variables + e.params, evalues))
-        fid = self.intern(ground_lit(e.atom, eb))
-        cpre, cneg, needs = self._split(e.condition, eb)
+        variables = a.variables + e.params
+        fid = self.intern(atom_maker(e.atom.predicate, e.atom.args, variables)(evalues))
+        cpre, cneg, needs = self._split(self._template(("e", ai, ei), e.condition, variables), evalues)
         cpre = [f for f in cpre if f not in entry.pre]
         entry.conds.append((tuple(cpre), tuple(cneg), fid, e.delete, needs))
         entry.cache.clear()
