@@ -698,10 +698,18 @@ def _focused(state: Optimistic) -> Solution:
         log.info("iteration %d: optimistic plan: %s", state.iterations, state.describe_plan(outcome.operators))
         sk = skeleton_of(state, outcome.operators, closure, state.last_problem)
         bound = sk is None
-        if sk is not None:
+        # a binding that failed (a draw refused, no instance dead) is tried again before the next
+        # search, as often as the adaptive algorithm grants a skeleton for a search of this work
+        work = outcome.expanded + (len(outcome.task.operators) if outcome.task is not None else 0)
+        attempts = min(MAX_ATTEMPTS_PER_ROUND, ATTEMPTS_PER_ROUND + work // WORK_PER_ATTEMPT)
+        while sk is not None and attempts > 0 and not state.out_of_budget():
+            attempts -= 1
             result = binder.bind(sk)
             state.report_bind(sk, result.status, result.reason)
             bound = result.status is BindStatus.BOUND
+            if result.status is not BindStatus.FAILED:
+                break
+            sk.attempts += 1
         if bound:
             found = state.real_plan(sk)
             if found is not None:

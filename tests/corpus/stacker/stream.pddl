@@ -1,0 +1,6 @@
+(define (stream stacker)
+  (:stream s-table :inputs (?b - block) :outputs (?p) :certified (and (Pose ?b ?p) (OnTable ?b ?p)))
+  (:stream s-stack :inputs (?b - block ?s - block ?q) :domain (Pose ?s ?q) :outputs (?p)
+    :certified (and (Pose ?b ?p) (Rests ?b ?p ?s ?q)))
+  (:stream t-cfree :inputs (?b ?p ?c ?q) :domain (and (Pose ?b ?p) (Pose ?c ?q)) :certified (CFree ?b ?p ?c ?q))
+  (:function (Lift ?b ?p) (Pose ?b ?p)))
