@@ -77,6 +77,9 @@ def test_towers_are_built_as_the_geometry_allows(seed: int, algorithm: str) -> N
             assert under["a"] == "b" and under["b"] == "c", under
         elif name == "above":  # a above c, with something between
             assert above(under, "a", "c") and under["a"] != "c", under
+        elif name == "reverse":
+            assert (under["d"], under["c"], under["b"], under["a"]) == ("c", "b", "a", "floor"), under
+            assert len(solution.plan) == 8  # each block moved once: a to the floor, then b, c, d
         else:
             assert under["c"] == "a", under
 

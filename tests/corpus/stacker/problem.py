@@ -5,7 +5,8 @@ A pose is ``(x, z)``: the block's centre and its bottom. ``s-table`` draws a pos
 ``t-cfree`` says two blocks do not overlap (touching is allowed); a pick costs 1, a place
 ``1 + z``. Problems: ``tower`` (a on b on c; a starts on c), ``above`` (a above c but not on it:
 something must go between), ``crowded`` (the wide c onto the narrow a, whose neighbour b carries
-d at c's height).
+d at c's height), ``reverse`` (a tower of four turned upside down: d under c under b under a
+becomes a under b under c under d).
 """
 import random
 
@@ -17,11 +18,13 @@ START = {
     "tower": {"c": (2.0, "floor"), "a": (2.3, "c"), "b": (6.0, "floor")},
     "above": {"a": (1.0, "floor"), "b": (3.5, "floor"), "c": (6.5, "floor")},
     "crowded": {"a": (3.0, "floor"), "b": (4.35, "floor"), "d": (4.15, "b"), "c": (7.0, "floor")},
+    "reverse": {"d": (1.0, "floor"), "c": (1.2, "d"), "b": (1.1, "c"), "a": (1.0, "b")},
 }
 GOAL = {
     "tower": ("and", ("On", "a", "b"), ("On", "b", "c")),
     "above": ("and", ("Above", "a", "c"), ("not", ("On", "a", "c"))),
     "crowded": ("On", "c", "a"),
+    "reverse": ("and", ("On", "d", "c"), ("On", "c", "b"), ("On", "b", "a")),
 }
 
 
