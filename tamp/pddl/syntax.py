@@ -282,6 +282,12 @@ class FormulaReader:
                 raise fail("action costs must not be negative", amount, expected="a number >= 0")
             return Increase(value)
         fname = head_name(amount)
+        if fname in ("+", "-", "*", "/"):  # not a function a lenient reading may declare
+            raise UnsupportedFeatureError(
+                f"arithmetic in an action's cost ('{fname}') is not supported: :action-costs takes a number or one "
+                "function term", amount.loc, found=short(amount),
+                expected="(increase (total-cost) (F ?x ...)), with the arithmetic done where F is computed "
+                         "(a :function in the stream file, or its value in the problem)")
         if (fname is not None and fname not in self.functions and fname != "total-cost" and self.lenient is not None
                 and self.lenient("function", fname, len(amount) - 1, amount)):
             self.functions[fname] = len(amount) - 1

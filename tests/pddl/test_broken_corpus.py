@@ -24,6 +24,7 @@ CASES = [
     ("undeclared_type.pddl", 4, 25, "undeclared type 'location'", "location"),
     ("unknown_variable.pddl", 7, 17, "unknown variable '?b'", "?b"),
     ("numeric_fluent.pddl", 8, 13, "'decrease' is not supported: numeric fluents beyond action costs", "(decrease (fuel) 1)"),
+    ("cost_arithmetic.pddl", 8, 36, "arithmetic in an action's cost ('*') is not supported", "(* 2 (dist ?a))"),
     ("bad_keyword.pddl", 6, 5, "unexpected ':pre' in action 'go'", ":pre"),
     ("undeclared_constant.pddl", 6, 23, "undeclared object or constant 'kitchen'", "kitchen"),
     ("problem_undeclared_object.pddl", 5, 14, "undeclared object or constant 'r9'", "r9"),
