@@ -9,7 +9,8 @@ plan only ever rests on real, evaluated facts. A failed instance is set aside
 by a backoff (its complexity grows with its failures) and is tried again once
 the complexity limit has grown: probabilistic completeness.
 
-``focused`` binds one stream plan per optimistic search. ``adaptive`` keeps a
+``focused`` binds the stream plan of each optimistic search (again while its draws are refused,
+as often as adaptive would grant it), then searches again. ``adaptive`` keeps a
 queue of stream plans (skeletons) and alternates between searching for new
 skeletons and binding queued ones, always the one visited least, so one
 hard skeleton cannot starve the others. The split is counted (one binding
@@ -676,7 +677,8 @@ def solve_focused(problem: TampProblem, settings: Settings) -> Solution:
 
 
 def _focused(state: Optimistic) -> Solution:
-    """One optimistic search, then one binding of its stream plan, then the real search."""
+    """One optimistic search, then its stream plan bound (tried again while a draw is refused, up
+    to the adaptive grant for that search's work), then the real search."""
     binder = Binder(state)
     while True:
         why = state.out_of_budget()

@@ -230,18 +230,18 @@ class IncrementalGrounder:
                                                        frozenset(values))
                 self._axiom_order = None
 
-    def _action_shape(self, ai: int, a: NormAction) -> tuple[Template, tuple, tuple, Maker]:
+    def _action_shape(self, ai: int, a: NormAction) -> tuple[Template, tuple, tuple, tuple[int, ...]]:
         """Action ``ai`` compiled against its variables: its precondition, its unconditional
         effects (each a maker and whether it deletes), its cost terms (numbers and makers of
-        function keys) and its parameters' values."""
+        function keys) and where its parameters sit among its variables."""
         found = self._shapes.get(ai)
         if found is None:
             v = a.variables
             effects = tuple((atom_maker(e.atom.predicate, e.atom.args, v), e.delete)
                             for e in a.effects if not e.params and not e.condition)
             costs = tuple(c if isinstance(c, float) else atom_maker(c.predicate, c.args, v) for c in a.costs)
-            found = self._shapes[ai] = (self._template(("a", ai), a.precondition, v), effects, costs,
-                                        atom_maker("", a.params, v))
+            params = tuple(v.index(x) for x in a.params)  # an action's parameters are among its variables
+            found = self._shapes[ai] = (self._template(("a", ai), a.precondition, v), effects, costs, params)
         return found
 
     def _operator(self, ai: int, a: NormAction, values: tuple[str, ...]) -> OperatorEntry:
@@ -251,7 +251,7 @@ class IncrementalGrounder:
         for make, is_delete in effects:
             (delete if is_delete else add).add(self.intern(make(values)))
         costs = tuple(c if isinstance(c, float) else c(values) for c in cost_t)
-        return OperatorEntry((ai, values), a.name, params(values)[1:], tuple(pre), tuple(neg),
+        return OperatorEntry((ai, values), a.name, tuple([values[i] for i in params]), tuple(pre), tuple(neg),
                              frozenset(add), frozenset(delete), needs, costs, objects=frozenset(values))
 
     def _add_conditional(self, entry: OperatorEntry, ai: int, a: NormAction, ei: int, evalues: tuple[str, ...]) -> None:

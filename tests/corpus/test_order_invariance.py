@@ -15,10 +15,11 @@ import pytest
 import tamp
 from tamp.pddl.formulas import And, transform
 from tests.conftest import PDDLSTREAM
-from tests.domains.test_kuka_panda import KUKA, PROBLEM as KUKA_PROBLEM
 
 CT = PDDLSTREAM / "continuous_tamp"
 HERE = Path(__file__).resolve().parent
+KUKA = PDDLSTREAM / "pybullet_kuka"
+KUKA_PROBLEM = HERE.parents[1] / "examples" / "kuka_panda" / "problem.py"
 pytestmark = pytest.mark.skipif(not KUKA.exists(), reason="shared/pddlstream not present")
 
 

@@ -52,7 +52,7 @@ def replay(plan, name: str) -> tuple[float, dict[str, str]]:
             cost += 1 + z
         else:
             raise AssertionError(f"unknown action {where}")
-    assert held is None or name == "never"
+    assert held is None, "the plan ends with a block in the hand"
     return cost, under
 
 
