@@ -2,8 +2,9 @@
 
 For every instance whose domain holds over the real and optimistic facts and
 whose complexity is within the current limit, each output gets a stand-in
-object (the same name for the same instance every time) and the instance's
-certified facts are assumed. Tests not yet evaluated are assumed to answer
+object (the same name for the same instance every time; shared by the
+instances of a chain of samplers that differ only in the chain's stand-ins,
+see :class:`StandIns`) and the instance's certified facts are assumed. Tests not yet evaluated are assumed to answer
 helpfully (true where conditions use their facts positively, false where they
 use them under a negation); cost functions on stand-ins are assumed 0.
 """
@@ -23,10 +24,26 @@ StandIn = tuple[str, tuple[str, ...], int]  # (declaration, inputs, output index
 
 @dataclass
 class StandIns:
-    """Stable names for stand-in objects, shared by all closures of one solve."""
+    """Stable names for stand-in objects, shared by all closures of one solve.
+
+    Each instance output gets its own stand-in, except along a chain of samplers that feed
+    themselves (see :func:`chained_samplers`: a block's pose sampled on another block's pose):
+    there an instance with a stand-in of its own chain among its inputs shares its outputs with
+    every instance of the same sampler that differs from it only in such inputs. A stand-in per
+    instance grew the optimistic task by the number of supports at every link of the chain
+    (stacker's five-block ``reverse``: 32,795 operators at limit 4, none of them a plan); shared,
+    a chain grows by one stand-in per combination of its real inputs. PDDLStream shares the
+    outputs of every sampler by default (``PartialInputs(unique=False)``); tamp shares only
+    along chains, where the number of stand-ins would otherwise grow without bound.
+    """
 
     names: dict[StandIn, str] = field(default_factory=dict)
     origin: dict[str, StandIn] = field(default_factory=dict)
+    """Per stand-in, the instance output it was first made for (its inputs were all made before it)."""
+    keys: dict[str, list[StandIn]] = field(default_factory=dict)
+    """Per shared stand-in, every instance output it stands for, the first one first."""
+    chained: dict[str, frozenset[str]] | None = None
+    """Per sampler on a chain, the samplers of its chain (None: not worked out yet)."""
     assumed: dict[tuple[str, tuple[str, ...]], tuple[list[GroundFact], list[str]]] = field(default_factory=dict)
     """The facts and stand-ins of each stream instance assumed so far (the same every time)."""
     functions: dict[str, "FunctionValues"] = field(default_factory=dict)
@@ -35,10 +52,36 @@ class StandIns:
     def name(self, key: StandIn) -> str:
         found = self.names.get(key)
         if found is None:
-            found = f"@{len(self.names)}"
+            shared = self.shared_key(key)
+            if shared is not None:
+                found = self.names.get(shared)
+                if found is not None:
+                    self.names[key] = found
+                    self.keys[found].append(key)
+                    return found
+            found = f"@{len(self.origin)}"
             self.names[key] = found
             self.origin[found] = key
+            if shared is not None:
+                self.names[shared] = found
+                self.keys[found] = [key]
         return found
+
+    def shared_key(self, key: StandIn) -> StandIn | None:
+        """The key of the stand-in ``key`` shares (its inputs made along its own chain as ``*``),
+        or None if it has one of its own."""
+        group = self.chained.get(key[0]) if self.chained else None
+        if not group:
+            return None
+        origin = self.origin
+        inputs = tuple([self._summary(origin[x]) if x in origin and origin[x][0] in group else x for x in key[1]])
+        return (key[0], inputs, key[2]) if inputs != key[1] else None
+
+    def _summary(self, key: StandIn) -> str:
+        """A chained stand-in as a shared key remembers it: the instance it was made by, with
+        the stand-ins among its inputs left out (a pose on c on b, whichever pose b has)."""
+        inputs = ",".join("*" if x in self.origin else x for x in key[1])
+        return f"*{key[0]}({inputs})"
 
     def is_stand_in(self, name: str) -> bool:
         return name in self.origin
@@ -177,9 +220,34 @@ class Closure:
     predicate): then an empty closure proves nothing."""
 
 
+def chained_samplers(decls) -> dict[str, frozenset[str]]:
+    """The samplers that feed themselves, each with the samplers of its chain: a sampler feeds
+    another when a predicate it certifies is in the other's :domain (stacker's ``s-stack``, a
+    pose on a pose; PDDLStream's kitchen ``sample-push``, a pose pushed from a pose); a chain is
+    a cycle of such feeds."""
+    samplers = [d for d in decls if isinstance(d, StreamDecl) and d.outputs]
+    feeds = {d.name: {e.name for e in samplers
+                      if {a.predicate for a in d.certified} & {a.predicate for a in e.domain}}
+             for d in samplers}
+    reach: dict[str, set[str]] = {}
+    for d in samplers:
+        seen: set[str] = set()
+        todo = list(feeds[d.name])
+        while todo:
+            n = todo.pop()
+            if n not in seen:
+                seen.add(n)
+                todo += feeds[n]
+        reach[d.name] = seen
+    return {n: frozenset(m for m in seen if n in reach[m]) for n, seen in reach.items() if n in seen}
+
+
 class MergedStandIns(StandIns):
     """One stand-in per output of each declaration, whatever its inputs: a closure over them is
     finite and covers every value any number of calls could make (see :func:`relaxed_proof`)."""
+
+    def __init__(self) -> None:
+        super().__init__(chained={})
 
     def name(self, key: StandIn) -> str:
         return super().name((key[0], (), key[2]))
@@ -217,6 +285,8 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: float
     (with :class:`MergedStandIns` and no limit): every test assumed true wherever its domain
     holds, no cost function evaluated, each sampler's outputs also taken as each of the
     :class:`ProofValues` (see :func:`tamp.algorithms.proof.relaxed_proof`)."""
+    if stand_ins.chained is None:
+        stand_ins.chained = chained_samplers(runtime.decls)
     index = runtime.facts.copy()
     facts: set[GroundFact] = set()
     values: dict[tuple[str, ...], float] = {}
@@ -226,6 +296,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: float
     test_origin: dict[GroundFact, tuple[str, tuple[str, ...]]] = {}
     pruned = False
     incomplete = False
+    shared = False  # a stand-in shared along a chain: an empty closure proves nothing
 
     # tests used only negated are never assumed (negated.py): not even enumerated
     decls: list[Decl] = [d for d in runtime.decls if not (
@@ -343,6 +414,12 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: float
                 else:  # a function writes its stand-in value into this closure's `values`
                     new = assume(decl, inputs, full or dict(zip(params, inputs)), stand_ins, polarity, values)
                 for out in new[1]:
+                    if out in stand_ins.keys:  # shared along a chain: its least complexity here
+                        shared = True
+                        if levels.get(out, c) < c:
+                            continue
+                        if c < limit:
+                            high.discard(out)
                     levels[out] = c
                     if c >= limit:
                         high.add(out)
@@ -374,7 +451,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: float
             else:
                 values[key] = 0.0
     # a shallow closure leaves out every sampler on a stand-in: it never proves anything
-    return Closure(facts, values, pruned or (shallow and bool(stand_ins.origin)), test_origin, incomplete)
+    return Closure(facts, values, pruned or (shallow and bool(stand_ins.origin)), test_origin, incomplete or shared)
 
 
 def assume(decl: Decl, inputs: tuple[str, ...], b: dict[str, str], stand_ins: StandIns,

@@ -68,7 +68,8 @@ def skeleton_of(state: "Optimistic", ops: tuple[Operator, ...], closure: Any, pr
     needed: list[str] = []
     for o in ops:
         needed += [a for a in o.args if stand_ins.is_stand_in(a)]
-    used = ancestors(state, needed)
+    creator = Creators(stand_ins, ops, relied)
+    used = ancestors(state, needed, creator)
     tests: list[Step] = []
     for atom, value in relied.items():
         if value and atom in closure.facts:
@@ -94,7 +95,7 @@ def skeleton_of(state: "Optimistic", ops: tuple[Operator, ...], closure: Any, pr
     seen: set[Step] = set()
 
     def visit(name: str) -> None:
-        decl, inputs, _ = stand_ins.origin[name]
+        decl, inputs = creator(name)
         if (decl, inputs) in seen:
             return
         for x in inputs:
@@ -126,7 +127,7 @@ def skeleton_of(state: "Optimistic", ops: tuple[Operator, ...], closure: Any, pr
     if fluent:  # bind fluent streams last: their state needs the other values (a stable topological order)
         late = set(fluent)
         for step in steps:
-            if any(stand_ins.is_stand_in(x) and stand_ins.origin[x][:2] in late for x in step[1]):
+            if any(stand_ins.is_stand_in(x) and creator(x) in late for x in step[1]):
                 late.add(step)
         steps = [s for s in steps if s not in late] + [s for s in steps if s in late]
     state.counts["skeletons"] += 1
@@ -134,7 +135,59 @@ def skeleton_of(state: "Optimistic", ops: tuple[Operator, ...], closure: Any, pr
                     fluent_steps=fluent)
 
 
-def ancestors(state: "Optimistic", names: list[str]) -> set[str]:
+class Creators:
+    """Which stream instance makes each stand-in of one optimistic plan.
+
+    A stand-in of its own has one. One shared along a chain (see
+    :class:`tamp.algorithms.optimistic.StandIns`) stands for the outputs of several instances,
+    which differ in the stand-ins they take: the plan's is the one whose stand-in inputs the
+    plan's actions take and whose certified facts the plan relies on most (the first made among
+    equals). A choice that would make a stand-in its own ancestor (a plan that gives one shared
+    stand-in two values) is set back to the instance the stand-in was first made for, whose
+    inputs were all made before it.
+    """
+
+    def __init__(self, stand_ins: Any, ops: tuple[Operator, ...], relied: dict[tuple[str, ...], bool]) -> None:
+        self.stand_ins = stand_ins
+        self.args = {a for o in ops for a in o.args}
+        self.true = {atom for atom, value in relied.items() if value}
+        self.chosen: dict[str, Step] = {}
+
+    def __call__(self, name: str) -> Step:
+        found = self.chosen.get(name)
+        if found is None:
+            keys = self.stand_ins.keys.get(name)
+            if keys is None or len(keys) == 1:
+                found = self.stand_ins.origin[name][:2]
+            else:
+                first = self.chosen[name] = self.stand_ins.origin[name][:2]  # meanwhile (no cycle)
+                found = max(keys, key=self._score)[:2]  # max: the first of the best
+                if self._reaches(found, name):
+                    found = first
+            self.chosen[name] = found
+        return found
+
+    def _score(self, key: tuple) -> tuple[bool, int]:
+        is_stand_in, assumed = self.stand_ins.is_stand_in, self.stand_ins.assumed
+        taken = all(x in self.args for x in key[1] if is_stand_in(x))
+        return taken, sum(1 for f in assumed[key[:2]][0] if f in self.true)
+
+    def _reaches(self, step: Step, name: str) -> bool:
+        """Whether ``name`` is among the stand-ins ``step`` is made from, through the choices so far."""
+        seen: set[str] = set()
+        todo = [x for x in step[1] if self.stand_ins.is_stand_in(x)]
+        while todo:
+            x = todo.pop()
+            if x == name:
+                return True
+            if x in seen:
+                continue
+            seen.add(x)
+            todo += [y for y in self(x)[1] if self.stand_ins.is_stand_in(y)]
+        return False
+
+
+def ancestors(state: "Optimistic", names: list[str], creator: Creators) -> set[str]:
     """The stand-ins ``names`` and every stand-in their creating streams take as input."""
     seen: set[str] = set()
     todo = list(names)
@@ -143,7 +196,7 @@ def ancestors(state: "Optimistic", names: list[str]) -> set[str]:
         if name in seen:
             continue
         seen.add(name)
-        todo += [x for x in state.stand_ins.origin[name][1] if state.stand_ins.is_stand_in(x)]
+        todo += [x for x in creator(name)[1] if state.stand_ins.is_stand_in(x)]
     return seen
 
 

@@ -6,11 +6,12 @@ A pose is ``(x, z)``: the block's centre and its bottom. ``s-table`` draws a pos
 ``1 + z``. Problems: ``tower`` (a on b on c; a starts on c), ``above`` (a above c but not on it:
 something must go between), ``crowded`` (the wide c onto the narrow a, whose neighbour b carries
 d at c's height), ``reverse`` (a tower of four turned upside down: d under c under b under a
-becomes a under b under c under d).
+becomes a under b under c under d), ``reverse5`` and ``reverse6`` (the same with five and six
+blocks: a pose sampled on a pose sampled on a pose, five or six deep).
 """
 import random
 
-WIDTH = {"a": 1.0, "b": 1.6, "c": 2.0, "d": 0.6}
+WIDTH = {"a": 1.0, "b": 1.6, "c": 2.0, "d": 0.6, "e": 1.2, "f": 0.8}
 TABLE = (0.0, 8.0)
 
 # each problem: where each block starts (x, and what it stands on), and the goal
@@ -19,12 +20,17 @@ START = {
     "above": {"a": (1.0, "floor"), "b": (3.5, "floor"), "c": (6.5, "floor")},
     "crowded": {"a": (3.0, "floor"), "b": (4.35, "floor"), "d": (4.15, "b"), "c": (7.0, "floor")},
     "reverse": {"d": (1.0, "floor"), "c": (1.2, "d"), "b": (1.1, "c"), "a": (1.0, "b")},
+    "reverse5": {"e": (1.0, "floor"), "d": (1.1, "e"), "c": (1.2, "d"), "b": (1.1, "c"), "a": (1.0, "b")},
+    "reverse6": {"f": (1.0, "floor"), "e": (1.1, "f"), "d": (1.1, "e"), "c": (1.2, "d"), "b": (1.1, "c"),
+                 "a": (1.0, "b")},
 }
 GOAL = {
     "tower": ("and", ("On", "a", "b"), ("On", "b", "c")),
     "above": ("and", ("Above", "a", "c"), ("not", ("On", "a", "c"))),
     "crowded": ("On", "c", "a"),
     "reverse": ("and", ("On", "d", "c"), ("On", "c", "b"), ("On", "b", "a")),
+    "reverse5": ("and", ("On", "e", "d"), ("On", "d", "c"), ("On", "c", "b"), ("On", "b", "a")),
+    "reverse6": ("and", ("On", "f", "e"), ("On", "e", "d"), ("On", "d", "c"), ("On", "c", "b"), ("On", "b", "a")),
 }
 
 
