@@ -197,6 +197,10 @@ def cmd_bench(args: argparse.Namespace) -> int:
         if a not in ALGORITHMS:
             raise TampError(f"unknown algorithm '{a}'", expected="one of " + ", ".join(ALGORITHMS))
     seeds = range(args.first_seed, args.first_seed + args.seeds)
+    if args.csv is not None:  # checked before the runs, not when they are done
+        args.csv = args.csv.resolve()
+        inputs = [p.resolve() for src in sources for p in (src.domain, src.stream, src.folder / "problem.py") if p]
+        check_output_path(args.csv, inputs, "--csv")
     print(bench(sources, algorithms, seeds, args.max_time, args.csv, args.process_seeds, args.problem))
     return 0
 

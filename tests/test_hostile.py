@@ -333,6 +333,21 @@ def test_outputs_are_checked_before_solving(tmp_path) -> None:
         assert r.returncode == 2 and "not writable" in r.stderr and locked.read_text() == "mine"
 
 
+def test_batch_and_bench_outputs_in_a_missing_folder_are_refused_before_any_run(tmp_path) -> None:
+    """``tamp batch --out`` and ``tamp bench --csv`` into a folder that does not exist: a clear
+    message and exit 2 before solving (was an internal error after the first run, or after the
+    whole bench)."""
+    folder = copy_blocks2d(tmp_path / "d")
+    r = tamp("batch", str(folder), "--problem", "one", "--seeds", "1", "--out", str(tmp_path / "nowhere" / "r.jsonl"), "-q")
+    assert r.returncode == 2 and "does not exist" in r.stderr and "internal error" not in r.stderr, r.stderr
+    assert "nowhere" in r.stderr and not (tmp_path / "nowhere").exists()
+    r = tamp("bench", str(folder), "--problem", "one", "--seeds", "1", "--csv", str(tmp_path / "nowhere" / "b.csv"))
+    assert r.returncode == 2 and "--csv" in r.stderr and "does not exist" in r.stderr, r.stderr
+    assert "solved" not in r.stdout  # no table: nothing was run
+    r = tamp("bench", str(folder), "--problem", "one", "--seeds", "1", "--csv", str(folder / "problem.py"))
+    assert r.returncode == 2 and "refusing to write" in r.stderr and "problems =" in (folder / "problem.py").read_text()
+
+
 def test_a_link_problem_py_makes_to_an_input_is_caught_after_it_ran(tmp_path) -> None:
     target = tmp_path / "out.json"
     folder = copy_blocks2d(tmp_path / "d", extra=f"\nimport os\nos.link(os.path.join(os.path.dirname(__file__), "

@@ -79,6 +79,8 @@ def run_batch(folder: str | Path, out: str | Path, *, problems: Sequence[str] | 
         raise TampError(f"refusing to write {out}: it is one of the input files")
     if out.is_dir():
         raise TampError(f"--out {out} is a directory", expected="a .jsonl file")
+    if not out.parent.is_dir():  # before any run, not when the first one has finished
+        raise TampError(f"--out {out}: the folder {out.parent} does not exist")
     jobs = make_jobs(files, problems, seeds)
     done = done_keys(out, options_of(settings))
     todo = [j for j in jobs if j.key not in done]
