@@ -105,6 +105,11 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--strict-pddl", action="store_true",
                        help="what PDDLStream accepts leniently (each a warning) is an error")
     check.add_argument("--problem", default=None, help="check only this problem of problem.py (default: every one)")
+    for command in (solve, check):
+        command.add_argument("--domain", type=Path, default=None,
+                             help="use this domain.pddl (e.g. another project's, unchanged) instead of the folder's")
+        command.add_argument("--stream", type=Path, default=None,
+                             help="use this stream.pddl instead of the folder's")
     problems = sub.add_parser("problems", help="list the problems of a problem.py with their descriptions",
                               description="List the problems a problem.py defines (its 'problems' dict), each with "
                                           "the first line of its docstring.")
@@ -220,11 +225,35 @@ def pddl_kind(path: Path) -> str:
     return match.group(1).lower()
 
 
-def resolve_files(files: Sequence[str], need_problem: bool = True) -> dict[str, Path]:
+def resolve_files(files: Sequence[str], need_problem: bool = True, domain: str | Path | None = None,
+                  stream: str | Path | None = None) -> dict[str, Path]:
     """The role of each input: domain, problem (PDDL), stream, python (problem.py).
 
     With ``need_problem`` False (``tamp check``), a lone domain or a domain and stream file will do.
-    A problem.py's domain and stream files default to :func:`tamp.loading.companion_files`."""
+    A problem.py's domain and stream files default to :func:`tamp.loading.companion_files`;
+    ``domain`` and ``stream`` (``--domain``, ``--stream``) replace them (another project's files
+    for a folder's problem.py, as ``tamp batch`` and ``tamp bench`` take them)."""
+    given = {role: Path(f) for role, f in (("domain", domain), ("stream", stream)) if f is not None}
+    for role, path in given.items():
+        if not path.is_file():
+            raise TampError(f"--{role} {path}: no such file", expected=f"a {role} .pddl file")
+    if files or not given:
+        roles = _file_roles(files, "domain" not in given)
+    else:
+        roles = {}
+    for role, path in given.items():
+        if role in roles and any(Path(f) == roles[role] for f in files):
+            raise TampError(f"two {role} files: {roles[role]} and --{role} {path}")
+    roles.update(given)
+    if "domain" not in roles or (need_problem and not ({"problem", "python"} & set(roles))):
+        raise TampError("need a domain and a problem", expected="DIR, or DOMAIN.pddl PROBLEM.pddl, "
+                                                                 "or DOMAIN.pddl STREAM.pddl PROBLEM.py")
+    return roles
+
+
+def _file_roles(files: Sequence[str], need_domain: bool) -> dict[str, Path]:
+    """The roles of the files given (see :func:`resolve_files`); ``need_domain``: a folder
+    without problem.py must have its own domain.pddl."""
     from tamp.loading import companion_files
 
     if not files:
@@ -233,12 +262,16 @@ def resolve_files(files: Sequence[str], need_problem: bool = True) -> dict[str, 
         folder = Path(files[0])
         if (folder / "problem.py").is_file():
             return {"python": folder / "problem.py", **companion_files(folder / "problem.py")}
-        missing = [n for n in ("domain.pddl", "problem.pddl") if not (folder / n).is_file()]
+        names = ("domain.pddl", "problem.pddl") if need_domain else ("problem.pddl",)
+        missing = [n for n in names if not (folder / n).is_file()]
         if missing:
             raise TampError(f"{folder} has no problem.py, and no {' or '.join(missing)}",
                             expected="a folder with domain.pddl, stream.pddl and problem.py, "
                                      "or with domain.pddl and problem.pddl")
-        return {"domain": folder / "domain.pddl", "problem": folder / "problem.pddl"}
+        found = {"problem": folder / "problem.pddl"}
+        if (folder / "domain.pddl").is_file():
+            found["domain"] = folder / "domain.pddl"
+        return found
     roles: dict[str, Path] = {}
     for f in files:
         path = Path(f)
@@ -251,9 +284,6 @@ def resolve_files(files: Sequence[str], need_problem: bool = True) -> dict[str, 
         roles[role] = path
     if "python" in roles and "domain" not in roles:
         roles = {**companion_files(roles["python"]), **roles}  # a stream file given is kept
-    if "domain" not in roles or (need_problem and not ({"problem", "python"} & set(roles))):
-        raise TampError("need a domain and a problem", expected="DIR, or DOMAIN.pddl PROBLEM.pddl, "
-                                                                 "or DOMAIN.pddl STREAM.pddl PROBLEM.py")
     if "problem" in roles and "python" in roles:
         raise TampError("give either a PDDL problem or a problem.py, not both")
     return roles
@@ -333,7 +363,7 @@ def cmd_solve(args: argparse.Namespace) -> int:
 
 def solve_command(args: argparse.Namespace, out: Any) -> int:
     default = not args.files
-    roles = resolve_files(args.files)
+    roles = resolve_files(args.files, domain=args.domain, stream=args.stream)
     guard_outputs(args, roles)
     log = logging.getLogger("tamp")
     problem = None
@@ -435,7 +465,7 @@ def write_outputs(args: argparse.Namespace, result: Any, problem: Any, default: 
 def cmd_check(args: argparse.Namespace) -> int:
     from tamp.check import check_files
 
-    report = check_files(resolve_files(args.files, need_problem=False), strict_pddl=args.strict_pddl,
+    report = check_files(resolve_files(args.files, need_problem=False, domain=args.domain, stream=args.stream), strict_pddl=args.strict_pddl,
                          only=args.problem)
     for warning in report.warnings:
         print(warning.format(), file=sys.stderr)

@@ -246,3 +246,29 @@ def test_improve_option_keeps_or_replaces_the_first_plan() -> None:
     assert abs(first["cost"] - 24.956) < 1e-6 and abs(better["cost"] - 20.956) < 1e-6
     r = tamp("solve", str(rooms), "--problem", "next", "--improve", "-1")
     assert r.returncode == 2 and "expected a number >= 0" in r.stderr
+
+
+def test_solve_and_check_take_another_domain_and_stream_file_for_a_folder(tmp_path) -> None:
+    """``tamp solve DIR --domain D --stream S`` (as ``tamp batch`` and ``tamp bench`` take them):
+    the folder's problem.py with those files; ``--stream`` used to be read as an abbreviation of
+    ``--stream-timeout`` ("expected a number")."""
+    folder = tmp_path / "elsewhere"
+    folder.mkdir()
+    (folder / "problem.py").write_text((BLOCKS2D / "problem.py").read_text())
+    kept = tmp_path / "kept"
+    kept.mkdir()
+    for name in ("domain.pddl", "stream.pddl"):
+        shutil.copy(BLOCKS2D / name, kept / name)
+    r = tamp("solve", str(folder), "--problem", "one", "--domain", str(kept / "domain.pddl"),
+             "--stream", str(kept / "stream.pddl"), "--json")
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)
+    assert doc["status"] == "solved" and [s["action"] for s in doc["plan"]][-1] == "place"
+    r = tamp("check", str(folder), "--domain", str(kept / "domain.pddl"), "--stream", str(kept / "stream.pddl"))
+    assert r.returncode == 0 and "no errors" in r.stdout + r.stderr, r.stderr
+    r = tamp("solve", str(folder), "--problem", "one")  # the folder alone has no domain
+    assert r.returncode == 2 and "domain" in r.stderr and "Traceback" not in r.stderr
+    r = tamp("solve", str(folder), "--domain", str(tmp_path / "none.pddl"))
+    assert r.returncode == 2 and "--domain" in r.stderr and "no such file" in r.stderr
+    r = tamp("solve", str(kept / "domain.pddl"), str(folder / "problem.py"), "--domain", str(kept / "domain.pddl"))
+    assert r.returncode == 2 and "two domain files" in r.stderr
