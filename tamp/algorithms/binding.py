@@ -278,11 +278,16 @@ class Binder:
                     verdict, roots, why = self.tests_hold(sk)
                 if verdict is not BindStatus.BOUND:
                     inst.penalty += 1
+                    if verdict is BindStatus.FAILED and not bound_inputs and context is None \
+                            and self._filtered(inst.outputs[-1]) and self._filtered_out(sk, decl_name, inputs):
+                        return BindResult(BindStatus.GIVEN_UP, f"the outputs of {call}: {why}; {GIVE_UP_AFTER} "
+                                          "draws in a row on inputs this plan did not sample were filtered out")
                     if inst.penalty % RESAMPLE_INPUTS_AFTER == 0:
                         roots = roots | bound_inputs  # its inputs may be the trouble: sample them afresh too
                     elif verdict is BindStatus.FAILED and not self._repeated(sk, f"tested {decl_name}{inputs}"):
                         roots = fresh_blame(roots, set(outs))  # every other time in this skeleton
                     return self._unbind(sk, roots, verdict, f"the outputs of {call}: {why}")
+                sk.failures.pop(f"filtered {decl_name}{inputs}", None)  # passed: no longer in a row
             return BindResult(BindStatus.BOUND)
         finally:
             # functions and negated tests on every new value, so that searches see their real answers
@@ -496,6 +501,24 @@ class Binder:
         meets again) nor on the fresh values alone with the problem's symbols (a filter, such as a
         waypoint that is no door)."""
         return any(x not in fresh and x in sampled for inputs in self.refusals for x in inputs)
+
+    def _filtered(self, fresh: tuple[str, ...]) -> bool:
+        """Whether every test just refused is on the values ``fresh`` alone with the problem's
+        symbols (a filter: a landing far enough along the road, a waypoint that is no door)."""
+        is_symbol = self.runtime.table.is_symbol
+        return bool(self.refusals) and all(x in fresh or is_symbol(x) for inputs in self.refusals for x in inputs)
+
+    def _filtered_out(self, sk: Skeleton, decl_name: str, inputs: tuple[str, ...]) -> bool:
+        """Count a draw of ``decl_name`` on inputs this skeleton did not sample that a filter
+        refused; True once :data:`GIVE_UP_AFTER` have been in a row (any other outcome of the
+        step resets the count: see :meth:`bind`). A plan that asks a sampler for what it does not
+        give (a landing at the far end of the road from a stop at its start, where a flight
+        reaches 3 ahead) would otherwise be bound again after every search, each time drawing
+        one more value that the filter refuses (the ``relay`` corpus domain: 800 draws from the
+        first stops in 27 s, while the plans that go further waited)."""
+        key = f"filtered {decl_name}{inputs}"
+        sk.failures[key] = sk.failures.get(key, 0) + 1
+        return sk.failures[key] >= GIVE_UP_AFTER
 
     def _refused_before(self, sk: Skeleton, outs: list[str]) -> bool:
         """A test of the skeleton on the values just bound to ``outs`` was answered no already

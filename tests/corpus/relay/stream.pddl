@@ -1,0 +1,8 @@
+(define (stream relay)
+  (:stream s-drive :inputs (?x - parcel ?c - cart ?p) :domain (Landed ?x ?p) :outputs (?q)
+    :certified (and (Parked ?x ?q) (Stop ?x ?q) (Spot ?q) (Drive ?x ?c ?p ?q)))
+  (:stream s-fly :inputs (?x - parcel ?d - drone ?p) :domain (Parked ?x ?p) :outputs (?q)
+    :certified (and (Landed ?x ?q) (Stop ?x ?q) (Spot ?q) (Fly ?x ?d ?p ?q)))
+  (:stream t-dry :inputs (?x ?q) :domain (Landed ?x ?q) :certified (Dry ?q))
+  (:stream t-far :inputs (?x ?q) :domain (Stop ?x ?q) :certified (Far ?q))
+  (:function (Gap ?p ?q) (and (Spot ?p) (Spot ?q))))
