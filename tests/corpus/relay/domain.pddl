@@ -11,16 +11,16 @@
   (:predicates (At ?x - parcel ?p) (Landed ?x - parcel ?p) (Parked ?x - parcel ?p)
                (Drive ?x - parcel ?c - cart ?p ?q) (Fly ?x - parcel ?d - drone ?p ?q)
                (Stop ?x - parcel ?p) (Spot ?p) (Dry ?p) (Far ?p) (Delivered ?x - parcel)
-               (Busy ?c - object))
+               (Busy ?d - drone))
   (:functions (total-cost) (Gap ?p ?q))
   (:derived (Delivered ?x - parcel) (exists (?p) (and (At ?x ?p) (Far ?p))))
   (:action drive
     :parameters (?x - parcel ?c - cart ?p ?q)
-    :precondition (and (At ?x ?p) (Drive ?x ?c ?p ?q) (not (Busy ?c)))
+    :precondition (and (At ?x ?p) (Drive ?x ?c ?p ?q))
     :effect (and (At ?x ?q) (not (At ?x ?p)) (increase (total-cost) (Gap ?p ?q))))
   (:action fly
     :parameters (?x - parcel ?d - drone ?p ?q)
-    :precondition (and (At ?x ?p) (Fly ?x ?d ?p ?q) (Dry ?q))
+    :precondition (and (At ?x ?p) (Fly ?x ?d ?p ?q) (Dry ?q) (not (Busy ?d)))
     :effect (and (At ?x ?q) (not (At ?x ?p)) (Busy ?d) (increase (total-cost) (Gap ?p ?q))))
   (:action recharge
     :parameters (?d - drone)
