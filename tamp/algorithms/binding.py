@@ -41,6 +41,10 @@ RESAMPLE_INPUTS_AFTER = 2
 #: 3-5: 111 of 120 against 112, 75,963 stream calls against 72,580; with test refusals counted
 #: only from 128 on, 111 and 74,912)
 GIVE_UP_AFTER = 8
+#: a skeleton whose draws on inputs it did not sample a filter refused this many times in a row
+#: is given up (see :meth:`Binder._filtered_out`): the ``relay`` corpus domain, adaptive, seeds
+#: 0-4 of its three problems at 30 s: 14 of 15 solved with 4, 7 with 8, 1 with none
+FILTERED_GIVE_UP_AFTER = 4
 #: a fluent stream that ends with no output this many times in one state that no value sampled
 #: for the skeleton decides, whatever it was given as inputs, gives the skeleton up: the state,
 #: not the inputs, is likeliest what fails (fluent2d ``over``: carrying a with b still standing
@@ -280,7 +284,7 @@ class Binder:
                     inst.penalty += 1
                     if verdict is BindStatus.FAILED and not bound_inputs and context is None \
                             and self._filtered(inst.outputs[-1]) and self._filtered_out(sk, decl_name, inputs):
-                        return BindResult(BindStatus.GIVEN_UP, f"the outputs of {call}: {why}; {GIVE_UP_AFTER} "
+                        return BindResult(BindStatus.GIVEN_UP, f"the outputs of {call}: {why}; {FILTERED_GIVE_UP_AFTER} "
                                           "draws in a row on inputs this plan did not sample were filtered out")
                     if inst.penalty % RESAMPLE_INPUTS_AFTER == 0:
                         roots = roots | bound_inputs  # its inputs may be the trouble: sample them afresh too
@@ -510,7 +514,7 @@ class Binder:
 
     def _filtered_out(self, sk: Skeleton, decl_name: str, inputs: tuple[str, ...]) -> bool:
         """Count a draw of ``decl_name`` on inputs this skeleton did not sample that a filter
-        refused; True once :data:`GIVE_UP_AFTER` have been in a row (any other outcome of the
+        refused; True once :data:`FILTERED_GIVE_UP_AFTER` have been in a row (any other outcome of the
         step resets the count: see :meth:`bind`). A plan that asks a sampler for what it does not
         give (a landing at the far end of the road from a stop at its start, where a flight
         reaches 3 ahead) would otherwise be bound again after every search, each time drawing
@@ -518,7 +522,7 @@ class Binder:
         first stops in 27 s, while the plans that go further waited)."""
         key = f"filtered {decl_name}{inputs}"
         sk.failures[key] = sk.failures.get(key, 0) + 1
-        return sk.failures[key] >= GIVE_UP_AFTER
+        return sk.failures[key] >= FILTERED_GIVE_UP_AFTER
 
     def _refused_before(self, sk: Skeleton, outs: list[str]) -> bool:
         """A test of the skeleton on the values just bound to ``outs`` was answered no already
