@@ -107,7 +107,7 @@ def time_limit(seconds: float, error: type[BaseException] = StreamTimeout) -> It
         # only now, with our handler gone: a SIGALRM delivered just before the timer stopped runs
         # its handler at a later bytecode, which may arm the tracer after an earlier check (a
         # roadmap-like solve at its deadline once raised StreamTimeout in tamp's own code)
-        if limit.escalated:
+        if limit.escalated or armed_since(tracing):
             disarm(tracing)
         if outer > 0:  # give the enclosing limit back what is left of it
             signal.setitimer(signal.ITIMER_REAL, max(outer - (time.perf_counter() - began), 1e-3), outer_repeat)
@@ -148,7 +148,7 @@ def thread_limit(seconds: float, error: type[BaseException], limit: Limit) -> It
             if limit.fired:  # ours was set but may not be raised yet: clear it (an outer limit's is kept)
                 ctypes.pythonapi.PyThreadState_SetAsyncExc(target, None)
         stop.set()
-        if limit.escalated:
+        if limit.escalated or armed_since(tracing):
             disarm(tracing)
 
 
@@ -182,6 +182,18 @@ def arm(frame: FrameType | None, error: type[BaseException]) -> None:
     sys.settrace(tracer)
     sys.setprofile(profiler)
     set_frames(frame, tracer)
+
+
+def armed_since(tracing: tuple[Any, Any]) -> bool:
+    """Whether :func:`arm`'s tracer runs now but did not when ``tracing`` (the trace and
+    profile functions then) was taken: an interruption raised late, as the block ended, armed it
+    (the limit may not count as escalated). Left so, it would raise in user code after the limit
+    (a generator closed as the process exits printed its traceback)."""
+    return _is_tracer(sys.gettrace()) and not _is_tracer(tracing[0])
+
+
+def _is_tracer(fn: Any) -> bool:
+    return getattr(fn, "__qualname__", "") == "arm.<locals>.tracer" and getattr(fn, "__module__", "") == __name__
 
 
 def set_frames(frame: FrameType | None, tracer: Callable[..., Any] | None) -> None:
