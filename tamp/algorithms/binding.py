@@ -43,8 +43,11 @@ RESAMPLE_INPUTS_AFTER = 2
 GIVE_UP_AFTER = 8
 #: a skeleton whose draws on inputs it did not sample a filter refused this many times in a row
 #: is given up (see :meth:`Binder._filtered_out`): the ``relay`` corpus domain, adaptive, seeds
-#: 0-4 of its three problems at 30 s: 14 of 15 solved with 4, 7 with 8, 1 with none
-FILTERED_GIVE_UP_AFTER = 4
+#: 0-4 of its three problems at 30 s: 7 of 15 solved with 8, 1 with none, 14 with 4; but with 4
+#: the ``rooms`` corpus domain (a filter: a waypoint that is no door) made 46% more stream calls
+#: and 3% costlier plans over seeds 0-9, and ``handoff`` 8% more calls and 7% costlier plans,
+#: where 8 gave rooms 3% fewer calls and 1% cheaper plans and handoff the same plans
+FILTERED_GIVE_UP_AFTER = 8
 #: a fluent stream that ends with no output this many times in one state that no value sampled
 #: for the skeleton decides, whatever it was given as inputs, gives the skeleton up: the state,
 #: not the inputs, is likeliest what fails (fluent2d ``over``: carrying a with b still standing
