@@ -161,7 +161,9 @@ def test_a_shallow_closure_calls_samplers_on_real_values_only_and_proves_nothing
         assert made == {(q,) for q in real}  # one stand-in per real conf, none on a stand-in
         assert all(not stand_ins.is_stand_in(x) for (x,) in made)
         assert {f for f in deep.facts if f[0] == "conf"} > {f for f in shallow.facts if f[0] == "conf"}
-        assert shallow.pruned and deep.pruned  # the limit cut the deep one off; shallow is never a proof
+        # shallow is never a proof; nor is the deep one: sample-conf feeds itself, so its stand-ins
+        # are shared along the chain and the closure ends before the limit, marked incomplete
+        assert shallow.pruned and not deep.pruned and deep.incomplete
         # a stand-in's distances to the real confs are 0 there too (cost functions are not samplers)
         outs = [f[1] for f in shallow.facts if f[0] == "conf"]
         assert outs and all(shallow.values[("dist", s, q)] == 0.0 for s in outs for q in real)
