@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from tamp.errors import Location, TampError
+from tamp.output_paths import check_output_path
 from tamp.planners import DEFAULT_HEURISTIC, DEFAULT_SEARCH, HEURISTICS, SEARCHES
 from tamp.settings import ALGORITHMS, ISOLATION_MODES, Settings
 from tamp.status import EXIT_INTERNAL_ERROR, Status
@@ -331,26 +332,6 @@ def guard_outputs(args: argparse.Namespace, roles: dict[str, Path]) -> None:
         out = out.resolve()
         setattr(args, attr, out)
         check_output_path(out, inputs, "--" + attr)
-
-
-def check_output_path(out: Path, inputs: list[Path], option: str) -> None:
-    """Raise TampError if writing ``out`` would hurt an input, or cannot succeed."""
-    def same(a: Path, b: Path) -> bool:
-        try:
-            sa, sb = a.stat(), b.stat()
-        except OSError:
-            return False
-        return (sa.st_dev, sa.st_ino) == (sb.st_dev, sb.st_ino)
-
-    if out in inputs or (out.exists() and any(same(out, i) for i in inputs)):
-        raise TampError(f"refusing to write {out}: it is one of the input files")
-    if out.is_dir():
-        raise TampError(f"{option} {out} is a directory", expected="a file path")
-    parent = out.parent
-    if not parent.is_dir():
-        raise TampError(f"{option} {out}: the folder {parent} does not exist")
-    if (out.exists() and not os.access(out, os.W_OK)) or (not out.exists() and not os.access(parent, os.W_OK)):
-        raise TampError(f"{option} {out}: not writable here", expected="a path you may write")
 
 
 def cmd_solve(args: argparse.Namespace) -> int:

@@ -15,6 +15,7 @@ from tamp.batch.jobs import (
 )
 from tamp.batch.records import cut_partial_line, done_keys
 from tamp.errors import TampError
+from tamp.output_paths import check_output_path
 from tamp.progress import Progress
 from tamp.settings import Settings
 
@@ -75,12 +76,7 @@ def run_batch(folder: str | Path, out: str | Path, *, problems: Sequence[str] | 
     files = job_files(Path(folder), Path(domain) if domain else None, Path(stream) if stream else None)
     out = Path(out).resolve()
     inputs = [Path(p) for p in (files.domain, files.stream, files.problem) if p]
-    if any(out == p or (out.exists() and p.exists() and out.samefile(p)) for p in inputs):
-        raise TampError(f"refusing to write {out}: it is one of the input files")
-    if out.is_dir():
-        raise TampError(f"--out {out} is a directory", expected="a .jsonl file")
-    if not out.parent.is_dir():  # before any run, not when the first one has finished
-        raise TampError(f"--out {out}: the folder {out.parent} does not exist")
+    check_output_path(out, [p.resolve() for p in inputs], "--out", expected="a .jsonl file")  # before any run
     jobs = make_jobs(files, problems, seeds)
     done = done_keys(out, options_of(settings))
     todo = [j for j in jobs if j.key not in done]
