@@ -170,7 +170,7 @@ class Binder:
                 text = f"test {self.runtime.call_text(decl_name, real_inputs)} said no" if inst is not None else \
                     f"the domain of test {self.runtime.call_text(decl_name, real_inputs)} does not hold"
                 self.refusals.append(real_inputs)
-                if not roots:
+                if not roots or self._determined(sk, roots):
                     verdict, why = BindStatus.DEAD, text
                 elif verdict is BindStatus.BOUND:
                     verdict, why = BindStatus.FAILED, text
@@ -242,8 +242,7 @@ class Binder:
                     if fixed_state and bound_inputs and self._stuck_in_state(sk, decl_name, inputs, context):
                         return self._given_up_in_state(why)
                     self._note_dead_state(inst, context, bound_inputs)
-                    return self._unbind(sk, bound_inputs, BindStatus.FAILED if bound_inputs else BindStatus.DEAD,
-                                        why, inst)
+                    return self._unbind(sk, bound_inputs, self._failed_or_dead(sk, bound_inputs, context), why, inst)
                 if not state.budget_ok():
                     return BindResult(BindStatus.FAILED, "out of budget")
                 before = len(inst.outputs)
@@ -263,8 +262,7 @@ class Binder:
                         if fixed_state and bound_inputs and self._stuck_in_state(sk, decl_name, inputs, context):
                             return self._given_up_in_state(f"{call} is out of outputs")
                         self._note_dead_state(inst, context, bound_inputs)
-                        return self._unbind(sk, bound_inputs,
-                                            BindStatus.FAILED if bound_inputs else BindStatus.DEAD,
+                        return self._unbind(sk, bound_inputs, self._failed_or_dead(sk, bound_inputs, context),
                                             f"{call} is out of outputs", inst)
                     why = f"{call} returned nothing"
                     if self._stuck(sk, decl_name, inputs):
@@ -490,6 +488,43 @@ class Binder:
         if inst is None:
             return False
         return self.state.fluent_context(sk, step) != inst.context
+
+    def _failed_or_dead(self, sk: Skeleton, bound_inputs: set[str], context: object) -> BindStatus:
+        """How an instance out of outputs ends the attempt: dead if its inputs can never change
+        (the problem's own values, or values only ever made one way: see :meth:`_determined`),
+        else failed, its bound inputs to be sampled afresh."""
+        if not bound_inputs or (context is None and self._determined(sk, bound_inputs)):
+            return BindStatus.DEAD
+        return BindStatus.FAILED
+
+    def _determined(self, sk: Skeleton, names: set[str]) -> bool:
+        """Whether every bound stand-in of ``names`` can only ever take the value it has: its step
+        is no fluent one and its instance ended with that one output, on inputs that are the
+        problem's values or determined too (an IK function on a given pose and grasp, which
+        gives one conf). A skeleton that fails on such values alone fails on every attempt:
+        PDDLStream's ``continuous_tamp/unfactored``, where each action's next state comes from a
+        function of the one before, bound a pick on the IK's only conf from a state the robot
+        was not in 16 times, between searches, until the time ran out."""
+        state = self.state
+        made_by = {}
+        for step in sk.steps:
+            for i in range(len(state.decls[step[0]].outputs)):
+                made_by[state.stand_ins.names[(step[0], step[1], i)]] = step
+        todo, seen = list(names), set()
+        while todo:
+            x = todo.pop()
+            if x in seen or not state.stand_ins.is_stand_in(x):
+                continue
+            seen.add(x)
+            step = made_by.get(x)
+            if step is None or x not in sk.binding or step in sk.fluent_steps:
+                return False
+            real = tuple(sk.binding.get(y, y) for y in step[1])
+            inst = self.runtime.instances.get((step[0], real))
+            if inst is None or not inst.exhausted or len(inst.outputs) != 1 or inst.context is not None:
+                return False
+            todo.extend(step[1])
+        return True
 
     def _note_dead_state(self, inst: "Instance | None", context: object, bound_inputs: set[str]) -> None:
         """A fluent stream ended without any output in a state that no value sampled for this

@@ -510,3 +510,46 @@ def test_two_steps_bound_to_one_instance_share_its_output() -> None:
                                       ("and", ("Scooped",), ("Stirred",)), impls), seed=0)
     assert s.status.value == "solved" and [st.action for st in s.plan] in (["scoop", "stir"], ["stir", "scoop"])
     assert s.stats["stream_calls"] == 3, s.stats  # each instance once (4 before: ctrl again, for nothing)
+
+
+CHAIN_DOMAIN = """
+(define (domain chain)
+  (:requirements :strips)
+  (:predicates (Item ?x) (Cand ?x ?q) (Next ?q ?r) (Res ?r) (Ok ?r) (Done))
+  (:action finish :parameters (?x ?q ?r)
+    :precondition (and (Cand ?x ?q) (Next ?q ?r) (Ok ?r))
+    :effect (Done)))
+"""
+
+CHAIN_STREAMS = """
+(define (stream chain)
+  (:stream s-cand :inputs (?x) :domain (Item ?x) :outputs (?q) :certified (Cand ?x ?q))
+  (:stream s-next :inputs (?x ?q) :domain (Cand ?x ?q) :outputs (?r) :certified (and (Next ?q ?r) (Res ?r)))
+  (:stream t-ok :inputs (?r) :domain (Res ?r) :certified (Ok ?r)))
+"""
+
+
+def chain(items: str) -> TampProblem:
+    """Each item has one candidate (a function); item a's candidate has no successor."""
+
+    def cand(x):
+        yield (("c", x),)
+
+    def nxt(x, q):
+        if x != "a":
+            yield (("n", q),)
+
+    return TampProblem.from_python(CHAIN_DOMAIN, CHAIN_STREAMS, [("Item", x) for x in items], ("Done",), {
+        "s-cand": cand, "s-next": nxt, "t-ok": lambda r: True})
+
+
+def test_a_skeleton_on_values_made_only_one_way_dies_at_once() -> None:
+    """s-next fails on the only candidate s-cand gives for a (s-cand is out of outputs): no
+    binding attempt can change that value, so the skeleton is dead at its second attempt, not
+    bound again between searches until the complexity limit had grown by six (PDDLStream's
+    continuous_tamp/unfactored bound one such pick 16 times)."""
+    s = solve(chain("a"), algorithm="adaptive", seed=0, max_time=20)
+    assert s.status.value == "unsolvable", s.message
+    assert s.stats["iterations"] <= 6 and s.stats["bindings"] <= 3, s.stats
+    s = solve(chain("ab"), algorithm="adaptive", seed=0, max_time=20)
+    assert s.plan is not None and s.plan[0].args[0] == "b"
