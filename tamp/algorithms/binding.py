@@ -125,10 +125,17 @@ class Binder:
     def _stuck(self, sk: Skeleton, decl_name: str, inputs: tuple[str, ...]) -> bool:
         """Count a failure of the sampler ``decl_name`` on ``inputs`` (stand-ins of the skeleton, or real
         objects its plan fixed); True once it has failed :data:`GIVE_UP_AFTER` times with the same
-        fixed values, one of them made by a stream, whatever the skeleton sampled for the others."""
+        fixed values, one of them made by a stream or a value of the problem's own (not a symbol),
+        whatever the skeleton sampled for the others. A problem's value counts since the
+        thirty-seventh session: in the ``fleet`` corpus domain a motion from a robot's start conf
+        straight into a bay leaves the floor for every conf drawn there, and the skeleton was
+        bound again with one bay conf after another until the time ran out (``three``: 4 of 5
+        seeds at 30 s; 5 of 5 in a median 2.3 s with this and ``INVALID_GIVE_UP_AFTER``). A symbol (a region's name, a
+        block's) stays out: every draw meets it again, and a plan that names it has no other."""
         fixed = tuple("*" if x in sk.binding or self.state.stand_ins.is_stand_in(x) else x for x in inputs)
-        if not any(x != "*" and self.runtime.complexity.get(x, 0) > 0 for x in fixed):
-            return False  # nothing fixed that a stream made (initial values cannot change): go on
+        is_symbol = self.runtime.table.is_symbol
+        if not any(x != "*" and (self.runtime.complexity.get(x, 0) > 0 or not is_symbol(x)) for x in fixed):
+            return False  # nothing fixed but the problem's symbols: go on
         key = f"stuck {decl_name}{fixed}"
         sk.failures[key] = sk.failures.get(key, 0) + 1
         return sk.failures[key] >= GIVE_UP_AFTER

@@ -719,6 +719,16 @@ def _focused(state: Optimistic) -> Solution:
             log.info("  no real plan over the bound values yet")
 
 
+#: a skeleton bound this many times with no real plan over its values (its plan is not valid
+#: there and no search over every value found one) is given up; a later search may propose it
+#: again, its samplers' stand-ins deeper by the calls made. In the ``fleet`` corpus domain a
+#: plan that parks a robot in the corridor while another passes it was bound again and again,
+#: each time with a new corridor conf that the passing motion hit, until the time ran out
+#: (``swap``: 0 of 5 seeds at 30 s; 5 of 5 in a median 1.9 s with this and the give-up on a
+#: problem's value in ``Binder._stuck``)
+INVALID_GIVE_UP_AFTER = 8
+
+
 def _adaptive(state: Optimistic) -> Solution:
     """Alternate between optimistic searches, which queue new skeletons, and binding queued ones
     (the least visited first); each search grants every skeleton attempts in proportion to the
@@ -775,6 +785,11 @@ def _adaptive(state: Optimistic) -> Solution:
             found = state.real_plan(sk)
             if found is not None:
                 return state.without_loop(found, binder)
+            sk.failures["no real plan"] = sk.failures.get("no real plan", 0) + 1
+            if sk.failures["no real plan"] >= INVALID_GIVE_UP_AFTER:
+                log.info("  no real plan over the bound values, %d times: given up", INVALID_GIVE_UP_AFTER)
+                queue.drop(sk)
+                continue
             log.info("  no real plan over the bound values: sampling afresh")
             sk.reset()  # the values did not work together: sample afresh next time
             sk.attempts += 1

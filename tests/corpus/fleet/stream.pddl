@@ -1,0 +1,16 @@
+(define (stream fleet)
+  ; a conf in a zone of the floor (the corridor, a bay's mouth, a bay)
+  (:stream s-conf
+    :inputs (?z)
+    :domain (Zone ?z)
+    :outputs (?q)
+    :certified (and (Conf ?q) (InZone ?q ?z)))
+  ; a straight motion that stays on the floor (none if it would cross a wall)
+  (:stream s-motion
+    :inputs (?q1 ?q2)
+    :domain (and (Conf ?q1) (Conf ?q2))
+    :outputs (?t)
+    :certified (and (Traj ?t) (Motion ?q1 ?t ?q2)))
+  (:predicate (ConfConfCollision ?q1 ?q2) (and (Conf ?q1) (Conf ?q2)))
+  (:predicate (TrajConfCollision ?t ?q) (and (Traj ?t) (Conf ?q)))
+  (:function (Length ?t) (Traj ?t)))
