@@ -125,20 +125,32 @@ class Binder:
     def _stuck(self, sk: Skeleton, decl_name: str, inputs: tuple[str, ...]) -> bool:
         """Count a failure of the sampler ``decl_name`` on ``inputs`` (stand-ins of the skeleton, or real
         objects its plan fixed); True once it has failed :data:`GIVE_UP_AFTER` times with the same
-        fixed values, one of them made by a stream or a value of the problem's own (not a symbol),
-        whatever the skeleton sampled for the others. A problem's value counts since the
-        thirty-seventh session: in the ``fleet`` corpus domain a motion from a robot's start conf
-        straight into a bay leaves the floor for every conf drawn there, and the skeleton was
-        bound again with one bay conf after another until the time ran out (``three``: 4 of 5
-        seeds at 30 s; 5 of 5 in a median 2.3 s with this and ``INVALID_GIVE_UP_AFTER``). A symbol (a region's name, a
-        block's) stays out: every draw meets it again, and a plan that names it has no other."""
+        fixed values, one of them made by a stream (or a value of the problem's own with which
+        the sampler never gave an output: see :meth:`_never_gave`), whatever the skeleton
+        sampled for the others."""
         fixed = tuple("*" if x in sk.binding or self.state.stand_ins.is_stand_in(x) else x for x in inputs)
-        is_symbol = self.runtime.table.is_symbol
-        if not any(x != "*" and (self.runtime.complexity.get(x, 0) > 0 or not is_symbol(x)) for x in fixed):
-            return False  # nothing fixed but the problem's symbols: go on
+        if not any(x != "*" and self.runtime.complexity.get(x, 0) > 0 for x in fixed) \
+                and not self._never_gave(sk, decl_name, inputs, fixed):
+            return False  # nothing fixed that a stream made (initial values cannot change): go on
         key = f"stuck {decl_name}{fixed}"
         sk.failures[key] = sk.failures.get(key, 0) + 1
         return sk.failures[key] >= GIVE_UP_AFTER
+
+    def _never_gave(self, sk: Skeleton, decl_name: str, inputs: tuple[str, ...], fixed: tuple[str, ...]) -> bool:
+        """Whether a value of the problem's own (no symbol) is among the fixed inputs and the
+        sampler never gave an output with those fixed values and its other inputs made by the
+        same instances as now (a motion from a robot's start conf to a conf drawn in a bay that
+        no straight line from there reaches): then its failures count toward giving the skeleton
+        up as on a value a stream made. Not while it has given outputs so (PDDLStream's idtmp
+        ``tight`` seed 0, an IK with the problem's one grasp failing at some poses drawn in a
+        region and not others, timed out at 60 s when such failures counted, 0.8 s without)."""
+        is_symbol = self.runtime.table.is_symbol
+        if not any(x != "*" and not is_symbol(x) for x in fixed):
+            return False
+        real = tuple(sk.binding.get(x, x) for x in inputs)
+        if any(self.state.stand_ins.is_stand_in(x) for x in real):
+            return False
+        return self.runtime.pattern(decl_name, real) not in self.runtime.gave
 
     def _stuck_in_state(self, sk: Skeleton, decl_name: str, inputs: tuple[str, ...], context: object) -> bool:
         """Count a fluent stream's failure in a state that no value sampled for the skeleton

@@ -724,8 +724,7 @@ def _focused(state: Optimistic) -> Solution:
 #: again, its samplers' stand-ins deeper by the calls made. In the ``fleet`` corpus domain a
 #: plan that parks a robot in the corridor while another passes it was bound again and again,
 #: each time with a new corridor conf that the passing motion hit, until the time ran out
-#: (``swap``: 0 of 5 seeds at 30 s; 5 of 5 in a median 1.9 s with this and the give-up on a
-#: problem's value in ``Binder._stuck``)
+#: (``swap``: 0 of 5 seeds at 30 s; 5 of 5, median 4.6 s, with it)
 INVALID_GIVE_UP_AFTER = 8
 
 

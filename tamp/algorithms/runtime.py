@@ -132,6 +132,10 @@ class StreamRuntime:
         self.total_calls = 0
         self.complexity: dict[str, int] = {}
         self.made_by: dict[str, str] = {}  # an object a stream made -> the first stream that made it
+        #: an object a stream made -> the first instance (stream, inputs) that made it
+        self.made_from: dict[str, tuple[str, tuple[str, ...]]] = {}
+        #: the input patterns (see :meth:`pattern`) of the sampler instances that gave an output
+        self.gave: set[tuple] = set()
         self.repeated_outputs = 0  # outputs that equalled a value known already (see tamp.algorithms.proof)
         self._typed_cache: dict[tuple, list[str]] = {}
         self._seen: dict[str, int] = {}  # declaration -> how many facts instantiate() last matched it on
@@ -318,7 +322,15 @@ class StreamRuntime:
             for name in inst.outputs[-1]:
                 self.complexity.setdefault(name, level)
                 self.made_by.setdefault(name, inst.decl.name)
+                self.made_from.setdefault(name, (inst.decl.name, inst.inputs))
+            self.gave.add(self.pattern(inst.decl.name, inst.inputs))
         return produced
+
+    def pattern(self, name: str, inputs: tuple[str, ...]) -> tuple:
+        """``name`` on ``inputs`` with each value a stream made replaced by the instance that
+        made it: a motion from the start conf to any conf drawn in one bay."""
+        made_from = self.made_from
+        return (name,) + tuple([made_from.get(x, x) for x in inputs])
 
     def _failed(self, inst: Instance, message: str, outcome: str, exc: BaseException | None) -> list[GroundFact]:
         """Count a call that raised or timed out; under ``strict`` it stops the solve."""

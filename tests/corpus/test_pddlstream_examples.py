@@ -286,14 +286,17 @@ def replay_idtmp(plan, start: dict) -> dict:
     return poses
 
 
-@pytest.mark.parametrize("seed", [1, 2, 5])
-@pytest.mark.parametrize("algorithm", ["adaptive", "focused"])
+@pytest.mark.parametrize("algorithm,seed", [("adaptive", 0), ("adaptive", 1), ("adaptive", 2), ("adaptive", 5),
+                                            ("focused", 1), ("focused", 2), ("focused", 5)])
 @pytest.mark.parametrize("name", sorted(IDTMP_START))
 def test_idtmp_plans_carry_blocks_clear_of_the_others(name: str, algorithm: str, seed: int) -> None:
     """No action or test checks a collision: only ``s-motion`` does, given the state's facts.
     Before the binder kept earlier moves' trajectories when a later one failed (it sampled every
     earlier value afresh, the straight motions too, which have no second path), these solved
-    ``tight`` 2 of 5 seeds and ``blocked`` 0 of 5 in 30 s."""
+    ``tight`` 2 of 5 seeds and ``blocked`` 0 of 5 in 30 s. Seed 0 of ``tight``, adaptive, timed
+    out when every failure of an IK with the problem's one grasp counted toward giving a
+    skeleton up (the IK gives confs at other poses drawn in the same region; see
+    ``Binder._never_gave``). The focused algorithm times out on that seed (before this session too)."""
     solution = solve(load_example("continuous_tamp_idtmp", "continuous_tamp_idtmp", name, seed=seed),
                      algorithm=algorithm, seed=seed, max_time=60)
     assert solution.status is Status.SOLVED, solution.message
