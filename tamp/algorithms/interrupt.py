@@ -87,7 +87,11 @@ def time_limit(seconds: float, error: type[BaseException] = StreamTimeout) -> It
             yield limit
         return
 
+    over = [False]  # the block has ended: a signal still pending is dropped (see below)
+
     def expire(signum: int, frame: FrameType | None) -> None:
+        if over[0]:
+            return
         limit.fired += 1
         if limit.fired == 1:
             raise error()
@@ -102,6 +106,12 @@ def time_limit(seconds: float, error: type[BaseException] = StreamTimeout) -> It
     try:
         yield limit
     finally:
+        # a SIGALRM that came as the block ended is handled at the next check for signals, which
+        # signal.signal itself makes before it swaps the handler: raising there skipped the rest
+        # of this cleanup, left this handler installed and the solve's own timer off, and a later
+        # interruption armed the tracer for good (a relay solve at its deadline on a loaded
+        # machine then raised StreamTimeout in numpy code that tamp called: "a tamp bug")
+        over[0] = True
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
         # only now, with our handler gone: a SIGALRM delivered just before the timer stopped runs

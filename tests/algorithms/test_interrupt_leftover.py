@@ -46,3 +46,30 @@ def test_a_tracer_armed_late_off_the_main_thread_is_removed_when_the_limit_ends(
     worker.start()
     worker.join(10)
     assert found == ["raised", None, 6]
+
+
+def test_a_signal_pending_as_the_limit_ends_leaves_the_cleanup_whole(monkeypatch) -> None:
+    """``signal.signal`` runs pending signal handlers before it swaps the handler: a SIGALRM that
+    came as the block ended ran the limit's handler there, which raised, and the cleanup stopped
+    half done (this limit's handler left installed, the enclosing limit's timer off)."""
+    import signal as real_signal
+
+    from tamp.algorithms import interrupt
+
+    calls = [0]
+    swap = real_signal.signal
+
+    def signal_with_one_pending(signum, handler):  # the second call restores the previous handler
+        calls[0] += 1
+        if calls[0] == 2:
+            current = real_signal.getsignal(signum)
+            current(signum, sys._getframe())  # the pending SIGALRM, handled first
+        return swap(signum, handler)
+
+    monkeypatch.setattr(interrupt.signal, "signal", signal_with_one_pending)
+    before = real_signal.getsignal(real_signal.SIGALRM)
+    with time_limit(100.0) as limit:
+        x = 1  # noqa: F841
+    assert real_signal.getsignal(real_signal.SIGALRM) is before
+    assert limit.fired == 0
+    assert not interrupt.armed_since((None, None))  # no tracer left behind
