@@ -48,7 +48,11 @@ def test_an_object_no_plan_can_pick_is_proven_unsolvable(case: str, shape, x: fl
     assert "the goal facts (on obj bin) cannot be reached" in s.message and named in s.message
     assert s.stats["relaxed_proofs"] >= 1 and s.stats["total_time"] < 20
     ik = s.stats["streams"]["inverse-kinematics"]
-    assert ik["failures"] == ik["calls"]  # out of reach: every grasp's IK failed; no grasp: never called
+    if case == "no grasp fits":
+        assert ik["calls"] == 0  # no grasp: never called
+    else:  # every grasp's IK at the object's pose failed (at poses drawn in the regions some succeed:
+        # the plan is given up after 8 failures at a pose of the problem's own, see Binder._never_gave)
+        assert ik["failures"] >= 8
 
 
 def test_the_same_object_within_reach_is_solved() -> None:
