@@ -339,11 +339,8 @@ class Binder:
         costly = {name for name, _ in steps if is_costly(impls.get(name))}
         if not costly:
             return list(steps)
-        stand_ins, stats = self.state.stand_ins, self.runtime.stats
-        made_by = {}  # stand-in -> the step that makes it
-        for step in steps:
-            for i in range(len(self.state.decls[step[0]].outputs)):
-                made_by[stand_ins.names[(step[0], step[1], i)]] = step
+        stats = self.runtime.stats
+        made_by = self._creators(sk)
         needs = {step: {made_by[x] for x in step[1] if x in made_by} for step in steps}
         late = set(sk.fluent_steps)  # fluent streams and what is made from them stay last, in order
         for step in steps:
@@ -508,6 +505,11 @@ class Binder:
             return False
         return self.state.fluent_context(sk, step) != inst.context
 
+    def _creators(self, sk: Skeleton) -> dict[str, tuple]:
+        """Each stand-in of the skeleton -> the step that makes it."""
+        names, decls = self.state.stand_ins.names, self.state.decls
+        return {names[(step[0], step[1], i)]: step for step in sk.steps for i in range(len(decls[step[0]].outputs))}
+
     def _failed_or_dead(self, sk: Skeleton, bound_inputs: set[str], context: object) -> BindStatus:
         """How an instance out of outputs ends the attempt: dead if its inputs can never change
         (the problem's own values, or values only ever made one way: see :meth:`_determined`),
@@ -525,10 +527,7 @@ class Binder:
         function of the one before, bound a pick on the IK's only conf from a state the robot
         was not in 16 times, between searches, until the time ran out."""
         state = self.state
-        made_by = {}
-        for step in sk.steps:
-            for i in range(len(state.decls[step[0]].outputs)):
-                made_by[state.stand_ins.names[(step[0], step[1], i)]] = step
+        made_by = self._creators(sk)
         todo, seen = list(names), set()
         while todo:
             x = todo.pop()
