@@ -28,6 +28,7 @@ from tamp.algorithms.calls import ground_atoms
 from tamp.algorithms.explain import explain_failure
 from tamp.algorithms.contexts import block_failed_contexts
 from tamp.algorithms.incremental import SingleCalls
+from tamp.algorithms.matching import bindings
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import negated_derived_needs, predicate_polarity
 from tamp.algorithms.proof import RelaxedProof, goal_values
@@ -64,6 +65,11 @@ FRUITLESS_LIMITS = 4
 ATTEMPTS_PER_ROUND = 1  # binding attempts each queued skeleton gets per optimistic search, at least
 WORK_PER_ATTEMPT = 1000  # ...plus one per this many units of search work (ground operators + expansions)
 MAX_ATTEMPTS_PER_ROUND = 16
+#: a sweep (see ``Optimistic.sweep``) makes every instance of its stream on known values while
+#: the stream has at most this many; past it, only those that differ from the culprit in one
+#: input (``tests/corpus/refuel``'s ``pour`` pairs every amount with every tank level and every
+#: pump stock: on ``small`` seed 3, 2.5 million instances, 27 of a solve's 31 s)
+SWEEP_ALL_UP_TO = 10_000
 #: an optimistic search (not a shallow one) stops after this many expansions, which doubles
 #: each time one does: the task at this complexity limit is taken to have no plan (not proven:
 #: no "unsolvable" follows) and the limit grows. A greedy search finds a plan the closure has in
@@ -629,10 +635,12 @@ class Optimistic:
         impl = self.runtime.problem.implementations.get(decl.name)
         if calls <= 0 or is_costly(impl) or getattr(decl, "fluents", ()):
             return
-        self.runtime.instantiate(lambda d: d.name == decl.name)
         mine = set(culprit.inputs)
-        todo = [i for i in self.runtime.instances.values()
-                if i.decl.name == decl.name and i.calls == 0 and not i.exhausted]
+        todo = self._neighbours(culprit) if self.runtime.made.get(decl.name, 0) > SWEEP_ALL_UP_TO else []
+        if len(todo) < calls:  # every instance on known values
+            self.runtime.instantiate(lambda d: d.name == decl.name)
+            todo = [i for i in self.runtime.instances.values()
+                    if i.decl.name == decl.name and i.calls == 0 and not i.exhausted]
         todo.sort(key=lambda i: -len(mine & set(i.inputs)))
         called = 0
         for inst in todo[:calls]:
@@ -647,6 +655,29 @@ class Optimistic:
             log.info("  called %d more instance(s) of %s on known values", called, decl.name)
             self.counts["swept"] += called
             self.evaluate()
+
+    def _neighbours(self, culprit: Any) -> list[Any]:
+        """The instances of ``culprit``'s stream never called that differ from it in one input
+        (the domain holding over the known facts), in the order of the instances: those
+        :meth:`sweep` calls first, found without making every instance on known values (a
+        stream whose domain pairs every level with every stock has millions)."""
+        decl, runtime = culprit.decl, self.runtime
+        params, inputs = decl.params, culprit.inputs
+        bound = {x for a in decl.domain for x in a.args}
+        found: dict[tuple[str, ...], Any] = {}
+        for i, p in enumerate(params):
+            if p not in bound:
+                continue
+            partial = {q: v for q, v in zip(params, inputs) if q != p}
+            for b in bindings(decl.domain, runtime.facts, partial):
+                other = inputs[:i] + (b[p],) + inputs[i + 1:]
+                if other == inputs or other in found:
+                    continue
+                inst = runtime.get_instance(decl, other)
+                if inst is not None and inst.calls == 0 and not inst.exhausted:
+                    found[other] = inst
+        order = {key: n for n, key in enumerate(runtime.instances)}
+        return sorted(found.values(), key=lambda inst: order[(decl.name, inst.inputs)])
 
     def describe_plan(self, ops: tuple[Operator, ...]) -> str:
         """An optimistic plan for ``-v``: real objects with their values, stand-ins by name."""

@@ -3,8 +3,8 @@
 For every instance whose domain holds over the real and optimistic facts and
 whose complexity is within the current limit, each output gets a stand-in
 object (the same name for the same instance every time; shared by the
-instances of a chain of samplers that differ only in the chain's stand-ins,
-see :class:`StandIns`) and the instance's certified facts are assumed. Tests not yet evaluated are assumed to answer
+instances of a chain of samplers that differ only in the chain's stand-ins, or in every input
+of the kinds a sampler makes, see :class:`StandIns`) and the instance's certified facts are assumed. Tests not yet evaluated are assumed to answer
 helpfully (true where conditions use their facts positively, false where they
 use them under a negation); cost functions on stand-ins are assumed 0.
 """
@@ -35,6 +35,18 @@ class StandIns:
     a chain grows by one stand-in per combination of its real inputs. PDDLStream shares the
     outputs of every sampler by default (``PartialInputs(unique=False)``); tamp shares only
     along chains, where the number of stand-ins would otherwise grow without bound.
+
+    A sampler whose outputs are values of two or more kinds that it takes again as inputs
+    (:func:`paired_positions`: a fill makes a tank level and a pump stock, and takes a level and
+    a stock) pairs every stand-in of one kind with every one of the other, and each pair with its
+    own summaries is a stand-in again: on ``tests/corpus/refuel`` (PDDLStream's ``cashpoint``
+    style) a closure reached 866,745 facts. Such a sampler shares its outputs with every instance
+    that differs from it only in the inputs at those positions, real values or stand-ins: one
+    stand-in per output and combination of its other inputs (an amount poured), as PDDLStream's
+    default. Every other chained sampler keeps the rule above: sharing so at every input a chain
+    makes, PDDLStream's rmmp (a mode from a mode) had a single mode stand-in and no plan (0 of 10
+    seeds at 60 s, 10 of 10 with the rule above), and its kitchen (a push from two poses of a
+    block) made 22% more calls.
     """
 
     names: dict[StandIn, str] = field(default_factory=dict)
@@ -44,6 +56,9 @@ class StandIns:
     """Per shared stand-in, every instance output it stands for, the first one first."""
     chained: dict[str, frozenset[str]] | None = None
     """Per sampler on a chain, the samplers of its chain (None: not worked out yet)."""
+    paired: dict[str, frozenset[int]] = field(default_factory=dict)
+    """Per sampler that makes values of two or more kinds it takes, the positions of those inputs
+    (see :func:`paired_positions`)."""
     assumed: dict[tuple[str, tuple[str, ...]], tuple[list[GroundFact], list[str]]] = field(default_factory=dict)
     """The facts and stand-ins of each stream instance assumed so far (the same every time)."""
     functions: dict[str, "FunctionValues"] = field(default_factory=dict)
@@ -73,8 +88,13 @@ class StandIns:
         group = self.chained.get(key[0]) if self.chained else None
         if not group:
             return None
-        origin = self.origin
-        inputs = tuple([self._summary(origin[x]) if x in origin and origin[x][0] in group else x for x in key[1]])
+        spots = self.paired.get(key[0])
+        if spots:  # every input of the kinds it makes, whatever it is
+            inputs = tuple(["*" if i in spots else x for i, x in enumerate(key[1])])
+        else:
+            origin = self.origin
+            inputs = tuple([self._summary(origin[x]) if x in origin and origin[x][0] in group else x
+                            for x in key[1]])
         return (key[0], inputs, key[2]) if inputs != key[1] else None
 
     def _summary(self, key: StandIn) -> str:
@@ -242,6 +262,27 @@ def chained_samplers(decls) -> dict[str, frozenset[str]]:
     return {n: frozenset(m for m in seen if n in reach[m]) for n, seen in reach.items() if n in seen}
 
 
+def paired_positions(decls, chained: dict[str, frozenset[str]]) -> dict[str, frozenset[int]]:
+    """The chained samplers whose outputs are values of two or more kinds that they take again,
+    each with the positions of those inputs: an input at the place of an output in a fact the
+    sampler certifies, the facts of two or more predicates (refuel's ``pour`` certifies ``(Level
+    ?l2)`` and ``(Stock ?s2)`` and takes ``(Level ?l1)`` and ``(Stock ?s1)``: positions 1 and 2;
+    stacker's ``s-stack`` makes and takes poses only, and is not listed)."""
+    by_name = {d.name: d for d in decls}
+    out = {}
+    for name in chained:
+        decl = by_name[name]
+        made = {(a.predicate, k) for a in decl.certified for k, x in enumerate(a.args) if x in decl.outputs}
+        kinds: dict[str, set[str]] = {}
+        for a in decl.domain:
+            for k, x in enumerate(a.args):
+                if (a.predicate, k) in made and x in decl.inputs:
+                    kinds.setdefault(x, set()).add(a.predicate)
+        if len({p for ps in kinds.values() for p in ps}) >= 2:
+            out[name] = frozenset(i for i, p in enumerate(decl.inputs) if p in kinds)
+    return out
+
+
 class MergedStandIns(StandIns):
     """One stand-in per output of each declaration, whatever its inputs: a closure over them is
     finite and covers every value any number of calls could make (see :func:`relaxed_proof`)."""
@@ -287,6 +328,7 @@ def optimistic_closure(runtime: StreamRuntime, stand_ins: StandIns, limit: float
     :class:`ProofValues` (see :func:`tamp.algorithms.proof.relaxed_proof`)."""
     if stand_ins.chained is None:
         stand_ins.chained = chained_samplers(runtime.decls)
+        stand_ins.paired = paired_positions(runtime.decls, stand_ins.chained)
     index = runtime.facts.copy()
     facts: set[GroundFact] = set()
     values: dict[tuple[str, ...], float] = {}

@@ -127,6 +127,7 @@ class StreamRuntime:
         self.function_values: dict[tuple[str, ...], float] = {}
         self.instances: dict[tuple[str, tuple[str, ...]], Instance] = {}
         self.created: list[Instance] = []  # every instance, in the order it was made
+        self.made: dict[str, int] = {}  # per declaration, how many instances it has
         self.stats: dict[str, StreamStats] = {name: StreamStats() for name in problem.streams.names()}
         self.decls: list[Decl] = [*problem.streams.streams, *problem.streams.functions, *problem.streams.predicates]
         self.total_calls = 0
@@ -204,6 +205,7 @@ class StreamRuntime:
                         inst = Instance(decl, inputs)
                         self.instances[key] = inst
                         self.created.append(inst)
+                        self.made[decl.name] = self.made.get(decl.name, 0) + 1
                         new.append(inst)
         return new
 
@@ -379,6 +381,7 @@ class StreamRuntime:
         inst = Instance(decl, inputs, context=context if fluent else None)
         self.instances[key] = inst
         self.created.append(inst)
+        self.made[decl.name] = self.made.get(decl.name, 0) + 1
         return inst
 
     def evaluate_functions(self, extra: Any) -> None:

@@ -140,8 +140,9 @@ class Creators:
 
     A stand-in of its own has one. One shared along a chain (see
     :class:`tamp.algorithms.optimistic.StandIns`) stands for the outputs of several instances,
-    which differ in the stand-ins they take: the plan's is the one whose stand-in inputs the
-    plan's actions take and whose certified facts the plan relies on most (the first made among
+    which differ in the stand-ins they take (or in any input at its paired positions, for a
+    sampler that makes values of two kinds it takes): the plan's is the one whose stand-in
+    inputs (and inputs at those positions) the plan's actions take and whose certified facts the plan relies on most (the first made among
     equals). A choice that would make a stand-in its own ancestor (a plan that gives one shared
     stand-in two values) is set back to the instance the stand-in was first made for, whose
     inputs were all made before it.
@@ -169,7 +170,8 @@ class Creators:
 
     def _score(self, key: tuple) -> tuple[bool, int]:
         is_stand_in, assumed = self.stand_ins.is_stand_in, self.stand_ins.assumed
-        taken = all(x in self.args for x in key[1] if is_stand_in(x))
+        spots = self.stand_ins.paired.get(key[0], ())  # shared over these inputs, real ones too
+        taken = all(x in self.args for i, x in enumerate(key[1]) if is_stand_in(x) or i in spots)
         return taken, sum(1 for f in assumed[key[:2]][0] if f in self.true)
 
     def _reaches(self, step: Step, name: str) -> bool:

@@ -7,7 +7,7 @@ from types import SimpleNamespace
 
 import pytest
 
-from tamp.algorithms.optimistic import StandIns, chained_samplers
+from tamp.algorithms.optimistic import StandIns, chained_samplers, paired_positions
 from tamp.algorithms.skeletons import Creators
 from tamp.loading import load
 from tamp.pddl.domain_parser import parse_domain
@@ -84,6 +84,61 @@ def test_a_chained_instance_on_a_stand_in_shares_its_output_remembering_one_link
     # a sampler that is not chained keeps one stand-in per instance, even on chained stand-ins
     assert s.name(("ik", ("d", d_on_c), 0)) != s.name(("ik", ("d", d_on_c_on_a), 0))
     assert s.name(("ik", ("d", d_on_c), 0)) == s.name(("ik", ("d", d_on_c), 0))
+
+
+def test_a_sampler_making_two_kinds_it_takes_is_paired_at_those_inputs() -> None:
+    """refuel's pour makes a tank level and a pump stock and takes both (not the amount, which
+    s-amount makes): paired at positions 1 and 2; stacker's s-stack makes and takes poses only."""
+    for folder, name, expected in ((STACKER, "tower", {}), (CORPUS / "refuel", "small", {"pour": frozenset({1, 2})})):
+        decls = decls_of(load(folder, name=name, seed=0))
+        assert paired_positions(decls, chained_samplers(decls)) == expected
+
+
+@pytest.mark.skipif(not PDDLSTREAM.exists(), reason="PDDLStream's example files are not beside the checkout")
+def test_pddlstreams_kitchen_and_rmmp_chains_are_not_paired() -> None:
+    """kitchen's sample-push takes two poses of a block and makes gripper poses (one kind);
+    rmmp's s-forward makes a mode from a mode."""
+    for name, folder in (("kitchen", "kitchen"), ("continuous_tamp_rmmp", "continuous_tamp_rmmp")):
+        problem = load(domain=PDDLSTREAM / name / "domain.pddl", stream=PDDLSTREAM / name / "stream.pddl",
+                       problem=CORPUS / folder / "problem.py")
+        decls = decls_of(problem)
+        assert chained_samplers(decls) and paired_positions(decls, chained_samplers(decls)) == {}
+
+
+def pour_stand_ins() -> StandIns:
+    return StandIns(chained={"pour": frozenset({"pour"})}, paired={"pour": frozenset({1, 2})})
+
+
+def test_a_sampler_on_two_inputs_of_its_chain_shares_its_outputs_over_them() -> None:
+    """pour(amount, level, stock) -> (level, stock): every pour of one amount shares its two
+    outputs, whatever level and stock it pours from (real values or stand-ins of the chain); a
+    pour of another amount has its own. A sampler on one input of its chain (s-stack) keeps one
+    stand-in per instance on real values."""
+    s = pour_stand_ins()
+    level, stock = s.name(("pour", ("a", "0", "100"), 0)), s.name(("pour", ("a", "0", "100"), 1))
+    assert level != stock
+    assert s.name(("pour", ("a", "10", "90"), 0)) == level and s.name(("pour", ("a", "10", "90"), 1)) == stock
+    assert s.name(("pour", ("a", level, stock), 0)) == level  # a pour from its own outputs: shared
+    other = s.name(("pour", ("b", level, "100"), 0))
+    assert other not in (level, stock) and s.name(("pour", ("b", "0", stock), 0)) == other
+    assert s.keys[level] == [("pour", ("a", "0", "100"), 0), ("pour", ("a", "10", "90"), 0),
+                             ("pour", ("a", level, stock), 0)]
+    one = StandIns(chained={"s-stack": frozenset({"s-stack"})})
+    assert one.name(("s-stack", ("c", "b", "q1"), 0)) != one.name(("s-stack", ("c", "b", "q2"), 0))
+
+
+def test_a_shared_output_of_a_sampler_on_two_chain_inputs_is_made_by_the_instance_the_plan_pours_from() -> None:
+    """Two pours of one amount share their outputs; the plan fills from 20 in the tank and 80 in
+    the pump, so that pour makes them in the stream plan, though the other was first."""
+    s = pour_stand_ins()
+    for l1, s1 in (("10", "90"), ("20", "80")):
+        outs = [s.name(("pour", ("a", l1, s1), i)) for i in (0, 1)]
+        s.assumed[("pour", ("a", l1, s1))] = ([("Fill", "a", l1, outs[0], s1, outs[1])], outs)
+    level = s.name(("pour", ("a", "10", "90"), 0))
+    plan = (SimpleNamespace(args=("tanker", "pump1", "a", "20", level, "80", s.name(("pour", ("a", "20", "80"), 1)))),)
+    relied = {f: True for key in (("pour", ("a", "10", "90")), ("pour", ("a", "20", "80"))) for f in s.assumed[key][0]}
+    assert s.origin[level][1] == ("a", "10", "90")
+    assert Creators(s, plan, relied)(level) == ("pour", ("a", "20", "80"))
 
 
 def test_without_chains_stand_ins_are_numbered_as_before() -> None:
