@@ -39,8 +39,8 @@ class StandIns:
     A sampler whose outputs are values of two or more kinds that it takes again as inputs
     (:func:`paired_positions`: a fill makes a tank level and a pump stock, and takes a level and
     a stock) pairs every stand-in of one kind with every one of the other, and each pair with its
-    own summaries is a stand-in again: on ``tests/corpus/refuel`` (PDDLStream's ``cashpoint``
-    style) a closure reached 866,745 facts. Such a sampler shares its outputs with every instance
+    own summaries is a stand-in again: on PDDLStream's ``cashpoint`` a closure reached 866,745
+    facts, and on ``tests/corpus/refuel`` (in its style) one did not end in 30 s. Such a sampler shares its outputs with every instance
     that differs from it only in the inputs at those positions, real values or stand-ins: one
     stand-in per output and combination of its other inputs (an amount poured), as PDDLStream's
     default. Every other chained sampler keeps the rule above: sharing so at every input a chain
