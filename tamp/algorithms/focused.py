@@ -676,8 +676,7 @@ class Optimistic:
                 inst = runtime.get_instance(decl, other)
                 if inst is not None and inst.calls == 0 and not inst.exhausted:
                     found[other] = inst
-        order = {key: n for n, key in enumerate(runtime.instances)}
-        return sorted(found.values(), key=lambda inst: order[(decl.name, inst.inputs)])
+        return sorted(found.values(), key=lambda inst: inst.serial)
 
     def describe_plan(self, ops: tuple[Operator, ...]) -> str:
         """An optimistic plan for ``-v``: real objects with their values, stand-ins by name."""

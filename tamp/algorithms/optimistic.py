@@ -4,8 +4,8 @@ For every instance whose domain holds over the real and optimistic facts and
 whose complexity is within the current limit, each output gets a stand-in
 object (the same name for the same instance every time; shared by the
 instances of a chain of samplers that differ only in the chain's stand-ins, or in every input
-of the kinds a sampler makes, see :class:`StandIns`) and the instance's certified facts are assumed. Tests not yet evaluated are assumed to answer
-helpfully (true where conditions use their facts positively, false where they
+of the kinds a sampler makes, see :class:`StandIns`) and the instance's certified facts are
+assumed. Tests not yet evaluated are assumed to answer helpfully (true where conditions use their facts positively, false where they
 use them under a negation); cost functions on stand-ins are assumed 0.
 """
 from __future__ import annotations
@@ -40,10 +40,10 @@ class StandIns:
     (:func:`paired_positions`: a fill makes a tank level and a pump stock, and takes a level and
     a stock) pairs every stand-in of one kind with every one of the other, and each pair with its
     own summaries is a stand-in again: on PDDLStream's ``cashpoint`` a closure reached 866,745
-    facts, and on ``tests/corpus/refuel`` (in its style) one did not end in 30 s. Such a sampler shares its outputs with every instance
-    that differs from it only in the inputs at those positions, real values or stand-ins: one
-    stand-in per output and combination of its other inputs (an amount poured), as PDDLStream's
-    default. Every other chained sampler keeps the rule above: sharing so at every input a chain
+    facts, and on ``tests/corpus/refuel`` (in its style) one did not end in 30 s. Such a sampler
+    shares its outputs with every instance that differs from it only in the inputs at those
+    positions, real values or stand-ins: one stand-in per output and combination of its other
+    inputs (an amount poured), as PDDLStream's default. Every other chained sampler keeps the rule above: sharing so at every input a chain
     makes, PDDLStream's rmmp (a mode from a mode) had a single mode stand-in and no plan (0 of 10
     seeds at 60 s, 10 of 10 with the rule above), and its kitchen (a push from two poses of a
     block) made 22% more calls.

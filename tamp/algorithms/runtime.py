@@ -71,6 +71,8 @@ class Instance:
     """For a fluent stream (``:fluents``): the state's facts over the listed predicates it is called for."""
     local: list[GroundFact] = field(default_factory=list)
     """A fluent stream's certified facts: valid in its context only, so kept out of the fact base."""
+    serial: int = -1
+    """Its place in the order the solve made its instances (see :meth:`StreamRuntime.add_instance`)."""
 
     kind: str = field(init=False, default="")
     """'function', 'predicate', 'test' or 'stream' (see :func:`decl_kind`)."""
@@ -202,11 +204,7 @@ class StreamRuntime:
                     inputs = tuple(full[p] for p in params)
                     key = (decl.name, inputs)
                     if key not in self.instances:
-                        inst = Instance(decl, inputs)
-                        self.instances[key] = inst
-                        self.created.append(inst)
-                        self.made[decl.name] = self.made.get(decl.name, 0) + 1
-                        new.append(inst)
+                        new.append(self.add_instance(key, Instance(decl, inputs)))
         return new
 
     def _domain_bindings(self, decl: Decl, types: tuple[tuple[str, ...], ...],
@@ -378,10 +376,14 @@ class StreamRuntime:
             return None
         if not self.typed_completions(decl.params, decl.param_types, b):
             return None
-        inst = Instance(decl, inputs, context=context if fluent else None)
+        return self.add_instance(key, Instance(decl, inputs, context=context if fluent else None))
+
+    def add_instance(self, key: tuple, inst: "Instance") -> "Instance":
+        """Record a new instance under ``key``, numbered in the order of making."""
+        inst.serial = len(self.created)
         self.instances[key] = inst
         self.created.append(inst)
-        self.made[decl.name] = self.made.get(decl.name, 0) + 1
+        self.made[inst.decl.name] = self.made.get(inst.decl.name, 0) + 1
         return inst
 
     def evaluate_functions(self, extra: Any) -> None:

@@ -142,8 +142,8 @@ class Creators:
     :class:`tamp.algorithms.optimistic.StandIns`) stands for the outputs of several instances,
     which differ in the stand-ins they take (or in any input at its paired positions, for a
     sampler that makes values of two kinds it takes): the plan's is the one whose stand-in
-    inputs (and inputs at those positions) the plan's actions take and whose certified facts the plan relies on most (the first made among
-    equals). A choice that would make a stand-in its own ancestor (a plan that gives one shared
+    inputs (and inputs at those positions) the plan's actions take and whose certified facts
+    the plan relies on most (the first made among equals). A choice that would make a stand-in its own ancestor (a plan that gives one shared
     stand-in two values) is set back to the instance the stand-in was first made for, whose
     inputs were all made before it.
     """
