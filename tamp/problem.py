@@ -22,6 +22,27 @@ from tamp.pddl.stream_parser import StreamSpec, parse_streams
 Fact = tuple[Any, ...]
 
 
+def _mark(fn: Callable[..., Any], attribute: str) -> Callable[..., Any]:
+    """Set ``attribute`` on ``fn``, or on a wrapper calling it if ``fn`` takes no attributes (a
+    bound method); the wrapper keeps the marks ``fn`` already has."""
+    try:
+        setattr(fn, attribute, True)
+        return fn
+    except AttributeError:
+        @functools.wraps(fn)
+        def call(*args: Any, **kwargs: Any) -> Any:
+            return fn(*args, **kwargs)
+
+        for mark in MARKS:
+            if getattr(fn, mark, False):
+                setattr(call, mark, True)
+        setattr(call, attribute, True)
+        return call
+
+
+MARKS = ("tamp_costly", "tamp_eager")
+
+
 def costly(fn: Callable[..., Any]) -> Callable[..., Any]:
     """Mark a stream's callable as costly to call (a motion planner): a skeleton with a step of
     such a stream is bound likeliest-to-fail first and costly steps last (see
@@ -30,21 +51,29 @@ def costly(fn: Callable[..., Any]) -> Callable[..., Any]:
     given a bound method or another callable that takes no attributes, it returns a wrapper that
     calls it (with the same signature). The mark changes only the order of calls within a
     binding attempt."""
-    try:
-        fn.tamp_costly = True  # type: ignore[attr-defined]
-        return fn
-    except AttributeError:
-        @functools.wraps(fn)
-        def call(*args: Any, **kwargs: Any) -> Any:
-            return fn(*args, **kwargs)
+    return _mark(fn, "tamp_costly")
 
-        call.tamp_costly = True  # type: ignore[attr-defined]
-        return call
+
+def eager(fn: Callable[..., Any]) -> Callable[..., Any]:
+    """Mark a stream's callable as cheap enough to call on every input of real values as soon as
+    its ``:domain`` holds there (PDDLStream's ``StreamInfo(eager=True)``): the focused and
+    adaptive algorithms call each such instance once when it appears, before the next optimistic
+    search, as the incremental algorithm calls every instance; later outputs of a sampler are
+    drawn as plans need them. A motion between two roadmap configurations, which fails for most
+    pairs, is such a stream: called lazily, each optimistic search finds one more pair that
+    fails (PDDLStream's pybullet ``namo``). Instances on stand-ins stay optimistic. Used as
+    :func:`costly` is (a decorator; a wrapper for a bound method); the two marks combine."""
+    return _mark(fn, "tamp_eager")
 
 
 def is_costly(fn: Any) -> bool:
     """Whether a stream's callable (None for a rule) was marked with :func:`costly`."""
     return bool(getattr(fn, "tamp_costly", False))
+
+
+def is_eager(fn: Any) -> bool:
+    """Whether a stream's callable (None for a rule) was marked with :func:`eager`."""
+    return bool(getattr(fn, "tamp_eager", False))
 
 
 @dataclass(frozen=True)

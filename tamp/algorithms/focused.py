@@ -41,7 +41,7 @@ from tamp.planners import SearchStatus
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX
 from tamp.pddl.stream_parser import StreamDecl, effect_predicates
 from tamp.planners.task import Operator
-from tamp.problem import TampProblem, is_costly
+from tamp.problem import TampProblem, is_costly, is_eager
 from tamp.progress import Progress
 from tamp.settings import Settings
 from tamp.solution import PlanStep, Solution
@@ -70,6 +70,7 @@ MAX_ATTEMPTS_PER_ROUND = 16
 #: input (``tests/corpus/refuel``'s ``pour`` pairs every amount with every tank level and every
 #: pump stock: on ``small`` seed 3, 2.5 million instances, 27 of a solve's 31 s)
 SWEEP_ALL_UP_TO = 10_000
+SWEEP_DOUBLINGS = 16
 #: an optimistic search (not a shallow one) stops after this many expansions, which doubles
 #: each time one does: the task at this complexity limit is taken to have no plan (not proven:
 #: no "unsolvable" follows) and the limit grows. A greedy search finds a plan the closure has in
@@ -149,9 +150,19 @@ class Optimistic:
             log.info("%s called on every real input: 'not %s' rests on the '%s' facts it makes (through '%s')",
                      " and ".join(need.streams) + (" are" if len(need.streams) > 1 else " is"), need.outer,
                      need.predicate, need.inner)
-        self.single_calls = SingleCalls(self.runtime, self.eager, frozenset(s for n in needs for s in n.streams))
+        impls = self.runtime.problem.implementations
+        #: streams marked :func:`tamp.eager`: called on every instance of real values, once
+        self.marked_eager = frozenset(d.name for d in self.runtime.decls if is_eager(impls.get(d.name)))
+        again = frozenset(n for n in self.marked_eager if isinstance(self.decls[n], StreamDecl) and self.decls[n].outputs)
+        self.single_calls = SingleCalls(self.runtime, self.eager, frozenset(s for n in needs for s in n.streams), again)
         #: (sampler, inputs) -> the indices of its outputs that a sweep made (see :meth:`sweep`)
         self.swept: dict[tuple[str, tuple[str, ...]], list[int]] = {}
+        #: samplers whose outputs no sampler takes (only tests, functions and actions): a sweep of
+        #: one makes no new chains, and each sweep after a death of one calls twice as many
+        feeds = {a.predicate for d in self.runtime.decls if isinstance(d, StreamDecl) and d.outputs for a in d.domain}
+        self.leaves = frozenset(d.name for d in self.runtime.decls if isinstance(d, StreamDecl) and d.outputs
+                                and not feeds & {a.predicate for a in d.certified})
+        self.sweeps_of: dict[str, int] = {}  # sampler -> the sweeps after its deaths so far
         #: the valid plan found, while a cheaper one is looked for (returned if the budget ends first)
         self.best: Solution | None = None
         self.last_optimistic: TaskOutcome | None = None
@@ -169,10 +180,13 @@ class Optimistic:
         assume it of, but the value is real, so it is evaluated rather than assumed. Assumed, it
         made searches plan to place a box at a pose drawn for the other bay, one skeleton and one
         search per such pose (examples/bays both seeds 4, 5 and 8: 15, 20 and 15 of 67-81 searches).
-        An instance without inputs asks about the declaration (may any of its instances be eager?)."""
+        A test or predicate marked :func:`tamp.eager` is evaluated on every value too. An
+        instance without inputs asks about the declaration (may any of its instances be eager?)."""
         if inst.kind == "function" or getattr(inst.decl, "rule", False):  # rules cost nothing
             return True
         decl = inst.decl
+        if decl.name in self.marked_eager:
+            return True
         certified = [decl.name] if inst.kind == "predicate" else [a.predicate for a in decl.certified]
         if any(p in self.eager_kinds for p in certified):
             return True
@@ -635,6 +649,9 @@ class Optimistic:
         impl = self.runtime.problem.implementations.get(decl.name)
         if calls <= 0 or is_costly(impl) or getattr(decl, "fluents", ()):
             return
+        if decl.name in self.leaves:
+            k = self.sweeps_of[decl.name] = self.sweeps_of.get(decl.name, 0) + 1
+            calls <<= min(k - 1, SWEEP_DOUBLINGS)
         mine = set(culprit.inputs)
         todo = self._neighbours(culprit) if self.runtime.made.get(decl.name, 0) > SWEEP_ALL_UP_TO else []
         if len(todo) < calls:  # every instance on known values

@@ -39,14 +39,18 @@ class SingleCalls:
     not every instance made so far (a roadmap's configuration pairs: 100,000 and more).
     ``complete`` names streams with outputs that are called once on every instance too, for
     their first output: those whose facts a negated condition's truth rests on
-    (:func:`tamp.algorithms.polarity.negated_derived_needs`).
+    (:func:`tamp.algorithms.polarity.negated_derived_needs`). Of those, the ones named in
+    ``again`` (marked :func:`tamp.eager`) are called a second time after a first output, so
+    that a stream giving one output (PDDLStream's ``from_fn``) is known to be done and no
+    search assumes another output of it.
     """
 
     def __init__(self, runtime: StreamRuntime, eager: Callable[[Instance], bool] | None = None,
-                 complete: frozenset[str] = frozenset()) -> None:
+                 complete: frozenset[str] = frozenset(), again: frozenset[str] = frozenset()) -> None:
         self.runtime = runtime
         self.eager = eager
-        self.complete = complete
+        self.complete = complete | again
+        self.again = again
         self.seen = 0  # how many of runtime.created have been looked at
         self.waiting: list[Instance] = []  # accepted, not called yet (the budget ran out)
 
@@ -83,6 +87,8 @@ class SingleCalls:
                     self.waiting = todo[k:]
                     return False
                 runtime.call(inst)
+                if inst.decl.name in self.again and inst.outputs and not inst.exhausted and budget_ok():
+                    runtime.call(inst)
 
 
 def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamRuntime | None = None) -> Solution:
