@@ -70,6 +70,7 @@ MAX_ATTEMPTS_PER_ROUND = 16
 #: input (``tests/corpus/refuel``'s ``pour`` pairs every amount with every tank level and every
 #: pump stock: on ``small`` seed 3, 2.5 million instances, 27 of a solve's 31 s)
 SWEEP_ALL_UP_TO = 10_000
+#: a leaf sampler's sweep doubles after each of its deaths, at most this many times (see sweep)
 SWEEP_DOUBLINGS = 16
 #: an optimistic search (not a shallow one) stops after this many expansions, which doubles
 #: each time one does: the task at this complexity limit is taken to have no plan (not proven:
@@ -644,14 +645,23 @@ class Optimistic:
     def sweep(self, culprit: Any, calls: int) -> None:
         """After a skeleton died on ``culprit``, an instance of a sampler on values already known,
         call up to ``calls`` instances of the same sampler on known values that were never called
-        (those sharing the most inputs with ``culprit`` first)."""
+        (those sharing the most inputs with ``culprit`` first).
+
+        A sampler no sampler takes the outputs of (:attr:`leaves`) is swept at least once per
+        death and twice as far after each (``SWEEP_DOUBLINGS``), and an instance of it that gave
+        an output is called once more: such a sweep makes no new chains, and on a roadmap whose
+        tracks are computed between any two configurations most pairs fail, one skeleton each
+        otherwise (``tests/corpus/doorway`` with ``edge`` left lazy, adaptive: 908 optimistic
+        searches and 56.5 s before, 33 and 4.0 s; PDDLStream's ``namo``: 52 s before)."""
         decl = culprit.decl
         impl = self.runtime.problem.implementations.get(decl.name)
-        if calls <= 0 or is_costly(impl) or getattr(decl, "fluents", ()):
+        if is_costly(impl) or getattr(decl, "fluents", ()):
             return
         if decl.name in self.leaves:
             k = self.sweeps_of[decl.name] = self.sweeps_of.get(decl.name, 0) + 1
-            calls <<= min(k - 1, SWEEP_DOUBLINGS)
+            calls = max(calls, 1) << min(k - 1, SWEEP_DOUBLINGS)
+        if calls <= 0:
+            return
         mine = set(culprit.inputs)
         todo = self._neighbours(culprit) if self.runtime.made.get(decl.name, 0) > SWEEP_ALL_UP_TO else []
         if len(todo) < calls:  # every instance on known values
@@ -666,6 +676,9 @@ class Optimistic:
             before = len(inst.outputs)
             self.runtime.call(inst)
             called += 1
+            if decl.name in self.leaves and inst.outputs and not inst.exhausted and self.budget_ok():
+                self.runtime.call(inst)  # as for an eager stream: a one-output instance is then done
+                called += 1
             if len(inst.outputs) > before:
                 self.swept.setdefault((decl.name, inst.inputs), []).extend(range(before, len(inst.outputs)))
         if called:
@@ -756,6 +769,9 @@ def _focused(state: Optimistic) -> Solution:
             result = binder.bind(sk)
             state.report_bind(sk, result.status, result.reason)
             bound = result.status is BindStatus.BOUND
+            if result.status is BindStatus.DEAD and result.culprit is not None \
+                    and result.culprit.decl.name in state.leaves:
+                state.sweep(result.culprit, work // WORK_PER_ATTEMPT)
             if result.status is not BindStatus.FAILED:
                 break
             sk.attempts += 1

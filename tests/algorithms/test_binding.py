@@ -209,7 +209,9 @@ def test_a_costly_stream_is_bound_after_the_steps_ready_with_it() -> None:
     failed more often than spots, for its grasp before its spot (likeliest to fail first): a
     motion is planned only for the object that has a grasp, a spot drawn only for the first
     object tried (no counts yet: the plan's order) and for that one. Unmarked, the plan's order
-    plans a motion and draws a spot for every object tried."""
+    plans a motion and draws a spot for every object tried: o1, o3 and o5, as the grasp (a
+    sampler no sampler takes the outputs of) is swept after each death, once, then twice: o2,
+    then o4 and o5, whose grasp the third search uses."""
     objects = [f"o{i}" for i in range(1, 6)]
     for mark in (True, False):
         calls: dict[str, list] = {"motion": [], "spot": [], "grasp": []}
@@ -221,8 +223,9 @@ def test_a_costly_stream_is_bound_after_the_steps_ready_with_it() -> None:
             assert sorted(calls["motion"]) == ["o5"]
             assert len(calls["spot"]) == 2 and calls["spot"][-1] == "o5"
         else:
-            assert sorted(calls["motion"]) == objects
-            assert sorted(calls["spot"]) == objects
+            assert sorted(calls["motion"]) == ["o1", "o3", "o5"]
+            assert sorted(calls["spot"]) == ["o1", "o3", "o5"]
+        assert s.stats["swept"] == 4 and s.stats["optimistic_searches"] == 3
 
 
 def test_costly_keeps_a_function_and_wraps_a_bound_method() -> None:
@@ -274,8 +277,10 @@ def test_a_skeleton_dead_on_a_sampler_over_known_values_calls_its_untried_instan
     other instances of that sampler over known values are called before the next search, up to
     the last search's work (operators + expansions) / WORK_PER_ATTEMPT: the next search then
     knows which of them fail, instead of proposing them one per search. Here the work is below
-    one unit, so nothing is swept and the search proposes object after object; with one call
-    per unit of work, the first dead skeleton has all eleven others called at once."""
+    one unit, but the IK's outputs feed no sampler, so it is swept once after its first death,
+    then twice, four times, ... (1 + 2 + 4 + the 2 left: 9 calls; 5 searches, not the 10 of one
+    object per search); with one call per unit of work, the first dead skeleton has all eleven
+    others called at once (and o7's, which gave a conf, once more)."""
     from tamp.algorithms import focused
 
     for per_call in (focused.WORK_PER_ATTEMPT, 1):
@@ -285,11 +290,11 @@ def test_a_skeleton_dead_on_a_sampler_over_known_values_calls_its_untried_instan
         assert s.plan is not None and [(st.action, st.args) for st in s.plan] == [("pick", ("o7", "p7", "q(o7)"))]
         assert sorted(calls) == sorted(set(calls))  # each IK called once
         if per_call == 1:
-            assert s.stats["swept"] == 11 and len(calls) == 12
+            assert s.stats["swept"] == 12 and len(calls) == 12  # o7's IK a second time: done
             assert s.stats["optimistic_searches"] == 2  # the first proposes a dead object, the second o7
         else:
-            assert s.stats["swept"] == 0
-            assert s.stats["optimistic_searches"] == len(calls) == 10  # o1, o10, o11, o12, o2, ..., o7
+            assert s.stats["swept"] == 9 and len(calls) == 12
+            assert s.stats["optimistic_searches"] == 5
 
 
 def test_a_step_whose_instance_a_sweep_exhausted_binds_the_sweeps_output() -> None:
@@ -316,12 +321,12 @@ def test_a_step_whose_instance_a_sweep_exhausted_binds_the_sweeps_output() -> No
         sk = skeleton_of(state, outcome.operators, closure, state.last_problem)
         assert sk is not None and sk.steps == [("motion", ("q0",))]
         inst = state.runtime.get_instance(state.decls["motion"], ("q0",))
-        if by_sweep:
+        if by_sweep:  # a sampler no sampler takes: called again after its output, and found done
             state.sweep(inst, 10)
-            assert state.counts["swept"] == 1 and state.swept == {("motion", ("q0",)): [0]}
+            assert state.counts["swept"] == 2 and state.swept == {("motion", ("q0",)): [0]}
         else:
             state.runtime.call(inst)
-        state.runtime.call(inst)  # the generator ends: no more outputs
+            state.runtime.call(inst)  # the generator ends: no more outputs
         assert inst.exhausted and len(inst.outputs) == 1
         result = Binder(state).bind(sk)
         if not by_sweep:
