@@ -32,7 +32,7 @@ from tamp.algorithms.matching import bindings
 from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import negated_derived_needs, predicate_polarity
 from tamp.algorithms.proof import RelaxedProof, goal_values
-from tamp.algorithms.runtime import StreamRuntime, stream_errors
+from tamp.algorithms.runtime import Instance, StreamRuntime, decl_kind, stream_errors
 from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, cut_short, guarded
 from tamp.algorithms.skeletons import Skeleton, SkeletonQueue, skeleton_of
 from tamp.algorithms.task import (TaskOutcome, build_problem, improvement, plan_certificate, plan_steps,
@@ -158,9 +158,22 @@ class Optimistic:
         self.single_calls = SingleCalls(self.runtime, self.eager, frozenset(s for n in needs for s in n.streams), again)
         #: (sampler, inputs) -> the indices of its outputs that a sweep made (see :meth:`sweep`)
         self.swept: dict[tuple[str, tuple[str, ...]], list[int]] = {}
-        #: samplers whose outputs no sampler takes (only tests, functions and actions): a sweep of
-        #: one makes no new chains, and each sweep after a death of one calls twice as many
-        feeds = {a.predicate for d in self.runtime.decls if isinstance(d, StreamDecl) and d.outputs for a in d.domain}
+        #: samplers whose outputs only actions and lazily evaluated tests take (no sampler, no
+        #: function, no external predicate or test evaluated on every value): a sweep of one makes
+        #: no new chains and no evaluations, and each sweep after a death of one calls twice as
+        #: many. PDDLStream's pybullet/turtlebots in the fleet corpus domain has its motions' Traj
+        #: under an external collision predicate evaluated against every conf: swept so, `three`
+        #: seed 0 made 2,388 motions and 32,880 collision calls and timed out (6.5 s without)
+        feeds = {a.predicate for d in self.runtime.decls
+                 if (isinstance(d, StreamDecl) and d.outputs) or self.eager(Instance(d, ())) for a in d.domain}
+        grew = True
+        while grew:  # a test whose facts feed one feeds it too (rooms: Conf -> t-inroom -> InRoom -> s-motion)
+            grew = False
+            for d in self.runtime.decls:
+                certified = [d.name] if decl_kind(d) == "predicate" else [a.predicate for a in getattr(d, "certified", ())]
+                if feeds.intersection(certified) and not feeds.issuperset(a.predicate for a in d.domain):
+                    feeds.update(a.predicate for a in d.domain)
+                    grew = True
         self.leaves = frozenset(d.name for d in self.runtime.decls if isinstance(d, StreamDecl) and d.outputs
                                 and not feeds & {a.predicate for a in d.certified})
         self.sweeps_of: dict[str, int] = {}  # sampler -> the sweeps after its deaths so far
