@@ -660,8 +660,9 @@ class Optimistic:
         call up to ``calls`` instances of the same sampler on known values that were never called
         (those sharing the most inputs with ``culprit`` first).
 
-        A sampler no sampler takes the outputs of (:attr:`leaves`) is swept at least once per
-        death and twice as far after each (``SWEEP_DOUBLINGS``), and an instance of it that gave
+        A leaf sampler (:attr:`leaves`: no sampler, function or eager external takes its
+        outputs) is swept at least once per death and twice as far after each
+        (``SWEEP_DOUBLINGS``), and an instance of it that gave
         an output is called once more: such a sweep makes no new chains, and on a roadmap whose
         tracks are computed between any two configurations most pairs fail, one skeleton each
         otherwise (``tests/corpus/doorway`` with ``edge`` left lazy, adaptive: 908 optimistic
