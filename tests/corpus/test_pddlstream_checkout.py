@@ -1,0 +1,83 @@
+"""PDDLStream examples whose domain and stream files are not in ``../shared/pddlstream``
+(pybullet ``namo`` and ``turtlebot_rovers``): solved with tamp's problem.py files when
+``TAMP_PDDLSTREAM`` names a PDDLStream checkout (its files are read from there, never copied),
+skipped otherwise. Each plan is replayed here from the geometry."""
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import pytest
+
+from tamp.api import solve
+from tamp.loading import import_problem, load
+from tamp.status import Status
+
+HERE = Path(__file__).resolve().parent
+CHECKOUT = os.environ.get("TAMP_PDDLSTREAM")
+pytestmark = pytest.mark.skipif(not CHECKOUT, reason="TAMP_PDDLSTREAM (a PDDLStream checkout) is not set")
+
+
+def files(example: str) -> dict[str, Path]:
+    folder = Path(CHECKOUT or ".") / "examples" / "pybullet" / example
+    return {"domain": folder / "domain.pddl", "stream": folder / "stream.pddl"}
+
+
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_namo_drives_through_the_door_once_the_block_is_picked(algorithm: str, seed: int) -> None:
+    module = import_problem(str(HERE / "namo" / "problem.py"))
+    problem = load(HERE / "namo", **files("namo"), seed=seed)
+    solution = solve(problem, algorithm=algorithm, max_time=60, seed=seed)
+    assert solution.status is Status.SOLVED, solution.message
+    at, block, driven = module.START, True, 0.0
+    for step in solution.plan:
+        if step.action == "pick":
+            _, q, b, p, _ = step.args
+            assert q == at and math.dist(q, p) == pytest.approx(module.HOLD, abs=2e-3)
+            block = False
+        else:
+            assert step.action == "move"
+            _, q1, q2, t = step.args
+            assert q1 == at and t == (q1, q2) and math.dist(q1, q2) <= module.REACH
+            for x in module.points(q1, q2):
+                assert module.free(x), f"{step}: {x} in the wall"
+                assert not block or math.dist(x, module.BLOCK_AT) >= module.ROBOT + module.BLOCK, f"{step}: hits b1"
+            driven += math.dist(q1, q2)
+            at = q2
+    assert at == module.GOAL and not block  # the door is only passable once b1 is gone
+    assert solution.cost == pytest.approx(driven + 1, abs=1e-2)
+
+
+@pytest.mark.parametrize("name", ["images", "survey"])
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused"])
+def test_turtlebot_rovers_send_every_image_and_analysis_over_clear_rays(name: str, algorithm: str) -> None:
+    module = import_problem(str(HERE / "turtlebot_rovers" / "problem.py"))
+    problem = load(HERE / "turtlebot_rovers", **files("turtlebot_rovers"), name=name, seed=0)
+    solution = solve(problem, algorithm=algorithm, max_time=60, seed=0)
+    assert solution.status is Status.SOLVED, solution.message
+    at = dict(module.START)
+    sent = set()
+    for step in solution.plan:
+        v = step.args[0]
+        if step.action == "move":
+            _, q1, t, q2 = step.args
+            assert q1 == at[v] and t[0] == q1 and t[-1] == q2
+            assert all(module.passable(a, b) for a, b in zip(t, t[1:]))
+            at[v] = q2
+            continue
+        if step.action in ("take_image", "calibrate", "send_image", "send_analysis"):
+            q, ray = step.args[1], step.args[2]
+            assert q == at[v] and ray[0] == q and module.seen(*ray)
+            for other, q_other in at.items():
+                if other != v:
+                    assert module.cfree_ray_conf(ray, other, q_other), f"{step}: {other} blocks the ray"
+            target = {"send_image": "lander", "send_analysis": "lander"}.get(step.action, step.args[3])
+            assert ray[1] == module.TARGETS[target]
+            if step.action.startswith("send"):
+                sent.add(step.args[4])
+        if step.action == "sample_rock":
+            assert math.dist(at[v], module.TARGETS[step.args[2]]) <= module.ABOVE + 1e-3
+    expected = {"images": {"o1", "o2"}, "survey": {"o1", "o2", "r1"}}[name]
+    assert sent == expected
