@@ -10,9 +10,10 @@ A disc robot starts left of a wall whose one door a block stands in, and must re
 configuration right of it; ``pick`` takes the block out of the world (namo has no place). The
 roadmap is the start, the goal and ``NAMO_N`` (environment, default 14) uniformly drawn
 configurations of a fixed generator; ``compute-motion`` is a straight segment clear of the wall,
-at most ``REACH`` long, so that most pairs fail, as PDDLStream's short-edge motions do. It is
-left lazy as in namo's ``run.py`` (``NAMO_EAGER=1`` marks it :func:`tamp.eager`);
-``test-reachable`` is always false there, so ``move-teleport`` never applies.
+at most ``REACH`` long, so that most pairs fail, as PDDLStream's short-edge motions do. namo's
+``run.py`` marks it eager (``StreamInfo(eager=True)``); here it is left lazy, as a user who has
+not met that option writes it (``NAMO_EAGER=1`` marks it :func:`tamp.eager`). ``test-reachable``
+is always false, as in ``run.py``, so ``move-teleport`` never applies.
 """
 from __future__ import annotations
 
