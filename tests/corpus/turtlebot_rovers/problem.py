@@ -11,11 +11,12 @@ Two rovers (discs) on a 10 x 10 field with two walls take images of objectives, 
 and send what they found to the lander. A view (``obj-inv-visible``, ``com-inv-visible``) is a
 conf within range of the target and the ray from it, which no wall crosses; a ray is blocked
 (the domain's derived ``Blocked``) by the other rover standing within ``BODY`` of it. A motion
-is a straight segment clear of the walls, or two through one drawn waypoint. Problems:
+is the shortest polyline clear of the walls through their corners (a visibility graph). Problems:
 ``images`` (two objectives), ``survey`` (two objectives and a rock).
 """
 from __future__ import annotations
 
+import heapq
 import math
 import random
 
@@ -27,7 +28,7 @@ COM_RANGE = (0.5, 4.0)
 ABOVE = 0.3
 BODY = 0.3  # a rover's radius: a ray closer than this to it is blocked
 START = {"v1": (1.0, 1.0), "v2": (5.0, 9.0)}
-TRIES = 50
+MISSES = 1000
 STEP = 0.05
 
 
@@ -56,17 +57,18 @@ def seen(a, b) -> bool:
 
 
 def draw(target: str, limits):
+    """Views of ``target``: confs drawn in the square around it, kept if within ``limits`` of it
+    and seeing it past the walls; ends after ``MISSES`` draws in a row are refused."""
     lo, hi = limits
     t = TARGETS[target]
-    while True:
-        for _ in range(TRIES):
-            r, a = random.uniform(lo, hi), random.uniform(-math.pi, math.pi)
-            q = (round(t[0] + r * math.cos(a), 3), round(t[1] + r * math.sin(a), 3))
-            if inside(q) and off_walls(q, BODY) and seen(q, t):
-                yield q, (q, t)
-                break
+    misses = 0
+    while misses < MISSES:
+        q = (round(random.uniform(t[0] - hi, t[0] + hi), 3), round(random.uniform(t[1] - hi, t[1] + hi), 3))
+        if lo <= math.dist(q, t) <= hi and inside(q) and off_walls(q, BODY) and seen(q, t):
+            misses = 0
+            yield q, (q, t)
         else:
-            return
+            misses += 1
 
 
 def obj_inv_visible(v, o):
@@ -86,17 +88,38 @@ def sample_above(v, r):
             yield (q,)
 
 
+def corners() -> list[tuple[float, float]]:
+    """The walls' corners pushed out diagonally past the rover's radius: the visibility graph's
+    inner nodes."""
+    d = BODY + 0.05
+    out = [(round(x + sx * d, 3), round(y + sy * d, 3)) for x0, y0, x1, y1 in WALLS
+           for x, sx in ((x0, -1), (x1, 1)) for y, sy in ((y0, -1), (y1, 1))]
+    return [c for c in out if inside(c) and off_walls(c, BODY)]
+
+
 def sample_motion(v, q1, q2):
+    """The shortest path from q1 to q2 over the visibility graph of the walls' corners (Dijkstra),
+    if one exists: one output, a polyline of confs."""
     if q1 == q2:
         return
-    if passable(q1, q2):
-        yield ((q1, q2),)
-        return
-    for _ in range(TRIES):
-        w = (round(random.uniform(FIELD[0], FIELD[2]), 3), round(random.uniform(FIELD[1], FIELD[3]), 3))
-        if passable(q1, w) and passable(w, q2):
-            yield ((q1, w, q2),)
+    nodes = [q1, q2] + corners()
+    best, before, todo = {0: 0.0}, {}, [(0.0, 0)]
+    while todo:
+        d, i = heapq.heappop(todo)
+        if i == 1:
+            path = [1]
+            while path[-1] != 0:
+                path.append(before[path[-1]])
+            yield (tuple(nodes[k] for k in reversed(path)),)
             return
+        if d > best[i]:
+            continue
+        for j, n in enumerate(nodes):
+            if j != i and passable(nodes[i], n):
+                e = d + math.dist(nodes[i], n)
+                if e < best.get(j, math.inf):
+                    best[j], before[j] = e, i
+                    heapq.heappush(todo, (e, j))
 
 
 def cfree_ray_conf(y, v, q):
