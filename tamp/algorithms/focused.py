@@ -665,8 +665,10 @@ class Optimistic:
         (``SWEEP_DOUBLINGS``), and an instance of it that gave
         an output is called once more: such a sweep makes no new chains, and on a roadmap whose
         tracks are computed between any two configurations most pairs fail, one skeleton each
-        otherwise (``tests/corpus/doorway`` with ``edge`` left lazy, adaptive: 908 optimistic
-        searches and 56.5 s before, 33 and 4.0 s; PDDLStream's ``namo``: 52 s before)."""
+        otherwise (``tests/corpus/doorway`` with ``edge`` left lazy, adaptive, seeds 0-2 at 60 s:
+        3 of 9 runs solved before, 910 searches on ``doorway``; 9 of 9 since, 35 searches and
+        2.3 s; PDDLStream's ``namo`` with 60 confs: 3 of 5 in a median 58 s before, 5 of 5 in
+        2.4 s)."""
         decl = culprit.decl
         impl = self.runtime.problem.implementations.get(decl.name)
         if is_costly(impl) or getattr(decl, "fluents", ()):
