@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from tamp.algorithms.skeletons import Skeleton
+from tamp.algorithms.skeletons import Skeleton, certifier_needs
 from tamp.problem import is_costly
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -175,11 +175,17 @@ class Binder:
         """
         state, verdict, failed_roots, why = self.state, BindStatus.BOUND, set(), ""
         self.refusals = []
+        pending = None
         for decl_name, inputs in sk.tests:
             real_inputs = tuple(sk.binding.get(x, x) for x in inputs)
             if any(state.stand_ins.is_stand_in(x) for x in real_inputs):
                 continue
             inst = self.runtime.get_instance(state.decls[decl_name], real_inputs, sk.local_facts())
+            if inst is None:
+                if pending is None:
+                    pending = self._pending(sk)
+                if pending.get((decl_name, inputs)):
+                    continue  # its domain rests on a step not bound yet: judged once it is
             if inst is not None and not inst.exhausted:
                 if not state.budget_ok():
                     return BindStatus.FAILED, set(), "out of budget"
@@ -504,6 +510,17 @@ class Binder:
         if inst is None:
             return False
         return self.state.fluent_context(sk, step) != inst.context
+
+    def _pending(self, sk: Skeleton) -> dict[tuple, set[tuple]]:
+        """Per test of the skeleton, the steps not yet bound whose assumed facts its :domain
+        needs (see :func:`tamp.algorithms.skeletons.certifier_needs`)."""
+        names, decls = self.state.stand_ins.names, self.state.decls
+        unbound = {step for step in sk.steps
+                   if not all(names[(step[0], step[1], i)] in sk.binding for i in range(len(decls[step[0]].outputs)))}
+        if not unbound:
+            return {}
+        needs = certifier_needs(self.state, list(sk.steps) + list(sk.tests))
+        return {test: needs.get(test, set()) & unbound for test in sk.tests}
 
     def _creators(self, sk: Skeleton) -> dict[str, tuple]:
         """Each stand-in of the skeleton -> the step that makes it."""

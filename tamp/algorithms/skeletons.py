@@ -123,6 +123,7 @@ def skeleton_of(state: "Optimistic", ops: tuple[Operator, ...], closure: Any, pr
         visit(name)
     for test in list(tests):
         require_domain(*test)
+    steps = after_certifiers(state, steps)
     fluent = frozenset(s for s in steps if getattr(state.decls[s[0]], "fluents", ()))
     if fluent:  # bind fluent streams last: their state needs the other values (a stable topological order)
         late = set(fluent)
@@ -133,6 +134,47 @@ def skeleton_of(state: "Optimistic", ops: tuple[Operator, ...], closure: Any, pr
     state.counts["skeletons"] += 1
     return Skeleton((tuple(steps), tuple(tests)), steps, tests, created=state.counts["skeletons"], ops=tuple(ops),
                     fluent_steps=fluent)
+
+
+def certifier_needs(state: "Optimistic", steps: list[Step]) -> dict[Step, set[Step]]:
+    """Per step (or test) of a stream plan, the other steps whose assumed facts its :domain
+    needs and that no real fact gives yet: an instance that certifies a fact of a value it takes
+    and does not make (PDDLStream's pr2_belief: ``inverse-visibility`` certifies ``(BConf ?bq)``
+    of the base conf it is given, which ``plan-base-motion`` then needs)."""
+    real, assumed = state.runtime.facts, state.stand_ins.assumed
+    certifies: dict[tuple, list[Step]] = {}
+    for step in steps:
+        for fact in assumed.get(step, ((), ()))[0]:
+            certifies.setdefault(fact, []).append(step)
+    needs: dict[Step, set[Step]] = {}
+    for step in steps:
+        decl = state.decls[step[0]]
+        needs[step] = {other for fact in ground_atoms(decl.domain, dict(zip(decl.params, step[1])))
+                       if fact not in real for other in certifies.get(fact, ()) if other != step}
+    return needs
+
+
+def after_certifiers(state: "Optimistic", steps: list[Step]) -> list[Step]:
+    """``steps`` with each one after the steps it takes stand-ins from and those whose assumed
+    facts its :domain needs (:func:`certifier_needs`), in the plan's order otherwise; unchanged
+    if no step needs another's facts. Bound before its certifier, such a step failed, its domain
+    not holding, one binding attempt after another (pr2_belief ``sink``: no plan in 40 s)."""
+    needs = certifier_needs(state, steps)
+    if not any(needs.values()):
+        return steps
+    is_stand_in, origin = state.stand_ins.is_stand_in, state.stand_ins.origin
+    present = set(steps)
+    for step in steps:
+        needs[step] |= {origin[x][:2] for x in step[1] if is_stand_in(x)} & present
+    out: list[Step] = []
+    placed: set[Step] = set()
+    todo = list(steps)
+    while todo:  # a cycle (never seen) keeps the plan's order
+        step = next((s for s in todo if needs[s] <= placed), todo[0])
+        out.append(step)
+        placed.add(step)
+        todo.remove(step)
+    return out
 
 
 class Creators:
