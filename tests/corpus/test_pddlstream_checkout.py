@@ -1,5 +1,5 @@
 """PDDLStream examples whose domain and stream files are not in ``../shared/pddlstream``
-(pybullet ``namo`` and ``turtlebot_rovers``): solved with tamp's problem.py files when
+(pybullet ``namo``, ``turtlebot_rovers`` and ``pr2_belief``): solved with tamp's problem.py files when
 ``TAMP_PDDLSTREAM`` names a PDDLStream checkout (its files are read from there, never copied),
 skipped otherwise. Each plan is replayed here from the geometry."""
 from __future__ import annotations
@@ -81,3 +81,53 @@ def test_turtlebot_rovers_send_every_image_and_analysis_over_clear_rays(name: st
             assert math.dist(at[v], module.TARGETS[step.args[2]]) <= module.ABOVE + 1e-3
     expected = {"images": {"o1", "o2"}, "survey": {"o1", "o2", "r1"}}[name]
     assert sent == expected
+
+
+@pytest.mark.parametrize("name", ["hold", "registered", "sink"])
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+def test_pr2_belief_scans_localizes_and_registers_before_it_picks(name: str, algorithm: str) -> None:
+    """Each plan replayed in belief: a body is scanned only once localized and in view from the
+    base (a room from anywhere), localized on a scanned surface it is believed on, registered
+    from within range, picked only once registered; every base motion starts where the base
+    stands and keeps off the tables."""
+    module = import_problem(str(HERE / "pr2_belief" / "problem.py"))
+    world = module.world
+    problem = load(HERE / "pr2_belief", **files("pr2_belief"), name=name, seed=0)
+    solution = solve(problem, algorithm=algorithm, max_time=60, seed=0)
+    assert solution.status is Status.SOLVED, solution.message
+    scene = world.kitchen()
+    base, localized, scanned, registered, held = scene.base, {module.ROOM}, set(), set(), None
+    supported = {}
+    for step in solution.plan:
+        a = step.args
+        if step.action == "move_base":
+            q1, q2, (_, path) = a
+            assert q1 == base and path[0] == q1[:2] and path[-1] == q2[:2]
+            assert all(scene.sweep_free(u, v) for u, v in zip(path, path[1:]))
+            base = q2
+        elif step.action in ("scan", "register"):
+            o, p, bq = a[0], a[1], a[2]
+            limits = module.VIS_RANGE if step.action == "scan" else module.REG_RANGE
+            assert bq == base and o in localized
+            assert o == module.ROOM or limits[0] <= math.dist(p, bq[:2]) <= limits[1]
+            (scanned if step.action == "scan" else registered).add(o)
+        elif step.action == "localize":
+            r, _, o, p2 = a
+            assert r in scanned and o not in localized
+            localized.add(o)
+            supported[o] = r
+        elif step.action == "pick":
+            _, o, p, _, bq, _ = a
+            assert o in registered and bq == base and held is None
+            held = o
+        elif step.action == "place":
+            _, o, p, _, bq, _ = a
+            assert held == o and bq == base
+            held, supported[o] = None, next(r for r, reg in scene.surfaces.items()
+                                            if world.inside(scene.footprint(o, p), reg))
+    if name == "hold":
+        assert held == "cabbage"
+    elif name == "registered":
+        assert "cabbage" in registered
+    else:
+        assert held is None and supported.get("cabbage") == "sink"
