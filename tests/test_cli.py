@@ -1,6 +1,7 @@
 """The tamp command through its real entry point: output formats, exit codes, messages, no tracebacks."""
 from __future__ import annotations
 
+import csv
 import json
 import subprocess
 import sys
@@ -107,6 +108,17 @@ def test_bench_prints_a_table() -> None:
     lines = r.stdout.splitlines()
     assert lines[0].split()[:3] == ["problem", "algorithm", "solved"]
     assert any(l.startswith("blocks2d/one") and "adaptive" in l and "2/2" in l for l in lines)
+
+
+def test_bench_csv_says_why_a_run_found_no_plan(tmp_path) -> None:
+    """A run that ends without a plan keeps the solve's reason in the CSV's ``reason`` column
+    (a relay run on a loaded machine ended 'failed' with nothing to say why)."""
+    out = tmp_path / "runs.csv"
+    r = tamp("bench", str(BLOCKS2D), "--problem", "clear", "--seeds", "1", "--algorithms", "focused",
+             "--max-time", "0.5", "--csv", str(out))
+    assert r.returncode == 0, r.stderr
+    (row,) = list(csv.DictReader(out.open()))
+    assert row["status"] == "timeout" and row["reason"].startswith("out of budget (time")
 
 
 def test_bench_reports_an_algorithm_that_cannot_run_a_problem_and_goes_on() -> None:

@@ -35,7 +35,7 @@ class Run:
     per_stream: tuple[tuple[str, int], ...] = ()
     domain: tuple[tuple[str, object], ...] = ()  # problem.py's statistics() (robot domains: IK, motion)
     plan: tuple[tuple[str, object], ...] = ()  # problem.py's plan_statistics(plan) (robot domains: duration)
-    reason: str = ""  # for status 'refused': why the algorithm cannot run the problem
+    reason: str = ""  # why no plan: 'refused' (the algorithm cannot run the problem) or the solve's message
 
 
 def run_label(source: Source, name: str | None) -> str:
@@ -56,7 +56,8 @@ def run_one(source: "Source | Path", name: str | None, algorithm: str, seed: int
     label = run_label(source, name)
     per_stream = tuple((k, v["calls"]) for k, v in streams.items())
     return Run(label, algorithm, seed, s.status.value, elapsed, scalls, fcalls, s.stats.get("search_calls", 0),
-               s.cost, per_stream, tuple(s.stats.get("domain", {}).items()), tuple(s.stats.get("plan", {}).items()))
+               s.cost, per_stream, tuple(s.stats.get("domain", {}).items()), tuple(s.stats.get("plan", {}).items()),
+               reason="" if s.plan is not None else (s.message or "").split("; ")[0][:300])
 
 
 def process_time(source: "Source | Path", name: str | None, algorithm: str, seed: int) -> float:
