@@ -333,8 +333,10 @@ class Binder:
         (calls + 2): counts, never times, so the same seed gives the same order. A ready step is
         scored 1 / (1 - p), the expected calls per failure found, or with one of the steps it
         alone makes ready (a pose and the IK on it) 2 / (1 - p p'); a costly step scores
-        infinity; the lowest goes first, the earlier in the plan among equals. Steps of fluent
-        streams stay last, in their order (their state needs the other values).
+        infinity; the lowest goes first, the earlier in the plan among equals. A step is ready
+        once the steps that make its inputs and those whose assumed facts its :domain needs are
+        placed (:func:`tamp.algorithms.skeletons.certifier_needs`). Steps of fluent streams stay
+        last, in their order (their state needs the other values).
 
         With no costly step the plan's order is kept: ordering the steps of every domain so (or
         the steps on real values first) lost runs of the ``rooms`` corpus domain and slowed
@@ -348,6 +350,8 @@ class Binder:
         stats = self.runtime.stats
         made_by = self._creators(sk)
         needs = {step: {made_by[x] for x in step[1] if x in made_by} for step in steps}
+        for step, certifiers in certifier_needs(self.state, list(steps)).items():
+            needs[step] |= certifiers  # a step after those its domain's facts come from
         late = set(sk.fluent_steps)  # fluent streams and what is made from them stay last, in order
         for step in steps:
             if needs[step] & late:

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from tamp import TampProblem, solve
+from tamp import TampProblem, costly, solve
 from tamp.status import Status
 
 DOMAIN = """
@@ -25,7 +25,7 @@ STREAMS = """
 """
 
 
-def problem(init: list[tuple], calls: list[str]) -> TampProblem:
+def problem(init: list[tuple], calls: list[str], costly_look: bool = False) -> TampProblem:
     def logged(name, out):
         def stream(*args):
             calls.append(name)
@@ -39,17 +39,20 @@ def problem(init: list[tuple], calls: list[str]) -> TampProblem:
     streams = {"sample-spot": logged("sample-spot", lambda: ("s1",)),
                "motion": logged("motion", lambda q: (f"t({q})",)),
                "look": logged("look", lambda q: (f"h({q})",)), "t-ok": t_ok}
+    if costly_look:  # a costly step is bound last among those ready: not before what needs it
+        streams["look"] = costly(streams["look"])
     return TampProblem.from_python(DOMAIN, STREAMS, init, ("Done",), streams)
 
 
 @pytest.mark.parametrize("algorithm", ["adaptive", "focused"])
 @pytest.mark.parametrize("init", [[], [("Spot", "s0")]], ids=["sampled-spot", "given-spot"])
-def test_the_certifier_of_a_domain_fact_is_bound_first(algorithm: str, init: list) -> None:
+@pytest.mark.parametrize("costly_look", [False, True], ids=["cheap", "costly"])
+def test_the_certifier_of_a_domain_fact_is_bound_first(algorithm: str, init: list, costly_look: bool) -> None:
     """``motion`` and the test ``t-ok`` need ``(Conf ?q)``, which only ``look`` certifies, of a
     spot it takes. Bound in the plan's order (motion first), the motion's domain did not hold
     and the test on the given spot was judged dead: no plan."""
     calls: list[str] = []
-    solution = solve(problem(init, calls), algorithm=algorithm, max_time=10, seed=0)
+    solution = solve(problem(init, calls, costly_look), algorithm=algorithm, max_time=10, seed=0)
     assert solution.status is Status.SOLVED, solution.message
     (step,) = solution.plan
     spot = "s0" if init else "s1"
