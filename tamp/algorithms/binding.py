@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from tamp.algorithms.skeletons import Skeleton, certifier_needs
+from tamp.algorithms.skeletons import Skeleton
 from tamp.problem import is_costly
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -181,10 +181,10 @@ class Binder:
             if any(state.stand_ins.is_stand_in(x) for x in real_inputs):
                 continue
             inst = self.runtime.get_instance(state.decls[decl_name], real_inputs, sk.local_facts())
-            if inst is None:
+            if inst is None and (decl_name, inputs) in sk.certifiers:
                 if pending is None:
-                    pending = self._pending(sk)
-                if pending.get((decl_name, inputs)):
+                    pending = self._unbound(sk)
+                if sk.certifiers[(decl_name, inputs)] & pending:
                     continue  # its domain rests on a step not bound yet: judged once it is
             if inst is not None and not inst.exhausted:
                 if not state.budget_ok():
@@ -335,7 +335,7 @@ class Binder:
         alone makes ready (a pose and the IK on it) 2 / (1 - p p'); a costly step scores
         infinity; the lowest goes first, the earlier in the plan among equals. A step is ready
         once the steps that make its inputs and those whose assumed facts its :domain needs are
-        placed (:func:`tamp.algorithms.skeletons.certifier_needs`). Steps of fluent streams stay
+        placed (``Skeleton.certifiers``). Steps of fluent streams stay
         last, in their order (their state needs the other values).
 
         With no costly step the plan's order is kept: ordering the steps of every domain so (or
@@ -350,8 +350,8 @@ class Binder:
         stats = self.runtime.stats
         made_by = self._creators(sk)
         needs = {step: {made_by[x] for x in step[1] if x in made_by} for step in steps}
-        for step, certifiers in certifier_needs(self.state, list(steps)).items():
-            needs[step] |= certifiers  # a step after those its domain's facts come from
+        for step in steps:
+            needs[step] |= sk.certifiers.get(step, set())  # after those its domain's facts come from
         late = set(sk.fluent_steps)  # fluent streams and what is made from them stay last, in order
         for step in steps:
             if needs[step] & late:
@@ -515,16 +515,11 @@ class Binder:
             return False
         return self.state.fluent_context(sk, step) != inst.context
 
-    def _pending(self, sk: Skeleton) -> dict[tuple, set[tuple]]:
-        """Per test of the skeleton, the steps not yet bound whose assumed facts its :domain
-        needs (see :func:`tamp.algorithms.skeletons.certifier_needs`)."""
+    def _unbound(self, sk: Skeleton) -> set[tuple]:
+        """The skeleton's steps whose outputs are not all bound."""
         names, decls = self.state.stand_ins.names, self.state.decls
-        unbound = {step for step in sk.steps
-                   if not all(names[(step[0], step[1], i)] in sk.binding for i in range(len(decls[step[0]].outputs)))}
-        if not unbound:
-            return {}
-        needs = certifier_needs(self.state, list(sk.steps) + list(sk.tests))
-        return {test: needs.get(test, set()) & unbound for test in sk.tests}
+        return {step for step in sk.steps
+                if not all(names[(step[0], step[1], i)] in sk.binding for i in range(len(decls[step[0]].outputs)))}
 
     def _creators(self, sk: Skeleton) -> dict[str, tuple]:
         """Each stand-in of the skeleton -> the step that makes it."""

@@ -34,6 +34,8 @@ class Skeleton:
     failures: dict[str, int] = field(default_factory=dict)  # reason -> how often a binding failed for it
     ops: tuple[Operator, ...] = ()  # the optimistic plan (fluent streams are bound in its states)
     fluent_steps: frozenset[Step] = frozenset()  # steps of streams with :fluents
+    # step or test -> the other steps whose assumed facts its :domain needs (see certifier_needs)
+    certifiers: dict[Step, set[Step]] = field(default_factory=dict)
     fluent_instances: dict[Step, Any] = field(default_factory=dict)  # bound fluent step -> its instance
     used: dict[tuple, int] = field(default_factory=dict)  # (stream, real inputs, state) -> its outputs tried here
     # kept across resets: (stream, real inputs, state) -> (the index where taking its outputs again
@@ -123,7 +125,8 @@ def skeleton_of(state: "Optimistic", ops: tuple[Operator, ...], closure: Any, pr
         visit(name)
     for test in list(tests):
         require_domain(*test)
-    steps = after_certifiers(state, steps)
+    certifiers = certifier_needs(state, steps + tests)
+    steps = after_certifiers(steps, certifiers, creator)
     fluent = frozenset(s for s in steps if getattr(state.decls[s[0]], "fluents", ()))
     if fluent:  # bind fluent streams last: their state needs the other values (a stable topological order)
         late = set(fluent)
@@ -133,7 +136,7 @@ def skeleton_of(state: "Optimistic", ops: tuple[Operator, ...], closure: Any, pr
         steps = [s for s in steps if s not in late] + [s for s in steps if s in late]
     state.counts["skeletons"] += 1
     return Skeleton((tuple(steps), tuple(tests)), steps, tests, created=state.counts["skeletons"], ops=tuple(ops),
-                    fluent_steps=fluent)
+                    fluent_steps=fluent, certifiers={k: v for k, v in certifiers.items() if v})
 
 
 def certifier_needs(state: "Optimistic", steps: list[Step]) -> dict[Step, set[Step]]:
@@ -154,18 +157,17 @@ def certifier_needs(state: "Optimistic", steps: list[Step]) -> dict[Step, set[St
     return needs
 
 
-def after_certifiers(state: "Optimistic", steps: list[Step]) -> list[Step]:
+def after_certifiers(steps: list[Step], certifiers: dict[Step, set[Step]], creator: "Creators") -> list[Step]:
     """``steps`` with each one after the steps it takes stand-ins from and those whose assumed
-    facts its :domain needs (:func:`certifier_needs`), in the plan's order otherwise; unchanged
-    if no step needs another's facts. Bound before its certifier, such a step failed, its domain
-    not holding, one binding attempt after another (pr2_belief ``sink``: no plan in 40 s)."""
-    needs = certifier_needs(state, steps)
-    if not any(needs.values()):
+    facts its :domain needs (``certifiers``: :func:`certifier_needs`), in the plan's order
+    otherwise; unchanged if no step needs another's facts. Bound before its certifier, such a
+    step failed, its domain not holding, one binding attempt after another (pr2_belief
+    ``sink``: no plan in 40 s)."""
+    if not any(certifiers.get(step) for step in steps):
         return steps
-    is_stand_in, origin = state.stand_ins.is_stand_in, state.stand_ins.origin
     present = set(steps)
-    for step in steps:
-        needs[step] |= {origin[x][:2] for x in step[1] if is_stand_in(x)} & present
+    needs = {step: (certifiers.get(step, set()) | {creator(x) for x in step[1] if creator.stand_ins.is_stand_in(x)})
+             & present for step in steps}
     out: list[Step] = []
     placed: set[Step] = set()
     todo = list(steps)
