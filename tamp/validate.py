@@ -159,7 +159,32 @@ class _Evaluator(Visitor):
         return any(self._bound(f, b))
 
     def visit_forall(self, f: ForAll, b: dict[str, str]) -> bool:
+        body = f.body
+        if isinstance(body, Imply):
+            anchored = self.anchored_imply(f.params, body.antecedent, b)
+            if anchored is not None:
+                return all(not self.visit(body.antecedent, nb) or self.visit(body.consequent, nb)
+                           for nb in anchored)
         return all(self._bound(f, b))
+
+    def anchored_imply(self, params: Sequence[TypedVar], antecedent: Formula,
+                       b: dict[str, str]) -> Iterable[dict[str, str]] | None:
+        """Bindings of a universal ``(forall params (imply antecedent ...))`` drawn from the state
+        facts of the antecedent's first part that mentions ``params``, when that part is a basic
+        positive atom (every other binding makes the antecedent false at that part, whatever
+        the consequent); None otherwise. The antecedent's parts before it are the same for every
+        binding, so what is looked up is what the full enumeration looks up, but for the false
+        atoms of that basic predicate (which no caller of ``observe`` needs, as in
+        :meth:`gate`). PDDLStream's ``continuous_tamp/strips_domain.pddl`` moves only where
+        ``(forall (?b1 ?p1 ?b2) (imply (and (Pose ?b1 ?p1) (Block ?b2)) (not (UnsafePose ?b1
+        ?p1 ?b2))))``: every object for each of the three variables, 290,000 bindings per check
+        of a move, 31 s of a 31 s solve on ``tight`` (profiled) that found no plan."""
+        parts = self.ordered(antecedent) if isinstance(antecedent, And) else (antecedent,)
+        names = {p.name for p in params}
+        first = next((p for p in parts if free_variables(p) & names), None)
+        if first is None or not self.can_anchor(first, names):
+            return None
+        return self.anchored_on(params, (first,) + tuple(p for p in parts if p is not first), b)
 
     def anchored(self, f: Exists, b: dict[str, str]) -> Iterable[dict[str, str]] | None:
         """Bindings of an existential's variables drawn from the state facts of one positive atom

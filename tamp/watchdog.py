@@ -32,12 +32,25 @@ def hard_stop(max_time: float) -> float:
     return max_time * 1.1 + 0.9  # 0.1 s left to report and exit
 
 
+#: tamp's own code, as against the robot streams, which run user code and C extensions
+CORE = OURS[:2]
+
+
 def user_frame(frame: FrameType | None) -> str:
     """The innermost frame of user code (not tamp's, not the standard library's) as ``name at
-    file:line``; 'user code' if none is found."""
+    file:line``; 'user code' if none is found. Where the innermost frame outside the standard
+    library is tamp's core (its solver, not a stream), the core is what holds the solve:
+    ``tamp's own name() at file:line (a tamp bug: please report it)``. (It once named the
+    ``tamp`` console script, the outermost frame, as the user code that ignored the budget,
+    while the lifted validator was still checking a plan.)"""
     stdlib = Path(os.__file__).resolve().parent
+    innermost = True
     while frame is not None:
         path = Path(frame.f_code.co_filename).resolve()
+        if innermost and not path.is_relative_to(stdlib):
+            innermost = False
+            if any(path.is_relative_to(p) for p in CORE):
+                return f"tamp's own {frame.f_code.co_name}() at {path}:{frame.f_lineno} (a tamp bug: please report it)"
         if not any(path.is_relative_to(p) for p in (*OURS, stdlib)):
             return f"{frame.f_code.co_name}() at {path}:{frame.f_lineno}"
         frame = frame.f_back

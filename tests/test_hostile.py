@@ -368,3 +368,28 @@ def test_a_stream_that_gives_nothing_for_an_object_is_named_when_no_plan_is_foun
     assert out["status"] == "unsolvable" and r.returncode == 1, out
     assert "streams that gave nothing at all: s-grasp('a')" in out["message"]
     assert out["stats"]["total_time"] < 10
+
+
+def test_the_watchdog_names_tamps_own_code_when_that_is_what_holds_the_solve() -> None:
+    """The watchdog reports the frame a solve is stuck in. Where the innermost frame is tamp's core
+    (the lifted validator checking a plan, say), it says so and asks for a report; it once named
+    the ``tamp`` console script, the outermost frame, as user code ignoring the budget. Where it
+    is user code (a stream), that code is named, even when tamp's core called it."""
+    import tamp
+    from tamp.watchdog import user_frame
+
+    core = Path(tamp.__file__).resolve().parent / "stuck_here.py"  # a frame whose code is tamp's own
+    found: dict[str, str] = {}
+    code = compile("def stuck():\n    found['where'] = user_frame(sys._getframe())\n", str(core), "exec")
+    scope = {"found": found, "user_frame": user_frame, "sys": sys}
+    exec(code, scope)
+    scope["stuck"]()
+    assert found["where"] == f"tamp's own stuck() at {core}:2 (a tamp bug: please report it)"
+
+    def a_stream() -> str:
+        return user_frame(sys._getframe())
+
+    caller = compile("def call(f):\n    return f()\n", str(core), "exec")  # tamp's core calling user code
+    exec(caller, scope)
+    where = scope["call"](a_stream)
+    assert where.startswith("a_stream() at ") and "test_hostile.py:" in where

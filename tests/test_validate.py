@@ -220,3 +220,83 @@ def test_an_anchored_existential_passes_over_candidates_its_next_atom_refuses() 
     assert [a for a, v in looked.items() if v] == [("target", "box", "red"), ("contain", "box", "p7", "red"),
                                                   ("contain", "box", "p20", "red"), ("at", "box", "p20"), ("done",)]
     assert [a for a, v in looked.items() if not v] == [("contain", "box", "p0", "red"), ("at", "box", "p7")]
+
+
+SAFE_DOMAIN = """(define (domain safe) (:requirements :strips :equality)
+  (:predicates (block ?b) (pose ?b ?p) (unsafe ?b ?p ?c) (at ?q) (done))
+  (:action move :parameters (?q1 ?q2)
+    :precondition (and (at ?q1)
+                       (forall (?b1 ?p1 ?b2) (imply (and (pose ?b1 ?p1) (block ?b2)) (not (unsafe ?b1 ?p1 ?b2)))))
+    :effect (and (at ?q2) (not (at ?q1)) (done))))"""
+
+
+def test_a_universal_implication_is_checked_over_its_antecedents_facts() -> None:
+    """PDDLStream's ``continuous_tamp/strips_domain.pddl`` moves only where ``(forall (?b1 ?p1 ?b2)
+    (imply (and (Pose ?b1 ?p1) (Block ?b2)) (not (UnsafePose ?b1 ?p1 ?b2))))``: the bindings come
+    from the ``pose`` facts (and ``?b2`` from the objects, passed over where ``block`` is false),
+    not from every object for each variable (40 objects: 64,000 bindings per move). The value
+    is the same: an unsafe pose of a block stops the move."""
+    values = [f"v{i}" for i in range(36)]
+    init = "(at v0) (block a) (block b) (pose a v1) (pose b v2) (pose a v3) (unsafe a v3 c)"
+    problem = f"""(define (problem q) (:domain safe) (:objects a b c d {' '.join(values)})
+      (:init {init}) (:goal (done)))"""
+    d, p = load_pddl(SAFE_DOMAIN, problem)
+    looked: dict[tuple, bool] = {}  # as relied_atoms keeps them: the first time each is looked up
+    assert validate_plan(d, p, [("move", ("v0", "v5"))], observe=lambda atom, value: looked.setdefault(atom, value)).valid
+    # the at fact; each pose fact with the first object for ?b2 and then the blocks only
+    assert [a for a, v in looked.items() if v] == [
+        ("at", "v0"), ("pose", "a", "v1"), ("block", "a"), ("block", "b"), ("pose", "a", "v3"), ("pose", "b", "v2"), ("done",)]
+    assert len(looked) < 20
+    blocked = problem.replace("(unsafe a v3 c)", "(unsafe a v3 b)")
+    d, p = load_pddl(SAFE_DOMAIN, blocked)
+    v = validate_plan(d, p, [("move", ("v0", "v5"))])
+    assert not v.valid and v.failed_step == 0
+
+
+def test_an_anchored_universal_has_the_value_and_true_lookups_of_every_binding() -> None:
+    """Random universal implications on random states: the anchored check (bindings from the
+    antecedent's first atom over the quantified variables) against every combination of
+    objects; the same value, and where it holds (every binding visited) the true atoms it looks
+    up are among those of the full check (where it fails, each stops at its first counterexample)."""
+    import random
+
+    from tamp.pddl.formulas import ForAll
+    from tamp.validate import _Evaluator
+
+    rng = random.Random(7)
+    objects = ["o1", "o2", "o3", "o4"]
+    preds = {"p": 2, "q": 1, "r": 2}
+    domain = """(define (domain rnd) (:requirements :adl)
+      (:predicates (p ?a ?b) (q ?a) (r ?a ?b) (done))
+      (:action go :parameters () :precondition (and) :effect (done)))"""
+    terms = ["?x", "?y", "o1"]
+
+    def atom() -> str:
+        name = rng.choice(sorted(preds))
+        return f"({name} {' '.join(rng.choice(terms) for _ in range(preds[name]))})"
+
+    def literal() -> str:
+        return atom() if rng.random() < 0.7 else f"(not {atom()})"
+
+    checked = anchored_cases = 0
+    for _ in range(300):
+        facts = [f"({n} {' '.join(rng.choice(objects) for _ in range(k))})" for n, k in preds.items()
+                 for _ in range(rng.randint(0, 6))]
+        antecedent = " ".join(literal() for _ in range(rng.randint(1, 3)))
+        goal = f"(forall (?x ?y) (imply (and {antecedent}) {literal()}))"
+        problem = f"""(define (problem r) (:domain rnd) (:objects {' '.join(objects)})
+          (:init {' '.join(facts)}) (:goal {goal}))"""
+        d, p = load_pddl(domain, problem)
+        state = {(a.predicate,) + a.args for a in p.init}
+        f = p.goal
+        assert isinstance(f, ForAll)
+        fast_seen: set = set()
+        slow_seen: set = set()
+        fast = _Evaluator(d, p, state, lambda a, v: v and fast_seen.add(a))
+        slow = _Evaluator(d, p, state, lambda a, v: v and slow_seen.add(a))
+        anchored_cases += fast.anchored_imply(f.params, f.body.antecedent, {}) is not None
+        value = fast.holds(f, {})
+        assert value == all(slow._bound(f, {})), goal
+        assert not value or fast_seen <= slow_seen, goal
+        checked += 1
+    assert checked == 300 and anchored_cases > 100

@@ -150,3 +150,28 @@ def test_faulty_streams_through_the_cli(tmp_path, fault) -> None:
     assert fragment in r.stderr
     assert "Traceback" not in r.stderr
     assert took < 2 * 1.1 + 1 + 1.5, took  # the budget's 10% + 1 s, and the process's start and load
+
+
+def test_a_plan_whose_certificate_outlasts_the_budget_is_returned_without_it(monkeypatch) -> None:
+    """The incremental algorithm found a plan, then its certificate (the facts it relies on, from
+    the lifted validator) took longer than the budget: PDDLStream's strips_domain once did. The
+    solve stops at its budget with the plan, saying the certificate was not computed; before,
+    the fallback computed it again with no limit and held the process until the watchdog."""
+    import tamp.algorithms.incremental as incremental
+
+    def endless_certificate(*args, **kwargs):
+        end = time.perf_counter() + 6.0
+        while time.perf_counter() < end:  # Python code, interruptible
+            pass
+        return ()
+
+    monkeypatch.setattr(incremental, "plan_certificate", endless_certificate)
+    problem = tiny({"next": successor, "bad": lambda x: False, "len": lambda x, y: 1.0}, goal=("At", 3))
+    began = time.perf_counter()
+    s = solve(problem, algorithm="incremental", max_time=1.0)
+    # the solve's own limit (1 s + 2 x 0.5 s of slack), then 0.05 s for the certificate
+    assert time.perf_counter() - began < 3.0
+    assert s.status is Status.SOLVED and s.certificate == ()
+    assert [(step.action, step.args) for step in s.plan] in ([("step", (0, 1)), ("step", (1, 3))],
+                                                           [("step", (0, 2)), ("step", (2, 3))])
+    assert "its certificate was not computed (out of time)" in s.message
