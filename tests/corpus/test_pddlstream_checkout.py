@@ -1,5 +1,5 @@
 """PDDLStream examples whose domain and stream files are not in ``../shared/pddlstream``
-(pybullet ``namo``, ``turtlebot_rovers`` and ``pr2_belief``): solved with tamp's problem.py files when
+(pybullet ``namo``, ``turtlebot_rovers`` and ``pr2_belief``; ``continuous_tamp/strips_domain.pddl``): solved with tamp's problem.py files when
 ``TAMP_PDDLSTREAM`` names a PDDLStream checkout (its files are read from there, never copied),
 skipped otherwise. Each plan is replayed here from the geometry."""
 from __future__ import annotations
@@ -131,3 +131,48 @@ def test_pr2_belief_scans_localizes_and_registers_before_it_picks(name: str, alg
         assert "cabbage" in registered
     else:
         assert held is None and supported.get("cabbage") == "sink"
+
+
+@pytest.mark.parametrize("name", ["tight", "blocked", "dual", "mirror", "blocked_cost"])
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+def test_continuous_tamp_strips_domain_moves_only_once_every_pose_is_proven_safe(name: str, algorithm: str) -> None:
+    """PDDLStream's ``continuous_tamp/strips_domain.pddl`` (not in ``../shared/pddlstream``): the
+    derived ``UnsafePose`` of the domain.pddl there becomes a fluent that each place sets for
+    every other block, a ``prove-safe`` action (a CFree test) clears, and a move needs clear for
+    every pose, ``(forall (?b1 ?p1 ?b2) (imply (and (Pose ?b1 ?p1) (Block ?b2)) (not (UnsafePose
+    ...))))``. With the streams of ``../shared/pddlstream`` and tamp's continuous_tamp problem.py;
+    each plan replayed by the 2D simulator (its ``prove-safe`` steps change nothing there and cost
+    nothing; its place names the region too): every move, pick and place as the geometry allows,
+    every place clear of the blocks standing, the robot back at its start, the cost. This domain's
+    pick does not delete ``In``: a block placed in its goal region once counts as in it, and a
+    plan may take it out again (focused and incremental on ``tight`` seed 0 do), so the goal is
+    checked as the domain states it: each goal block placed in its region at some step."""
+    from dataclasses import replace
+
+    from tests.corpus.continuous_tamp_sim import inside, simulate
+    from tests.corpus.test_continuous_tamp import GOALS, PDDLSTREAM as SHARED, PROBLEM
+
+    domain = Path(CHECKOUT or ".") / "examples" / "continuous_tamp" / "strips_domain.pddl"
+    problem = load(domain=domain, stream=SHARED / "stream.pddl", problem=PROBLEM, name=name, seed=0)
+    solution = solve(problem, algorithm=algorithm, max_time=60, seed=0)
+    assert solution.status is Status.SOLVED, solution.message
+    assert all(len(s.args) == 6 for s in solution.plan if s.action == "place")
+    proofs = [s for s in solution.plan if s.action == "prove-safe"]
+    assert proofs and all(s.cost == 0 for s in proofs)
+    steps = [replace(s, args=s.args[:5]) if s.action == "place" else s
+             for s in solution.plan if s.action != "prove-safe"]
+    init_poses = {f[1]: f[2] for f in problem.init if f[0] == "AtPose"}
+    init_confs = {f[1]: f[2] for f in problem.init if f[0] == "AtConf"}
+    poses, confs, held = simulate(steps, init_poses, init_confs)  # raises PlanError on a bad step
+    assert not held
+    regions, goal_poses = GOALS[name]
+    placed = [(s.args[1].lower(), s.args[2]) for s in steps if s.action == "place"]
+    for block, allowed in regions.items():
+        assert any(b == block and any(inside(p, r) for r in allowed) for b, p in placed), f"{block} never in {allowed}"
+    for block, pose in goal_poses.items():
+        assert math.dist(poses[block], pose) < 1e-9
+    for robot, q in init_confs.items():
+        assert math.dist(confs[robot.lower()], q) < 1e-9
+    expected = sum(10 + sum(abs(a - b) for a, b in zip(s.args[3], s.args[1])) if s.action == "move" else 1.0
+                   for s in steps)
+    assert solution.cost == pytest.approx(expected)
