@@ -159,13 +159,36 @@ class _Evaluator(Visitor):
         return any(self._bound(f, b))
 
     def visit_forall(self, f: ForAll, b: dict[str, str]) -> bool:
-        body = f.body
-        if isinstance(body, Imply):
-            anchored = self.anchored_imply(f.params, body.antecedent, b)
+        split = self.implication(f.body)
+        if split is not None:
+            antecedent, consequent = split
+            anchored = self.anchored_imply(f.params, antecedent, b)
             if anchored is not None:
-                return all(not self.visit(body.antecedent, nb) or self.visit(body.consequent, nb)
-                           for nb in anchored)
+                return all(not self.visit(antecedent, nb) or self.visit(consequent, nb) for nb in anchored)
         return all(self._bound(f, b))
+
+    def implication(self, body: Formula) -> tuple[Formula, Formula] | None:
+        """A universal's body as (antecedent, consequent): an ``imply``'s own parts, or of a
+        disjunction that begins with negated atoms, ``(or (not A1) ... (not An) C ...)``, the atoms'
+        conjunction and the rest's disjunction (the same implication, written the other way);
+        None otherwise. (Negated atoms after another part, or after a compiled negated test, stay
+        where they are: the disjunction is true at its first true part, and what is looked up
+        stays what it looks up.)"""
+        if isinstance(body, Imply):
+            return body.antecedent, body.consequent
+        if not isinstance(body, Or):
+            return None
+        key = ("implication", id(body))
+        found = self._objects.get(key)
+        if found is None or found[0] is not body:  # (the formula itself kept: its id stays its own)
+            k = 0
+            while k < len(body.parts) and isinstance(body.parts[k], Not) and isinstance(body.parts[k].part, Atom) \
+                    and not body.parts[k].part.predicate.startswith(NEGATED_TEST_PREFIX):  # (kept in place)
+                k += 1
+            negated = tuple(p.part for p in body.parts[:k])
+            split = (And(negated), Or(body.parts[k:])) if negated else None
+            found = self._objects[key] = (body, split)
+        return found[1]
 
     def anchored_imply(self, params: Sequence[TypedVar], antecedent: Formula,
                        b: dict[str, str]) -> Iterable[dict[str, str]] | None:

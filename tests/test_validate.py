@@ -254,8 +254,8 @@ def test_a_universal_implication_is_checked_over_its_antecedents_facts() -> None
 
 
 def test_an_anchored_universal_has_the_value_and_true_lookups_of_every_binding() -> None:
-    """Random universal implications on random states: the anchored check (bindings from the
-    antecedent's first atom over the quantified variables) against every combination of
+    """Random universal implications on random states, as ``imply`` or as ``(or (not A) ... C)``:
+    the anchored check (bindings from the antecedent's first atom over the quantified variables) against every combination of
     objects; the same value, and where it holds (every binding visited) the true atoms it looks
     up are among those of the full check (where it fails, each stops at its first counterexample)."""
     import random
@@ -278,12 +278,31 @@ def test_an_anchored_universal_has_the_value_and_true_lookups_of_every_binding()
     def literal() -> str:
         return atom() if rng.random() < 0.7 else f"(not {atom()})"
 
+    def antecedent_atoms(text: str) -> list[str]:
+        """The literals of an antecedent written out, each negated once (a negated literal's
+        double negation written as the literal's atom)."""
+        parts, depth, start = [], 0, None
+        for i, c in enumerate(text):
+            if c == "(":
+                depth += 1
+                start = i if depth == 1 else start
+            elif c == ")":
+                depth -= 1
+                if depth == 0:
+                    parts.append(text[start:i + 1])
+        return parts
+
     checked = anchored_cases = 0
     for _ in range(300):
         facts = [f"({n} {' '.join(rng.choice(objects) for _ in range(k))})" for n, k in preds.items()
                  for _ in range(rng.randint(0, 6))]
         antecedent = " ".join(literal() for _ in range(rng.randint(1, 3)))
-        goal = f"(forall (?x ?y) (imply (and {antecedent}) {literal()}))"
+        consequent = literal()
+        if rng.random() < 0.5:
+            goal = f"(forall (?x ?y) (imply (and {antecedent}) {consequent}))"
+        else:  # the same implication written as a disjunction: (or (not A1) ... C)
+            negated = " ".join(f"(not {a})" for a in antecedent_atoms(antecedent))
+            goal = f"(forall (?x ?y) (or {negated} {consequent}))"
         problem = f"""(define (problem r) (:domain rnd) (:objects {' '.join(objects)})
           (:init {' '.join(facts)}) (:goal {goal}))"""
         d, p = load_pddl(domain, problem)
@@ -294,9 +313,29 @@ def test_an_anchored_universal_has_the_value_and_true_lookups_of_every_binding()
         slow_seen: set = set()
         fast = _Evaluator(d, p, state, lambda a, v: v and fast_seen.add(a))
         slow = _Evaluator(d, p, state, lambda a, v: v and slow_seen.add(a))
-        anchored_cases += fast.anchored_imply(f.params, f.body.antecedent, {}) is not None
+        split = fast.implication(f.body)
+        anchored_cases += split is not None and fast.anchored_imply(f.params, split[0], {}) is not None
         value = fast.holds(f, {})
         assert value == all(slow._bound(f, {})), goal
         assert not value or fast_seen <= slow_seen, goal
         checked += 1
     assert checked == 300 and anchored_cases > 100
+
+
+def test_a_universal_written_as_a_disjunction_is_anchored_as_an_implication() -> None:
+    """``(forall (?b1 ?p1 ?b2) (or (not (pose ?b1 ?p1)) (not (block ?b2)) (not (unsafe ...))))`` is
+    the implication of the strips domain above written the other way: the same bindings from the
+    ``pose`` facts, the same value."""
+    disjunction = SAFE_DOMAIN.replace(
+        "(imply (and (pose ?b1 ?p1) (block ?b2)) (not (unsafe ?b1 ?p1 ?b2)))",
+        "(or (not (pose ?b1 ?p1)) (not (block ?b2)) (not (unsafe ?b1 ?p1 ?b2)))")
+    assert disjunction != SAFE_DOMAIN
+    values = " ".join(f"v{i}" for i in range(36))
+    for unsafe, valid in (("(unsafe a v3 c)", True), ("(unsafe a v3 b)", False)):
+        problem = f"""(define (problem q) (:domain safe) (:objects a b c d {values})
+          (:init (at v0) (block a) (block b) (pose a v1) (pose b v2) (pose a v3) {unsafe}) (:goal (done)))"""
+        d, p = load_pddl(disjunction, problem)
+        looked: dict[tuple, bool] = {}
+        v = validate_plan(d, p, [("move", ("v0", "v5"))], observe=lambda atom, value: looked.setdefault(atom, value))
+        assert v.valid is valid
+        assert len(looked) < 20
