@@ -33,7 +33,7 @@ from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import negated_derived_needs, predicate_polarity
 from tamp.algorithms.proof import RelaxedProof, goal_values
 from tamp.algorithms.runtime import Instance, StreamRuntime, decl_kind, stream_errors
-from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, cut_short, guarded
+from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, certify_late, common_stats, cut_short, guarded
 from tamp.algorithms.skeletons import Skeleton, SkeletonQueue, skeleton_of
 from tamp.algorithms.task import (TaskOutcome, build_problem, improvement, plan_certificate, plan_steps,
                                   relied_atoms, search_task)
@@ -179,6 +179,8 @@ class Optimistic:
         self.sweeps_of: dict[str, int] = {}  # sampler -> the sweeps after its deaths so far
         #: the valid plan found, while a cheaper one is looked for (returned if the budget ends first)
         self.best: Solution | None = None
+        #: a valid plan whose certificate is being computed, with its operators and problem
+        self.uncertified: tuple[Solution, tuple, Any] | None = None
         self.last_optimistic: TaskOutcome | None = None
         self.last_problem: Any = None
         self.last_real: Any = None
@@ -463,10 +465,8 @@ class Optimistic:
                 return None
             assert outcome.operators is not None
             if self.negated_tests_hold(outcome.operators, self.last_real):
-                with self.runtime.timers.phase("validate"):
-                    certificate = plan_certificate(outcome.operators, self.runtime, self.last_real)
-                return Solution(Status.SOLVED, plan_steps(outcome.operators, self.runtime), outcome.cost,
-                                self.stats(), certificate=certificate)
+                return self.certified(Solution(Status.SOLVED, plan_steps(outcome.operators, self.runtime),
+                                               outcome.cost, self.stats()), outcome.operators, self.last_real)
         return None
 
     def fluent_context(self, sk: Skeleton, step: tuple[str, tuple[str, ...]]) -> tuple | None:
@@ -518,10 +518,19 @@ class Optimistic:
             return None
         with self.runtime.timers.phase("validate"):
             _, costs = states_along(self.problem.domain, problem, [(s.name, s.args) for s in steps])
-            certificate = plan_certificate(tuple(steps), self.runtime, problem)  # type: ignore[arg-type]
         table = self.runtime.table
         plan = tuple(PlanStep(s.name, tuple(table.value(a) for a in s.args), c) for s, c in zip(steps, costs))
-        return Solution(Status.SOLVED, plan, result.cost, self.stats(), certificate=certificate)
+        return self.certified(Solution(Status.SOLVED, plan, result.cost, self.stats()), tuple(steps), problem)
+
+    def certified(self, found: Solution, ops: tuple, problem: Any) -> Solution:
+        """``found`` (a valid plan over real values) with its certificate. It is kept as
+        :attr:`uncertified` while the certificate is computed: a solve stopped then returns it
+        (:meth:`no_plan`), certified within what :func:`certify_late` allows or without."""
+        self.uncertified = (found, ops, problem)
+        with self.runtime.timers.phase("validate"):
+            certificate = plan_certificate(ops, self.runtime, problem)
+        self.uncertified = None
+        return replace(found, certificate=certificate)
 
     def fluent_uses_hold(self, sk: Skeleton, steps: list, local: set) -> bool:
         """Make every use of a fluent step's outputs valid in the state it is used in: the plan
@@ -592,6 +601,16 @@ class Optimistic:
         """No plan, saying ``why``; but once a valid plan was found (the budget ran out, or a
         stop came, while a cheaper one was looked for), that plan, saying that the search for a
         cheaper one was cut short and why: a plan found is never lost."""
+        if self.uncertified is not None:  # stopped while a plan's certificate was computed
+            found, ops, problem = self.uncertified
+            self.uncertified = None
+            if self.best is None or (found.cost is not None and self.best.cost is not None
+                                     and found.cost < self.best.cost - 1e-9):
+                def certify() -> tuple:
+                    with self.runtime.timers.phase("validate"):
+                        return plan_certificate(ops, self.runtime, problem)
+                certificate, note = certify_late(certify, self.settings.max_time)
+                return replace(found, stats=self.stats(), certificate=certificate, message=cut_short(why) + note)
         if self.best is not None:  # why the search stopped; not what is known of why no plan was found
             return replace(self.best, stats=self.stats(), message=cut_short(why))
         return Solution(status, None, None, self.stats(), why)

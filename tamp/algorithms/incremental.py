@@ -10,23 +10,20 @@ search fails, or when a budget runs out.
 from __future__ import annotations
 
 import logging
-import math
 from typing import Any, Callable
 
-from tamp.algorithms.interrupt import SolveTimeout, time_limit
 from tamp.algorithms.polarity import predicate_polarity
 from tamp.algorithms.proof import RelaxedProof
 from tamp.algorithms.runtime import Decl, Instance, StreamRuntime, decl_kind, stream_errors
-from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, common_stats, cut_short, guarded
+from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, certify_late, common_stats, cut_short, guarded
 from tamp.algorithms.task import build_problem, improvement, plan_certificate, plan_steps, search_task
 from tamp.planners import SearchStatus
 from tamp.errors import TampError
 from tamp.problem import TampProblem
 from tamp.progress import Progress
-from tamp.settings import TIMEOUT_SLACK, Settings
+from tamp.settings import Settings
 from tamp.solution import Solution
 from tamp.status import Status
-from tamp.watchdog import hard_stop
 
 log = logging.getLogger("tamp.incremental")
 
@@ -110,14 +107,6 @@ def solve_incremental(problem: TampProblem, settings: Settings, runtime: StreamR
             run.runtime.close()
 
 
-def late_allowance(max_time: float) -> float:
-    """Seconds a solve whose time is up may still spend to hand in a plan it found: at most
-    :data:`TIMEOUT_SLACK`, and what is left between the solve's own limit (``max_time`` plus
-    twice that slack) and the watchdog's hard stop, less 0.2 s to report (0.05 s at least)."""
-    left = hard_stop(max_time) - (max_time + 2 * TIMEOUT_SLACK) - 0.2
-    return min(TIMEOUT_SLACK, max(0.05, left))
-
-
 class Levels:
     """One incremental solve: sample a level, evaluate to a fixpoint, search; repeat."""
 
@@ -150,22 +139,19 @@ class Levels:
     def solution(self, outcome: Any, problem_now: Any, message: str = "", late: bool = False) -> Solution:
         """The solved result of a search ``outcome`` over ``problem_now``. ``late``: the solve's
         time is up (the plan was found, then the budget ran out, perhaps while this very
-        certificate was computed): the certificate gets what is left before the watchdog's hard
-        stop (:func:`late_allowance`), and the plan is returned without it, saying so, if that
-        is not enough. PDDLStream's
-        ``continuous_tamp/strips_domain.pddl`` once took longer to certify than its budget, and
-        this fallback, computing it again with no limit, held the process until the watchdog
-        killed it with the plan lost."""
+        certificate was computed): the certificate gets what :func:`certify_late` allows, and
+        the plan is returned without it, saying so, if that is not enough."""
         steps = plan_steps(outcome.operators, self.runtime)
-        certificate: tuple = ()
-        try:
-            with self.runtime.timers.phase("validate"), \
-                    time_limit(late_allowance(self.settings.max_time) if late else math.inf, SolveTimeout):
-                certificate = plan_certificate(outcome.operators, self.runtime, problem_now)
-        except SolveTimeout:
-            if not late:
-                raise
-            message += "; its certificate was not computed (out of time)"
+
+        def certify() -> tuple:
+            with self.runtime.timers.phase("validate"):
+                return plan_certificate(outcome.operators, self.runtime, problem_now)
+
+        if late:
+            certificate, note = certify_late(certify, self.settings.max_time)
+            message += note
+        else:
+            certificate = certify()
         return Solution(Status.SOLVED, steps, outcome.cost, self.stats(), message, certificate=certificate)
 
     def out_of_budget(self, what: str) -> Solution:

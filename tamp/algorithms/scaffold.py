@@ -18,6 +18,7 @@ from tamp.planners import Budget
 from tamp.settings import TIMEOUT_SLACK, Settings
 from tamp.solution import Solution
 from tamp.status import Status
+from tamp.watchdog import hard_stop
 
 
 class OutOfBudget(Exception):
@@ -78,6 +79,29 @@ def common_stats(settings: Settings, budget: SolveBudget, runtime: StreamRuntime
             "stream_calls": runtime.total_calls, "streams": runtime.stream_stats(),
             "search_calls": search_calls, "expanded": budget.expanded, "isolation": runtime.isolation.stats(),
             **runtime.timers.stats()}
+
+
+def late_allowance(max_time: float) -> float:
+    """Seconds a solve whose time is up may still spend to hand in a plan it found: at most
+    :data:`TIMEOUT_SLACK`, and what is left between the solve's own limit (``max_time`` plus
+    twice that slack) and the watchdog's hard stop, less 0.2 s to report (0.05 s at least)."""
+    left = hard_stop(max_time) - (max_time + 2 * TIMEOUT_SLACK) - 0.2
+    return min(TIMEOUT_SLACK, max(0.05, left))
+
+
+def certify_late(certify: Callable[[], tuple], max_time: float) -> tuple[tuple, str]:
+    """The certificate of a plan found before a solve's time ran out (``certify()``), computed
+    within :func:`late_allowance`, and a note for the message: ``((), "; its certificate was not
+    computed (out of time)")`` if that is not enough. A plan found is never lost to its
+    certificate: on PDDLStream's ``continuous_tamp/strips_domain.pddl`` the lifted validator once
+    took longer to certify a plan than the budget, and the incremental algorithm, computing it
+    again with no limit, held the process until the watchdog killed it, the plan lost; the
+    optimistic algorithms, stopped while certifying their first plan, reported a timeout."""
+    try:
+        with time_limit(late_allowance(max_time), SolveTimeout):
+            return certify(), ""
+    except SolveTimeout:
+        return (), "; its certificate was not computed (out of time)"
 
 
 def cut_short(why: str) -> str:

@@ -152,11 +152,14 @@ def test_faulty_streams_through_the_cli(tmp_path, fault) -> None:
     assert took < 2 * 1.1 + 1 + 1.5, took  # the budget's 10% + 1 s, and the process's start and load
 
 
-def test_a_plan_whose_certificate_outlasts_the_budget_is_returned_without_it(monkeypatch) -> None:
-    """The incremental algorithm found a plan, then its certificate (the facts it relies on, from
-    the lifted validator) took longer than the budget: PDDLStream's strips_domain once did. The
-    solve stops at its budget with the plan, saying the certificate was not computed; before,
-    the fallback computed it again with no limit and held the process until the watchdog."""
+@pytest.mark.parametrize("algorithm", ["adaptive", "focused", "incremental"])
+def test_a_plan_whose_certificate_outlasts_the_budget_is_returned_without_it(algorithm, monkeypatch) -> None:
+    """A plan was found, then its certificate (the facts it relies on, from the lifted validator)
+    took longer than the budget: PDDLStream's strips_domain once did. The solve stops at its
+    budget with the plan, saying the certificate was not computed. Before, the incremental
+    algorithm's fallback computed it again with no limit, holding the process until the watchdog,
+    and the optimistic algorithms, stopped while certifying their first plan, reported a timeout."""
+    import tamp.algorithms.focused as focused
     import tamp.algorithms.incremental as incremental
 
     def endless_certificate(*args, **kwargs):
@@ -165,10 +168,10 @@ def test_a_plan_whose_certificate_outlasts_the_budget_is_returned_without_it(mon
             pass
         return ()
 
-    monkeypatch.setattr(incremental, "plan_certificate", endless_certificate)
+    monkeypatch.setattr(incremental if algorithm == "incremental" else focused, "plan_certificate", endless_certificate)
     problem = tiny({"next": successor, "bad": lambda x: False, "len": lambda x, y: 1.0}, goal=("At", 3))
     began = time.perf_counter()
-    s = solve(problem, algorithm="incremental", max_time=1.0)
+    s = solve(problem, algorithm=algorithm, max_time=1.0)
     # the solve's own limit (1 s + 2 x 0.5 s of slack), then 0.05 s for the certificate
     assert time.perf_counter() - began < 3.0
     assert s.status is Status.SOLVED and s.certificate == ()
