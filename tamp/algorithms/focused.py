@@ -33,9 +33,10 @@ from tamp.algorithms.optimistic import StandIns, optimistic_closure
 from tamp.algorithms.polarity import negated_derived_needs, predicate_polarity
 from tamp.algorithms.proof import RelaxedProof, goal_values
 from tamp.algorithms.runtime import Instance, StreamRuntime, decl_kind, stream_errors
-from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, certify_late, common_stats, cut_short, guarded
+from tamp.algorithms.scaffold import (OutOfBudget, SolveBudget, certificate_of, certify_late, common_stats, cut_short,
+                                      guarded)
 from tamp.algorithms.skeletons import Skeleton, SkeletonQueue, skeleton_of
-from tamp.algorithms.task import (TaskOutcome, build_problem, improvement, plan_certificate, plan_steps,
+from tamp.algorithms.task import (TaskOutcome, build_problem, improvement, plan_steps,
                                   relied_atoms, search_task)
 from tamp.planners import SearchStatus
 from tamp.pddl.formulas import NEGATED_TEST_PREFIX
@@ -527,8 +528,7 @@ class Optimistic:
         :attr:`uncertified` while the certificate is computed: a solve stopped then returns it
         (:meth:`no_plan`), certified within what :func:`certify_late` allows or without."""
         self.uncertified = (found, ops, problem)
-        with self.runtime.timers.phase("validate"):
-            certificate = plan_certificate(ops, self.runtime, problem)
+        certificate = certificate_of(ops, self.runtime, problem)
         self.uncertified = None
         return replace(found, certificate=certificate)
 
@@ -605,11 +605,8 @@ class Optimistic:
             found, ops, problem = self.uncertified
             self.uncertified = None
             if self.best is None or (found.cost is not None and self.best.cost is not None
-                                     and found.cost < self.best.cost - 1e-9):
-                def certify() -> tuple:
-                    with self.runtime.timers.phase("validate"):
-                        return plan_certificate(ops, self.runtime, problem)
-                certificate, note = certify_late(certify, self.settings.max_time)
+                                     and found.cost < self.best.cost - 1e-9):  # the better of the two
+                certificate, note = certify_late(ops, self.runtime, problem, self.settings.max_time)
                 return replace(found, stats=self.stats(), certificate=certificate, message=cut_short(why) + note)
         if self.best is not None:  # why the search stopped; not what is known of why no plan was found
             return replace(self.best, stats=self.stats(), message=cut_short(why))

@@ -15,8 +15,9 @@ from typing import Any, Callable
 from tamp.algorithms.polarity import predicate_polarity
 from tamp.algorithms.proof import RelaxedProof
 from tamp.algorithms.runtime import Decl, Instance, StreamRuntime, decl_kind, stream_errors
-from tamp.algorithms.scaffold import OutOfBudget, SolveBudget, certify_late, common_stats, cut_short, guarded
-from tamp.algorithms.task import build_problem, improvement, plan_certificate, plan_steps, search_task
+from tamp.algorithms.scaffold import (OutOfBudget, SolveBudget, certificate_of, certify_late, common_stats, cut_short,
+                                      guarded)
+from tamp.algorithms.task import build_problem, improvement, plan_steps, search_task
 from tamp.planners import SearchStatus
 from tamp.errors import TampError
 from tamp.problem import TampProblem
@@ -137,21 +138,16 @@ class Levels:
         return Solution(status, None, None, self.stats(), why)
 
     def solution(self, outcome: Any, problem_now: Any, message: str = "", late: bool = False) -> Solution:
-        """The solved result of a search ``outcome`` over ``problem_now``. ``late``: the solve's
-        time is up (the plan was found, then the budget ran out, perhaps while this very
-        certificate was computed): the certificate gets what :func:`certify_late` allows, and
-        the plan is returned without it, saying so, if that is not enough."""
+        """The solved result of a search ``outcome`` over ``problem_now``. ``late``: the solve has
+        stopped (its budget ran out, or a stop came, after the plan was found, perhaps while this
+        very certificate was computed): the certificate gets what :func:`certify_late` allows,
+        and the plan is returned without it, saying so, if that is not enough."""
         steps = plan_steps(outcome.operators, self.runtime)
-
-        def certify() -> tuple:
-            with self.runtime.timers.phase("validate"):
-                return plan_certificate(outcome.operators, self.runtime, problem_now)
-
         if late:
-            certificate, note = certify_late(certify, self.settings.max_time)
+            certificate, note = certify_late(outcome.operators, self.runtime, problem_now, self.settings.max_time)
             message += note
         else:
-            certificate = certify()
+            certificate = certificate_of(outcome.operators, self.runtime, problem_now)
         return Solution(Status.SOLVED, steps, outcome.cost, self.stats(), message, certificate=certificate)
 
     def out_of_budget(self, what: str) -> Solution:

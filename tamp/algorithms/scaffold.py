@@ -14,6 +14,7 @@ from typing import Any, Callable
 
 from tamp.algorithms.interrupt import SolveTimeout, StreamTimeout, ctrl_c_escalates, time_limit
 from tamp.algorithms.runtime import BrokenStreams, StreamRuntime, broken_streams
+from tamp.algorithms.task import plan_certificate
 from tamp.planners import Budget
 from tamp.settings import TIMEOUT_SLACK, Settings
 from tamp.solution import Solution
@@ -89,9 +90,16 @@ def late_allowance(max_time: float) -> float:
     return min(TIMEOUT_SLACK, max(0.05, left))
 
 
-def certify_late(certify: Callable[[], tuple], max_time: float) -> tuple[tuple, str]:
-    """The certificate of a plan found before a solve's time ran out (``certify()``), computed
-    within :func:`late_allowance`, and a note for the message: ``((), "; its certificate was not
+def certificate_of(ops: tuple, runtime: StreamRuntime, problem: Any) -> tuple:
+    """The certificate of the plan ``ops`` found over ``problem`` (:func:`plan_certificate`),
+    timed as validation."""
+    with runtime.timers.phase("validate"):
+        return plan_certificate(ops, runtime, problem)
+
+
+def certify_late(ops: tuple, runtime: StreamRuntime, problem: Any, max_time: float) -> tuple[tuple, str]:
+    """:func:`certificate_of` for a plan found before the solve stopped, computed within
+    :func:`late_allowance`, and a note for the message: ``((), "; its certificate was not
     computed (out of time)")`` if that is not enough. A plan found is never lost to its
     certificate: on PDDLStream's ``continuous_tamp/strips_domain.pddl`` the lifted validator once
     took longer to certify a plan than the budget, and the incremental algorithm, computing it
@@ -99,7 +107,7 @@ def certify_late(certify: Callable[[], tuple], max_time: float) -> tuple[tuple, 
     optimistic algorithms, stopped while certifying their first plan, reported a timeout."""
     try:
         with time_limit(late_allowance(max_time), SolveTimeout):
-            return certify(), ""
+            return certificate_of(ops, runtime, problem), ""
     except SolveTimeout:
         return (), "; its certificate was not computed (out of time)"
 

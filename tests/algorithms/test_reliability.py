@@ -159,8 +159,7 @@ def test_a_plan_whose_certificate_outlasts_the_budget_is_returned_without_it(alg
     budget with the plan, saying the certificate was not computed. Before, the incremental
     algorithm's fallback computed it again with no limit, holding the process until the watchdog,
     and the optimistic algorithms, stopped while certifying their first plan, reported a timeout."""
-    import tamp.algorithms.focused as focused
-    import tamp.algorithms.incremental as incremental
+    import tamp.algorithms.scaffold as scaffold
 
     def endless_certificate(*args, **kwargs):
         end = time.perf_counter() + 6.0
@@ -168,7 +167,7 @@ def test_a_plan_whose_certificate_outlasts_the_budget_is_returned_without_it(alg
             pass
         return ()
 
-    monkeypatch.setattr(incremental if algorithm == "incremental" else focused, "plan_certificate", endless_certificate)
+    monkeypatch.setattr(scaffold, "plan_certificate", endless_certificate)
     problem = tiny({"next": successor, "bad": lambda x: False, "len": lambda x, y: 1.0}, goal=("At", 3))
     began = time.perf_counter()
     s = solve(problem, algorithm=algorithm, max_time=1.0)
